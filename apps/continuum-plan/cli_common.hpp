@@ -1,0 +1,55 @@
+/// @file cli_common.hpp
+/// Shared pieces of the continuum-plan subcommands: exit codes, strict number parsing, output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "continuum/arm_model.hpp"
+#include "continuum/types.hpp"
+
+namespace cli {
+
+/// Documented exit codes of continuum-plan.
+enum ExitCode : int {
+  kExitOk = 0,            ///< success
+  kExitInternal = 1,      ///< a bug or an unexpected system failure
+  kExitBadInput = 2,      ///< bad arguments or input files (message on stderr)
+  kExitNotConverged = 3,  ///< ik: no configuration within tolerance; trace: planning failed
+  kExitDsf = 4,           ///< validate: no duration passes (dynamic simulation failure)
+};
+
+/// State shared by all subcommands: global options, and the action chosen by the parser.
+struct Context {
+  std::string arm_file;                ///< --arm FILE (JSON), empty for the default arm
+  std::function<int()> action;         ///< set by the selected subcommand's callback
+  /// The arm: default, or loaded from --arm (throws continuum::InputError).
+  continuum::ArmModel arm() const;
+};
+
+/// Parses a finite decimal number; throws continuum::InputError naming @p what otherwise.
+double parseNumber(const std::string& text, const std::string& what);
+
+/// Parses exactly six numbers as a configuration [m]; throws InputError naming @p what.
+continuum::Configuration parseConfiguration(const std::vector<std::string>& texts,
+                                            const std::string& what);
+
+/// Throws InputError naming the first section and actuator whose length change is infeasible.
+void requireFeasible(const continuum::ArmModel& arm, const continuum::Configuration& q,
+                     const std::string& what);
+
+/// A number with 9 significant digits ("%.9g").
+std::string formatNumber(double value);
+
+/// "x y z" with 9 significant digits.
+std::string formatVector(const Eigen::VectorXd& v);
+
+/// Registration of each subcommand (one file each).
+void registerFk(CLI::App& app, Context& context);
+void registerIk(CLI::App& app, Context& context);
+void registerDemo(CLI::App& app, Context& context);
+
+}  // namespace cli

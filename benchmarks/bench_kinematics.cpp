@@ -1,0 +1,71 @@
+// Google Benchmark of the kinematics hot paths: continuum-bench [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "continuum/feasible_set.hpp"
+#include "continuum/inverse_kinematics.hpp"
+#include "continuum/kinematics.hpp"
+
+namespace {
+
+using namespace continuum;
+
+std::vector<Configuration> randomConfigurations(std::size_t n, std::uint64_t seed) {
+  const ArmModel arm;
+  Rng rng(seed);
+  std::vector<Configuration> out;
+  for (std::size_t k = 0; k < n; ++k) out.push_back(sampleFeasible(arm.lengthLimit(), rng));
+  return out;
+}
+
+void BM_ForwardKinematics(benchmark::State& state) {
+  const ArmModel arm;
+  const auto qs = randomConfigurations(1024, 1);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tipPosition(arm, qs[k++ & 1023]));
+  }
+}
+BENCHMARK(BM_ForwardKinematics);
+
+void BM_TipJacobian(benchmark::State& state) {
+  const ArmModel arm;
+  const auto qs = randomConfigurations(1024, 2);
+  std::size_t k = 0;
+  Vector3 tip;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tipJacobian(arm, qs[k++ & 1023], &tip));
+    benchmark::DoNotOptimize(tip);
+  }
+}
+BENCHMARK(BM_TipJacobian);
+
+// Random feasible start to a random reachable target (the FK of another random configuration).
+void BM_InverseKinematics(benchmark::State& state) {
+  const ArmModel arm;
+  const auto starts = randomConfigurations(1024, 3);
+  const auto goals = randomConfigurations(1024, 4);
+  std::vector<Vector3> targets;
+  for (const auto& q : goals) targets.push_back(tipPosition(arm, q));
+  std::size_t k = 0;
+  std::int64_t converged = 0, iterations = 0;
+  for (auto _ : state) {
+    const IkResult r = solveIk(arm, starts[k & 1023], targets[(k * 7 + 3) & 1023]);
+    ++k;
+    converged += r.converged() ? 1 : 0;
+    iterations += r.iterations;
+    benchmark::DoNotOptimize(r.q);
+  }
+  state.counters["converged_per_s"] =
+      benchmark::Counter(static_cast<double>(converged), benchmark::Counter::kIsRate);
+  state.counters["converged_fraction"] =
+      static_cast<double>(converged) / static_cast<double>(state.iterations());
+  state.counters["iterations_mean"] =
+      static_cast<double>(iterations) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_InverseKinematics);
+
+}  // namespace
+
+BENCHMARK_MAIN();

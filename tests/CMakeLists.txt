@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file: tests/test_<module>.cpp tests module <module>.
+# Files named test_ompl_*.cpp also link the OMPL adapter.
+file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${CONTINUUM_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE continuum continuum_warnings GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json)
+  if(name MATCHES "^test_ompl")
+    target_link_libraries(${name} PRIVATE continuum_ompl fcl)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
+    CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} continuum-plan)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endforeach()
