@@ -1,0 +1,20 @@
+/// @file file_io.hpp
+/// Small file helpers shared by every writer and reader of the library.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace continuum {
+
+/// Writes @p content to @p file atomically (temporary file in the same folder, then rename).
+/// Throws InputError naming the file if it cannot be written.
+void writeFileAtomically(const std::string& file, const std::string& content);
+
+/// Reads a CSV file with the given header. Returns the rows as numbers (every field parsed as
+/// a finite double). Blank lines are skipped. Throws InputError naming the file and line for a
+/// missing file, a wrong header, a wrong field count, or a non-numeric / non-finite field.
+std::vector<std::vector<double>> readNumericCsv(const std::string& file,
+                                                const std::string& expected_header);
+
+}  // namespace continuum

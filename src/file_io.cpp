@@ -1,0 +1,103 @@
+#include "continuum/file_io.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "continuum/error.hpp"
+
+namespace continuum {
+
+void writeFileAtomically(const std::string& file, const std::string& content) {
+  std::string temp = file + ".tmp.XXXXXX";
+  std::vector<char> name(temp.begin(), temp.end());
+  name.push_back('\0');
+  const int fd = mkstemp(name.data());
+  if (fd < 0) {
+    throw InputError("cannot write '" + file + "': " + std::strerror(errno));
+  }
+  temp = name.data();
+  const char* data = content.data();
+  std::size_t left = content.size();
+  bool ok = true;
+  while (left > 0 && ok) {
+    const ssize_t written = ::write(fd, data, left);
+    if (written < 0) {
+      ok = (errno == EINTR);
+      continue;
+    }
+    data += written;
+    left -= static_cast<std::size_t>(written);
+  }
+  ok = (::close(fd) == 0) && ok;
+  if (!ok || std::rename(temp.c_str(), file.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temp.c_str());
+    throw InputError("cannot write '" + file + "': " + reason);
+  }
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string::npos) return "";
+  const auto end = s.find_last_not_of(" \t\r");
+  return s.substr(begin, end - begin + 1);
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> readNumericCsv(const std::string& file,
+                                                const std::string& expected_header) {
+  std::ifstream in(file);
+  if (!in) throw InputError("cannot open '" + file + "'");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError("'" + file + "' is empty (expected header '" +
+                                                expected_header + "')");
+  if (trim(line) != expected_header) {
+    throw InputError("'" + file + "' line 1: header must be '" + expected_header + "' (got '" +
+                     trim(line) + "')");
+  }
+  std::size_t columns = 1;
+  for (char c : expected_header) columns += (c == ',');
+  std::vector<std::vector<double>> rows;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    std::vector<double> row;
+    std::stringstream fields(line);
+    std::string field;
+    while (std::getline(fields, field, ',')) {
+      const std::string text = trim(field);
+      char* end = nullptr;
+      errno = 0;
+      const double value = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0') {
+        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" + text +
+                         "' is not a number");
+      }
+      if (!std::isfinite(value) || errno == ERANGE) {
+        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" + text +
+                         "' is not finite");
+      }
+      row.push_back(value);
+    }
+    if (!line.empty() && line.back() == ',') row.push_back(NAN);  // trailing empty field
+    if (row.size() != columns) {
+      throw InputError("'" + file + "' line " + std::to_string(line_number) + ": expected " +
+                       std::to_string(columns) + " fields, got " + std::to_string(row.size()));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace continuum
