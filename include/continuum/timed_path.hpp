@@ -28,9 +28,10 @@ TimedPath makeTimedPath(const ArmModel& arm, std::vector<Configuration> q,
                         std::vector<double> time_s);
 
 /// The CSV header of a trajectory file.
-inline const char* kTimedPathCsvHeader = "t_s,l12,l13,l22,l23,l32,l33,x,y,z";
+inline const char* kTimedPathCsvHeader = "t,l12,l13,l22,l23,l32,l33,x,y,z";
 
-/// Writes @p path as CSV (header kTimedPathCsvHeader, 17 significant digits) to @p file,
+/// Writes @p path as CSV (header kTimedPathCsvHeader: t [s], the 6 length changes [m], the
+/// planned tip x y z [m]; 17 significant digits) to @p file,
 /// atomically: a temporary file in the same folder renamed over the target, so a failure never
 /// leaves a half-written file. Throws InputError if the file cannot be written.
 void writeTimedPathCsv(const std::string& file, const TimedPath& path);
