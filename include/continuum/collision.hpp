@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "continuum/arm_model.hpp"
@@ -18,11 +19,27 @@ struct Sphere {
   double radius_m = 0.0;               ///< radius [m], > 0
 };
 
+/// How CollisionChecker computes distances. Both give the same answers (tests/test_collision
+/// checks validity identical and clearance within 1e-6 m on random scenes); Analytic is about
+/// 5x faster (1.3 us against 6.9 us per isValid, 24 capsules x 3 spheres, backbone FK included,
+/// continuum-bench-workspace) and is the default.
+enum class CollisionBackend {
+  Analytic,  ///< closed-form segment-point distance minus both radii
+  Fcl,       ///< FCL 0.7 Capsuled / Sphered pairs (collide for validity, signed distance)
+};
+
+/// "analytic" or "fcl".
+std::string toString(CollisionBackend backend);
+
 /// Options of CollisionChecker.
 struct CollisionOptions {
   int samples_per_section = 8;  ///< backbone samples per section (capsules per section)
   double margin_m = 0.0;        ///< safety margin added to every obstacle's radius [m]
+  CollisionBackend backend = CollisionBackend::Analytic;  ///< distance computation
 };
+
+/// Distance [m] from point @p p to the segment [@p a, @p b] (all in metres); a == b is allowed.
+double segmentPointDistance(const Vector3& a, const Vector3& b, const Vector3& p);
 
 /// Checks configurations against a fixed set of spheres. Immutable after construction and
 /// thread-safe: isValid and clearance may be called concurrently from any number of threads.
@@ -39,6 +56,14 @@ class CollisionChecker {
   /// Smallest signed distance [m] between the body's surface and a (margin-grown) obstacle's
   /// surface: negative when penetrating; +infinity without obstacles.
   double clearance(const Configuration& q) const;
+
+  /// The backbone points [m] that the body's capsules join (backbonePoints with the options'
+  /// samples_per_section): 3 N + 1 points, base first.
+  std::vector<Vector3> bodyPoints(const Configuration& q) const;
+
+  /// True when a ball of radius @p radius_m [m] at @p point_m [m] is clear of every
+  /// (margin-grown) obstacle (distance of centres > sum of radii).
+  bool pointValid(const Vector3& point_m, double radius_m = 0.0) const;
 
   const std::vector<Sphere>& obstacles() const;
   const ArmModel& arm() const;
