@@ -39,9 +39,13 @@ void collisionBenchmark(benchmark::State& state, CollisionBackend backend, bool 
 }
 
 // 8 samples per section: 24 capsules against 3 spheres, including the backbone FK.
-void BM_IsValidAnalytic(benchmark::State& s) { collisionBenchmark(s, CollisionBackend::Analytic, false); }
+void BM_IsValidAnalytic(benchmark::State& s) {
+  collisionBenchmark(s, CollisionBackend::Analytic, false);
+}
 void BM_IsValidFcl(benchmark::State& s) { collisionBenchmark(s, CollisionBackend::Fcl, false); }
-void BM_ClearanceAnalytic(benchmark::State& s) { collisionBenchmark(s, CollisionBackend::Analytic, true); }
+void BM_ClearanceAnalytic(benchmark::State& s) {
+  collisionBenchmark(s, CollisionBackend::Analytic, true);
+}
 void BM_ClearanceFcl(benchmark::State& s) { collisionBenchmark(s, CollisionBackend::Fcl, true); }
 BENCHMARK(BM_IsValidAnalytic);
 BENCHMARK(BM_IsValidFcl);

@@ -1,9 +1,9 @@
 #include "continuum/collision.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <utility>
@@ -37,8 +37,7 @@ namespace {
 // Smallest signed distance of the capsule chain to the spheres, analytic: the distance of each
 // sphere centre to each segment, minus both radii. Stops early once below @p stop_below.
 double analyticClearance(const std::vector<Vector3>& points, const std::vector<Sphere>& spheres,
-                         const std::vector<double>& grown, double body_radius,
-                         double stop_below) {
+                         const std::vector<double>& grown, double body_radius, double stop_below) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < spheres.size(); ++s) {
     const Vector3& c = spheres[s].centre_m;
@@ -60,8 +59,8 @@ fcl::Transform3d capsuleTransform(const Vector3& a, const Vector3& b) {
   const Vector3 axis = b - a;
   const double length = axis.norm();
   if (length > 0.0) {
-    tf.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis / length)
-                      .toRotationMatrix();
+    tf.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis / length).toRotationMatrix();
   }
   tf.translation() = 0.5 * (a + b);
   return tf;
@@ -182,8 +181,8 @@ bool CollisionChecker::isValid(const Configuration& q) const {
   if (impl_->obstacles.empty()) return true;
   const std::vector<Vector3> points = bodyPoints(q);
   if (impl_->options.backend == CollisionBackend::Analytic) {
-    return analyticClearance(points, impl_->obstacles, impl_->grown_radius_m,
-                             impl_->body_radius_m, 0.0) > 0.0;
+    return analyticClearance(points, impl_->obstacles, impl_->grown_radius_m, impl_->body_radius_m,
+                             0.0) > 0.0;
   }
   const FclScene scene(points, impl_->obstacles, impl_->grown_radius_m, impl_->body_radius_m);
   return !fclCollides(scene);
@@ -193,8 +192,8 @@ double CollisionChecker::clearance(const Configuration& q) const {
   if (impl_->obstacles.empty()) return std::numeric_limits<double>::infinity();
   const std::vector<Vector3> points = bodyPoints(q);
   if (impl_->options.backend == CollisionBackend::Analytic) {
-    return analyticClearance(points, impl_->obstacles, impl_->grown_radius_m,
-                             impl_->body_radius_m, -std::numeric_limits<double>::infinity());
+    return analyticClearance(points, impl_->obstacles, impl_->grown_radius_m, impl_->body_radius_m,
+                             -std::numeric_limits<double>::infinity());
   }
   const FclScene scene(points, impl_->obstacles, impl_->grown_radius_m, impl_->body_radius_m);
   return fclClearance(scene);

@@ -19,21 +19,30 @@ namespace continuum {
 
 std::string toString(CubeState state) {
   switch (state) {
-    case CubeState::Usable: return "usable";
-    case CubeState::OutOfReach: return "out_of_reach";
-    case CubeState::InObstacle: return "in_obstacle";
-    case CubeState::Unusable: return "unusable";
+    case CubeState::Usable:
+      return "usable";
+    case CubeState::OutOfReach:
+      return "out_of_reach";
+    case CubeState::InObstacle:
+      return "in_obstacle";
+    case CubeState::Unusable:
+      return "unusable";
   }
   return "unknown";
 }
 
 std::string toString(CubePathStatus status) {
   switch (status) {
-    case CubePathStatus::Ok: return "ok";
-    case CubePathStatus::WaypointOutOfReach: return "waypoint_out_of_reach";
-    case CubePathStatus::WaypointInObstacle: return "waypoint_in_obstacle";
-    case CubePathStatus::WaypointUnusable: return "waypoint_unusable";
-    case CubePathStatus::NoPath: return "no_path";
+    case CubePathStatus::Ok:
+      return "ok";
+    case CubePathStatus::WaypointOutOfReach:
+      return "waypoint_out_of_reach";
+    case CubePathStatus::WaypointInObstacle:
+      return "waypoint_in_obstacle";
+    case CubePathStatus::WaypointUnusable:
+      return "waypoint_unusable";
+    case CubePathStatus::NoPath:
+      return "no_path";
   }
   return "unknown";
 }
@@ -44,8 +53,7 @@ CubeClassifier classifierFromPredicate(std::function<bool(const CubeIndex&)> usa
   };
 }
 
-CubeClassifier workspaceClassifier(const ReachabilityMap& reach,
-                                   const CubeObstacles* obstacles) {
+CubeClassifier workspaceClassifier(const ReachabilityMap& reach, const CubeObstacles* obstacles) {
   return [&reach, obstacles](const CubeIndex& c) {
     if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
     return reach.reachable(c) ? CubeState::Usable : CubeState::OutOfReach;
@@ -127,14 +135,11 @@ struct CubeEdge {
 
 class CubeGraph;
 
-class CubeOutEdgeIterator
-    : public boost::iterator_facade<CubeOutEdgeIterator, CubeEdge, boost::forward_traversal_tag,
-                                    CubeEdge> {
+class CubeOutEdgeIterator : public boost::iterator_facade<CubeOutEdgeIterator, CubeEdge,
+                                                          boost::forward_traversal_tag, CubeEdge> {
  public:
   CubeOutEdgeIterator() = default;
-  CubeOutEdgeIterator(const CubeGraph* g, std::size_t u, int k) : g_(g), u_(u), k_(k) {
-    skip();
-  }
+  CubeOutEdgeIterator(const CubeGraph* g, std::size_t u, int k) : g_(g), u_(u), k_(k) { skip(); }
 
  private:
   friend class boost::iterator_core_access;
@@ -143,9 +148,7 @@ class CubeOutEdgeIterator
     ++k_;
     skip();
   }
-  bool equal(const CubeOutEdgeIterator& other) const {
-    return k_ == other.k_ && u_ == other.u_;
-  }
+  bool equal(const CubeOutEdgeIterator& other) const { return k_ == other.k_ && u_ == other.u_; }
   CubeEdge dereference() const { return CubeEdge{u_, k_}; }
 
   const CubeGraph* g_ = nullptr;
@@ -235,8 +238,7 @@ void CubeOutEdgeIterator::skip() {
   while (k_ < g_->offsetCount() && g_->neighbour(u_, k_) == CubeGraph::null_vertex()) ++k_;
 }
 
-std::pair<CubeOutEdgeIterator, CubeOutEdgeIterator> out_edges(std::size_t u,
-                                                              const CubeGraph& g) {
+std::pair<CubeOutEdgeIterator, CubeOutEdgeIterator> out_edges(std::size_t u, const CubeGraph& g) {
   return {CubeOutEdgeIterator(&g, u, 0), CubeOutEdgeIterator(&g, u, g.offsetCount())};
 }
 std::size_t source(const CubeEdge& e, const CubeGraph&) { return e.source; }
@@ -367,8 +369,7 @@ CubePath checkWaypoint(const CubeIndex& c, const std::string& name, int index,
                        const CubePathOptions& options, QueryCubes& cubes) {
   const CubeState state = cubes.classify(c);
   if (state == CubeState::Usable || cubes.forced.count(c) > 0) return {};
-  if (state == CubeState::OutOfReach && options.waypoint_fallback &&
-      options.waypoint_fallback(c)) {
+  if (state == CubeState::OutOfReach && options.waypoint_fallback && options.waypoint_fallback(c)) {
     cubes.forced.insert(c);
     return {};
   }
@@ -380,8 +381,7 @@ CubePath checkWaypoint(const CubeIndex& c, const std::string& name, int index,
       return failure(CubePathStatus::WaypointInObstacle, index,
                      name + " lies inside an obstacle (grown by the safety margin)");
     default:
-      return failure(CubePathStatus::WaypointUnusable, index,
-                     name + " lies in an unusable cube");
+      return failure(CubePathStatus::WaypointUnusable, index, name + " lies in an unusable cube");
   }
 }
 
@@ -432,13 +432,11 @@ CubePath shortestImpl(const WorkspaceGrid& grid, const CubeIndex& start, const C
 
 }  // namespace
 
-CubePath shortestCubePath(const WorkspaceGrid& grid, const CubeIndex& start,
-                          const CubeIndex& goal, const CubeClassifier& classify,
-                          const CubePathOptions& options) {
-  return shortestImpl(grid, start, goal,
-                      "the start cube (centre " + formatPoint(grid.centre(start)) + ")",
-                      "the goal cube (centre " + formatPoint(grid.centre(goal)) + ")", classify,
-                      options);
+CubePath shortestCubePath(const WorkspaceGrid& grid, const CubeIndex& start, const CubeIndex& goal,
+                          const CubeClassifier& classify, const CubePathOptions& options) {
+  return shortestImpl(
+      grid, start, goal, "the start cube (centre " + formatPoint(grid.centre(start)) + ")",
+      "the goal cube (centre " + formatPoint(grid.centre(goal)) + ")", classify, options);
 }
 
 CubePath pointToPointCubePath(const WorkspaceGrid& grid, const Vector3& start_m,
@@ -465,8 +463,8 @@ CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& wa
   std::vector<CubeIndex> waypoint_cubes;
   for (int w = 0; w < count; ++w) {
     const CubeIndex c = grid.cubeOf(waypoints_m[w]);
-    const std::string name = "waypoint " + std::to_string(w + 1) + " of " +
-                             std::to_string(count) + " " + formatPoint(waypoints_m[w]);
+    const std::string name = "waypoint " + std::to_string(w + 1) + " of " + std::to_string(count) +
+                             " " + formatPoint(waypoints_m[w]);
     CubePath check = checkWaypoint(c, name, w, options, cubes);
     if (!check.ok()) return check;
     waypoint_cubes.push_back(c);
@@ -497,8 +495,7 @@ CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& wa
     return true;
   };
   for (int w = 0; w + 1 < count; ++w) {
-    const std::vector<CubeIndex> passed =
-        segmentCubes(grid, waypoints_m[w], waypoints_m[w + 1]);
+    const std::vector<CubeIndex> passed = segmentCubes(grid, waypoints_m[w], waypoints_m[w + 1]);
     // Cubes the segment passes through are visited when usable; the next waypoint's cube is
     // required. A blocked passing cube is skipped: the next usable one is joined by a
     // shortest path around it.

@@ -126,8 +126,8 @@ ReachabilityMap ReachabilityMap::build(const ArmModel& arm, const WorkspaceGrid&
   }
 
   const std::uint64_t chunks = (options.samples + kChunkSamples - 1) / kChunkSamples;
-  std::vector<std::vector<std::uint32_t>> per_thread(
-      threads, std::vector<std::uint32_t>(full.size(), 0));
+  std::vector<std::vector<std::uint32_t>> per_thread(threads,
+                                                     std::vector<std::uint32_t>(full.size(), 0));
   parallelFor(chunks, threads, [&](std::size_t chunk, int thread) {
     Rng rng(childSeed(options.seed, chunk));
     std::vector<std::uint32_t>& counts = per_thread[thread];
@@ -177,17 +177,16 @@ ReachabilityMap ReachabilityMap::build(const ArmModel& arm, const WorkspaceGrid&
     }
     std::vector<std::uint8_t> confirmed(candidates.size(), 0);
     parallelFor(candidates.size(), threads, [&](std::size_t item, int) {
-      confirmed[item] = confirmCubeByIk(arm, grid, map.box_.fromLinear(candidates[item]),
-                                        options.seed, options.ik_attempts,
-                                        options.ik_tolerance_fraction);
+      confirmed[item] =
+          confirmCubeByIk(arm, grid, map.box_.fromLinear(candidates[item]), options.seed,
+                          options.ik_attempts, options.ik_tolerance_fraction);
     });
     for (std::size_t item = 0; item < candidates.size(); ++item) {
       map.ik_flag_[candidates[item]] = confirmed[item];
     }
   }
   map.recount();
-  map.build_seconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  map.build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;
 }
 
@@ -280,8 +279,7 @@ ReachabilityMap ReachabilityMap::load(const std::string& file, const ArmModel& a
   map.ik_flag_.resize(cells);
   if (!in.read(reinterpret_cast<char*>(map.counts_.data()),
                static_cast<std::streamsize>(cells * sizeof(std::uint32_t))) ||
-      !in.read(reinterpret_cast<char*>(map.ik_flag_.data()),
-               static_cast<std::streamsize>(cells))) {
+      !in.read(reinterpret_cast<char*>(map.ik_flag_.data()), static_cast<std::streamsize>(cells))) {
     throw InputError("'" + file + "': truncated reachability map");
   }
   if (in.peek() != std::char_traits<char>::eof()) {

@@ -30,10 +30,9 @@ CubeBox CubeBox::grown(int cubes) const {
 }
 
 CubeBox CubeBox::intersected(const CubeBox& other) const {
-  return CubeBox{{std::max(lo.i, other.lo.i), std::max(lo.j, other.lo.j),
-                  std::max(lo.k, other.lo.k)},
-                 {std::min(hi.i, other.hi.i), std::min(hi.j, other.hi.j),
-                  std::min(hi.k, other.hi.k)}};
+  return CubeBox{
+      {std::max(lo.i, other.lo.i), std::max(lo.j, other.lo.j), std::max(lo.k, other.lo.k)},
+      {std::min(hi.i, other.hi.i), std::min(hi.j, other.hi.j), std::min(hi.k, other.hi.k)}};
 }
 
 CubeIndex CubeBox::fromLinear(std::size_t index) const {
@@ -49,8 +48,8 @@ CubeIndex CubeBox::fromLinear(std::size_t index) const {
 WorkspaceGrid::WorkspaceGrid(double cube_size_m, const Vector3& origin_m)
     : cube_size_m_(cube_size_m), origin_m_(origin_m) {
   if (!std::isfinite(cube_size_m) || cube_size_m <= 0.0) {
-    throw InputError("cube size must be positive and finite (got " +
-                     std::to_string(cube_size_m) + " m)");
+    throw InputError("cube size must be positive and finite (got " + std::to_string(cube_size_m) +
+                     " m)");
   }
   if (!origin_m.allFinite()) throw InputError("grid origin must be finite");
 }

@@ -90,10 +90,9 @@ TEST(Collision, MarginMakesAClearConfigurationInvalid) {
   const Configuration q = Configuration::Zero();
   const std::vector<Sphere> spheres{{Vector3(0.1, 0, 0.4), 0.07}};  // 0.01 m clear
   EXPECT_TRUE(CollisionChecker(arm, spheres).isValid(q));
-  EXPECT_FALSE(CollisionChecker(arm, spheres, withBackend(CollisionBackend::Analytic, 0.02))
-                   .isValid(q));
   EXPECT_FALSE(
-      CollisionChecker(arm, spheres, withBackend(CollisionBackend::Fcl, 0.02)).isValid(q));
+      CollisionChecker(arm, spheres, withBackend(CollisionBackend::Analytic, 0.02)).isValid(q));
+  EXPECT_FALSE(CollisionChecker(arm, spheres, withBackend(CollisionBackend::Fcl, 0.02)).isValid(q));
 }
 
 TEST(Collision, AnalyticAgreesWithFclOnRandomScenes) {
@@ -104,8 +103,7 @@ TEST(Collision, AnalyticAgreesWithFclOnRandomScenes) {
   for (int scene = 0; scene < 300; ++scene) {
     const std::vector<Sphere> spheres = randomScene(arm, rng);
     const double margin = (scene % 3 == 0) ? 0.0 : rng.uniform(0.0, 0.02);
-    const CollisionChecker analytic(arm, spheres,
-                                    withBackend(CollisionBackend::Analytic, margin));
+    const CollisionChecker analytic(arm, spheres, withBackend(CollisionBackend::Analytic, margin));
     const CollisionChecker fcl(arm, spheres, withBackend(CollisionBackend::Fcl, margin));
     for (int k = 0; k < 10; ++k) {
       const Configuration q = sampleFeasible(arm.lengthLimit(), rng);
@@ -136,7 +134,8 @@ TEST(Collision, ClearanceIsMinimumOverObstacles) {
     const std::vector<Sphere> spheres = randomScene(arm, rng);
     const Configuration q = sampleFeasible(arm.lengthLimit(), rng);
     double minimum = std::numeric_limits<double>::infinity();
-    for (const Sphere& s : spheres) minimum = std::min(minimum, CollisionChecker(arm, {s}).clearance(q));
+    for (const Sphere& s : spheres)
+      minimum = std::min(minimum, CollisionChecker(arm, {s}).clearance(q));
     EXPECT_DOUBLE_EQ(CollisionChecker(arm, spheres).clearance(q), minimum);
   }
 }

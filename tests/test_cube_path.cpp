@@ -114,8 +114,8 @@ TEST(CubePath, FindsTheFarHoleInAWall) {
     const CubePath path =
         shortestCubePath(grid, start, goal, classifierFromPredicate(predicate), options);
     expectValidPath(grid, path, predicate, conn);
-    EXPECT_NEAR(path.length_m,
-                referenceDistances(grid, box, usable, start, conn)[box.linear(goal)], 1e-12);
+    EXPECT_NEAR(path.length_m, referenceDistances(grid, box, usable, start, conn)[box.linear(goal)],
+                1e-12);
     EXPECT_TRUE(std::find(path.cubes.begin(), path.cubes.end(), CubeIndex{10, 18, 1}) !=
                 path.cubes.end());
   }
@@ -145,8 +145,9 @@ TEST(CubePath, EndCubesMustBeUsable) {
   EXPECT_EQ(p.length_m, 0.0);
   // Around the obstacle: never through it.
   p = pointToPointCubePath(grid, {0.005, 0.005, 0.005}, {0.185, 0.005, 0.005}, classify);
-  expectValidPath(grid, p, [&](const CubeIndex& c) { return classify(c) == CubeState::Usable; },
-                  Connectivity::Full26);
+  expectValidPath(
+      grid, p, [&](const CubeIndex& c) { return classify(c) == CubeState::Usable; },
+      Connectivity::Full26);
   EXPECT_GT(p.length_m, 0.18);
 }
 
@@ -156,8 +157,8 @@ TEST(CubePath, SegmentCubesAreAnExactFaceConnectedTraversal) {
     const WorkspaceGrid grid(size, Vector3(0.0021, -0.0007, 0.0003));
     for (int trial = 0; trial < 300; ++trial) {
       const Vector3 a(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
-      Vector3 b = a + Vector3(rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08),
-                              rng.uniform(-0.08, 0.08));
+      Vector3 b =
+          a + Vector3(rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08));
       if (trial % 10 == 0) b.y() = a.y();  // axis-parallel components
       const std::vector<CubeIndex> cubes = segmentCubes(grid, a, b);
       ASSERT_EQ(cubes.front(), grid.cubeOf(a));
@@ -174,9 +175,9 @@ TEST(CubePath, SegmentCubesAreAnExactFaceConnectedTraversal) {
       }
       // No cube more than the segment needs: |di| + |dj| + |dk| + 1 cubes.
       const CubeIndex ca = grid.cubeOf(a), cb = grid.cubeOf(b);
-      EXPECT_EQ(cubes.size(), static_cast<std::size_t>(std::abs(ca.i - cb.i) +
-                                                       std::abs(ca.j - cb.j) +
-                                                       std::abs(ca.k - cb.k) + 1));
+      EXPECT_EQ(cubes.size(),
+                static_cast<std::size_t>(std::abs(ca.i - cb.i) + std::abs(ca.j - cb.j) +
+                                         std::abs(ca.k - cb.k) + 1));
     }
   }
 }
@@ -192,7 +193,7 @@ TEST(CubePath, TraceVisitsWaypointCubesInOrderAroundObstacles) {
   };
   auto usable = [&](const CubeIndex& c) { return classify(c) == CubeState::Usable; };
   const std::vector<Vector3> waypoints{{0.0, 0.0, 0.05}, {0.05, 0.1, 0.05}, {0.25, 0.1, 0.05},
-                                       {0.25, 0.2, 0.1}, {0.25, 0.2, 0.1}, {0.0, 0.0, 0.05}};
+                                       {0.25, 0.2, 0.1}, {0.25, 0.2, 0.1},  {0.0, 0.0, 0.05}};
   for (Connectivity conn : {Connectivity::Full26, Connectivity::Face6}) {
     CubePathOptions options;
     options.connectivity = conn;

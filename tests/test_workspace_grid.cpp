@@ -94,9 +94,9 @@ TEST(CubeObstacles, ExactTestMatchesDenseSampling) {
   Rng rng(7);
   int blocked = 0, free = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const Sphere s{Vector3(rng.uniform(-0.03, 0.04), rng.uniform(-0.03, 0.04),
-                           rng.uniform(-0.03, 0.04)),
-                   rng.uniform(0.002, 0.03)};
+    const Sphere s{
+        Vector3(rng.uniform(-0.03, 0.04), rng.uniform(-0.03, 0.04), rng.uniform(-0.03, 0.04)),
+        rng.uniform(0.002, 0.03)};
     const double margin = rng.uniform(0.0, 0.01);
     const CubeObstacles obstacles(grid, {s}, margin);
     const CubeIndex c{0, 0, 0};
@@ -129,11 +129,10 @@ TEST(CubeObstacles, CornerAndFaceCases) {
   EXPECT_FALSE(CubeObstacles(grid, {{Vector3(2.0, 0.5, 0.5), 1.0}}).cubeFree({0, 0, 0}));
   EXPECT_TRUE(CubeObstacles(grid, {{Vector3(2.01, 0.5, 0.5), 1.0}}).cubeFree({0, 0, 0}));
   // Corner: a sphere at (2, 2, 2) of radius sqrt(3) - 0.01 misses the corner (1, 1, 1) ...
-  EXPECT_TRUE(
-      CubeObstacles(grid, {{Vector3(2, 2, 2), std::sqrt(3.0) - 0.01}}).cubeFree({0, 0, 0}));
+  EXPECT_TRUE(CubeObstacles(grid, {{Vector3(2, 2, 2), std::sqrt(3.0) - 0.01}}).cubeFree({0, 0, 0}));
   // ... and the margin makes it reach.
-  EXPECT_FALSE(CubeObstacles(grid, {{Vector3(2, 2, 2), std::sqrt(3.0) - 0.01}}, 0.02)
-                   .cubeFree({0, 0, 0}));
+  EXPECT_FALSE(
+      CubeObstacles(grid, {{Vector3(2, 2, 2), std::sqrt(3.0) - 0.01}}, 0.02).cubeFree({0, 0, 0}));
   // A sphere inside the cube blocks it; the second obstacle is reported.
   const CubeObstacles two(grid, {{Vector3(5, 5, 5), 0.1}, {Vector3(0.5, 0.5, 0.5), 0.1}});
   EXPECT_EQ(two.blockingObstacle({0, 0, 0}), 1);

@@ -54,8 +54,7 @@ CubeClassifier workspaceClassifier(const ReachabilityMap& reach, const CubeObsta
 /// sparse cubes at the rim of the workspace. @p arm is copied.
 std::function<bool(const CubeIndex&)> ikWaypointFallback(const ArmModel& arm,
                                                          const WorkspaceGrid& grid,
-                                                         std::uint64_t seed = 1,
-                                                         int attempts = 8);
+                                                         std::uint64_t seed = 1, int attempts = 8);
 
 /// Options of the cube-path searches.
 struct CubePathOptions {
@@ -90,7 +89,7 @@ struct CubePath {
   std::string reason;
   /// 0-based index of the waypoint that failed (for NoPath, the first of the pair); -1 if Ok.
   int failed_waypoint = -1;
-  std::vector<CubeIndex> cubes;  ///< the path, first cube = first waypoint's cube
+  std::vector<CubeIndex> cubes;    ///< the path, first cube = first waypoint's cube
   std::vector<Vector3> centres_m;  ///< centres of cubes [m]
   /// For waypoint w, the position in cubes of its cube (non-decreasing; consecutive waypoints
   /// in the same cube share a position).
@@ -104,9 +103,8 @@ struct CubePath {
 /// The shortest cube path from @p start to @p goal through usable cubes (both end cubes must be
 /// usable, else a Waypoint* status naming "the start" / "the goal"), by A*. start == goal gives
 /// a one-cube path. NoPath when none exists within the limits.
-CubePath shortestCubePath(const WorkspaceGrid& grid, const CubeIndex& start,
-                          const CubeIndex& goal, const CubeClassifier& classify,
-                          const CubePathOptions& options = {});
+CubePath shortestCubePath(const WorkspaceGrid& grid, const CubeIndex& start, const CubeIndex& goal,
+                          const CubeClassifier& classify, const CubePathOptions& options = {});
 
 /// Point to point: shortestCubePath between the cubes of @p start_m and @p goal_m [m].
 /// Throws InputError for non-finite points.

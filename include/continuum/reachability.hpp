@@ -36,8 +36,8 @@ struct ReachabilityOptions {
   /// the cube-path classifier instead confirms on demand only the waypoint cubes the sampling
   /// missed (see cube_path.hpp).
   bool confirm_border_by_ik = false;
-  int ik_attempts = 4;                 ///< random starts per border cube
-  double ik_tolerance_fraction = 0.25; ///< IK tolerance as a fraction of the cube size (< 0.5)
+  int ik_attempts = 4;                  ///< random starts per border cube
+  double ik_tolerance_fraction = 0.25;  ///< IK tolerance as a fraction of the cube size (< 0.5)
 };
 
 /// Which cubes the tip reaches, with the number of binned samples per cube.
@@ -93,13 +93,13 @@ class ReachabilityMap {
   WorkspaceGrid grid_;
   ReachabilityOptions options_;
   CubeBox box_;
-  std::vector<std::uint32_t> counts_;   // per cube of box_, linear order
-  std::vector<std::uint8_t> ik_flag_;   // 1 where IK confirmed an unsampled cube
+  std::vector<std::uint32_t> counts_;  // per cube of box_, linear order
+  std::vector<std::uint8_t> ik_flag_;  // 1 where IK confirmed an unsampled cube
   std::size_t reachable_count_ = 0;
   std::size_t ik_confirmed_count_ = 0;
   std::uint64_t binned_tips_ = 0;
   double build_seconds_ = 0.0;
-  double arm_key_[3] = {0, 0, 0};       // section length, actuator offset, length limit
+  double arm_key_[3] = {0, 0, 0};  // section length, actuator offset, length limit
 };
 
 /// IK confirmation of one cube: solves to the cube's centre from up to @p attempts random

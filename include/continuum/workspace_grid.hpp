@@ -48,8 +48,7 @@ struct CubeBox {
   CubeIndex hi{-1, -1, -1};
   bool empty() const { return lo.i > hi.i || lo.j > hi.j || lo.k > hi.k; }
   bool contains(const CubeIndex& c) const {
-    return c.i >= lo.i && c.i <= hi.i && c.j >= lo.j && c.j <= hi.j && c.k >= lo.k &&
-           c.k <= hi.k;
+    return c.i >= lo.i && c.i <= hi.i && c.j >= lo.j && c.j <= hi.j && c.k >= lo.k && c.k <= hi.k;
   }
   /// Number of cubes in the box (0 when empty).
   std::size_t size() const;
@@ -63,8 +62,7 @@ struct CubeBox {
   std::size_t linear(const CubeIndex& c) const {
     const std::size_t nj = static_cast<std::size_t>(hi.j - lo.j + 1);
     const std::size_t nk = static_cast<std::size_t>(hi.k - lo.k + 1);
-    return (static_cast<std::size_t>(c.i - lo.i) * nj + static_cast<std::size_t>(c.j - lo.j)) *
-               nk +
+    return (static_cast<std::size_t>(c.i - lo.i) * nj + static_cast<std::size_t>(c.j - lo.j)) * nk +
            static_cast<std::size_t>(c.k - lo.k);
   }
   /// Inverse of linear().
@@ -73,8 +71,8 @@ struct CubeBox {
 
 /// Adjacency of the cube graph.
 enum class Connectivity {
-  Face6 = 6,         ///< cubes sharing a face
-  Full26 = 26,       ///< cubes sharing a face, an edge or a corner (the seed's cube graph)
+  Face6 = 6,    ///< cubes sharing a face
+  Full26 = 26,  ///< cubes sharing a face, an edge or a corner (the seed's cube graph)
 };
 
 /// A uniform grid of cubes of edge cube_size_m. Cube (i, j, k) spans
