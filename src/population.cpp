@@ -1,0 +1,241 @@
+#include "continuum/population.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "continuum/error.hpp"
+#include "continuum/feasible_set.hpp"
+#include "continuum/random.hpp"
+#include "parallel.hpp"
+
+namespace continuum {
+
+namespace {
+
+struct Candidate {
+  bool accepted = false;  // converged, feasible, tip in the cube
+  bool valid = false;     // passed the validity predicate
+  Configuration q = Configuration::Zero();
+};
+
+/// IK from every start to the cube's centre, in parallel, results by start index.
+std::vector<Candidate> solveAll(const ArmModel& arm, const Vector3& centre, double size,
+                                const Validity& valid, const std::vector<Configuration>& starts,
+                                const PopulationOptions& options) {
+  IkOptions ik = options.ik;
+  ik.tolerance_m = std::min(ik.tolerance_m, 0.25 * size);
+  std::vector<Candidate> out(starts.size());
+  detail::parallelFor(starts.size(), options.threads, [&](std::size_t i) {
+    const IkResult r = solveIk(arm, starts[i], centre, ik);
+    Candidate& c = out[i];
+    c.q = r.q;
+    c.accepted = r.converged() && isFeasible(r.q, arm.lengthLimit()) &&
+                 (r.tip - centre).cwiseAbs().maxCoeff() <= 0.5 * size;
+    c.valid = c.accepted && (!valid || valid(r.q));
+  });
+  return out;
+}
+
+/// Cube Configuration Generation appending to @p layer (dedup against what it holds).
+void appendGenerated(const ArmModel& arm, const Vector3& centre, double size, const Validity& valid,
+                     const std::vector<Configuration>& starts, const PopulationOptions& options,
+                     std::vector<Configuration>& layer, LayerStats& stats) {
+  const auto candidates = solveAll(arm, centre, size, valid, starts, options);
+  const auto cap = static_cast<std::size_t>(options.per_cube);
+  for (const Candidate& c : candidates) {
+    ++stats.solves;
+    if (!c.accepted) continue;
+    ++stats.converged;
+    if (!c.valid) {
+      ++stats.invalid;
+      continue;
+    }
+    bool duplicate = layer.size() >= cap;
+    for (std::size_t m = 0; m < layer.size() && !duplicate; ++m) {
+      duplicate = (layer[m] - c.q).cwiseAbs().maxCoeff() < options.duplicate_tolerance_m;
+    }
+    if (duplicate) {
+      ++stats.duplicates;
+      continue;
+    }
+    layer.push_back(c.q);
+  }
+  stats.count = static_cast<int>(layer.size());
+}
+
+std::vector<Configuration> randomStarts(const ArmModel& arm, Rng& rng, std::size_t n) {
+  std::vector<Configuration> s;
+  s.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) s.push_back(sampleFeasible(arm.lengthLimit(), rng));
+  return s;
+}
+
+/// Richness on the fly for layer k: random starts (up to half the budget), then the
+/// configurations of neighbouring layers (distance 1, then 2, both sides, those in @p usable).
+void refill(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
+            const Validity& valid, const PopulationOptions& options, std::size_t k,
+            const std::vector<bool>& usable, Population& pop) {
+  auto& layer = pop.layers[k];
+  LayerStats& stats = pop.stats[k];
+  const auto need = static_cast<std::size_t>(options.min_per_cube);
+  if (layer.size() >= need || options.max_extra_solves <= 0) return;
+  const auto batch = static_cast<std::size_t>(options.per_cube);
+  int budget = options.max_extra_solves;
+  int random_budget = budget / 2;
+  Rng rng(childSeed(childSeed(options.seed, k), 1));
+  while (layer.size() < need && random_budget > 0) {
+    const std::size_t m = std::min<std::size_t>(batch, static_cast<std::size_t>(random_budget));
+    appendGenerated(arm, centres[k], size, valid, randomStarts(arm, rng, m), options, layer, stats);
+    stats.refill_random += static_cast<int>(m);
+    random_budget -= static_cast<int>(m);
+    budget -= static_cast<int>(m);
+  }
+  if (layer.size() >= need) return;
+  std::vector<Configuration> neighbour_starts;
+  for (std::size_t d = 1; d <= 2; ++d) {
+    if (k >= d && usable[k - d]) {
+      neighbour_starts.insert(neighbour_starts.end(), pop.layers[k - d].begin(), pop.layers[k - d].end());
+    }
+    if (k + d < centres.size() && usable[k + d]) {
+      neighbour_starts.insert(neighbour_starts.end(), pop.layers[k + d].begin(), pop.layers[k + d].end());
+    }
+  }
+  std::size_t next = 0;
+  while (layer.size() < need && budget > 0 && next < neighbour_starts.size()) {
+    const std::size_t m = std::min({batch, static_cast<std::size_t>(budget), neighbour_starts.size() - next});
+    std::vector<Configuration> starts(neighbour_starts.begin() + static_cast<std::ptrdiff_t>(next),
+                                      neighbour_starts.begin() + static_cast<std::ptrdiff_t>(next + m));
+    appendGenerated(arm, centres[k], size, valid, starts, options, layer, stats);
+    stats.refill_neighbour += static_cast<int>(m);
+    next += m;
+    budget -= static_cast<int>(m);
+  }
+}
+
+void checkPath(const std::vector<Vector3>& centres, double size) {
+  if (centres.empty()) throw InputError("the cube path is empty");
+  if (!std::isfinite(size) || !(size > 0.0)) {
+    throw InputError("cube size must be positive and finite [m], got " + std::to_string(size));
+  }
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    if (!centres[k].allFinite()) throw InputError("cube centre " + std::to_string(k) + " is not finite");
+  }
+}
+
+}  // namespace
+
+void validate(const PopulationOptions& o) {
+  if (o.per_cube < 1) throw InputError("configurations per cube must be >= 1, got " + std::to_string(o.per_cube));
+  if (o.min_per_cube < 0 || o.min_per_cube > o.per_cube) {
+    throw InputError("minimum configurations per cube must be in [0, " + std::to_string(o.per_cube) +
+                     "], got " + std::to_string(o.min_per_cube));
+  }
+  if (o.max_extra_solves < 0) throw InputError("the refill cap (extra IK solves) must be >= 0");
+  if (!std::isfinite(o.duplicate_tolerance_m) || o.duplicate_tolerance_m < 0.0) {
+    throw InputError("the near-duplicate tolerance must be >= 0 [m]");
+  }
+  if (!std::isfinite(o.ik.tolerance_m) || !(o.ik.tolerance_m > 0.0)) {
+    throw InputError("the IK tolerance must be positive [m]");
+  }
+  if (o.ik.max_iterations < 1) throw InputError("the IK iteration cap must be >= 1");
+  detail::resolveThreads(o.threads);
+}
+
+std::vector<Configuration> generateCubeConfigurations(const ArmModel& arm, const Vector3& centre_m,
+                                                      double cube_size_m, const Validity& valid,
+                                                      const std::vector<Configuration>& starts,
+                                                      const PopulationOptions& options,
+                                                      LayerStats* stats) {
+  validate(options);
+  checkPath({centre_m}, cube_size_m);
+  std::vector<Configuration> layer;
+  LayerStats local;
+  appendGenerated(arm, centre_m, cube_size_m, valid, starts, options, layer, stats ? *stats : local);
+  return layer;
+}
+
+Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
+                         const Validity& valid, const PopulationOptions& options,
+                         const std::optional<Configuration>& start) {
+  validate(options);
+  checkPath(centres, size);
+  if (start && !isFeasible(*start, arm.lengthLimit(), 1e-9)) {
+    throw InputError("the start configuration is outside the feasible set");
+  }
+  const std::size_t K = centres.size();
+  const auto n = static_cast<std::size_t>(options.per_cube);
+  Population pop;
+  pop.layers.resize(K);
+  pop.stats.resize(K);
+
+  auto initialStarts = [&](std::size_t k) {
+    Rng rng(childSeed(childSeed(options.seed, k), 0));
+    std::vector<Configuration> s;
+    if (k == 0 && start) s.push_back(projectToFeasible(*start, arm.lengthLimit()));
+    const auto more = randomStarts(arm, rng, n - s.size());
+    s.insert(s.end(), more.begin(), more.end());
+    return s;
+  };
+
+  if (options.method == PopulationMethod::Global) {
+    // All cubes' random starts in one parallel batch (work item = one cube x one start).
+    std::vector<std::vector<Configuration>> starts(K);
+    for (std::size_t k = 0; k < K; ++k) starts[k] = initialStarts(k);
+    IkOptions ik = options.ik;
+    ik.tolerance_m = std::min(ik.tolerance_m, 0.25 * size);
+    std::vector<Candidate> all(K * n);
+    detail::parallelFor(K * n, options.threads, [&](std::size_t i) {
+      const std::size_t k = i / n, s = i % n;
+      const IkResult r = solveIk(arm, starts[k][s], centres[k], ik);
+      Candidate& c = all[i];
+      c.q = r.q;
+      c.accepted = r.converged() && isFeasible(r.q, arm.lengthLimit()) &&
+                   (r.tip - centres[k]).cwiseAbs().maxCoeff() <= 0.5 * size;
+      c.valid = c.accepted && (!valid || valid(r.q));
+    }, 4);
+    for (std::size_t k = 0; k < K; ++k) {
+      auto& layer = pop.layers[k];
+      LayerStats& st = pop.stats[k];
+      for (std::size_t s = 0; s < n; ++s) {
+        const Candidate& c = all[k * n + s];
+        ++st.solves;
+        if (!c.accepted) continue;
+        ++st.converged;
+        if (!c.valid) {
+          ++st.invalid;
+          continue;
+        }
+        bool duplicate = false;
+        for (std::size_t m = 0; m < layer.size() && !duplicate; ++m) {
+          duplicate = (layer[m] - c.q).cwiseAbs().maxCoeff() < options.duplicate_tolerance_m;
+        }
+        if (duplicate) {
+          ++st.duplicates;
+          continue;
+        }
+        layer.push_back(c.q);
+      }
+      st.count = static_cast<int>(layer.size());
+    }
+    const std::vector<bool> usable(K, true);
+    for (std::size_t k = 0; k < K; ++k) refill(arm, centres, size, valid, options, k, usable, pop);
+    return pop;
+  }
+
+  // Sequential-IK.
+  for (std::size_t k = 0; k < K; ++k) {
+    if (k == 0 || pop.layers[k - 1].empty()) {
+      // The first cube (and, as a fallback, a cube after an empty one) starts from random ones.
+      appendGenerated(arm, centres[k], size, valid, initialStarts(k), options, pop.layers[k], pop.stats[k]);
+    } else {
+      appendGenerated(arm, centres[k], size, valid, pop.layers[k - 1], options, pop.layers[k], pop.stats[k]);
+    }
+    std::vector<bool> neighbours(K, false);
+    for (std::size_t m = 0; m + 1 < k; ++m) neighbours[m] = true;  // k-1 was the start set
+    refill(arm, centres, size, valid, options, k, neighbours, pop);
+  }
+  return pop;
+}
+
+}  // namespace continuum
