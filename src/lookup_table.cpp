@@ -1,0 +1,443 @@
+#include "continuum/lookup_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "continuum/error.hpp"
+#include "continuum/kinematics.hpp"
+#include "parallel.hpp"
+
+namespace continuum {
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'N', 'T', 'L', 'U', 'T', '\0', '\0'};
+constexpr std::uint32_t kVersion = 1;
+
+void fnv(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001B3ull;
+  }
+}
+
+template <class T>
+void put(std::ofstream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+template <class T>
+void putArray(std::ofstream& out, const std::vector<T>& v) {
+  const char* p = reinterpret_cast<const char*>(v.data());
+  std::size_t left = v.size() * sizeof(T);
+  constexpr std::size_t kBlock = std::size_t{1} << 26;
+  while (left > 0 && out) {
+    const std::size_t n = std::min(left, kBlock);
+    out.write(p, static_cast<std::streamsize>(n));
+    p += n;
+    left -= n;
+  }
+}
+
+template <class T>
+bool get(std::ifstream& in, T& value) {
+  return static_cast<bool>(in.read(reinterpret_cast<char*>(&value), sizeof(T)));
+}
+
+template <class T>
+bool getArray(std::ifstream& in, std::vector<T>& v, std::size_t n) {
+  v.resize(n);
+  char* p = reinterpret_cast<char*>(v.data());
+  std::size_t left = n * sizeof(T);
+  constexpr std::size_t kBlock = std::size_t{1} << 26;
+  while (left > 0) {
+    const std::size_t m = std::min(left, kBlock);
+    if (!in.read(p, static_cast<std::streamsize>(m))) return false;
+    p += m;
+    left -= m;
+  }
+  return true;
+}
+
+}  // namespace
+
+CubeCoordinates cubeCoordinatesOf(const Vector3& p, double size) {
+  return {static_cast<int>(std::floor(p.x() / size)), static_cast<int>(std::floor(p.y() / size)),
+          static_cast<int>(std::floor(p.z() / size))};
+}
+
+Vector3 cubeCentreOf(const CubeCoordinates& c, double size) {
+  return Vector3((c[0] + 0.5) * size, (c[1] + 0.5) * size, (c[2] + 0.5) * size);
+}
+
+std::uint64_t armKinematicsHash(const ArmModel& arm) {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  const double values[3] = {arm.sectionLength(), arm.actuatorOffset(), arm.lengthLimit()};
+  fnv(h, values, sizeof values);
+  return h;
+}
+
+void LookupTable::initGrid(const ArmModel& arm, int samples, double cube_size_m) {
+  if (samples < 2 || samples > kMaxSamplesPerCoordinate) {
+    throw InputError("look-up table samples per coordinate must be in [2, " +
+                     std::to_string(kMaxSamplesPerCoordinate) + "], got " + std::to_string(samples));
+  }
+  if (!std::isfinite(cube_size_m) || !(cube_size_m > 0.0)) {
+    throw InputError("look-up table cube size must be positive and finite [m], got " +
+                     std::to_string(cube_size_m));
+  }
+  samples_ = samples;
+  cube_size_m_ = cube_size_m;
+  length_limit_m_ = arm.lengthLimit();
+  arm_hash_ = armKinematicsHash(arm);
+  section_states_.clear();
+  state_of_.assign(static_cast<std::size_t>(samples) * samples, -1);
+  for (int a = 0; a < samples; ++a) {
+    for (int b = 0; b < samples; ++b) {
+      const int twice = 2 * (a + b);
+      if (twice >= samples - 1 && twice <= 3 * (samples - 1)) {
+        state_of_[static_cast<std::size_t>(a) * samples + b] = static_cast<std::int32_t>(section_states_.size());
+        section_states_.push_back({a, b});
+      }
+    }
+  }
+  const std::uint64_t S = section_states_.size();
+  configuration_count_ = S * S * S;
+  // Every tip lies within 3 L of the origin.
+  const double reach = arm.totalLength();
+  std::uint64_t cells = 1;
+  for (int d = 0; d < 3; ++d) {
+    const double lo = std::floor(-reach / cube_size_m) - 1.0;
+    const double hi = std::floor(reach / cube_size_m) + 1.0;
+    if (hi - lo + 1.0 > 2.0e9) throw InputError("look-up table cube size is too small to index");
+    box_lo_[d] = static_cast<int>(lo);
+    box_dims_[d] = static_cast<int>(hi - lo + 1.0);
+    cells *= static_cast<std::uint64_t>(box_dims_[d]);
+  }
+  if (cells >= std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("look-up table cube size " + std::to_string(cube_size_m) +
+                     " m is too small: the arm's bounding box would have " + std::to_string(cells) +
+                     " cubes (at most 2^32)");
+  }
+}
+
+std::size_t LookupTable::sectionStatesFor(int samples) {
+  if (samples < 2 || samples > kMaxSamplesPerCoordinate) {
+    throw InputError("look-up table samples per coordinate must be in [2, " +
+                     std::to_string(kMaxSamplesPerCoordinate) + "], got " + std::to_string(samples));
+  }
+  std::size_t count = 0;
+  for (int a = 0; a < samples; ++a) {
+    for (int b = 0; b < samples; ++b) {
+      const int twice = 2 * (a + b);
+      count += (twice >= samples - 1 && twice <= 3 * (samples - 1)) ? 1 : 0;
+    }
+  }
+  return count;
+}
+
+double LookupTable::gridStep() const { return 2.0 * length_limit_m_ / (samples_ - 1); }
+
+std::size_t LookupTable::memoryBytes() const {
+  return indices_.size() * sizeof(std::uint32_t) + offsets_.size() * sizeof(std::uint64_t) +
+         cube_keys_.size() * sizeof(std::uint32_t) + state_of_.size() * sizeof(std::int32_t) +
+         section_states_.size() * sizeof(section_states_[0]);
+}
+
+LookupTable LookupTable::build(const ArmModel& arm, int samples, double cube_size_m, int threads) {
+  LookupTable t;
+  t.initGrid(arm, samples, cube_size_m);
+  const std::size_t S = t.section_states_.size();
+  const std::size_t N = static_cast<std::size_t>(t.configuration_count_);
+  // Every section is the same: one local transform per section state.
+  std::vector<Matrix3> R(S);
+  std::vector<Vector3> P(S);
+  for (std::size_t s = 0; s < S; ++s) {
+    Configuration q = Configuration::Zero();
+    q[0] = t.length_limit_m_ * (2.0 * t.section_states_[s][0] / (samples - 1) - 1.0);
+    q[1] = t.length_limit_m_ * (2.0 * t.section_states_[s][1] / (samples - 1) - 1.0);
+    const auto frames = sectionFrames(arm, q);
+    R[s] = frames[1].rotation;
+    P[s] = frames[1].position;
+  }
+  const double inv = 1.0 / cube_size_m;
+  const auto lo = t.box_lo_;
+  const auto dims = t.box_dims_;
+  std::vector<std::uint32_t> keys(N);
+  detail::parallelFor(S * S, threads, [&](std::size_t s01) {
+    const std::size_t s0 = s01 / S, s1 = s01 % S;
+    const Vector3 p01 = P[s0] + R[s0] * P[s1];
+    const Matrix3 r01 = R[s0] * R[s1];
+    std::uint32_t* out = keys.data() + s01 * S;
+    for (std::size_t s2 = 0; s2 < S; ++s2) {
+      const Vector3 tip = p01 + r01 * P[s2];
+      const auto i = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv)) - lo[0]);
+      const auto j = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv)) - lo[1]);
+      const auto k = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv)) - lo[2]);
+      out[s2] = (i * static_cast<std::uint32_t>(dims[1]) + j) * static_cast<std::uint32_t>(dims[2]) + k;
+    }
+  }, 16);
+  // Counting sort by cube key (stable: indices ascending within a cube).
+  const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<std::uint32_t> position(cells, 0);
+  for (std::size_t i = 0; i < N; ++i) ++position[keys[i]];
+  t.offsets_.push_back(0);
+  std::uint64_t running = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::uint32_t n = position[c];
+    if (n == 0) continue;
+    t.cube_keys_.push_back(static_cast<std::uint32_t>(c));
+    position[c] = static_cast<std::uint32_t>(running);
+    running += n;
+    t.offsets_.push_back(running);
+  }
+  t.indices_.resize(N);
+  for (std::size_t i = 0; i < N; ++i) t.indices_[position[keys[i]]++] = static_cast<std::uint32_t>(i);
+  return t;
+}
+
+Configuration LookupTable::configuration(std::uint32_t index) const {
+  const auto g = gridCoordinates(index);
+  Configuration q;
+  for (int j = 0; j < kConfigurationSize; ++j) {
+    q[j] = length_limit_m_ * (2.0 * g[static_cast<std::size_t>(j)] / (samples_ - 1) - 1.0);
+  }
+  return q;
+}
+
+std::array<int, kConfigurationSize> LookupTable::gridCoordinates(std::uint32_t index) const {
+  const std::uint64_t S = section_states_.size();
+  const std::uint64_t s2 = index % S, s1 = (index / S) % S, s0 = index / (S * S);
+  const auto& a = section_states_[s0];
+  const auto& b = section_states_[s1];
+  const auto& c = section_states_[s2];
+  return {a[0], a[1], b[0], b[1], c[0], c[1]};
+}
+
+std::int64_t LookupTable::indexOf(const std::array<int, kConfigurationSize>& g) const {
+  std::int64_t index = 0;
+  const auto S = static_cast<std::int64_t>(section_states_.size());
+  for (int s = 0; s < kSectionCount; ++s) {
+    const int a = g[static_cast<std::size_t>(2 * s)], b = g[static_cast<std::size_t>(2 * s + 1)];
+    if (a < 0 || b < 0 || a >= samples_ || b >= samples_) return -1;
+    const std::int32_t state = state_of_[static_cast<std::size_t>(a) * samples_ + b];
+    if (state < 0) return -1;
+    index = index * S + state;
+  }
+  return index;
+}
+
+std::int64_t LookupTable::findCube(const CubeCoordinates& cube) const {
+  std::uint64_t key = 0;
+  for (int d = 0; d < 3; ++d) {
+    const int r = cube[static_cast<std::size_t>(d)] - box_lo_[static_cast<std::size_t>(d)];
+    if (r < 0 || r >= box_dims_[static_cast<std::size_t>(d)]) return -1;
+    key = key * static_cast<std::uint64_t>(box_dims_[static_cast<std::size_t>(d)]) + static_cast<std::uint64_t>(r);
+  }
+  const auto it = std::lower_bound(cube_keys_.begin(), cube_keys_.end(), static_cast<std::uint32_t>(key));
+  if (it == cube_keys_.end() || *it != key) return -1;
+  return it - cube_keys_.begin();
+}
+
+bool LookupTable::holdsConfigurations(const CubeCoordinates& cube) const { return findCube(cube) >= 0; }
+
+bool LookupTable::holdsConfigurationsAt(const Vector3& point_m) const {
+  return point_m.allFinite() && holdsConfigurations(cubeCoordinatesOf(point_m, cube_size_m_));
+}
+
+IndexSpan LookupTable::configurationsIn(const CubeCoordinates& cube) const {
+  const std::int64_t c = findCube(cube);
+  if (c < 0) return {};
+  return configurationsOfCube(static_cast<std::size_t>(c));
+}
+
+CubeCoordinates LookupTable::cube(std::size_t c) const {
+  std::uint32_t key = cube_keys_.at(c);
+  CubeCoordinates out{};
+  for (int d = 2; d >= 0; --d) {
+    const auto dim = static_cast<std::uint32_t>(box_dims_[static_cast<std::size_t>(d)]);
+    out[static_cast<std::size_t>(d)] = static_cast<int>(key % dim) + box_lo_[static_cast<std::size_t>(d)];
+    key /= dim;
+  }
+  return out;
+}
+
+IndexSpan LookupTable::configurationsOfCube(std::size_t c) const {
+  return {indices_.data() + offsets_.at(c), static_cast<std::size_t>(offsets_.at(c + 1) - offsets_[c])};
+}
+
+void LookupTable::save(const std::string& file) const {
+  const std::string temporary = file + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError("cannot write look-up table '" + file + "'");
+    out.write(kMagic, sizeof kMagic);
+    put(out, kVersion);
+    put(out, arm_hash_);
+    put(out, static_cast<std::int32_t>(samples_));
+    put(out, cube_size_m_);
+    put(out, length_limit_m_);
+    for (int d = 0; d < 3; ++d) put(out, static_cast<std::int32_t>(box_lo_[static_cast<std::size_t>(d)]));
+    for (int d = 0; d < 3; ++d) put(out, static_cast<std::int32_t>(box_dims_[static_cast<std::size_t>(d)]));
+    put(out, configuration_count_);
+    put(out, static_cast<std::uint64_t>(cube_keys_.size()));
+    putArray(out, cube_keys_);
+    putArray(out, offsets_);
+    putArray(out, indices_);
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(temporary.c_str());
+      throw InputError("cannot write look-up table '" + file + "' (disk full?)");
+    }
+  }
+  if (std::rename(temporary.c_str(), file.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw InputError("cannot write look-up table '" + file + "'");
+  }
+}
+
+LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("cannot read look-up table '" + file + "'");
+  const std::string where = "look-up table '" + file + "': ";
+  char magic[8];
+  if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
+    throw InputError(where + "not a look-up table file (bad magic)");
+  }
+  std::uint32_t version = 0;
+  std::uint64_t hash = 0, count = 0, cubes = 0;
+  std::int32_t samples = 0;
+  double size = 0.0, limit = 0.0;
+  std::int32_t lo[3], dims[3];
+  bool ok = get(in, version);
+  if (ok && version != kVersion) {
+    throw InputError(where + "version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  }
+  ok = ok && get(in, hash) && get(in, samples) && get(in, size) && get(in, limit);
+  for (int d = 0; d < 3; ++d) ok = ok && get(in, lo[d]);
+  for (int d = 0; d < 3; ++d) ok = ok && get(in, dims[d]);
+  ok = ok && get(in, count) && get(in, cubes);
+  if (!ok) throw InputError(where + "truncated header");
+  if (hash != armKinematicsHash(arm)) {
+    throw InputError(where + "built for other arm parameters (L, r, l_max hash mismatch); rebuild it");
+  }
+  LookupTable t;
+  t.initGrid(arm, samples, size);
+  for (int d = 0; d < 3; ++d) {
+    if (lo[d] != t.box_lo_[static_cast<std::size_t>(d)] || dims[d] != t.box_dims_[static_cast<std::size_t>(d)]) {
+      throw InputError(where + "inconsistent cube grid in the header");
+    }
+  }
+  if (count != t.configuration_count_ || limit != t.length_limit_m_) {
+    throw InputError(where + "inconsistent configuration count in the header");
+  }
+  const std::uint64_t cells = static_cast<std::uint64_t>(dims[0]) * dims[1] * dims[2];
+  if (cubes > cells || cubes > count) throw InputError(where + "inconsistent cube count in the header");
+  if (!getArray(in, t.cube_keys_, cubes) || !getArray(in, t.offsets_, cubes + 1) ||
+      !getArray(in, t.indices_, count)) {
+    throw InputError(where + "truncated file");
+  }
+  if (in.peek() != std::char_traits<char>::eof()) throw InputError(where + "trailing bytes after the table");
+  if (t.offsets_.front() != 0 || t.offsets_.back() != count) throw InputError(where + "corrupt cube offsets");
+  for (std::size_t c = 0; c < cubes; ++c) {
+    if (t.offsets_[c + 1] <= t.offsets_[c]) throw InputError(where + "corrupt cube offsets");
+    if (t.cube_keys_[c] >= cells || (c > 0 && t.cube_keys_[c] <= t.cube_keys_[c - 1])) {
+      throw InputError(where + "corrupt cube keys");
+    }
+  }
+  for (std::uint32_t i : t.indices_) {
+    if (i >= count) throw InputError(where + "corrupt configuration index");
+  }
+  return t;
+}
+
+}  // namespace continuum
+
+namespace continuum {
+
+BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Vector3>& centres,
+                                  double cube_size_m, const Validity& valid, int neighbourhood,
+                                  int threads) {
+  if (centres.empty()) throw InputError("the cube path is empty");
+  if (!(std::abs(cube_size_m - table.cubeSize()) <= 1e-12 * table.cubeSize())) {
+    throw InputError("cube size " + std::to_string(cube_size_m) + " m differs from the look-up table's " +
+                     std::to_string(table.cubeSize()) + " m");
+  }
+  if (neighbourhood < 1) throw InputError("BF neighbourhood must be >= 1 grid step");
+  const std::size_t K = centres.size();
+  BruteForceLayers out;
+  out.graph.layers.resize(K);
+  out.graph.predecessors.resize(K);
+  out.indices.resize(K);
+  out.binned.resize(K);
+  for (std::size_t k = 0; k < K; ++k) {
+    if (!centres[k].allFinite()) throw InputError("cube centre " + std::to_string(k) + " is not finite");
+    const IndexSpan span = table.configurationsIn(cubeCoordinatesOf(centres[k], cube_size_m));
+    out.binned[k] = span.size;
+    std::vector<char> keep(span.size, 1);
+    if (valid) {
+      detail::parallelFor(span.size, threads, [&](std::size_t i) {
+        keep[i] = valid(table.configuration(span.data[i])) ? 1 : 0;
+      }, 64);
+    }
+    for (std::size_t i = 0; i < span.size; ++i) {
+      if (!keep[i]) continue;
+      out.indices[k].push_back(span.data[i]);
+      out.graph.layers[k].push_back(table.configuration(span.data[i]));
+    }
+  }
+  using Grid = std::array<int, kConfigurationSize>;
+  const int w = neighbourhood;
+  std::size_t offsets = 1;
+  for (int j = 0; j < kConfigurationSize; ++j) offsets *= static_cast<std::size_t>(2 * w + 1);
+  for (std::size_t k = 1; k < K; ++k) {
+    const auto& prev = out.indices[k - 1];
+    const auto& cur = out.indices[k];
+    std::vector<Grid> prev_grid(prev.size());
+    for (std::size_t u = 0; u < prev.size(); ++u) prev_grid[u] = table.gridCoordinates(prev[u]);
+    auto& pred = out.graph.predecessors[k];
+    pred.assign(cur.size(), {});
+    const bool scan = prev.size() <= offsets;
+    detail::parallelFor(cur.size(), threads, [&](std::size_t v) {
+      const Grid g = table.gridCoordinates(cur[v]);
+      auto& list = pred[v];
+      if (scan) {
+        for (std::size_t u = 0; u < prev.size(); ++u) {
+          bool near = true;
+          for (int j = 0; j < kConfigurationSize && near; ++j) {
+            near = std::abs(prev_grid[u][static_cast<std::size_t>(j)] - g[static_cast<std::size_t>(j)]) <= w;
+          }
+          if (near) list.push_back(static_cast<std::uint32_t>(u));
+        }
+        return;
+      }
+      Grid d{};
+      d.fill(-w);
+      for (;;) {
+        Grid n;
+        for (int j = 0; j < kConfigurationSize; ++j) n[static_cast<std::size_t>(j)] = g[static_cast<std::size_t>(j)] + d[static_cast<std::size_t>(j)];
+        const std::int64_t index = table.indexOf(n);
+        if (index >= 0) {
+          const auto it = std::lower_bound(prev.begin(), prev.end(), static_cast<std::uint32_t>(index));
+          if (it != prev.end() && *it == static_cast<std::uint32_t>(index)) {
+            list.push_back(static_cast<std::uint32_t>(it - prev.begin()));
+          }
+        }
+        int j = kConfigurationSize - 1;
+        while (j >= 0 && d[static_cast<std::size_t>(j)] == w) d[static_cast<std::size_t>(j--)] = -w;
+        if (j < 0) break;
+        ++d[static_cast<std::size_t>(j)];
+      }
+      std::sort(list.begin(), list.end());
+    }, 16);
+  }
+  return out;
+}
+
+}  // namespace continuum
