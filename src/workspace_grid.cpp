@@ -164,4 +164,16 @@ int CubeObstacles::blockingObstacle(const CubeIndex& c) const {
 
 bool CubeObstacles::cubeFree(const CubeIndex& c) const { return blockingObstacle(c) < 0; }
 
+CubeObstacles cubeObstaclesForArm(const WorkspaceGrid& grid, std::vector<Sphere> obstacles,
+                                  double body_radius_m, double safety_margin_m) {
+  if (!std::isfinite(body_radius_m) || body_radius_m < 0.0) {
+    throw InputError("body radius must be finite and >= 0 m");
+  }
+  if (!std::isfinite(safety_margin_m) || safety_margin_m < 0.0) {
+    throw InputError("safety margin must be finite and >= 0 m (got " +
+                     std::to_string(safety_margin_m) + ")");
+  }
+  return CubeObstacles(grid, std::move(obstacles), safety_margin_m + body_radius_m);
+}
+
 }  // namespace continuum

@@ -141,6 +141,12 @@ class CubeObstacles {
   double margin_m_;
 };
 
+/// The cube obstacles for an arm's tip: spheres grown by @p safety_margin_m plus the arm's body
+/// radius (the tip is the centre of the body's last capsule, so a tip anywhere in a usable cube
+/// keeps the body's end clear of the margin-grown spheres). Throws as CubeObstacles.
+CubeObstacles cubeObstaclesForArm(const WorkspaceGrid& grid, std::vector<Sphere> obstacles,
+                                  double body_radius_m, double safety_margin_m);
+
 /// Squared distance [m^2] from @p point_m to the closed axis-aligned box [lo_m, hi_m] (0 inside).
 double squaredDistanceToBox(const Vector3& point_m, const Vector3& lo_m, const Vector3& hi_m);
 
