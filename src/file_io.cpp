@@ -55,7 +55,9 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::vector<std::vector<double>> readNumericCsv(const std::string& file,
-                                                const std::string& expected_header) {
+                                                const std::string& expected_header,
+                                                std::vector<int>* line_numbers) {
+  if (line_numbers != nullptr) line_numbers->clear();
   std::ifstream in(file);
   if (!in) throw InputError("cannot open '" + file + "'");
   std::string line;
@@ -96,6 +98,7 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
                        std::to_string(columns) + " fields, got " + std::to_string(row.size()));
     }
     rows.push_back(std::move(row));
+    if (line_numbers != nullptr) line_numbers->push_back(line_number);
   }
   return rows;
 }

@@ -14,7 +14,9 @@ void writeFileAtomically(const std::string& file, const std::string& content);
 /// Reads a CSV file with the given header. Returns the rows as numbers (every field parsed as
 /// a finite double). Blank lines are skipped. Throws InputError naming the file and line for a
 /// missing file, a wrong header, a wrong field count, or a non-numeric / non-finite field.
+/// @p line_numbers, if not null, receives the 1-based file line of each row (for messages).
 std::vector<std::vector<double>> readNumericCsv(const std::string& file,
-                                                const std::string& expected_header);
+                                                const std::string& expected_header,
+                                                std::vector<int>* line_numbers = nullptr);
 
 }  // namespace continuum
