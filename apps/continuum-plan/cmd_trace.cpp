@@ -1,0 +1,53 @@
+// continuum-plan trace: plan a smooth trajectory along a target (scenario, shape or waypoint
+// file), around sphere obstacles, with one of the three planners.
+#include <algorithm>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "continuum/error.hpp"
+#include "continuum/shapes.hpp"
+#include "continuum/timed_path.hpp"
+#include "continuum/trace.hpp"
+#include "trace_setup.hpp"
+
+namespace cli {
+
+void registerTrace(CLI::App& app, Context& context) {
+  auto options = std::make_shared<TraceCliOptions>();
+  CLI::App* trace = app.add_subcommand(
+      "trace",
+      "Plan a trajectory along a target (--scenario, --shape or --waypoints) and write it as CSV "
+      "(t,l12,l13,l22,l23,l32,l33,x,y,z; seconds, metres)");
+  addTraceOptions(*trace, *options);
+  trace->add_option("--out", options->out, "output trajectory CSV (written whole or not at all)")
+      ->required();
+  trace->add_flag("--json", options->json,
+                  "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
+  trace->callback([&context, options] {
+    context.action = [&context, options]() -> int {
+      const continuum::ArmModel arm = context.arm();
+      TraceSetup setup = makeTraceSetup(arm, *options);
+      const continuum::TraceResult result =
+          continuum::planTrace(arm, setup.request, setup.options, setup.reach.get(),
+                               setup.table.get());
+      if (result.planned()) continuum::writeTimedPathCsv(options->out, result.plan.path);
+      const nlohmann::json summary = traceSummary(setup, result);
+      std::ostringstream out;
+      if (options->json) {
+        out << summary.dump() << '\n';
+      } else {
+        out << formatTraceSummary(summary);
+      }
+      std::cout << out.str();
+      if (!result.planned()) {
+        std::cerr << "continuum-plan: no path: " << result.reason << '\n';
+        return kExitNotConverged;
+      }
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace cli

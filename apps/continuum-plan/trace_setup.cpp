@@ -1,0 +1,244 @@
+#include "trace_setup.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "continuum/error.hpp"
+#include "continuum/scenarios.hpp"
+#include "continuum/shapes.hpp"
+#include "continuum/target_files.hpp"
+
+namespace cli {
+
+using continuum::InputError;
+
+void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
+  c.add_option("--scenario", o.scenario, "a built-in scenario id (see `continuum-plan scenarios`)");
+  c.add_option("--shape", o.shape, "a target shape: circle | figure-8 | rotated-cube | line");
+  c.add_option("--waypoints", o.waypoints_file, "target polyline CSV with header x,y,z [m]");
+  c.add_option("--obstacles", o.obstacles_file,
+               "sphere obstacles CSV with header x,y,z,radius [m] (added to a scenario's)");
+  c.add_option("--centre", o.centre, "shape centre X Y Z [m] (default 0 0 0.6)")->expected(3);
+  c.add_option("--size", o.size,
+               "shape size [m]: circle radius, figure-8 half-length, cube edge (default 0.05)");
+  c.add_option("--rpy", o.rpy, "shape orientation roll pitch yaw [rad] (default 0 0 0)")
+      ->expected(3);
+  c.add_option("--step", o.step, "largest distance between shape waypoints [m] (default 0.005)");
+  c.add_option("--line-start", o.line_start, "line shape: first point X Y Z [m]")->expected(3);
+  c.add_option("--line-end", o.line_end, "line shape: last point X Y Z [m]")->expected(3);
+  c.add_flag("--point-to-point", o.point_to_point,
+             "plan the shortest cube path from the first to the last waypoint instead of tracing "
+             "(default for the obstacle-trial scenarios)");
+  c.add_option("--start", o.start, "start configuration L12 L13 L22 L23 L32 L33 [m]")->expected(6);
+  c.add_option("--planner", o.planner, "ik-seq | ik-global | bf (default ik-seq)");
+  c.add_option("--cube-size", o.cube_size, "cube edge [m] (default 0.01)");
+  c.add_option("--per-cube", o.per_cube, "configurations per cube n for the IK planners (100)")
+      ->check(CLI::Range(1, 100000));
+  c.add_option("--metric", o.metric, "layered-graph edge weight: time | euclidean (default time)");
+  c.add_option("--vth", o.vth, "velocity threshold V_th [m/s] (default l_max/3 per second)");
+  c.add_option("--vdelta", o.vdelta, "change limit V_delta [m/s], > V_th (default 1.5 V_th)");
+  c.add_option("--safety-margin", o.safety_margin,
+               "obstacle safety margin [m] (default 0.01, or the scenario's)");
+  c.add_option("--seed", o.seed, "seed of every random draw (default 1)");
+  c.add_option("--threads", o.threads, "worker threads, 0 = all cores (default 0)")
+      ->check(CLI::Range(0, 1024));
+  c.add_option("--lut", o.lut_file,
+               "bf: look-up table file; loaded if it exists, else built and saved there");
+  c.add_option("--lut-samples", o.lut_samples,
+               "bf: samples per coordinate of a table to build (default 21: 36 M configurations; "
+               "31: 375 M, the paper's scale)")
+      ->check(CLI::Range(2, 46));
+  c.add_option("--reach-cache", o.reach_cache,
+               "reachability map cache file (loaded if it matches, else built and saved)");
+}
+
+namespace {
+
+continuum::Vector3 parseVector(const std::vector<std::string>& texts, const std::string& what) {
+  if (texts.size() != 3) throw InputError(what + " needs 3 numbers X Y Z");
+  return {parseNumber(texts[0], what + " X"), parseNumber(texts[1], what + " Y"),
+          parseNumber(texts[2], what + " Z")};
+}
+
+double parsePositive(const std::string& text, const std::string& what) {
+  const double value = parseNumber(text, what);
+  if (value <= 0.0) throw InputError(what + " must be positive (got " + text + ")");
+  return value;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool fileExists(const std::string& file) { return std::ifstream(file).good(); }
+
+}  // namespace
+
+std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuum::ArmModel& arm,
+                                                                  double cube_size_m,
+                                                                  const std::string& cache_file) {
+  const continuum::WorkspaceGrid grid(cube_size_m);
+  return std::make_shared<const continuum::ReachabilityMap>(
+      continuum::ReachabilityMap::loadOrBuild(cache_file, arm, grid));
+}
+
+std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::ArmModel& arm,
+                                                             double cube_size_m, int samples,
+                                                             const std::string& file,
+                                                             int threads) {
+  if (!file.empty() && fileExists(file)) {
+    auto table = std::make_shared<const continuum::LookupTable>(
+        continuum::LookupTable::load(file, arm));
+    if (std::abs(table->cubeSize() - cube_size_m) > 1e-12) {
+      throw InputError("look-up table '" + file + "' was binned with cube size " +
+                       formatNumber(table->cubeSize()) + " m, not " + formatNumber(cube_size_m) +
+                       " m");
+    }
+    return table;
+  }
+  auto table = std::make_shared<const continuum::LookupTable>(
+      continuum::LookupTable::build(arm, samples, cube_size_m, threads));
+  if (!file.empty()) table->save(file);
+  return table;
+}
+
+TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& o) {
+  TraceSetup setup;
+  const int targets = !o.scenario.empty() + !o.shape.empty() + !o.waypoints_file.empty();
+  if (targets != 1) {
+    throw InputError("give exactly one target: --scenario, --shape or --waypoints");
+  }
+  double safety_margin = 0.01;
+  bool point_to_point = o.point_to_point;
+  if (!o.scenario.empty()) {
+    const continuum::Scenario scenario = continuum::findScenario(o.scenario);
+    setup.target_name = "scenario " + scenario.id;
+    setup.request.waypoints_m = scenario.waypoints();
+    setup.request.obstacles = scenario.obstacles;
+    safety_margin = scenario.safety_margin_m;
+    point_to_point = point_to_point || scenario.group == "obstacles";
+  } else if (!o.shape.empty()) {
+    continuum::ShapeSpec spec;
+    spec.kind = continuum::parseShapeKind(o.shape);
+    spec.centre_m = parseVector(o.centre, "--centre");
+    spec.size_m = parsePositive(o.size, "--size");
+    const continuum::Vector3 rpy = parseVector(o.rpy, "--rpy");
+    spec.orientation = continuum::rotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
+    spec.step_m = parsePositive(o.step, "--step");
+    if (spec.kind == continuum::ShapeKind::Line) {
+      if (o.line_start.empty() || o.line_end.empty()) {
+        throw InputError("--shape line needs --line-start X Y Z and --line-end X Y Z");
+      }
+      spec.line_start_m = parseVector(o.line_start, "--line-start");
+      spec.line_end_m = parseVector(o.line_end, "--line-end");
+    }
+    setup.target_name = "shape " + o.shape;
+    setup.request.waypoints_m = continuum::shapeWaypoints(spec);
+  } else {
+    setup.target_name = "waypoints " + o.waypoints_file;
+    setup.request.waypoints_m = continuum::readWaypointsCsv(o.waypoints_file);
+  }
+  if (!o.obstacles_file.empty()) {
+    for (const auto& s : continuum::readObstaclesCsv(o.obstacles_file)) {
+      setup.request.obstacles.push_back(s);
+    }
+  }
+  if (!o.safety_margin.empty()) {
+    safety_margin = parseNumber(o.safety_margin, "--safety-margin");
+    if (safety_margin < 0.0) throw InputError("--safety-margin must be non-negative");
+  }
+  setup.request.point_to_point = point_to_point;
+  if (point_to_point && setup.request.waypoints_m.size() < 2) {
+    throw InputError("--point-to-point needs at least two waypoints (start and goal)");
+  }
+
+  continuum::TraceOptions& t = setup.options;
+  t.cube_size_m = parsePositive(o.cube_size, "--cube-size");
+  if (t.cube_size_m > 0.2) throw InputError("--cube-size must be at most 0.2 m");
+  t.safety_margin_m = safety_margin;
+  t.planner.kind = continuum::parsePlannerKind(o.planner);
+  t.planner.per_cube = o.per_cube;
+  t.planner.min_per_cube = std::min(t.planner.min_per_cube, o.per_cube);
+  t.planner.metric = continuum::parseEdgeMetric(o.metric);
+  if (!o.vth.empty()) t.planner.v_th_mps = parsePositive(o.vth, "--vth");
+  if (!o.vdelta.empty()) t.planner.v_delta_mps = parsePositive(o.vdelta, "--vdelta");
+  const continuum::TimeMetric metric = continuum::timeMetricOf(arm, t.planner);  // validates
+  (void)metric;
+  t.planner.seed = o.seed;
+  t.planner.threads = o.threads;
+  if (!o.start.empty()) {
+    const continuum::Configuration start = parseConfiguration(o.start, "--start");
+    requireFeasible(arm, start, "--start");
+    t.planner.start = start;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  if (t.planner.kind == continuum::PlannerKind::BruteForce) {
+    setup.table = lookupTableFor(arm, t.cube_size_m, o.lut_samples, o.lut_file, o.threads);
+  } else {
+    setup.reach = reachabilityFor(arm, t.cube_size_m, o.reach_cache);
+  }
+  setup.setup_time_s = secondsSince(t0);
+  return setup;
+}
+
+nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResult& result) {
+  nlohmann::json j;
+  j["status"] = result.planned() ? "planned" : "no_path";
+  if (!result.planned()) j["reason"] = result.reason;
+  j["target"] = setup.target_name;
+  j["planner"] = continuum::toString(setup.options.planner.kind);
+  j["metric"] = continuum::toString(setup.options.planner.metric);
+  j["waypoints"] = setup.request.waypoints_m.size();
+  j["obstacles"] = setup.request.obstacles.size();
+  j["cubes"] = result.cube_path.size();
+  std::vector<int> counts = result.plan.layer_counts;
+  if (!counts.empty()) {
+    std::sort(counts.begin(), counts.end());
+    j["layer_configurations"] = {{"min", counts.front()},
+                                 {"median", counts[counts.size() / 2]},
+                                 {"max", counts.back()}};
+  }
+  j["setup_time_s"] = setup.setup_time_s;
+  j["cube_path_time_s"] = result.cube_path_time_s;
+  j["population_time_s"] = result.plan.population_time_s;
+  j["search_time_s"] = result.plan.search_time_s;
+  j["planning_time_s"] = result.total_time_s;
+  if (result.planned()) {
+    j["cost_s"] = result.plan.cost_s;
+    j["trajectory_points"] = result.plan.path.size();
+    j["euclidean_length_m"] = result.plan.euclidean_length_m;
+  }
+  return j;
+}
+
+std::string formatTraceSummary(const nlohmann::json& j) {
+  std::ostringstream out;
+  out << "status " << j["status"].get<std::string>() << '\n';
+  if (j.contains("reason")) out << "reason " << j["reason"].get<std::string>() << '\n';
+  out << "target " << j["target"].get<std::string>() << " (" << j["waypoints"].get<int>()
+      << " waypoints, " << j["obstacles"].get<int>() << " obstacles)\n"
+      << "planner " << j["planner"].get<std::string>() << ", metric "
+      << j["metric"].get<std::string>() << '\n'
+      << "cubes " << j["cubes"].get<int>() << '\n';
+  if (j.contains("layer_configurations")) {
+    const auto& l = j["layer_configurations"];
+    out << "configurations per layer min " << l["min"].get<int>() << " median "
+        << l["median"].get<int>() << " max " << l["max"].get<int>() << '\n';
+  }
+  out << "time setup " << formatNumber(j["setup_time_s"].get<double>()) << " s, cube path "
+      << formatNumber(j["cube_path_time_s"].get<double>()) << " s, population "
+      << formatNumber(j["population_time_s"].get<double>()) << " s, graph search "
+      << formatNumber(j["search_time_s"].get<double>()) << " s, planning total "
+      << formatNumber(j["planning_time_s"].get<double>()) << " s\n";
+  if (j.contains("cost_s")) {
+    out << "cost " << formatNumber(j["cost_s"].get<double>()) << " s over "
+        << j["trajectory_points"].get<int>() << " trajectory points\n";
+  }
+  return out.str();
+}
+
+}  // namespace cli

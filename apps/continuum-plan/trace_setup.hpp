@@ -1,0 +1,82 @@
+/// @file trace_setup.hpp
+/// Turning the trace options of the CLI into a planning problem (shared by trace and
+/// reproduce): target, obstacles, planner options, and the reachability map / BF table.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "continuum/trace.hpp"
+
+namespace cli {
+
+/// The raw options of `trace` as typed by the user (validated by makeTraceSetup).
+struct TraceCliOptions {
+  std::string scenario;
+  std::string shape;
+  std::string waypoints_file;
+  std::string obstacles_file;
+  std::vector<std::string> centre{"0", "0", "0.6"};
+  std::string size = "0.05";
+  std::vector<std::string> rpy{"0", "0", "0"};
+  std::string step = "0.005";
+  std::vector<std::string> line_start;
+  std::vector<std::string> line_end;
+  bool point_to_point = false;
+  std::vector<std::string> start;
+  std::string planner = "ik-seq";
+  std::string cube_size = "0.01";
+  int per_cube = 100;
+  std::string metric = "time";
+  std::string vth;     ///< empty: l_max / 3 per second
+  std::string vdelta;  ///< empty: 1.5 V_th
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string lut_file;
+  int lut_samples = 21;
+  std::string safety_margin;  ///< empty: 0.01 m or the scenario's
+  std::string reach_cache;
+  std::string out;
+  bool json = false;
+};
+
+/// Adds the target, obstacle and planner options (everything but --out and --json).
+void addTraceOptions(CLI::App& command, TraceCliOptions& options);
+
+/// A validated problem with the map or table it needs.
+struct TraceSetup {
+  std::string target_name;  ///< "scenario X", "shape circle", "waypoints FILE"
+  continuum::TraceRequest request;
+  continuum::TraceOptions options;
+  std::shared_ptr<const continuum::ReachabilityMap> reach;  ///< IK planners
+  std::shared_ptr<const continuum::LookupTable> table;      ///< BF
+  double setup_time_s = 0.0;  ///< building/loading the map or table [s]
+};
+
+/// Validates @p cli and builds the problem; throws continuum::InputError naming the option.
+TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& cli);
+
+/// The reachability map for cube size @p cube_size_m: loaded from @p cache_file when it exists
+/// and matches, else built (and saved there when @p cache_file is non-empty).
+std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuum::ArmModel& arm,
+                                                                  double cube_size_m,
+                                                                  const std::string& cache_file);
+
+/// The BF table: loaded from @p file when it exists, else built with @p samples per coordinate
+/// (and saved to @p file when non-empty).
+std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::ArmModel& arm,
+                                                             double cube_size_m, int samples,
+                                                             const std::string& file,
+                                                             int threads);
+
+/// The summary of a trace as JSON: status, reason, cubes, layer counts (min / median / max),
+/// phase times, cost_s, planning_time_s.
+nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResult& result);
+
+/// The summary as human-readable lines.
+std::string formatTraceSummary(const nlohmann::json& summary);
+
+}  // namespace cli
