@@ -52,6 +52,7 @@ void validate(const ArmParameters& p) {
   requirePositive("dynamics.stiffness_Npm", d.stiffness_Npm);
   requireNonNegative("dynamics.barrier_stiffness_Npm", d.barrier_stiffness_Npm);
   requirePositive("dynamics.barrier_sharpness_per_m", d.barrier_sharpness_per_m);
+  requireNonNegative("dynamics.barrier_margin_m", d.barrier_margin_m);
   if (d.quadrature_nodes < 1 || d.quadrature_nodes > 32) {
     throw InputError("arm parameter 'dynamics.quadrature_nodes' must be in [1, 32] (got " +
                      std::to_string(d.quadrature_nodes) + ")");
@@ -128,6 +129,17 @@ ArmParameters loadArmParameters(const std::string& path) {
   json actuation = top.contains("actuation") ? top["actuation"] : json::object();
   top.erase("dynamics");
   top.erase("actuation");
+  for (const auto& [key, flag] : {std::make_pair(std::string("holding_feedforward"),
+                                                 &a.holding_feedforward),
+                                  std::make_pair(std::string("damping_feedforward"),
+                                                 &a.damping_feedforward)}) {
+    if (!actuation.is_object() || !actuation.contains(key)) continue;
+    if (!actuation[key].is_boolean()) {
+      throw InputError("arm file: 'actuation." + key + "' must be true or false");
+    }
+    *flag = actuation[key].get<bool>();
+    actuation.erase(key);
+  }
   if (dynamics.contains("gravity_mps2")) {
     const json& g = dynamics["gravity_mps2"];
     if (!g.is_array() || g.size() != 3 || !g[0].is_number() || !g[1].is_number() ||
@@ -149,6 +161,7 @@ ArmParameters loadArmParameters(const std::string& path) {
                                 {"stiffness_Npm", &d.stiffness_Npm},
                                 {"barrier_stiffness_Npm", &d.barrier_stiffness_Npm},
                                 {"barrier_sharpness_per_m", &d.barrier_sharpness_per_m},
+                                {"barrier_margin_m", &d.barrier_margin_m},
                                 {"quadrature_nodes", &quadrature_nodes}});
   readFields(actuation, "actuation.",
              std::vector<Field>{{"pressure_min_bar", &a.pressure_min_bar},
@@ -182,6 +195,7 @@ std::string armParametersToJson(const ArmParameters& p) {
         {"stiffness_Npm", d.stiffness_Npm},
         {"barrier_stiffness_Npm", d.barrier_stiffness_Npm},
         {"barrier_sharpness_per_m", d.barrier_sharpness_per_m},
+        {"barrier_margin_m", d.barrier_margin_m},
         {"quadrature_nodes", d.quadrature_nodes}}},
       {"actuation",
        {{"pressure_min_bar", a.pressure_min_bar},
@@ -191,7 +205,9 @@ std::string armParametersToJson(const ArmParameters& p) {
         {"feedback_delay_s", a.feedback_delay_s},
         {"gain_p_bar_per_m", a.gain_p_bar_per_m},
         {"gain_i_bar_per_m_s", a.gain_i_bar_per_m_s},
-        {"force_per_bar_N", a.force_per_bar_N}}}};
+        {"force_per_bar_N", a.force_per_bar_N},
+        {"holding_feedforward", a.holding_feedforward},
+        {"damping_feedforward", a.damping_feedforward}}}};
   return root.dump(2);
 }
 

@@ -1,0 +1,270 @@
+#include "continuum/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "continuum/controller.hpp"
+#include "continuum/error.hpp"
+#include "continuum/kinematics.hpp"
+
+namespace continuum {
+namespace {
+
+void checkPath(const TimedPath& path, double duration_s) {
+  if (path.size() == 0 || path.time_s.size() != path.size()) {
+    throw InputError("trajectory is empty or its times and configurations differ in number");
+  }
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
+    throw InputError("simulation duration must be positive and finite");
+  }
+}
+
+// Piecewise-linear interpolation of per-waypoint values over the scaled times, with a cursor
+// for monotone queries.
+class Interpolator {
+ public:
+  Interpolator(const TimedPath& path, double duration_s)
+      : times_(path.time_s),
+        scale_(path.duration() > 0.0 ? duration_s / path.duration() : 0.0) {}
+
+  // Finds k and w with t between times k and k+1 (w in [0, 1]).
+  void locate(double t_s, std::size_t& k, double& w) {
+    const std::size_t n = times_.size();
+    if (n == 1 || t_s <= 0.0) {
+      k = 0;
+      w = 0.0;
+      return;
+    }
+    const double tau = (scale_ > 0.0) ? t_s / scale_ : 0.0;
+    if (tau >= times_.back()) {
+      k = n - 2;
+      w = 1.0;
+      return;
+    }
+    if (cursor_ >= n - 1 || times_[cursor_] > tau) {
+      cursor_ = static_cast<std::size_t>(
+          std::upper_bound(times_.begin(), times_.end(), tau) - times_.begin());
+      cursor_ = cursor_ == 0 ? 0 : cursor_ - 1;
+    }
+    while (cursor_ + 2 < n && times_[cursor_ + 1] <= tau) ++cursor_;
+    k = cursor_;
+    w = (tau - times_[k]) / (times_[k + 1] - times_[k]);
+  }
+
+ private:
+  const std::vector<double>& times_;
+  double scale_;
+  std::size_t cursor_ = 0;
+};
+
+}  // namespace
+
+Configuration referenceAt(const TimedPath& path, double duration_s, double t_s) {
+  checkPath(path, duration_s);
+  Interpolator interp(path, duration_s);
+  std::size_t k;
+  double w;
+  interp.locate(t_s, k, w);
+  if (path.size() == 1) return path.q[0];
+  return (1.0 - w) * path.q[k] + w * path.q[k + 1];
+}
+
+SimulationResult simulateTrajectory(const ArmModel& arm, const TimedPath& path, double duration_s,
+                                    const SimulationOptions& options) {
+  const ArmDynamics dynamics(arm);
+  return simulateTrajectory(dynamics, path, duration_s, options);
+}
+
+SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath& path,
+                                    double duration_s, const SimulationOptions& options) {
+  checkPath(path, duration_s);
+  if (!(options.step_s > 0.0) || !(options.sample_period_s > 0.0) ||
+      !(options.settle_time_s >= 0.0)) {
+    throw InputError("simulation step and sample period must be positive, tail non-negative");
+  }
+  const ArmModel& arm = dynamics.arm();
+  const ActuationParameters& act = arm.parameters().actuation;
+  const double h = options.step_s;
+  const long steps_per_sample =
+      std::max(1L, std::lround(options.sample_period_s / h));
+  const double end_s = duration_s + options.settle_time_s;
+  const long total_steps = static_cast<long>(std::floor(end_s / h + 1e-9));
+  const long total_samples = total_steps / steps_per_sample + 1;
+  const double bound = options.divergence_factor * arm.lengthLimit();
+
+  // Per-waypoint feed-forward (holding pressure offset), interpolated like the reference.
+  std::vector<Vector6> feedforward(path.size(), Vector6::Zero());
+  if (act.holding_feedforward) {
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      feedforward[k] = dynamics.holdingForce(path.q[k]) / act.force_per_bar_N;
+    }
+  }
+
+  const double time_scale = duration_s / path.duration();
+  const double damping_per_bar =
+      arm.parameters().dynamics.damping_Nspm / act.force_per_bar_N;  // [bar s/m]
+  PressureController controller(dynamics, h);
+  controller.reset(path.q[0]);
+  ArmState state;
+  state.q = path.q[0];
+  Interpolator interp(path, duration_s);
+
+  SimulationResult result;
+  result.duration_s = duration_s;
+  const double abort_sum = options.abort_above_rms_m > 0.0
+                               ? options.abort_above_rms_m * options.abort_above_rms_m *
+                                     static_cast<double>(total_samples)
+                               : std::numeric_limits<double>::infinity();
+  double sum_sq = 0.0;
+  for (long n = 0; n <= total_steps; ++n) {
+    const double t = n * h;
+    std::size_t k;
+    double w;
+    interp.locate(t, k, w);
+    Configuration q_ref;
+    Vector6 ff;
+    if (path.size() == 1) {
+      q_ref = path.q[0];
+      ff = feedforward[0];
+    } else {
+      q_ref = (1.0 - w) * path.q[k] + w * path.q[k + 1];
+      ff = (1.0 - w) * feedforward[k] + w * feedforward[k + 1];
+      if (act.damping_feedforward && t < duration_s) {
+        const double dt = (path.time_s[k + 1] - path.time_s[k]) * time_scale;
+        ff += (damping_per_bar / dt) * (path.q[k + 1] - path.q[k]);
+      }
+    }
+    const ControllerOutput& u = controller.update(q_ref, ff, state.q);
+
+    if (n % steps_per_sample == 0) {
+      const Vector3 tip = tipPosition(arm, state.q);
+      const Vector3 ref_tip = tipPosition(arm, q_ref);
+      const double e = (tip - ref_tip).norm();
+      sum_sq += e * e;
+      ++result.sample_count;
+      result.max_error_m = std::max(result.max_error_m, e);
+      if (options.record) {
+        result.samples.push_back({t, state.q, q_ref, tip, ref_tip, u.pressure_bar});
+      }
+      if (sum_sq >= abort_sum) {
+        result.aborted = true;
+        break;
+      }
+    }
+    if (n == total_steps) break;
+    integrateStep(dynamics, state, u.force_N, h);
+    ++result.steps;
+    if (!state.q.allFinite() || !state.qd.allFinite() || state.q.cwiseAbs().maxCoeff() > bound) {
+      result.diverged = true;
+      break;
+    }
+  }
+  if (result.diverged) {
+    result.rms_m = std::numeric_limits<double>::infinity();
+  } else {
+    // Aborted runs divide by the full sample count: a lower bound of the full run's RMS.
+    result.rms_m = std::sqrt(sum_sq / static_cast<double>(
+                                          result.aborted ? total_samples : result.sample_count));
+  }
+  return result;
+}
+
+ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
+                                    const ValidationOptions& options) {
+  if (path.size() < 2 || !(path.duration() > 0.0)) {
+    throw InputError("trajectory needs at least 2 configurations and a positive duration");
+  }
+  if (!(options.rms_limit_m > 0.0) || !(options.max_scale >= 1.0) ||
+      !(options.min_scale > 0.0 && options.min_scale <= 1.0) || !(options.resolution > 0.0)) {
+    throw InputError(
+        "validation options: rms limit and resolution must be positive, max_scale >= 1, "
+        "0 < min_scale <= 1");
+  }
+  const ArmDynamics dynamics(arm);
+  SimulationOptions sim = options.simulation;
+  sim.record = false;
+  sim.abort_above_rms_m = options.rms_limit_m;
+  ValidationResult result;
+  result.planned_duration_s = path.duration();
+  const double planned = path.duration();
+
+  auto run = [&](double scale) {
+    const SimulationResult r = simulateTrajectory(dynamics, path, scale * planned, sim);
+    const bool passed = !r.aborted && !r.diverged && r.rms_m < options.rms_limit_m;
+    result.trials.push_back({scale * planned, r.rms_m, passed});
+    ++result.simulations;
+    return std::make_pair(passed, r.rms_m);
+  };
+
+  double pass_scale = 0.0, pass_rms = 0.0, fail_scale = 0.0, fail_rms = 0.0;
+  auto first = run(1.0);
+  if (first.first) {
+    pass_scale = 1.0;
+    pass_rms = first.second;
+    double s = 0.5;
+    while (true) {
+      if (s < options.min_scale * (1.0 - 1e-12)) {
+        result.at_floor = true;
+        break;
+      }
+      const auto r = run(s);
+      if (!r.first) {
+        fail_scale = s;
+        fail_rms = r.second;
+        break;
+      }
+      pass_scale = s;
+      pass_rms = r.second;
+      if (s == options.min_scale) {
+        result.at_floor = true;
+        break;
+      }
+      s = std::max(0.5 * s, options.min_scale);
+    }
+  } else {
+    fail_scale = 1.0;
+    fail_rms = first.second;
+    double s = 2.0;
+    while (true) {
+      s = std::min(s, options.max_scale);
+      const auto r = run(s);
+      if (r.first) {
+        pass_scale = s;
+        pass_rms = r.second;
+        break;
+      }
+      fail_scale = s;
+      fail_rms = r.second;
+      if (s >= options.max_scale) break;
+      s *= 2.0;
+    }
+  }
+  (void)fail_rms;
+  if (pass_scale == 0.0) {  // DSF
+    result.passed = false;
+    result.scale = options.max_scale;
+    result.duration_s = options.max_scale * planned;
+    result.rms_m = result.trials.back().rms_m;
+    return result;
+  }
+  if (!result.at_floor) {
+    while (pass_scale / fail_scale - 1.0 > options.resolution) {
+      const double mid = std::sqrt(pass_scale * fail_scale);
+      const auto r = run(mid);
+      if (r.first) {
+        pass_scale = mid;
+        pass_rms = r.second;
+      } else {
+        fail_scale = mid;
+      }
+    }
+  }
+  result.passed = true;
+  result.scale = pass_scale;
+  result.duration_s = pass_scale * planned;
+  result.rms_m = pass_rms;
+  return result;
+}
+
+}  // namespace continuum
