@@ -2,7 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/legendre.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -357,11 +357,27 @@ double ArmDynamics::gravityEnergy(const Configuration& q) const {
 }
 
 double ArmDynamics::elasticEnergy(const Configuration& q) const {
+  // V_j = k q_j^2 / 2 + int_0^{q_j} s B(s) ds with B the barrier part of K_jj. B < K_max e^-36
+  // for |s| < a - 18 / mu (a = l_max + margin), so only [a - 18/mu, |q_j|] (B is even) needs
+  // quadrature: 8-point Gauss-Legendre on pieces of width 0.25 / mu (the barrier's scale is
+  // 1 / mu), which integrates it to ~1e-15 relative.
+  const DynamicsParameters& d = arm_.parameters().dynamics;
+  const double a = arm_.lengthLimit() + d.barrier_margin_m;
+  const double mu = d.barrier_sharpness_per_m;
+  const double k = d.stiffness_Npm;
+  using Rule = boost::math::quadrature::gauss<double, 8>;
+  auto barrier = [&](double s) { return (stiffnessAt(s) - k) * s; };  // s B(s), even in s
   double V = 0.0;
   for (int j = 0; j < kConfigurationSize; ++j) {
-    if (q[j] == 0.0) continue;
-    auto f = [this](double s) { return stiffnessAt(s) * s; };
-    V += boost::math::quadrature::gauss_kronrod<double, 31>::integrate(f, 0.0, q[j], 15, 1e-13);
+    const double x = std::abs(q[j]);
+    V += 0.5 * k * x * x;
+    const double from = std::max(0.0, a - 18.0 / mu);
+    if (x <= from || d.barrier_stiffness_Npm == 0.0) continue;
+    const int pieces = static_cast<int>(std::ceil((x - from) * mu / 0.25));
+    const double width = (x - from) / pieces;
+    for (int p = 0; p < pieces; ++p) {
+      V += Rule::integrate(barrier, from + p * width, from + (p + 1) * width);
+    }
   }
   return V;
 }

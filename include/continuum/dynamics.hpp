@@ -75,7 +75,8 @@ class ArmDynamics {
   double kineticEnergy(const Configuration& q, const Vector6& qd) const;
   /// Gravity potential -sum_n m_n int g . x dxi [J] (zero at the base's height, any pose).
   double gravityEnergy(const Configuration& q) const;
-  /// Elastic potential sum_j int_0^{q_j} K_jj(s) s ds [J] (adaptive Gauss-Kronrod).
+  /// Elastic potential sum_j int_0^{q_j} K_jj(s) s ds [J] (k q^2 / 2 exactly, the barrier's
+  /// part by piecewise Gauss-Legendre quadrature where it is not negligible).
   double elasticEnergy(const Configuration& q) const;
   /// Kinetic + gravity + elastic energy [J].
   double totalEnergy(const Configuration& q, const Vector6& qd) const;
