@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(continuum-bench bench_kinematics.cpp)
 target_link_libraries(continuum-bench PRIVATE continuum continuum_warnings benchmark::benchmark)
+
+add_executable(continuum-bench-dynamics bench_dynamics.cpp)
+target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warnings
+  benchmark::benchmark)

@@ -82,6 +82,25 @@ TEST(ArmModel, JsonRoundTripAndPartialFiles) {
   std::remove(partial.c_str());
 }
 
+TEST(ArmModel, JsonCarriesTheDynamicsCalibrationFields) {
+  ArmParameters p;
+  p.dynamics.barrier_margin_m = 0.001;
+  p.actuation.holding_feedforward = false;
+  p.actuation.damping_feedforward = false;
+  const std::string path = writeTemp(armParametersToJson(p));
+  const ArmParameters back = loadArmParameters(path);
+  EXPECT_EQ(back.dynamics.barrier_margin_m, 0.001);
+  EXPECT_FALSE(back.actuation.holding_feedforward);
+  EXPECT_FALSE(back.actuation.damping_feedforward);
+  std::remove(path.c_str());
+  for (const char* text : {R"({"actuation": {"holding_feedforward": 1}})",
+                           R"({"dynamics": {"barrier_margin_m": -0.001}})"}) {
+    const std::string bad = writeTemp(text);
+    EXPECT_THROW(loadArmParameters(bad), InputError) << text;
+    std::remove(bad.c_str());
+  }
+}
+
 TEST(ArmModel, JsonErrorsAreInputErrors) {
   EXPECT_THROW(loadArmParameters("/nonexistent/arm.json"), InputError);
   for (const char* text : {"{", R"({"nonsense": 1})", R"({"section_length_m": "long"})",

@@ -1,0 +1,108 @@
+// Google Benchmark of the dynamic model and the validation simulation:
+// continuum-bench-dynamics [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "continuum/dynamics.hpp"
+#include "continuum/feasible_set.hpp"
+#include "continuum/validation.hpp"
+
+namespace {
+
+using namespace continuum;
+
+std::vector<Configuration> randomConfigurations(std::size_t n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Configuration> out;
+  for (std::size_t k = 0; k < n; ++k) out.push_back(sampleFeasible(0.02, rng));
+  return out;
+}
+
+// M, C qd, G, K q, D qd in one pass (6 Gauss-Legendre nodes per section, the default).
+void BM_DynamicsEvaluate(benchmark::State& state) {
+  const ArmDynamics dyn{ArmModel()};
+  const auto qs = randomConfigurations(1024, 1);
+  const Vector6 qd = Vector6::Constant(0.005);
+  DynamicsTerms terms;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    dyn.evaluate(qs[k++ & 1023], qd, terms);
+    benchmark::DoNotOptimize(terms);
+  }
+}
+BENCHMARK(BM_DynamicsEvaluate);
+
+void BM_MassMatrix(benchmark::State& state) {
+  const ArmDynamics dyn{ArmModel()};
+  const auto qs = randomConfigurations(1024, 2);
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(dyn.massMatrix(qs[k++ & 1023]));
+}
+BENCHMARK(BM_MassMatrix);
+
+void BM_IntegratorStep(benchmark::State& state) {
+  const ArmDynamics dyn{ArmModel()};
+  ArmState s;
+  s.q = randomConfigurations(1, 3)[0];
+  const Vector6 tau = dyn.holdingForce(s.q);
+  for (auto _ : state) {
+    integrateStep(dyn, s, tau, 1e-3);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_IntegratorStep);
+
+// A 100 s closed-loop tracking simulation (controller, delay, 1 ms step, RMS sampling) of a
+// jagged 1 mm random walk; reports simulated seconds per wall second.
+void BM_TrackingSimulation(benchmark::State& state) {
+  const ArmModel arm;
+  const ArmDynamics dyn(arm);
+  Rng rng(4);
+  std::vector<Configuration> q{sampleFeasible(0.015, rng)};
+  std::vector<double> t{0.0};
+  while (t.back() < 100.0) {
+    Configuration d;
+    for (int j = 0; j < kConfigurationSize; ++j) d[j] = rng.uniform(-0.001, 0.001);
+    q.push_back(projectToFeasible(q.back() + d, arm.lengthLimit()));
+    t.push_back(t.back() + 0.3);
+  }
+  const TimedPath path = makeTimedPath(arm, q, t);
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const SimulationResult r = simulateTrajectory(dyn, path, path.duration());
+    simulated += r.steps * 1e-3;
+    benchmark::DoNotOptimize(r.rms_m);
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TrackingSimulation)->Unit(benchmark::kMillisecond);
+
+// A whole duration search (validateTrajectory) of a 30 s random walk.
+void BM_ValidationSearch(benchmark::State& state) {
+  const ArmModel arm;
+  Rng rng(5);
+  std::vector<Configuration> q{sampleFeasible(0.015, rng)};
+  std::vector<double> t{0.0};
+  while (t.back() < 30.0) {
+    Configuration d;
+    for (int j = 0; j < kConfigurationSize; ++j) d[j] = rng.uniform(-0.001, 0.001);
+    const Configuration next = projectToFeasible(q.back() + d, arm.lengthLimit());
+    t.push_back(t.back() + (next - q.back()).cwiseAbs().maxCoeff() / (0.02 / 3));
+    q.push_back(next);
+  }
+  const TimedPath path = makeTimedPath(arm, q, t);
+  int simulations = 0;
+  for (auto _ : state) {
+    const ValidationResult r = validateTrajectory(arm, path);
+    simulations += r.simulations;
+    benchmark::DoNotOptimize(r.duration_s);
+  }
+  state.counters["simulations"] =
+      benchmark::Counter(simulations, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_ValidationSearch)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
