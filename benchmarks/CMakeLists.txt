@@ -6,3 +6,7 @@ target_link_libraries(continuum-bench PRIVATE continuum continuum_warnings bench
 add_executable(continuum-bench-workspace bench_workspace.cpp)
 target_link_libraries(continuum-bench-workspace PRIVATE continuum continuum_warnings
   benchmark::benchmark)
+
+add_executable(continuum-bench-dynamics bench_dynamics.cpp)
+target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warnings
+  benchmark::benchmark)

@@ -52,5 +52,6 @@ void registerFk(CLI::App& app, Context& context);
 void registerIk(CLI::App& app, Context& context);
 void registerDemo(CLI::App& app, Context& context);
 void registerTrace(CLI::App& app, Context& context);
+void registerValidate(CLI::App& app, Context& context);
 
 }  // namespace cli

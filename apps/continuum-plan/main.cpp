@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   cli::registerIk(app, context);
   cli::registerDemo(app, context);
   cli::registerTrace(app, context);
+  cli::registerValidate(app, context);
 
   try {
     app.parse(argc, argv);
