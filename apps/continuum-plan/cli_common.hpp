@@ -51,5 +51,6 @@ std::string formatVector(const Eigen::VectorXd& v);
 void registerFk(CLI::App& app, Context& context);
 void registerIk(CLI::App& app, Context& context);
 void registerDemo(CLI::App& app, Context& context);
+void registerScenarios(CLI::App& app, Context& context);
 
 }  // namespace cli

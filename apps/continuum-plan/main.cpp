@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   cli::registerFk(app, context);
   cli::registerIk(app, context);
   cli::registerDemo(app, context);
+  cli::registerScenarios(app, context);
 
   try {
     app.parse(argc, argv);
