@@ -53,5 +53,6 @@ void registerIk(CLI::App& app, Context& context);
 void registerDemo(CLI::App& app, Context& context);
 void registerTrace(CLI::App& app, Context& context);
 void registerValidate(CLI::App& app, Context& context);
+void registerScenarios(CLI::App& app, Context& context);
 
 }  // namespace cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::registerDemo(app, context);
   cli::registerTrace(app, context);
   cli::registerValidate(app, context);
+  cli::registerScenarios(app, context);
 
   try {
     app.parse(argc, argv);
