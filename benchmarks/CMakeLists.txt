@@ -2,3 +2,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(continuum-bench bench_kinematics.cpp)
 target_link_libraries(continuum-bench PRIVATE continuum continuum_warnings benchmark::benchmark)
+
+add_executable(continuum-bench-planning bench_planning.cpp)
+target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)

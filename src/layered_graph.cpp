@@ -41,18 +41,22 @@ struct EdgeTimes {
   double lower_bound;   // max_j min(a_j, b_j): no weight of this edge is below it
   std::uint16_t code;
 
-  EdgeTimes(const Configuration& delta, const TimeMetric& m) {
-    const double slow = m.v_delta_mps - m.v_th_mps;
+  EdgeTimes(const Configuration& delta, const TimeMetric& m, double inv_th, double inv_slow) {
     no_reversal = 0.0;
     lower_bound = 0.0;
+    unsigned pos = 0, neg = 0;
+    const double tol = m.zero_tolerance_m;
     for (int j = 0; j < kConfigurationSize; ++j) {
-      const double d = std::abs(delta[j]);
-      a[j] = d / m.v_th_mps;
-      b[j] = d / slow;
+      const double x = delta[j];
+      const double d = std::abs(x);
+      a[j] = d * inv_th;
+      b[j] = d * inv_slow;
       no_reversal = std::max(no_reversal, a[j]);
       lower_bound = std::max(lower_bound, std::min(a[j], b[j]));
+      if (x > tol) pos |= 1u << j;
+      if (x < -tol) neg |= 1u << j;
     }
-    code = patternCode(delta, m.zero_tolerance_m);
+    code = static_cast<std::uint16_t>(pos | (neg << kConfigurationSize));
   }
 
   double weight(std::uint16_t previous_code) const {
@@ -69,6 +73,72 @@ struct State {
   std::uint32_t pred_vertex;
   std::uint32_t pred_state;
   std::uint16_t code;
+};
+
+constexpr int kTernary = 729;                      // 3^6
+constexpr int kPow3[kConfigurationSize] = {1, 3, 9, 27, 81, 243};
+constexpr int kAllFree = 364;                      // every digit 1: no constraint
+
+/// Base-3 index of a sign pattern: digit j is 0 (dl_j < 0), 1 (zero) or 2 (dl_j > 0).
+inline int ternaryIndex(std::uint16_t code) {
+  int index = 0;
+  for (int j = 0; j < kConfigurationSize; ++j) {
+    const int digit = ((code >> j) & 1u) ? 2 : (((code >> (j + kConfigurationSize)) & 1u) ? 0 : 1);
+    index += digit * kPow3[j];
+  }
+  return index;
+}
+
+/// Compatibility table of one vertex's states. Entry sigma (digit j: 0 = "sign of actuator j
+/// must not be +", 1 = free, 2 = "must not be -") holds the least cost, and its state, over the
+/// states whose incoming signs agree with sigma (a zero sign agrees with everything). Built
+/// from the per-pattern minima by one min-transform per coordinate (6 x 729 steps).
+struct CompatibilityTable {
+  double cost[kTernary];
+  std::uint32_t state[kTernary];
+
+  void build(const std::vector<State>& states, std::uint32_t begin, std::uint32_t end) {
+    std::fill(std::begin(cost), std::end(cost), kInf);
+    std::fill(std::begin(state), std::end(state), 0u);
+    for (std::uint32_t s = begin; s < end; ++s) {
+      const int t = ternaryIndex(states[s].code);
+      if (states[s].cost < cost[t]) {
+        cost[t] = states[s].cost;
+        state[t] = s;
+      }
+    }
+    for (int j = 0; j < kConfigurationSize; ++j) {
+      const int stride = kPow3[j];
+      for (int high = 0; high < kTernary; high += 3 * stride) {
+       for (int low = 0; low < stride; ++low) {
+        const int m = high + low, z = m + stride, p = m + 2 * stride;
+        // Digit values before: 0 = negative, 1 = zero, 2 = positive (states).
+        // After: 0 = not positive {neg, zero}, 1 = free {all}, 2 = not negative {zero, pos}.
+        const double cm = cost[m], cz = cost[z], cp = cost[p];
+        const std::uint32_t sm = state[m], sz = state[z], sp = state[p];
+        auto pick = [](double a, std::uint32_t sa, double b, std::uint32_t sb, std::uint32_t& out) {
+          if (b < a || (b == a && sb < sa)) {
+            out = sb;
+            return b;
+          }
+          out = sa;
+          return a;
+        };
+        std::uint32_t s_neg, s_free, s_pos, s_tmp;
+        const double neg = pick(cm, sm, cz, sz, s_neg);
+        const double pos = pick(cz, sz, cp, sp, s_pos);
+        const double all = pick(neg, s_neg, cp, sp, s_tmp);
+        s_free = s_tmp;
+        cost[m] = neg;
+        state[m] = s_neg;
+        cost[z] = all;
+        state[z] = s_free;
+        cost[p] = pos;
+        state[p] = s_pos;
+       }
+      }
+    }
+  }
 };
 
 /// States of one layer, grouped per vertex (offset[v] .. offset[v + 1]), each group sorted by
@@ -213,6 +283,16 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
   }
 
   const int threads = detail::resolveThreads(options.threads);
+  struct Scratch {
+    std::vector<double> best;       // least cost per incoming pattern code at the current vertex
+    std::vector<State> found;       // its state
+    std::vector<std::uint16_t> touched;
+  };
+  std::vector<Scratch> scratch(static_cast<std::size_t>(threads));
+  for (auto& sc : scratch) {
+    sc.best.assign(timed ? kPatternCodes : 1, kInf);
+    sc.found.resize(timed ? kPatternCodes : 1);
+  }
   for (std::size_t i = 1; i < layer_count; ++i) {
     const auto& prev = configs(i - 1);
     const auto& cur = configs(i);
@@ -220,14 +300,34 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
     const std::size_t g = i - shift;  // index in graph.layers
     const bool sparse = !graph.predecessors.empty() && !(start && i == 1);
     std::vector<std::vector<State>> per_vertex(cur.size());
-    constexpr std::size_t kChunk = 8;
-    const std::size_t chunks = (cur.size() + kChunk - 1) / kChunk;
-    detail::parallelFor(chunks, threads, [&](std::size_t c) {
-      std::vector<double> best(timed ? kPatternCodes : 1, kInf);
-      std::vector<State> found(timed ? kPatternCodes : 1);
-      std::vector<std::uint16_t> touched;
-      const std::size_t end = std::min(cur.size(), (c + 1) * kChunk);
-      for (std::size_t v = c * kChunk; v < end; ++v) {
+    // Compatibility tables for the vertices of the previous layer with many states (exact fast
+    // path of the time metric when reversals are slower, V_delta - V_th <= V_th).
+    const double slow = options.time.v_delta_mps - options.time.v_th_mps;
+    const bool use_tables = timed && slow <= options.time.v_th_mps;
+    std::vector<std::int32_t> table_of(prev.size(), -1);
+    std::vector<CompatibilityTable> tables;
+    if (use_tables) {
+      std::size_t count = 0;
+      for (std::uint32_t u = 0; u < prev.size(); ++u) {
+        if (ps.offset[u + 1] - ps.offset[u] > static_cast<std::uint32_t>(std::max(options.table_min_states, 0)) ||
+            (options.table_min_states <= 0 && ps.offset[u + 1] > ps.offset[u])) {
+          table_of[u] = static_cast<std::int32_t>(count++);
+        }
+      }
+      tables.resize(count);
+      detail::parallelFor(prev.size(), threads, [&](std::size_t u) {
+        if (table_of[u] >= 0) tables[static_cast<std::size_t>(table_of[u])].build(ps.states, ps.offset[u], ps.offset[u + 1]);
+      }, 8);
+    }
+    const double kappa = options.time.v_th_mps / slow;  // >= 1 on the fast path
+    const double inv_th = 1.0 / options.time.v_th_mps, inv_slow = 1.0 / slow;
+    // Dynamic chunks of vertices; one scratch per worker (allocated once).
+    detail::parallelForWorker(cur.size(), threads, [&](std::size_t v, int w) {
+      Scratch& sc = scratch[static_cast<std::size_t>(w)];
+      auto& best = sc.best;
+      auto& found = sc.found;
+      auto& touched = sc.touched;
+      {
         touched.clear();
         auto relax = [&](std::uint32_t u) {
           const std::uint32_t s_begin = ps.offset[u], s_end = ps.offset[u + 1];
@@ -242,8 +342,50 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
             }
             return;
           }
-          const EdgeTimes edge(delta, options.time);
+          const EdgeTimes edge(delta, options.time, inv_th, inv_slow);
           double& b = best[edge.code];
+          if (table_of[u] >= 0) {
+            // Actuators by decreasing |dl|: the weight of a state is max(A, kappa a_jr), j_r its
+            // first reversing actuator in that order (A if none); so the optimum is the least
+            // over r of (least cost of states agreeing on the first r - 1) + max(A, kappa a_jr).
+            const CompatibilityTable& tab = tables[static_cast<std::size_t>(table_of[u])];
+            int order[kConfigurationSize] = {0, 1, 2, 3, 4, 5};
+            std::sort(order, order + kConfigurationSize, [&](int x, int y) {
+              return edge.a[x] > edge.a[y] || (edge.a[x] == edge.a[y] && x < y);
+            });
+            const double A = edge.no_reversal;
+            int index = kAllFree;
+            double best_total = kInf;
+            std::uint32_t best_state = 0;
+            auto consider = [&](double total, std::uint32_t state) {
+              if (total < best_total) {
+                best_total = total;
+                best_state = state;
+              }
+            };
+            bool constrained_all = true;
+            for (int r = 0; r < kConfigurationSize; ++r) {
+              const int j = order[r];
+              const bool pos = (edge.code >> j) & 1u;
+              const bool neg = (edge.code >> (j + kConfigurationSize)) & 1u;
+              if (!pos && !neg) continue;  // a zero step cannot reverse: no term, no constraint
+              const double w = std::max(A, kappa * edge.a[j]);
+              consider(tab.cost[index] + w, tab.state[index]);
+              if (w <= A) {
+                // Later terms have weight A and more constraints: never better.
+                constrained_all = false;
+                break;
+              }
+              index += ((pos ? 2 : 0) - 1) * kPow3[j];  // agree with this move's sign
+            }
+            if (constrained_all) consider(tab.cost[index] + A, tab.state[index]);
+            if (best_total < b) {
+              if (b == kInf) touched.push_back(edge.code);
+              b = best_total;
+              found[edge.code] = State{best_total, u, best_state, edge.code};
+            }
+            return;
+          }
           for (std::uint32_t s = s_begin; s < s_end; ++s) {
             const State& st = ps.states[s];
             if (!(st.cost + edge.lower_bound < b)) break;  // sorted: later states cannot improve
@@ -270,7 +412,7 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
           return x.cost < y.cost || (x.cost == y.cost && x.code < y.code);
         });
       }
-    }, 1);
+    }, 4);
     LayerStates& ls = all[i];
     ls.offset.resize(cur.size() + 1);
     std::size_t total = 0;

@@ -135,6 +135,8 @@ void compareWithExhaustive(std::uint64_t seed, EdgeMetric metric, bool sparse, b
     o.time = defaultTimeMetric(kArm);
     o.time.v_delta_mps = v_delta_factor * o.time.v_th_mps;
     o.threads = 1 + static_cast<int>(trial % 2);
+    // Both implementations of the time metric: compatibility tables always / never / mixed.
+    o.table_min_states = trial % 3 == 0 ? 0 : (trial % 3 == 1 ? 1000000 : 2);
     const LayeredPath dp = searchLayeredGraph(g, start, o);
     const LayeredPath ex = exhaustiveLayeredSearch(g, start, o);
     ASSERT_EQ(dp.found, ex.found) << "trial " << trial;
@@ -204,6 +206,40 @@ TEST(LayeredSearch, ThreadCountDoesNotChangeTheResult) {
   const LayeredPath b = searchLayeredGraph(g, std::nullopt, o);
   EXPECT_EQ(a.vertex, b.vertex);
   EXPECT_EQ(a.cost, b.cost);
+  // The state scan and the compatibility tables find the same optimum.
+  o.table_min_states = 1000000;
+  const LayeredPath scan = searchLayeredGraph(g, std::nullopt, o);
+  o.table_min_states = 0;
+  const LayeredPath table = searchLayeredGraph(g, std::nullopt, o);
+  EXPECT_NEAR(scan.cost, a.cost, 1e-12 * a.cost);
+  EXPECT_NEAR(table.cost, a.cost, 1e-12 * a.cost);
+}
+
+// Larger random instances (too big to enumerate): scan and tables agree, for several V_delta.
+TEST(LayeredSearch, TablesAndScanAgreeOnLargeInstances) {
+  Rng rng(33);
+  for (double factor : {1.05, 1.5, 2.0}) {
+    LayeredGraph g;
+    for (int k = 0; k < 12; ++k) {
+      std::vector<Configuration> layer;
+      for (int v = 0; v < 40; ++v) {
+        Configuration c;
+        for (int j = 0; j < kConfigurationSize; ++j) c[j] = 1e-3 * static_cast<double>(rng.below(7));
+        layer.push_back(c);
+      }
+      g.layers.push_back(layer);
+    }
+    LayeredSearchOptions o;
+    o.time = defaultTimeMetric(kArm);
+    o.time.v_delta_mps = factor * o.time.v_th_mps;
+    o.table_min_states = 1000000;
+    const LayeredPath scan = searchLayeredGraph(g, std::nullopt, o);
+    o.table_min_states = 0;
+    const LayeredPath table = searchLayeredGraph(g, std::nullopt, o);
+    ASSERT_TRUE(scan.found);
+    EXPECT_NEAR(scan.cost, table.cost, 1e-12 * scan.cost) << "factor " << factor;
+    EXPECT_NEAR(recomputedCost(table, o), table.cost, 1e-12 * table.cost);
+  }
 }
 
 TEST(LayeredSearch, EmptyLayerIsReported) {

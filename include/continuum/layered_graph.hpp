@@ -87,6 +87,10 @@ struct LayeredSearchOptions {
   EdgeMetric metric = EdgeMetric::Time;
   TimeMetric time;  ///< used by the Time metric and to time the chosen path
   int threads = 0;  ///< worker threads (0 = all cores); the result does not depend on it
+  /// Implementation switch (the optimum is the same either way): vertices with more incoming
+  /// states than this use a 3^6 compatibility table (O(729 * 6) per vertex, O(7) per edge)
+  /// instead of scanning their states per edge; 0 = always. Used when V_delta <= 2 V_th.
+  int table_min_states = 64;
 };
 
 /// The optimum path of a layered graph.
