@@ -361,6 +361,27 @@ LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
 
 namespace continuum {
 
+LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm, int samples,
+                                   double cube_size_m, int threads, bool* built) {
+  if (built) *built = false;
+  if (std::ifstream(file, std::ios::binary).good()) {
+    LookupTable t = LookupTable::load(file, arm);
+    if (!(std::abs(t.cubeSize() - cube_size_m) <= 1e-12 * cube_size_m)) {
+      throw InputError("look-up table '" + file + "' has cube size " + std::to_string(t.cubeSize()) +
+                       " m, not the requested " + std::to_string(cube_size_m) + " m");
+    }
+    if (samples > 0 && t.samplesPerCoordinate() != samples) {
+      throw InputError("look-up table '" + file + "' has " + std::to_string(t.samplesPerCoordinate()) +
+                       " samples per coordinate, not the requested " + std::to_string(samples));
+    }
+    return t;
+  }
+  LookupTable t = LookupTable::build(arm, samples > 0 ? samples : kPaperSamplesPerCoordinate, cube_size_m, threads);
+  t.save(file);
+  if (built) *built = true;
+  return t;
+}
+
 BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Vector3>& centres,
                                   double cube_size_m, const Validity& valid, int neighbourhood,
                                   int threads) {

@@ -156,6 +156,21 @@ TEST(LookupTable, LoadErrorsAreClear) {
   std::remove(file.c_str());
 }
 
+TEST(LookupTable, LoadOrBuildBuildsOnceThenLoads) {
+  const std::string file = tempFile("once");
+  std::remove(file.c_str());
+  bool built = false;
+  const LookupTable a = loadOrBuildLookupTable(file, kArm, 5, 0.05, 1, &built);
+  EXPECT_TRUE(built);
+  const LookupTable b = loadOrBuildLookupTable(file, kArm, 0, 0.05, 1, &built);
+  EXPECT_FALSE(built);
+  EXPECT_EQ(a.cubeCount(), b.cubeCount());
+  EXPECT_EQ(b.samplesPerCoordinate(), 5);
+  EXPECT_THROW(loadOrBuildLookupTable(file, kArm, 5, 0.04, 1), InputError);
+  EXPECT_THROW(loadOrBuildLookupTable(file, kArm, 6, 0.05, 1), InputError);
+  std::remove(file.c_str());
+}
+
 TEST(LookupTable, BadParametersThrow) {
   EXPECT_THROW(LookupTable::build(kArm, 1, 0.01), InputError);
   EXPECT_THROW(LookupTable::build(kArm, 47, 0.01), InputError);

@@ -130,6 +130,20 @@ class LookupTable {
   std::vector<std::uint32_t> indices_;              // configurationCount()
 };
 
+/// Samples per coordinate of the paper-scale table: 31 (721 states per section, 374,805,361
+/// configurations; the paper's 327,082,769 lies between m = 30 and m = 31).
+inline constexpr int kPaperSamplesPerCoordinate = 31;
+
+/// Loads the table in @p file if the file exists, else builds it (m = @p samples_per_coordinate,
+/// cubes of @p cube_size_m [m], @p threads threads) and saves it to @p file, so it is built once.
+/// @p samples_per_coordinate <= 0 accepts any m in an existing file and builds with
+/// kPaperSamplesPerCoordinate. Throws InputError when an existing file is invalid, was built for
+/// another arm, or its cube size (or a requested m > 0) differs. @p built (optional) tells
+/// whether it was built.
+LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
+                                   int samples_per_coordinate, double cube_size_m, int threads = 0,
+                                   bool* built = nullptr);
+
 /// The BF layered graph of a cube path (reference [6]).
 struct BruteForceLayers {
   LayeredGraph graph;  ///< layers (valid configurations per cube) and C-grid adjacency
