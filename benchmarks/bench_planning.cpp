@@ -122,37 +122,48 @@ int main(int argc, char** argv) {
   }
 
   std::vector<int> samples = bf_samples;
-  if (full) samples.push_back(31);
-  std::printf("\n%-4s %6s %14s %10s %12s %12s %12s %10s %10s\n", "m", "S", "configs", "cubes",
-              "build_s", "table_GiB", "peakRSS_GiB", "bf_query_s", "bf_cost_s");
+  if (full) samples.push_back(kPaperSamplesPerCoordinate);
+  std::printf("\nBF on the small circle (cubes holding no configuration are left out of its path);\n"
+              "w = C-grid neighbourhood joining consecutive layers (1 = reference [6])\n");
+  std::printf("%-4s %6s %14s %10s %9s %11s %11s %8s %11s %10s %8s %11s %10s\n", "m", "S", "configs", "cubes",
+              "build_s", "table_GiB", "peakRSS_GiB", "med_lay", "w1_query_s", "w1_cost_s", "bf_path",
+              "w2_query_s", "w2_cost_s");
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const double t0 = now_s();
     LookupTable table = LookupTable::build(arm, samples[i], size, threads);
     const double build_s = now_s() - t0;
     const double peak = peakRssGiB();
-    PlannerOptions o;
-    o.kind = PlannerKind::BruteForce;
-    o.table = &table;
-    o.threads = threads;
-    // BF's cube path runs only through cubes that hold configurations.
     std::vector<Vector3> path;
     for (const auto& c : shapes.front().cubes) {
       if (table.holdsConfigurationsAt(c)) path.push_back(c);
     }
-    const double q0 = now_s();
-    const PlanResult r = planOnCubePath(arm, path, size, {}, o);
-    const double query_s = now_s() - q0;
-    std::printf("%-4d %6zu %14llu %10zu %12.2f %12.3f %12.3f %10.4f %10s  (path %zu of %zu cubes)%s\n",
-                samples[i], table.sectionStateCount(),
-                static_cast<unsigned long long>(table.configurationCount()), table.cubeCount(), build_s,
-                static_cast<double>(table.memoryBytes()) / (1024.0 * 1024.0 * 1024.0), peak, query_s,
-                r.planned() ? std::to_string(r.cost_s).c_str() : "-", path.size(),
-                shapes.front().cubes.size(), r.planned() ? "" : ("  " + r.reason).c_str());
+    double query_s[2] = {0, 0};
+    PlanResult r[2];
+    for (int w = 1; w <= 2; ++w) {
+      PlannerOptions o;
+      o.kind = PlannerKind::BruteForce;
+      o.table = &table;
+      o.threads = threads;
+      o.bf_neighbourhood = w;
+      const double q0 = now_s();
+      r[w - 1] = planOnCubePath(arm, path, size, {}, o);
+      query_s[w - 1] = now_s() - q0;
+    }
+    std::vector<int> counts = r[0].layer_counts;
+    std::sort(counts.begin(), counts.end());
+    auto cost = [](const PlanResult& p) { return p.planned() ? std::to_string(p.cost_s).substr(0, 8) : std::string("none"); };
+    std::printf("%-4d %6zu %14llu %10zu %9.2f %11.3f %11.3f %8d %11.4f %10s %8zu %11.4f %10s\n", samples[i],
+                table.sectionStateCount(), static_cast<unsigned long long>(table.configurationCount()),
+                table.cubeCount(), build_s, static_cast<double>(table.memoryBytes()) / (1024.0 * 1024.0 * 1024.0),
+                peak, counts.empty() ? 0 : counts[counts.size() / 2], query_s[0], cost(r[0]).c_str(),
+                path.size(), query_s[1], cost(r[1]).c_str());
+    if (!r[0].planned()) std::printf("     w=1: %s\n", r[0].reason.c_str());
     if (i + 1 == samples.size()) {
+      const double q = r[0].planned() ? query_s[0] : query_s[1];
       if (ik_seq_small > 0.0) {
-        std::printf("\nratio (BF build + query) / IK-Seq (small circle): (%.2f + %.4f) / %.4f = %.0f\n",
-                    build_s, query_s, ik_seq_small, (build_s + query_s) / ik_seq_small);
-        std::printf("ratio BF query alone / IK-Seq: %.2f\n", query_s / ik_seq_small);
+        std::printf("\nratio (BF build + query%s) / IK-Seq total (small circle): (%.2f + %.4f) / %.4f = %.0f\n",
+                    r[0].planned() ? "" : " with w = 2", build_s, q, ik_seq_small, (build_s + q) / ik_seq_small);
+        std::printf("ratio BF query alone / IK-Seq total: %.2f\n", q / ik_seq_small);
       }
       if (!save_file.empty()) {
         const double s0 = now_s();
