@@ -10,3 +10,5 @@ target_link_libraries(continuum-bench-workspace PRIVATE continuum continuum_warn
 add_executable(continuum-bench-dynamics bench_dynamics.cpp)
 target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warnings
   benchmark::benchmark)
+add_executable(continuum-bench-planning bench_planning.cpp)
+target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
