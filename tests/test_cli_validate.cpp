@@ -107,7 +107,7 @@ TEST_F(CliValidate, SimOutWritesTheTimeSeries) {
 }
 
 TEST_F(CliValidate, BadInputExitsTwo) {
-  const std::string header = "t_s,l12,l13,l22,l23,l32,l33,x,y,z\n";
+  const std::string header = "t,l12,l13,l22,l23,l32,l33,x,y,z\n";
   expectBadInput("validate " + dir_ + "/missing.csv", "missing.csv");
   expectBadInput("validate " + write("header.csv", "t,a,b\n0,0,0\n"), "header");
   expectBadInput("validate " + write("short.csv", header + "0,0,0,0,0,0,0,0,0,0.834\n"),

@@ -52,7 +52,7 @@ void registerValidate(CLI::App& app, Context& context) {
       "validate",
       "Validate a trajectory CSV (of `trace`) by dynamic simulation: the shortest duration whose "
       "RMS tip error is below --rms-limit (exit 0), or DSF (exit 4)");
-  cmd->add_option("file", options->file, "trajectory CSV (t_s,l12,...,l33,x,y,z)")->required();
+  cmd->add_option("file", options->file, "trajectory CSV of `trace` (t,l12,...,l33,x,y,z)")->required();
   cmd->add_option("--rms-limit", options->rms_limit, "RMS tip error limit [m] (default 0.01)");
   cmd->add_option("--at-duration", options->at_duration,
                   "simulate once at this total duration [s] instead of searching");
