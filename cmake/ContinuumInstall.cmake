@@ -1,0 +1,39 @@
+# Install rules and the CMake package `continuum_planner`:
+#   find_package(continuum_planner 0.1 REQUIRED)
+#   target_link_libraries(app PRIVATE continuum_planner::continuum)        # core (no OMPL)
+#   target_link_libraries(app PRIVATE continuum_planner::continuum_ompl)   # + the OMPL adapter
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(CONTINUUM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/continuum_planner)
+
+install(TARGETS continuum continuum_ompl continuum_warnings
+  EXPORT continuum_plannerTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS continuum-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/continuum DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/ompl_ext/include/continuum_ompl
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT continuum_plannerTargets NAMESPACE continuum_planner::
+  DESTINATION ${CONTINUUM_CMAKE_DIR})
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/continuum_plannerConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/continuum_plannerConfig.cmake
+  INSTALL_DESTINATION ${CONTINUUM_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/continuum_plannerConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/continuum_plannerConfig.cmake
+  ${PROJECT_BINARY_DIR}/continuum_plannerConfigVersion.cmake
+  DESTINATION ${CONTINUUM_CMAKE_DIR})
+
+# The package test: install into a temporary prefix, then configure, build and run a tiny
+# consumer project that uses find_package(continuum_planner).
+if(CONTINUUM_BUILD_TESTS)
+  add_test(NAME install_consumer
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/install_consumer/run.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR}/tests/install_consumer ${CMAKE_COMMAND})
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+endif()
