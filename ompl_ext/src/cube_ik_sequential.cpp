@@ -1,0 +1,41 @@
+#include "continuum_ompl/cube_ik_sequential.hpp"
+
+#include "continuum/error.hpp"
+#include "ik_population_adapter.hpp"
+
+namespace continuum_ompl {
+
+CubeIKSequential::CubeIKSequential(const ompl::base::SpaceInformationPtr& si) : CubePlannerBase(si, "CubeIKSequential") {
+  declareParam<int>("min_per_cube", this, &CubeIKSequential::setMinPerCube, &CubeIKSequential::getMinPerCube, "0:1:1000");
+  declareParam<int>("max_extra_solves", this, &CubeIKSequential::setMaxExtraSolves, &CubeIKSequential::getMaxExtraSolves,
+                    "0:10:10000");
+}
+
+void CubeIKSequential::setMinPerCube(int n) {
+  if (n < 0) throw continuum::InputError(getName() + ": min_per_cube must be >= 0");
+  min_per_cube_ = n;
+}
+
+void CubeIKSequential::setMaxExtraSolves(int n) {
+  if (n < 0) throw continuum::InputError(getName() + ": max_extra_solves must be >= 0");
+  max_extra_solves_ = n;
+}
+
+continuum::CubeClassifier CubeIKSequential::makeCubeClassifier(const continuum::WorkspaceGrid& grid,
+                                                        const continuum::CubeObstacles* obstacles,
+                                                        continuum::CubePathOptions& options) {
+  return ikCubeClassifier(*this, arm(), grid, obstacles, options);
+}
+
+CubeLayersResult CubeIKSequential::populate(const CubeLayersRequest& request) {
+  IkPopulationSettings settings;
+  settings.method = IkPopulationSettings::Method::Sequential;
+  settings.per_cube = configurations_per_cube_;
+  settings.min_per_cube = min_per_cube_;
+  settings.max_extra_solves = max_extra_solves_;
+  settings.seed = seed_;
+  settings.threads = threads_;
+  return populateByIk(request, settings, progress_layers_);
+}
+
+}  // namespace continuum_ompl
