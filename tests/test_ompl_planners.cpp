@@ -1,10 +1,11 @@
 // The cube planners as OMPL planners: obstacle problems through SimpleSetup, time budget,
-// parameters, planner data, waypoints, bad problem definitions.
+// parameters, planner data, timing, waypoints, determinism, bad problem definitions.
 #include <gtest/gtest.h>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/util/Console.h>
 
@@ -14,6 +15,7 @@
 
 #include "continuum/error.hpp"
 #include "continuum/kinematics.hpp"
+#include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/length_state_space.hpp"
@@ -29,10 +31,29 @@ using namespace continuum_ompl;
 
 namespace {
 
-struct Problem {
-  std::shared_ptr<og::SimpleSetup> setup;
-  std::shared_ptr<TipPositionGoal> goal;
-};
+const continuum::ArmModel kArm;
+
+// One reachability map and one BF table for the whole binary (they do not depend on the
+// problem; building them is the slow part).
+std::shared_ptr<const continuum::ReachabilityMap> sharedReach() {
+  static const auto map = [] {
+    continuum::ReachabilityOptions options;
+    options.samples = 1000000;
+    return std::make_shared<const continuum::ReachabilityMap>(
+        continuum::ReachabilityMap::build(kArm, continuum::WorkspaceGrid(0.01), options));
+  }();
+  return map;
+}
+
+// A 17-per-coordinate table (10.2 million configurations) leaves holes between 1 cm cubes
+// (grid steps move the tip by centimetres; the seed's Sec. VI-B remark): BF runs on 3 cm cubes.
+constexpr double kBfCubeSize = 0.03;
+
+std::shared_ptr<const continuum::LookupTable> sharedTable() {
+  static const auto table = std::make_shared<const continuum::LookupTable>(
+      continuum::LookupTable::build(kArm, 17, kBfCubeSize));
+  return table;
+}
 
 // A bent start inside the workspace (the straight arm's tip is on the workspace boundary).
 Configuration startConfiguration() {
@@ -41,15 +62,26 @@ Configuration startConfiguration() {
   return q;
 }
 
-Problem makeProblem(const Vector3& target = Vector3(0.35, 0.05, 0.6)) {
-  const continuum::ArmModel arm;
-  auto space = std::make_shared<LengthStateSpace>(arm);
+struct Problem {
+  std::shared_ptr<og::SimpleSetup> setup;
+  std::shared_ptr<TipPositionGoal> goal;
+};
+
+// The tip goes from tip(startConfiguration()) to the target around a sphere placed on the
+// straight segment between them.
+Problem makeProblem(const Vector3& target = Vector3(-0.3, 0.1, 0.65), bool obstacle = true) {
+  auto space = std::make_shared<LengthStateSpace>(kArm);
   auto ss = std::make_shared<og::SimpleSetup>(space);
-  Sphere obstacle;
-  obstacle.centre_m = Vector3(0.18, 0.0, 0.72);
-  obstacle.radius_m = 0.06;
+  std::vector<Sphere> spheres;
+  const Vector3 start_tip = continuum::tipPosition(kArm, startConfiguration());
+  if (obstacle) {
+    Sphere s;
+    s.centre_m = 0.5 * (start_tip + target);
+    s.radius_m = 0.05;
+    spheres.push_back(s);
+  }
   configureSpaceInformation(ss->getSpaceInformation(),
-                            std::make_shared<continuum::CollisionChecker>(arm, std::vector<Sphere>{obstacle}));
+                            std::make_shared<continuum::CollisionChecker>(kArm, spheres));
   ob::ScopedState<> start(space);
   fromConfiguration(startConfiguration(), start.get());
   ss->setStartState(start);
@@ -58,19 +90,255 @@ Problem makeProblem(const Vector3& target = Vector3(0.35, 0.05, 0.6)) {
   return {ss, goal};
 }
 
+template <class P>
+std::shared_ptr<P> makePlanner(const ob::SpaceInformationPtr& si) {
+  auto planner = std::make_shared<P>(si);
+  planner->setConfigurationsPerCube(30);
+  planner->setReachabilityMap(sharedReach());
+  if constexpr (std::is_same_v<P, CubeBruteForce>) {
+    planner->setCubeSize(kBfCubeSize);
+    planner->setLookupTable(sharedTable());
+  }
+  return planner;
+}
+
+void expectValidPath(const og::PathGeometric& path, const ob::SpaceInformationPtr& si) {
+  ASSERT_GE(path.getStateCount(), 2u);
+  EXPECT_EQ(toConfiguration(path.getState(0)), startConfiguration());
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) EXPECT_TRUE(si->isValid(path.getState(k))) << k;
+  for (std::size_t k = 0; k + 1 < path.getStateCount(); ++k) {
+    EXPECT_TRUE(si->checkMotion(path.getState(k), path.getState(k + 1))) << k;
+  }
+}
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+class OmplCubePlanners : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    sharedReach();
+  }
+};
+
+template <class P>
+void solvesObstacleProblem() {
+  auto p = makeProblem();
+  auto planner = makePlanner<P>(p.setup->getSpaceInformation());
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ob::PlannerStatus status = p.setup->getPlanner()->solve(5.0);
+  const double elapsed = seconds(t0);
+  ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  EXPECT_LT(elapsed, 5.5);
+  auto* path = p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>();
+  expectValidPath(*path, p.setup->getSpaceInformation());
+  EXPECT_TRUE(p.goal->isSatisfied(path->getStates().back()));
+  const CubeRunInfo& run = planner->lastRun();
+  EXPECT_TRUE(run.solved);
+  EXPECT_TRUE(run.exact);
+  EXPECT_LE(run.tip_error_m, 0.005);
+  EXPECT_EQ(run.invalid_motions, 0);
+  // Every chosen configuration's tip stays out of the (grown) obstacle.
+  const Sphere s = std::dynamic_pointer_cast<const ContinuumValidityChecker>(
+                       p.setup->getStateValidityChecker())
+                       ->collisionChecker()
+                       .obstacles()[0];
+  for (const auto& q : run.path_q) {
+    EXPECT_GT((continuum::tipPosition(kArm, q) - s.centre_m).norm(), s.radius_m);
+  }
+  // The timed path is the solution, timed by the time rule.
+  const continuum::TimedPath& timed = planner->lastTimedPath();
+  ASSERT_EQ(timed.size(), path->getStateCount());
+  for (std::size_t k = 0; k < timed.size(); ++k) {
+    EXPECT_EQ(timed.q[k], toConfiguration(path->getState(k)));
+    if (k > 0) {
+      EXPECT_GT(timed.time_s[k], timed.time_s[k - 1]);
+    }
+  }
+  const auto steps = continuum::pathStepTimes(timed.q, planner->timeMetric());
+  double total = 0.0;
+  for (double dt : steps) total += dt;
+  EXPECT_NEAR(timed.duration(), total, 1e-12);
+  EXPECT_NEAR(run.time_metric_cost_s, total, 1e-12);
+}
+
 }  // namespace
 
-TEST(OmplCubePlanners, SequentialSolvesTheObstacleProblem) {
-  auto p = makeProblem(Vector3(-0.3, 0.1, 0.65));
-  auto planner = std::make_shared<CubeIKSequential>(p.setup->getSpaceInformation());
-  planner->setConfigurationsPerCube(30);
+TEST_F(OmplCubePlanners, SequentialSolvesTheObstacleProblem) { solvesObstacleProblem<CubeIKSequential>(); }
+TEST_F(OmplCubePlanners, GlobalSolvesTheObstacleProblem) { solvesObstacleProblem<CubeIKGlobal>(); }
+TEST_F(OmplCubePlanners, BruteForceSolvesTheObstacleProblem) {
+  solvesObstacleProblem<CubeBruteForce>();
+}
+
+TEST_F(OmplCubePlanners, SimpleSetupSolveAndPlannerDataExposeTheLayers) {
+  auto p = makeProblem();
+  auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
   p.setup->setPlanner(planner);
+  p.setup->setup();
+  ASSERT_EQ(p.setup->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  expectValidPath(p.setup->getSolutionPath(), p.setup->getSpaceInformation());
+  ob::PlannerData data(p.setup->getSpaceInformation());
+  planner->getPlannerData(data);
+  const CubeRunInfo& run = planner->lastRun();
+  std::size_t layer_vertices = 0;
+  for (const auto& layer : run.layers) layer_vertices += layer.size();
+  EXPECT_EQ(data.numVertices(), 1 + layer_vertices + (run.path_q.size() - 1));
+  EXPECT_EQ(data.numEdges(), run.path_q.size() - 1);
+  EXPECT_EQ(data.numStartVertices(), 1u);
+  EXPECT_EQ(data.numGoalVertices(), 1u);
+  // Layer vertices are tagged with their layer, and lie in their cube.
+  std::size_t checked = 0;
+  for (unsigned v = 0; v < data.numVertices(); ++v) {
+    const int tag = data.getVertex(v).getTag();
+    if (tag < 1) continue;
+    const Vector3 tip = continuum::tipPosition(kArm, toConfiguration(data.getVertex(v).getState()));
+    const Vector3& centre = run.cube_centres_m[tag - 1];
+    if (tag > 1) {
+      EXPECT_LE((tip - centre).lpNorm<Eigen::Infinity>(), 0.005 + 1e-9);
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, layer_vertices);
+  EXPECT_EQ(std::stoul(data.properties["layers INTEGER"]), run.layers.size());
+  EXPECT_EQ(std::stoull(data.properties["configurations generated INTEGER"]),
+            run.configurations_generated);
+  EXPECT_GT(run.configurations_generated, run.layers.size());
+  EXPECT_NEAR(std::stod(data.properties["time metric cost REAL"]), run.time_metric_cost_s, 1e-5);
+  EXPECT_EQ(run.layers.size(), run.cube_centres_m.size());
+  // Benchmark-style reuse: clear() then solve again gives the same path.
+  const auto first = run.path_q;
+  planner->clear();
+  EXPECT_EQ(planner->lastTimedPath().size(), 0u);
+  p.setup->getProblemDefinition()->clearSolutionPaths();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(planner->lastRun().path_q, first);
+}
+
+TEST_F(OmplCubePlanners, ResultDoesNotDependOnTheThreadCountAndFollowsTheSeed) {
+  std::vector<std::vector<Configuration>> paths;
+  for (int threads : {1, 2}) {
+    auto p = makeProblem();
+    auto planner = makePlanner<CubeIKGlobal>(p.setup->getSpaceInformation());
+    planner->setThreads(threads);
+    p.setup->setPlanner(planner);
+    p.setup->setup();
+    ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+    paths.push_back(planner->lastRun().path_q);
+  }
+  EXPECT_EQ(paths[0], paths[1]);
+  auto p = makeProblem();
+  auto planner = makePlanner<CubeIKGlobal>(p.setup->getSpaceInformation());
+  planner->setSeed(99);
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_NE(planner->lastRun().path_q, paths[0]);
+}
+
+TEST_F(OmplCubePlanners, ParametersAreDeclaredAndValidated) {
+  auto p = makeProblem();
+  auto planner = std::make_shared<CubeBruteForce>(p.setup->getSpaceInformation());
+  auto& params = planner->params();
+  for (const char* name : {"cube_size", "configurations_per_cube", "metric", "v_th", "v_delta", "seed",
+                           "threads", "bf_table_file", "bf_samples_per_coordinate", "bf_neighbourhood"}) {
+    EXPECT_TRUE(params.hasParam(name)) << name;
+  }
+  EXPECT_TRUE(params.setParam("cube_size", "0.02"));
+  EXPECT_DOUBLE_EQ(planner->getCubeSize(), 0.02);
+  EXPECT_TRUE(params.setParam("metric", "euclidean"));
+  EXPECT_EQ(planner->getMetric(), "euclidean");
+  EXPECT_THROW(planner->setMetric("fast"), continuum::InputError);
+  EXPECT_THROW(planner->setCubeSize(-1.0), continuum::InputError);
+  EXPECT_THROW(planner->setConfigurationsPerCube(0), continuum::InputError);
+  EXPECT_THROW(planner->setSamplesPerCoordinate(1), continuum::InputError);
+  planner->setVth(0.01);
+  planner->setVdelta(0.005);  // V_delta <= V_th
+  EXPECT_THROW(planner->timeMetric(), continuum::InputError);
+  EXPECT_THROW(planner->setWaypoints({Vector3(0, std::nan(""), 0)}), continuum::InputError);
+}
+
+TEST_F(OmplCubePlanners, StartInCollisionIsInvalidStart) {
+  auto p = makeProblem();
+  Sphere s;
+  s.centre_m = continuum::tipPosition(kArm, startConfiguration());
+  s.radius_m = 0.03;
+  configureSpaceInformation(p.setup->getSpaceInformation(),
+                            std::make_shared<continuum::CollisionChecker>(kArm, std::vector<Sphere>{s}));
+  auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  EXPECT_EQ(p.setup->solve(2.0), ob::PlannerStatus::INVALID_START);
+}
+
+TEST_F(OmplCubePlanners, UnreachableGoalIsInvalidGoalWithTheReason) {
+  auto p = makeProblem(Vector3(0.0, 0.0, 1.2), false);  // beyond the arm's reach (0.834 m)
+  auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
+  p.setup->setPlanner(planner);
+  p.setup->setup();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto status = p.setup->solve(5.0);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "status " << status.asString() << " " << planner->lastRun().message << " t=" << elapsed
-            << " cubes " << planner->lastRun().cube_centres_m.size() << " conf "
-            << planner->lastRun().configurations_generated << " cost " << planner->lastRun().time_metric_cost_s
-            << " tip err " << planner->lastRun().tip_error_m << "\n";
-  EXPECT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(planner->solve(2.0), ob::PlannerStatus::INVALID_GOAL);
+  EXPECT_LT(seconds(t0), 2.2);
+  EXPECT_NE(planner->lastRun().message.find("no cube path"), std::string::npos)
+      << planner->lastRun().message;
+  EXPECT_FALSE(p.setup->getProblemDefinition()->hasSolution());
+}
+
+TEST_F(OmplCubePlanners, GoalOfAnotherTypeNeedsWaypoints) {
+  auto p = makeProblem(Vector3(-0.3, 0.1, 0.65), false);
+  auto goal = std::make_shared<ob::GoalState>(p.setup->getSpaceInformation());
+  ob::ScopedState<> g(p.setup->getStateSpace());
+  fromConfiguration(Configuration::Zero(), g.get());
+  goal->setState(g);
+  p.setup->setGoal(goal);
+  auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+}
+
+TEST_F(OmplCubePlanners, AnExpiredTerminationConditionReturnsAtOnce) {
+  auto p = makeProblem();
+  auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  p.setup->setup();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto status = planner->solve(ob::plannerAlwaysTerminatingCondition());
+  EXPECT_LT(seconds(t0), 0.5);
+  EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT);
+}
+
+TEST_F(OmplCubePlanners, WaypointsAreTracedInOrder) {
+  const Vector3 start_tip = continuum::tipPosition(kArm, startConfiguration());
+  const std::vector<Vector3> waypoints = {start_tip + Vector3(-0.08, 0.0, 0.0),
+                                          start_tip + Vector3(-0.08, 0.08, 0.0),
+                                          start_tip + Vector3(0.0, 0.08, 0.0)};
+  auto p = makeProblem(waypoints.back(), false);
+  auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
+  planner->setWaypoints(waypoints);
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  const auto& q = planner->lastRun().path_q;
+  // The tip passes within a cube's half-diagonal of every waypoint, in order.
+  std::size_t position = 0;
+  for (const auto& w : waypoints) {
+    std::size_t best = position;
+    double best_distance = 1e9;
+    for (std::size_t k = position; k < q.size(); ++k) {
+      const double d = (continuum::tipPosition(kArm, q[k]) - w).norm();
+      if (d < best_distance) {
+        best_distance = d;
+        best = k;
+      }
+    }
+    EXPECT_LE(best_distance, 0.5 * std::sqrt(3.0) * 0.01 + 1e-9);
+    position = best;
+  }
+  EXPECT_TRUE(p.goal->isSatisfied(
+      p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>()->getStates().back()));
 }

@@ -320,31 +320,91 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   last_run_.layers = layers.layers;
   const bool complete = usable == cube_centres.size();
 
-  // 3. Layered graph search (over the usable prefix).
+  // 3. Layered graph search over the usable prefix, with lazy motion checking: the start is
+  // its own first layer; a motion of the best path that the motion validator rejects is
+  // removed from the graph (sparse adjacency) and the search repeated.
   std::vector<Configuration> q{start};
+  int lazy_rounds = 0, removed_edges = 0, blocked_layer = -1;
+  bool motions_valid = true;
   if (usable > 0) {
     continuum::LayeredGraph graph;
-    graph.layers = layers.layers;
-    if (!layers.predecessors.empty()) {
-      graph.predecessors = layers.predecessors;
-      graph.predecessors.resize(usable);
-    }
+    graph.layers.reserve(usable + 1);
+    graph.layers.push_back({start});
+    graph.layers.insert(graph.layers.end(), layers.layers.begin(), layers.layers.end());
+    auto complete_lists = [&](std::size_t k) {  // layer k joined to all of layer k - 1
+      std::vector<std::uint32_t> all(graph.layers[k - 1].size());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
+      return std::vector<std::vector<std::uint32_t>>(graph.layers[k].size(), all);
+    };
+    auto materialize = [&] {
+      if (!graph.predecessors.empty()) return;
+      graph.predecessors.resize(graph.layers.size());
+      for (std::size_t k = 1; k < graph.layers.size(); ++k) {
+        graph.predecessors[k] = (k >= 2 && !layers.predecessors.empty()) ? layers.predecessors[k - 1]
+                                                                          : complete_lists(k);
+      }
+    };
+    if (!layers.predecessors.empty()) materialize();
     continuum::LayeredSearchOptions search;
     search.metric = metric_ == "euclidean" ? continuum::EdgeMetric::Euclidean : continuum::EdgeMetric::Time;
     search.time = timeMetric();
     search.threads = threads_;
-    const continuum::LayeredPath best = continuum::searchLayeredGraph(graph, start, search);
-    if (best.found) q = best.q;
+    ob::State* a = si_->allocState();
+    ob::State* b = si_->allocState();
+    std::vector<Configuration> best_prefix{start};
+    for (;;) {
+      ++lazy_rounds;
+      const continuum::LayeredPath best = continuum::searchLayeredGraph(graph, std::nullopt, search);
+      if (!best.found) {
+        motions_valid = false;
+        blocked_layer = best.blocked_layer - 1;  // index in layers (the start is layer 0 here)
+        break;
+      }
+      // Check every motion; forbid the rejected ones.
+      std::vector<std::size_t> bad;
+      for (std::size_t k = 0; k + 1 < best.q.size(); ++k) {
+        fromConfiguration(best.q[k], a);
+        fromConfiguration(best.q[k + 1], b);
+        if (!si_->checkMotion(a, b)) bad.push_back(k);
+      }
+      const std::size_t valid_prefix = bad.empty() ? best.q.size() : bad.front() + 1;
+      if (valid_prefix > best_prefix.size() || bad.empty()) {
+        best_prefix.assign(best.q.begin(), best.q.begin() + static_cast<long>(valid_prefix));
+      }
+      if (bad.empty()) break;
+      if (ptc.eval() || lazy_rounds >= max_lazy_rounds_) {
+        motions_valid = false;
+        break;
+      }
+      materialize();
+      for (std::size_t k : bad) {
+        auto& list = graph.predecessors[k + 1][best.vertex[k + 1]];
+        list.erase(std::remove(list.begin(), list.end(), best.vertex[k]), list.end());
+        ++removed_edges;
+      }
+    }
+    si_->freeState(a);
+    si_->freeState(b);
+    q = best_prefix;
   }
+  last_run_.lazy_rounds = lazy_rounds;
+  last_run_.removed_edges = removed_edges;
   // 4. The last local step onto the final target.
   const Vector3& final_target = targets.back();
-  if (complete) {
+  const bool reached_last_layer = complete && motions_valid && q.size() == usable + 1;
+  if (reached_last_layer) {
     continuum::IkOptions ik;
     ik.tolerance_m = 0.5 * final_tolerance;
     ik.max_restarts = 0;  // stay local: a small, smooth last move
     const continuum::IkResult last = continuum::solveIk(model, q.back(), final_target, ik);
     if (last.error_m < (continuum::tipPosition(model, q.back()) - final_target).norm() && valid(last.q)) {
-      q.push_back(last.q);
+      ob::State* a = si_->allocState();
+      ob::State* b = si_->allocState();
+      fromConfiguration(q.back(), a);
+      fromConfiguration(last.q, b);
+      if (si_->checkMotion(a, b)) q.push_back(last.q);
+      si_->freeState(a);
+      si_->freeState(b);
     }
   }
   q = withoutRepeats(q);
@@ -364,11 +424,11 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   double distance = 0.0;
   const bool satisfied = goal->isSatisfied(path->getStates().back(), &distance);
   const double tip_error = (continuum::tipPosition(model, q.back()) - final_target).norm();
-  const bool exact = complete && satisfied && invalid_motions == 0 &&
+  const bool exact = reached_last_layer && satisfied && invalid_motions == 0 &&
                      (waypoints_m_.empty() || tip_error <= final_tolerance);
 
   last_run_.path_q = q;
-  last_run_.solved = complete;
+  last_run_.solved = reached_last_layer;
   last_run_.exact = exact;
   last_run_.invalid_motions = invalid_motions;
   last_run_.tip_error_m = tip_error;
@@ -380,9 +440,12 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   if (q.size() >= 2) last_timed_path_ = continuum::makeTimedPath(model, q, times);
 
   if (q.size() < 2) {
-    return finish(layers.stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT,
-                  layers.stopped ? "time limit hit before the first layer was filled"
-                                 : "the first cube has no valid configuration");
+    std::string why = "the first cube has no valid configuration";
+    if (layers.stopped) why = "time limit hit before the first layer was filled";
+    else if (blocked_layer >= 0) why = "no path through the layers: layer " + std::to_string(blocked_layer) +
+                                       " is not joined to the previous one";
+    else if (usable > 0) why = "every motion out of the start configuration is in collision";
+    return finish(layers.stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT, why);
   }
   pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance, getName());
   std::string message = "ok";
@@ -390,6 +453,13 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
     message = layers.stopped ? "time limit hit after " + std::to_string(usable) + " of " +
                                    std::to_string(cube_centres.size()) + " layers"
                              : "cube " + std::to_string(usable) + " of the path has no valid configuration";
+  } else if (!reached_last_layer && blocked_layer >= 0) {
+    message = "no path through the layers: layer " + std::to_string(blocked_layer) +
+              " is not joined to the previous one";
+  } else if (!reached_last_layer) {
+    message = "every path through the layers has a motion in collision (" +
+              std::to_string(removed_edges) + " edges removed in " + std::to_string(lazy_rounds) +
+              " searches)";
   } else if (invalid_motions > 0) {
     message = std::to_string(invalid_motions) + " motions of the path are in collision";
   } else if (!exact) {
@@ -431,6 +501,8 @@ void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
   data.properties["euclidean length REAL"] = std::to_string(last_run_.euclidean_length_m);
   data.properties["tip error REAL"] = std::to_string(last_run_.tip_error_m);
   data.properties["invalid motions INTEGER"] = std::to_string(last_run_.invalid_motions);
+  data.properties["lazy searches INTEGER"] = std::to_string(last_run_.lazy_rounds);
+  data.properties["removed edges INTEGER"] = std::to_string(last_run_.removed_edges);
 }
 
 }  // namespace continuum_ompl

@@ -38,6 +38,8 @@ struct CubeRunInfo {
   double euclidean_length_m = 0.0;     ///< sum of |dq|_2 along path_q [m]
   double tip_error_m = 0.0;            ///< |tip(last) - final target| [m]
   int invalid_motions = 0;             ///< motions of path_q the motion validator rejected
+  int lazy_rounds = 0;                 ///< layered-graph searches run (lazy motion checking)
+  int removed_edges = 0;               ///< graph edges removed as colliding motions
   double planning_time_s = 0.0;        ///< wall time of solve() [s]
 };
 
@@ -72,7 +74,10 @@ struct CubeLayersResult {
 ///     through the cube of each target, avoiding cubes that the obstacles of the space's
 ///     ContinuumValidityChecker block and cubes the tip cannot reach;
 ///  4. the layers are filled (populate(): IK or the look-up table) with valid configurations,
-///     and the layered graph is searched from the start configuration under "metric";
+///     and the layered graph is searched from the start configuration under "metric"; motions
+///     are checked lazily: a motion of the optimum path that the space's motion validator
+///     rejects is removed from the graph and the search repeated (at most 200 searches), so
+///     the result is the optimum over collision-free motions;
 ///  5. a last local IK step moves the tip from the last cube's centre onto the final target
 ///     (kept only if valid and if the goal then holds);
 ///  6. the configurations become a PathGeometric added with addSolutionPath(path,
@@ -93,6 +98,7 @@ class CubePlannerBase : public ompl::base::Planner {
  public:
   ~CubePlannerBase() override;
 
+  using ompl::base::Planner::solve;  // solve(double seconds) too
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   /// Forgets the last run (layers, path, timing); the parameters stay.
   void clear() override;
@@ -187,6 +193,7 @@ class CubePlannerBase : public ompl::base::Planner {
   unsigned int seed_ = 1;
   int threads_ = 0;
   double waypoint_tolerance_m_ = 0.005;
+  int max_lazy_rounds_ = 200;
   std::vector<continuum::Vector3> waypoints_m_;
   unsigned int reachability_samples_ = 1000000;
   std::string reachability_file_;
