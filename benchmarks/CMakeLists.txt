@@ -6,3 +6,7 @@ target_link_libraries(continuum-bench PRIVATE continuum continuum_warnings bench
 add_executable(continuum-bench-workspace bench_workspace.cpp)
 target_link_libraries(continuum-bench-workspace PRIVATE continuum continuum_warnings
   benchmark::benchmark)
+
+# OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
+add_executable(continuum-bench-ompl bench_ompl.cpp)
+target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings CLI11::CLI11)

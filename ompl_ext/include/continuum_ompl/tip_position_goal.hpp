@@ -60,6 +60,12 @@ class TipPositionGoal : public ompl::base::GoalSampleableRegion {
 
   /// Restarts the sample sequence (call number k = 0 again) and clears markUnreachable.
   void resetSampling();
+  /// Sets a new seed and restarts the sample sequence (e.g. one seed per benchmark run).
+  void reseed(std::uint64_t seed) {
+    seed_ = seed;
+    resetSampling();
+  }
+  std::uint64_t seed() const { return seed_; }
 
   const continuum::Vector3& target() const { return target_m_; }
   double tolerance() const { return threshold_; }
