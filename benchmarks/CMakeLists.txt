@@ -7,6 +7,9 @@ add_executable(continuum-bench-workspace bench_workspace.cpp)
 target_link_libraries(continuum-bench-workspace PRIVATE continuum continuum_warnings
   benchmark::benchmark)
 
+add_executable(continuum-bench-planning bench_planning.cpp)
+target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
+
 # OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
 add_executable(continuum-bench-ompl bench_ompl.cpp)
 target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings CLI11::CLI11)

@@ -30,10 +30,9 @@ CubeBox CubeBox::grown(int cubes) const {
 }
 
 CubeBox CubeBox::intersected(const CubeBox& other) const {
-  return CubeBox{{std::max(lo.i, other.lo.i), std::max(lo.j, other.lo.j),
-                  std::max(lo.k, other.lo.k)},
-                 {std::min(hi.i, other.hi.i), std::min(hi.j, other.hi.j),
-                  std::min(hi.k, other.hi.k)}};
+  return CubeBox{
+      {std::max(lo.i, other.lo.i), std::max(lo.j, other.lo.j), std::max(lo.k, other.lo.k)},
+      {std::min(hi.i, other.hi.i), std::min(hi.j, other.hi.j), std::min(hi.k, other.hi.k)}};
 }
 
 CubeIndex CubeBox::fromLinear(std::size_t index) const {
@@ -49,8 +48,8 @@ CubeIndex CubeBox::fromLinear(std::size_t index) const {
 WorkspaceGrid::WorkspaceGrid(double cube_size_m, const Vector3& origin_m)
     : cube_size_m_(cube_size_m), origin_m_(origin_m) {
   if (!std::isfinite(cube_size_m) || cube_size_m <= 0.0) {
-    throw InputError("cube size must be positive and finite (got " +
-                     std::to_string(cube_size_m) + " m)");
+    throw InputError("cube size must be positive and finite (got " + std::to_string(cube_size_m) +
+                     " m)");
   }
   if (!origin_m.allFinite()) throw InputError("grid origin must be finite");
 }
@@ -164,5 +163,17 @@ int CubeObstacles::blockingObstacle(const CubeIndex& c) const {
 }
 
 bool CubeObstacles::cubeFree(const CubeIndex& c) const { return blockingObstacle(c) < 0; }
+
+CubeObstacles cubeObstaclesForArm(const WorkspaceGrid& grid, std::vector<Sphere> obstacles,
+                                  double body_radius_m, double safety_margin_m) {
+  if (!std::isfinite(body_radius_m) || body_radius_m < 0.0) {
+    throw InputError("body radius must be finite and >= 0 m");
+  }
+  if (!std::isfinite(safety_margin_m) || safety_margin_m < 0.0) {
+    throw InputError("safety margin must be finite and >= 0 m (got " +
+                     std::to_string(safety_margin_m) + ")");
+  }
+  return CubeObstacles(grid, std::move(obstacles), safety_margin_m + body_radius_m);
+}
 
 }  // namespace continuum

@@ -48,8 +48,7 @@ struct CubeBox {
   CubeIndex hi{-1, -1, -1};
   bool empty() const { return lo.i > hi.i || lo.j > hi.j || lo.k > hi.k; }
   bool contains(const CubeIndex& c) const {
-    return c.i >= lo.i && c.i <= hi.i && c.j >= lo.j && c.j <= hi.j && c.k >= lo.k &&
-           c.k <= hi.k;
+    return c.i >= lo.i && c.i <= hi.i && c.j >= lo.j && c.j <= hi.j && c.k >= lo.k && c.k <= hi.k;
   }
   /// Number of cubes in the box (0 when empty).
   std::size_t size() const;
@@ -63,8 +62,7 @@ struct CubeBox {
   std::size_t linear(const CubeIndex& c) const {
     const std::size_t nj = static_cast<std::size_t>(hi.j - lo.j + 1);
     const std::size_t nk = static_cast<std::size_t>(hi.k - lo.k + 1);
-    return (static_cast<std::size_t>(c.i - lo.i) * nj + static_cast<std::size_t>(c.j - lo.j)) *
-               nk +
+    return (static_cast<std::size_t>(c.i - lo.i) * nj + static_cast<std::size_t>(c.j - lo.j)) * nk +
            static_cast<std::size_t>(c.k - lo.k);
   }
   /// Inverse of linear().
@@ -73,8 +71,8 @@ struct CubeBox {
 
 /// Adjacency of the cube graph.
 enum class Connectivity {
-  Face6 = 6,         ///< cubes sharing a face
-  Full26 = 26,       ///< cubes sharing a face, an edge or a corner (the seed's cube graph)
+  Face6 = 6,    ///< cubes sharing a face
+  Full26 = 26,  ///< cubes sharing a face, an edge or a corner (the seed's cube graph)
 };
 
 /// A uniform grid of cubes of edge cube_size_m. Cube (i, j, k) spans
@@ -142,6 +140,12 @@ class CubeObstacles {
   std::vector<Sphere> obstacles_;
   double margin_m_;
 };
+
+/// The cube obstacles for an arm's tip: spheres grown by @p safety_margin_m plus the arm's body
+/// radius (the tip is the centre of the body's last capsule, so a tip anywhere in a usable cube
+/// keeps the body's end clear of the margin-grown spheres). Throws as CubeObstacles.
+CubeObstacles cubeObstaclesForArm(const WorkspaceGrid& grid, std::vector<Sphere> obstacles,
+                                  double body_radius_m, double safety_margin_m);
 
 /// Squared distance [m^2] from @p point_m to the closed axis-aligned box [lo_m, hi_m] (0 inside).
 double squaredDistanceToBox(const Vector3& point_m, const Vector3& lo_m, const Vector3& hi_m);
