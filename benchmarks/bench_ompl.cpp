@@ -28,7 +28,6 @@
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/problems.hpp"
-// #include "continuum_ompl/scenario_problems.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -71,7 +70,7 @@ int run(const Settings& s) {
 
   std::vector<PointToPointProblem> problems;
   if (s.seed_trials) {
-    // for (auto& p : seedObstacleTrials(arm)) problems.push_back(p);
+    for (auto& p : seedObstacleTrials(arm, s.seed)) problems.push_back(p);
   }
   for (auto& p : randomObstacleScenes(arm, s.random_scenes, s.seed)) problems.push_back(p);
   if (problems.empty()) throw continuum::InputError("no problems: use the seed trials or --random-scenes > 0");

@@ -262,8 +262,9 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
     const continuum::WorkspaceGrid grid(cube_size_m_);
     std::optional<continuum::CubeObstacles> blocked;
     if (collision && !collision->obstacles().empty()) {
-      blocked.emplace(grid, collision->obstacles(),
-                      model.parameters().body_radius_m + collision->options().margin_m);
+      blocked.emplace(continuum::cubeObstaclesForArm(grid, collision->obstacles(),
+                                                     model.parameters().body_radius_m,
+                                                     collision->options().margin_m));
     }
     continuum::CubePathOptions options;
     const continuum::CubeClassifier inner =

@@ -9,7 +9,9 @@
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/kinematics.hpp"
+#include "continuum/inverse_kinematics.hpp"
 #include "continuum/random.hpp"
+#include "continuum/scenarios.hpp"
 #include "continuum/workspace_grid.hpp"
 #include "continuum_ompl/cube_planner.hpp"
 #include "continuum_ompl/length_state_space.hpp"
@@ -84,6 +86,37 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
     scenes.push_back(problem);
   }
   return scenes;
+}
+
+std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& arm, std::uint64_t seed) {
+  std::vector<PointToPointProblem> problems;
+  for (const char* id : {"obstacle-trial-1", "obstacle-trial-2"}) {
+    const continuum::Scenario scenario = continuum::findScenario(id);
+    const std::vector<Vector3> line = scenario.waypoints();
+    PointToPointProblem problem;
+    problem.name = id;
+    problem.obstacles = scenario.obstacles;
+    problem.safety_margin_m = scenario.safety_margin_m;
+    problem.target_m = line.back();
+    continuum::CollisionOptions options;
+    options.margin_m = scenario.safety_margin_m;
+    const continuum::CollisionChecker checker(arm, scenario.obstacles, options);
+    continuum::Rng rng(continuum::childSeed(seed, problems.size()));
+    continuum::IkOptions ik;
+    ik.tolerance_m = 5e-4;
+    bool found = false;
+    for (int attempt = 0; attempt < 200 && !found; ++attempt) {
+      const continuum::IkResult r =
+          continuum::solveIk(arm, continuum::sampleFeasible(arm.lengthLimit(), rng), line.front(), ik);
+      if (r.converged() && checker.isValid(r.q)) {
+        problem.start = r.q;
+        found = true;
+      }
+    }
+    if (!found) throw continuum::InputError(std::string(id) + ": no collision-free start configuration found");
+    problems.push_back(problem);
+  }
+  return problems;
 }
 
 std::shared_ptr<og::SimpleSetup> makeSimpleSetup(const continuum::ArmModel& arm,

@@ -53,6 +53,13 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
                                                       std::uint64_t seed,
                                                       const RandomSceneOptions& options = {});
 
+/// The seed paper's two obstacle trials (Table II; continuum::findScenario("obstacle-trial-1"),
+/// "obstacle-trial-2") as point-to-point problems: the line's first waypoint is the start tip,
+/// its last the target, the scenario's safety margin is kept. The start configuration is the
+/// first collision-free IK solution at the start tip from random starts of stream @p seed
+/// (tolerance 0.5 mm). Throws InputError if none of 200 solves is collision-free.
+std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& arm, std::uint64_t seed = 1);
+
 /// A SimpleSetup over LengthStateSpace with a ContinuumValidityChecker over @p problem's
 /// obstacles (grown by problem.safety_margin_m unless @p collision sets a larger margin), a
 /// BackboneMotionValidator of @p motion_resolution_m [m], the start state and a
