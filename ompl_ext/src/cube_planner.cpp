@@ -171,6 +171,7 @@ continuum::TimeMetric CubePlannerBase::timeMetric() const {
 void CubePlannerBase::setup() {
   ob::Planner::setup();
   (void)timeMetric();  // throws InputError for V_delta <= V_th
+  prepare();
 }
 
 void CubePlannerBase::freeDataStates() const {

@@ -40,6 +40,7 @@ class CubeBruteForce : public CubePlannerBase {
   std::shared_ptr<const continuum::LookupTable> lookupTable();
 
  protected:
+  void prepare() override { lookupTable(); }
   /// Usable: the cube holds table configurations and no grown obstacle blocks it.
   continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
                                                const continuum::CubeObstacles* obstacles,

@@ -24,6 +24,7 @@ class CubeIKSequential : public CubePlannerBase {
   int getMaxExtraSolves() const { return max_extra_solves_; }
 
  protected:
+  void prepare() override { reachabilityMap(); }
   /// Usable: reachable per reachabilityMap() and not blocked; waypoint cubes the map misses are
   /// confirmed by IK; the search stays inside the map's bounds.
   continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,

@@ -102,6 +102,10 @@ class CubePlannerBase : public ompl::base::Planner {
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   /// Forgets the last run (layers, path, timing); the parameters stay.
   void clear() override;
+  /// Validates the time metric and builds (or loads) the problem-independent data: the
+  /// reachability map (IK planners) or the look-up table (BF), so that solve() does not spend
+  /// its time budget on them. ompl::tools::Benchmark and SimpleSetup call setup() outside the
+  /// timed solve.
   void setup() override;
   /// Vertices: every configuration of every layer (tag = layer index + 1; the start has tag 0
   /// and is the start vertex, the last path state the goal vertex); edges: the solution path's
@@ -179,6 +183,8 @@ class CubePlannerBase : public ompl::base::Planner {
   virtual continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
                                                        const continuum::CubeObstacles* obstacles,
                                                        continuum::CubePathOptions& options) = 0;
+  /// Builds the problem-independent data (called by setup()).
+  virtual void prepare() {}
   /// Fills the layers for the cube path (IK population or look-up table).
   virtual CubeLayersResult populate(const CubeLayersRequest& request) = 0;
 
