@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <set>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
@@ -258,65 +259,88 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   // 1. Cube path: shortest (A*) from the start tip's cube to the goal's, or the trace of
   // the polyline start tip -> waypoints, through cubes the subclass calls usable and no grown
   // obstacle blocks.
+  // 2. Layers. A cube whose layer comes out empty (e.g. the arm's body, not its tip, hits an
+  // obstacle there) is banned and the cube path re-planned around it, at most
+  // max_cube_repairs_ times while time remains; the attempt with the most filled layers wins.
   std::vector<Vector3> cube_centres;
-  try {
-    const continuum::WorkspaceGrid grid(cube_size_m_);
-    std::optional<continuum::CubeObstacles> blocked;
-    if (collision && !collision->obstacles().empty()) {
-      blocked.emplace(continuum::cubeObstaclesForArm(grid, collision->obstacles(),
-                                                     model.parameters().body_radius_m,
-                                                     collision->options().margin_m));
-    }
-    continuum::CubePathOptions options;
-    const continuum::CubeClassifier inner =
-        makeCubeClassifier(grid, blocked ? &*blocked : nullptr, options);
-    // The start is valid, so its cube is usable even if a grown obstacle touches it.
-    const continuum::CubeIndex start_cube = grid.cubeOf(start_tip);
-    const continuum::CubeClassifier classify = [&inner, start_cube](const continuum::CubeIndex& c) {
-      return c == start_cube ? continuum::CubeState::Usable : inner(c);
-    };
-    std::vector<Vector3> polyline{start_tip};
-    polyline.insert(polyline.end(), targets.begin(), targets.end());
-    const continuum::CubePath cube_path =
-        polyline.size() == 2
-            ? continuum::pointToPointCubePath(grid, polyline[0], polyline[1], classify, options)
-            : continuum::traceCubePath(grid, polyline, classify, options);
-    if (!cube_path.ok()) {
-      return finish(ob::PlannerStatus::INVALID_GOAL, "no cube path: " + cube_path.reason);
-    }
-    cube_centres = cube_path.centres_m;
-  } catch (const continuum::InputError& e) {
-    return finish(ob::PlannerStatus::INVALID_GOAL, std::string("no cube path: ") + e.what());
+  CubeLayersResult layers;
+  std::size_t usable = 0;
+  std::set<continuum::CubeIndex> banned;
+  std::uint64_t total_generated = 0, total_solves = 0;
+  int repairs = 0;
+  const continuum::WorkspaceGrid grid(cube_size_m_);
+  std::optional<continuum::CubeObstacles> blocked;
+  if (collision && !collision->obstacles().empty()) {
+    blocked.emplace(continuum::cubeObstaclesForArm(grid, collision->obstacles(),
+                                                   model.parameters().body_radius_m,
+                                                   collision->options().margin_m));
   }
-  last_run_.cube_centres_m = cube_centres;
-  if (ptc.eval()) return finish(ob::PlannerStatus::TIMEOUT, "time limit hit while finding the cube path");
-
-  // 2. Layers.
-  CubeLayersRequest request;
-  request.arm = &model;
-  request.cube_centres_m = cube_centres;
-  request.cube_size_m = cube_size_m_;
-  request.start = start;
-  request.valid = valid;
-  request.should_stop = should_stop;
-  CubeLayersResult layers = populate(request);
-  last_run_.configurations_generated = layers.configurations_generated;
-  last_run_.ik_solves = layers.ik_solves;
-  progress_configurations_ = static_cast<long long>(layers.configurations_generated);
-  // The start configuration lies in the first cube: an empty layer 0 (IK aimed at its centre
-  // may fail, e.g. near the rim of the workspace) becomes {start}.
-  if (!layers.layers.empty()) {
-    if (layers.layers[0].empty()) {
-      layers.layers[0].push_back(start);
+  continuum::CubePathOptions path_options;
+  const continuum::CubeClassifier inner =
+      makeCubeClassifier(grid, blocked ? &*blocked : nullptr, path_options);
+  // The start is valid, so its cube is usable even if a grown obstacle touches it.
+  const continuum::CubeIndex start_cube = grid.cubeOf(start_tip);
+  const continuum::CubeClassifier classify = [&](const continuum::CubeIndex& c) {
+    if (c == start_cube) return continuum::CubeState::Usable;
+    if (banned.count(c) != 0) return continuum::CubeState::Unusable;
+    return inner(c);
+  };
+  std::vector<Vector3> polyline{start_tip};
+  polyline.insert(polyline.end(), targets.begin(), targets.end());
+  for (;;) {
+    continuum::CubePath cube_path;
+    try {
+      cube_path = polyline.size() == 2
+                      ? continuum::pointToPointCubePath(grid, polyline[0], polyline[1], classify, path_options)
+                      : continuum::traceCubePath(grid, polyline, classify, path_options);
+    } catch (const continuum::InputError& e) {
+      return finish(ob::PlannerStatus::INVALID_GOAL, std::string("no cube path: ") + e.what());
+    }
+    if (!cube_path.ok()) {
+      if (repairs == 0) return finish(ob::PlannerStatus::INVALID_GOAL, "no cube path: " + cube_path.reason);
+      break;  // no way around the banned cubes: keep the best attempt so far
+    }
+    if (ptc.eval()) {
+      if (repairs == 0) return finish(ob::PlannerStatus::TIMEOUT, "time limit hit while finding the cube path");
+      break;
+    }
+    CubeLayersRequest request;
+    request.arm = &model;
+    request.cube_centres_m = cube_path.centres_m;
+    request.cube_size_m = cube_size_m_;
+    request.start = start;
+    request.valid = valid;
+    request.should_stop = should_stop;
+    CubeLayersResult attempt = populate(request);
+    total_generated += attempt.configurations_generated;
+    total_solves += attempt.ik_solves;
+    progress_configurations_ = static_cast<long long>(total_generated);
+    // The start configuration lies in the first cube: an empty layer 0 (IK aimed at its centre
+    // may fail, e.g. near the rim of the workspace) becomes {start}.
+    if (!attempt.layers.empty() && attempt.layers[0].empty()) {
+      attempt.layers[0].push_back(start);
       // A sparse adjacency (look-up table) cannot know the start: join it to all of layer 1.
-      if (layers.predecessors.size() > 1) {
-        for (auto& p : layers.predecessors[1]) p.assign(1, 0u);
+      if (attempt.predecessors.size() > 1) {
+        for (auto& p : attempt.predecessors[1]) p.assign(1, 0u);
       }
     }
+    std::size_t filled = 0;
+    while (filled < attempt.layers.size() && !attempt.layers[filled].empty()) ++filled;
+    const bool attempt_complete = filled == cube_path.centres_m.size();
+    if (cube_centres.empty() || attempt_complete || filled > usable) {
+      cube_centres = cube_path.centres_m;
+      layers = std::move(attempt);
+      usable = filled;
+    }
+    if (attempt_complete || layers.stopped || ptc.eval() || repairs >= max_cube_repairs_) break;
+    banned.insert(cube_path.cubes[filled]);
+    ++repairs;
   }
+  last_run_.cube_centres_m = cube_centres;
+  last_run_.cube_repairs = repairs;
+  last_run_.configurations_generated = total_generated;
+  last_run_.ik_solves = total_solves;
   // Keep the layers up to the first empty one (a partial graph for an approximate solution).
-  std::size_t usable = 0;
-  while (usable < layers.layers.size() && !layers.layers[usable].empty()) ++usable;
   layers.layers.resize(usable);
   progress_layers_ = static_cast<int>(usable);
   last_run_.layers = layers.layers;
@@ -503,6 +527,7 @@ void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
   data.properties["euclidean length REAL"] = std::to_string(last_run_.euclidean_length_m);
   data.properties["tip error REAL"] = std::to_string(last_run_.tip_error_m);
   data.properties["invalid motions INTEGER"] = std::to_string(last_run_.invalid_motions);
+  data.properties["cube repairs INTEGER"] = std::to_string(last_run_.cube_repairs);
   data.properties["lazy searches INTEGER"] = std::to_string(last_run_.lazy_rounds);
   data.properties["removed edges INTEGER"] = std::to_string(last_run_.removed_edges);
 }

@@ -39,6 +39,7 @@ struct CubeRunInfo {
   double tip_error_m = 0.0;            ///< |tip(last) - final target| [m]
   int invalid_motions = 0;             ///< motions of path_q the motion validator rejected
   int lazy_rounds = 0;                 ///< layered-graph searches run (lazy motion checking)
+  int cube_repairs = 0;                ///< cube paths re-planned around a cube with no valid configuration
   int removed_edges = 0;               ///< graph edges removed as colliding motions
   double planning_time_s = 0.0;        ///< wall time of solve() [s]
 };
@@ -73,7 +74,9 @@ struct CubeLayersResult {
 ///  3. a cube path (26-connected grid of cube size "cube_size") runs from the start tip's cube
 ///     through the cube of each target, avoiding cubes that the obstacles of the space's
 ///     ContinuumValidityChecker block and cubes the tip cannot reach;
-///  4. the layers are filled (populate(): IK or the look-up table) with valid configurations,
+///  4. the layers are filled (populate(): IK or the look-up table) with valid configurations;
+///     a cube whose layer stays empty (the body, not the tip, collides there) is banned and
+///     the cube path re-planned around it (at most 30 times, while time remains);
 ///     and the layered graph is searched from the start configuration under "metric"; motions
 ///     are checked lazily: a motion of the optimum path that the space's motion validator
 ///     rejects is removed from the graph and the search repeated (at most 200 searches), so
@@ -200,6 +203,7 @@ class CubePlannerBase : public ompl::base::Planner {
   int threads_ = 0;
   double waypoint_tolerance_m_ = 0.005;
   int max_lazy_rounds_ = 200;
+  int max_cube_repairs_ = 30;
   std::vector<continuum::Vector3> waypoints_m_;
   unsigned int reachability_samples_ = 1000000;
   std::string reachability_file_;
