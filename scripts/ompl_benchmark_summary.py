@@ -32,17 +32,17 @@ def main(path):
             sys.exit(f'{path}: column {needed} missing (not a continuum-bench-ompl database?)')
     rows = db.execute('''
         SELECT experiments.name, plannerConfigs.name, runs.exact_tip, runs.correct_solution,
-               runs.time, runs.time_metric_cost, runs.tip_error
+               runs.time, runs.time_metric_cost, runs.tip_error, runs.time_metric_cost_simplified
         FROM runs JOIN experiments ON runs.experimentid = experiments.id
                   JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id
         ORDER BY experiments.id, plannerConfigs.id''').fetchall()
     table = {}
     order = []
-    for experiment, planner, exact, correct, time, cost, tip in rows:
+    for experiment, planner, exact, correct, time, cost, tip, simplified in rows:
         planner = planner.replace('geometric_', '')
         key = (experiment, planner)
         if key not in table:
-            table[key] = {'runs': 0, 'ok': 0, 'time': [], 'cost': []}
+            table[key] = {'runs': 0, 'ok': 0, 'time': [], 'cost': [], 'simplified': []}
             order.append(key)
         entry = table[key]
         entry['runs'] += 1
@@ -50,13 +50,14 @@ def main(path):
         if exact == 1 and correct == 1:
             entry['ok'] += 1
             entry['cost'].append(cost)
-    header = f'{"problem":<18} {"planner":<17} {"success":>8}  {"planning time [s] median [IQR]":<32} {"time-metric cost [s] median [IQR]":<34}'
+            entry['simplified'].append(simplified)
+    header = f'{"problem":<18} {"planner":<17} {"success":>8}  {"planning time [s] median [IQR]":<32} {"time-metric cost [s] median [IQR]":<34} {"after OMPL simplification [s]":<30}'
     print(header)
     print('-' * len(header))
     for key in order:
         e = table[key]
         print(f'{key[0]:<18} {key[1]:<17} {e["ok"]:>3}/{e["runs"]:<4}  {fmt(quartiles(e["time"])):<32} '
-              f'{fmt(quartiles(e["cost"]), 2):<34}')
+              f'{fmt(quartiles(e["cost"]), 2):<34} {fmt(quartiles(e["simplified"]), 2):<30}')
     # Overall per planner.
     print()
     planners = []
@@ -69,7 +70,9 @@ def main(path):
         ok = sum(table[k]['ok'] for k in order if k[1] == p)
         times = [t for k in order if k[1] == p for t in table[k]['time']]
         costs = [c for k in order if k[1] == p for c in table[k]['cost']]
-        print(f'{"":<18} {p:<17} {ok:>3}/{runs:<4}  {fmt(quartiles(times)):<32} {fmt(quartiles(costs), 2):<34}')
+        simplified = [c for k in order if k[1] == p for c in table[k]['simplified']]
+        print(f'{"":<18} {p:<17} {ok:>3}/{runs:<4}  {fmt(quartiles(times)):<32} {fmt(quartiles(costs), 2):<34} '
+              f'{fmt(quartiles(simplified), 2):<30}')
     # The targets: CubeIKSequential succeeds in every run; its median cost <= half RRTConnect's.
     print()
     experiments = []
@@ -86,6 +89,8 @@ def main(path):
             ratio = statistics.median(seq['cost']) / statistics.median(rrtc['cost'])
             line += f'; median cost / RRTConnect median cost = {ratio:.2f} ' + \
                     ('(<= 0.5: target met)' if ratio <= 0.5 else '(> 0.5: target NOT met)')
+            ratio_s = statistics.median(seq['simplified']) / statistics.median(rrtc['cost'])
+            line += f'; after OMPL simplification of both: {ratio_s:.2f}'
         print(line)
 
 
