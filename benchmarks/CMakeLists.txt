@@ -12,3 +12,9 @@ target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warni
   benchmark::benchmark)
 add_executable(continuum-bench-planning bench_planning.cpp)
 target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
+add_executable(continuum-bench-planning bench_planning.cpp)
+target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
+
+# OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
+add_executable(continuum-bench-ompl bench_ompl.cpp)
+target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings CLI11::CLI11)
