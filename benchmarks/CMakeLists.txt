@@ -1,5 +1,6 @@
 find_package(benchmark REQUIRED)
 
+# Google Benchmark programs; not part of ctest. See README "Performance" for the commands.
 add_executable(continuum-bench bench_kinematics.cpp)
 target_link_libraries(continuum-bench PRIVATE continuum continuum_warnings benchmark::benchmark)
 
@@ -10,11 +11,12 @@ target_link_libraries(continuum-bench-workspace PRIVATE continuum continuum_warn
 add_executable(continuum-bench-dynamics bench_dynamics.cpp)
 target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warnings
   benchmark::benchmark)
-add_executable(continuum-bench-planning bench_planning.cpp)
-target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
+
+# The project's own planning benchmark (scenario planning times, layer sizes, BF table builds).
 add_executable(continuum-bench-planning bench_planning.cpp)
 target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
 
 # OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
 add_executable(continuum-bench-ompl bench_ompl.cpp)
-target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings CLI11::CLI11)
+target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings
+  CLI11::CLI11)
