@@ -1,10 +1,16 @@
-// Benchmarks of the workspace half of planning: collision checks (analytic and FCL).
+// Benchmarks of the workspace half of planning: collision checks (analytic and FCL), the
+// reachability map build, cube paths of the built-in scenarios.
+//   continuum-bench-workspace [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <vector>
 
 #include "continuum/collision.hpp"
+#include "continuum/cube_path.hpp"
 #include "continuum/feasible_set.hpp"
+#include "continuum/reachability.hpp"
+#include "continuum/scenarios.hpp"
 
 namespace {
 
@@ -51,6 +57,85 @@ BENCHMARK(BM_IsValidAnalytic);
 BENCHMARK(BM_IsValidFcl);
 BENCHMARK(BM_ClearanceAnalytic);
 BENCHMARK(BM_ClearanceFcl);
+
+// The reachability map of the defaults (1 cm, 4 M samples x 12 symmetric images, seed 1).
+void BM_ReachabilityMapBuild(benchmark::State& state) {
+  const ArmModel arm;
+  ReachabilityOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const ReachabilityMap map = ReachabilityMap::build(arm, WorkspaceGrid(0.01), options);
+    state.counters["reachable_cubes"] = static_cast<double>(map.reachableCubeCount());
+  }
+}
+BENCHMARK(BM_ReachabilityMapBuild)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+const ReachabilityMap& sharedMap() {
+  static const ReachabilityMap map = [] {
+    ReachabilityOptions options;
+    options.threads = 2;
+    return ReachabilityMap::build(ArmModel(), WorkspaceGrid(0.01), options);
+  }();
+  return map;
+}
+
+// traceCubePath of a built-in scenario (obstacle trials with their spheres), map prebuilt.
+void BM_TraceScenario(benchmark::State& state, const char* id) {
+  const Scenario scenario = findScenario(id);
+  const ReachabilityMap& map = sharedMap();
+  const ArmModel arm;
+  const CubeObstacles obstacles = cubeObstaclesForArm(
+      map.grid(), scenario.obstacles, arm.parameters().body_radius_m, scenario.safety_margin_m);
+  const CubeClassifier classify = workspaceClassifier(map, &obstacles);
+  CubePathOptions options;
+  options.limits = map.bounds();
+  const std::vector<Vector3> waypoints = scenario.waypoints();
+  std::size_t cubes = 0;
+  for (auto _ : state) {
+    const CubePath path = traceCubePath(map.grid(), waypoints, classify, options);
+    if (!path.ok()) state.SkipWithError(path.reason.c_str());
+    cubes = path.size();
+  }
+  state.counters["cubes"] = static_cast<double>(cubes);
+  state.counters["waypoints"] = static_cast<double>(waypoints.size());
+}
+BENCHMARK_CAPTURE(BM_TraceScenario, small_circle_1, "small-circle-1")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, large_circle_1, "large-circle-1")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, large_circle_2, "large-circle-2")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, large_circle_3, "large-circle-3")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, large_figure_8, "large-figure-8")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, large_rotated_cube, "large-rotated-cube")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, obstacle_trial_1, "obstacle-trial-1")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenario, obstacle_trial_2, "obstacle-trial-2")
+    ->Unit(benchmark::kMillisecond);
+
+// Point to point around the spheres of an obstacle trial.
+void BM_PointToPointObstacleTrial(benchmark::State& state) {
+  const Scenario scenario = findScenario("obstacle-trial-1");
+  const ReachabilityMap& map = sharedMap();
+  const CubeObstacles obstacles =
+      cubeObstaclesForArm(map.grid(), scenario.obstacles, 0.02, scenario.safety_margin_m);
+  const CubeClassifier classify = workspaceClassifier(map, &obstacles);
+  CubePathOptions options;
+  options.limits = map.bounds();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pointToPointCubePath(map.grid(), scenario.shape.line_start_m,
+                                                  scenario.shape.line_end_m, classify, options));
+  }
+}
+BENCHMARK(BM_PointToPointObstacleTrial)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
