@@ -121,6 +121,34 @@ BENCHMARK_CAPTURE(BM_TraceScenario, obstacle_trial_1, "obstacle-trial-1")
 BENCHMARK_CAPTURE(BM_TraceScenario, obstacle_trial_2, "obstacle-trial-2")
     ->Unit(benchmark::kMillisecond);
 
+// traceCubePath with the map-free IK classifier (a fresh cache every run).
+void BM_TraceScenarioIkClassifier(benchmark::State& state, const char* id) {
+  const Scenario scenario = findScenario(id);
+  const ArmModel arm;
+  const WorkspaceGrid grid(0.01);
+  const CubeObstacles obstacles = cubeObstaclesForArm(
+      grid, scenario.obstacles, arm.parameters().body_radius_m, scenario.safety_margin_m);
+  const std::vector<Vector3> waypoints = scenario.waypoints();
+  CubePathOptions options;
+  options.default_limit_margin_cubes = 30;
+  std::size_t cubes = 0;
+  for (auto _ : state) {
+    const CubePath path =
+        traceCubePath(grid, waypoints, ikClassifier(arm, grid, &obstacles), options);
+    if (!path.ok()) state.SkipWithError(path.reason.c_str());
+    cubes = path.size();
+  }
+  state.counters["cubes"] = static_cast<double>(cubes);
+}
+BENCHMARK_CAPTURE(BM_TraceScenarioIkClassifier, large_circle_1, "large-circle-1")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenarioIkClassifier, large_circle_3, "large-circle-3")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenarioIkClassifier, obstacle_trial_1, "obstacle-trial-1")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TraceScenarioIkClassifier, obstacle_trial_2, "obstacle-trial-2")
+    ->Unit(benchmark::kMillisecond);
+
 // Point to point around the spheres of an obstacle trial.
 void BM_PointToPointObstacleTrial(benchmark::State& state) {
   const Scenario scenario = findScenario("obstacle-trial-1");

@@ -53,10 +53,26 @@ CubeClassifier classifierFromPredicate(std::function<bool(const CubeIndex&)> usa
   };
 }
 
-CubeClassifier workspaceClassifier(const ReachabilityMap& reach, const CubeObstacles* obstacles) {
-  return [&reach, obstacles](const CubeIndex& c) {
+CubeClassifier workspaceClassifier(const ReachabilityMap& reach, const CubeObstacles* obstacles,
+                                   std::uint32_t min_samples) {
+  return [&reach, obstacles, min_samples](const CubeIndex& c) {
     if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
-    return reach.reachable(c) ? CubeState::Usable : CubeState::OutOfReach;
+    const bool ok = min_samples <= 1 ? reach.reachable(c) : reach.sampleCount(c) >= min_samples;
+    return ok ? CubeState::Usable : CubeState::OutOfReach;
+  };
+}
+
+CubeClassifier ikClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
+                            const CubeObstacles* obstacles, std::uint64_t seed, int attempts) {
+  if (attempts < 1) throw InputError("IK classifier: attempts must be >= 1");
+  auto cache = std::make_shared<std::unordered_map<CubeIndex, bool, CubeIndexHash>>();
+  return [arm, grid, obstacles, seed, attempts, cache](const CubeIndex& c) {
+    if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
+    auto found = cache->find(c);
+    if (found == cache->end()) {
+      found = cache->emplace(c, confirmCubeByIk(arm, grid, c, seed, attempts)).first;
+    }
+    return found->second ? CubeState::Usable : CubeState::OutOfReach;
   };
 }
 

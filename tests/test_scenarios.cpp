@@ -211,3 +211,25 @@ TEST(Scenarios, GeneratorRejectsBadInput) {
       generateObstacleTrial(arm, Vector3(0.4, 0, 0.6), Vector3(0.3, 0, 0.6), 1, impossible),
       InputError);
 }
+
+TEST_F(ScenarioTest, IkClassifierTracesTheLargeShapesToo) {
+  const WorkspaceGrid& grid = map_->grid();
+  for (const char* id : {"large-circle-2", "large-rotated-cube"}) {
+    const Scenario s = findScenario(id);
+    const CubeClassifier classify = ikClassifier(arm_, grid, nullptr, 3, 8);
+    CubePathOptions options;
+    options.limits = map_->bounds();
+    const CubePath path = traceCubePath(grid, s.waypoints(), classify, options);
+    ASSERT_TRUE(path.ok()) << id << ": " << path.reason;
+    for (const CubeIndex& c : path.cubes) {
+      EXPECT_EQ(classify(c), CubeState::Usable);
+      EXPECT_TRUE(confirmCubeByIk(arm_, grid, c, 3, 8));
+    }
+  }
+  // A redundancy threshold above every count leaves nothing usable: the first waypoint fails.
+  const CubePath none = traceCubePath(grid, findScenario("small-circle-1").waypoints(),
+                                      workspaceClassifier(*map_, nullptr, 1000000));
+  EXPECT_EQ(none.status, CubePathStatus::WaypointOutOfReach);
+  EXPECT_EQ(none.failed_waypoint, 0);
+  EXPECT_NE(none.reason.find("waypoint 1 of 102"), std::string::npos) << none.reason;
+}

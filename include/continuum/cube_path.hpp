@@ -45,9 +45,21 @@ using CubeClassifier = std::function<CubeState(const CubeIndex&)>;
 CubeClassifier classifierFromPredicate(std::function<bool(const CubeIndex&)> usable);
 
 /// The IK planners' classifier: InObstacle when @p obstacles (may be null) block the cube, else
-/// OutOfReach when @p reach does not hold it, else Usable. Both objects must outlive the
-/// classifier and be built on the same grid.
-CubeClassifier workspaceClassifier(const ReachabilityMap& reach, const CubeObstacles* obstacles);
+/// OutOfReach when @p reach does not hold it (or holds fewer than @p min_samples binned tips,
+/// for planners that want some redundancy), else Usable. Both objects must outlive the
+/// classifier and be built on the same grid. Thread-safe.
+CubeClassifier workspaceClassifier(const ReachabilityMap& reach, const CubeObstacles* obstacles,
+                                   std::uint32_t min_samples = 1);
+
+/// A classifier without a reachability map: InObstacle as above, else Usable when
+/// confirmCubeByIk(arm, grid, cube, seed, attempts) solves to the cube's centre, else
+/// OutOfReach. Answers are cached inside the classifier (copies share the cache), so it is NOT
+/// thread-safe: one query thread at a time. Cost: ~10-40 us per reachable cube, up to ~1 ms per
+/// unreachable one (every attempt fails); fine for tracing (the cubes along the shape), slow for
+/// detours along the rim. @p obstacles (may be null) must outlive the classifier.
+CubeClassifier ikClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
+                            const CubeObstacles* obstacles, std::uint64_t seed = 1,
+                            int attempts = 8);
 
 /// A waypoint fallback (CubePathOptions::waypoint_fallback) that confirms an OutOfReach
 /// waypoint cube by IK (confirmCubeByIk with @p seed): the sampled reachability map misses some
