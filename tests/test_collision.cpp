@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -124,7 +125,9 @@ TEST(Collision, AnalyticAgreesWithFclOnRandomScenes) {
   // Both outcomes must have been exercised for the comparison to mean anything.
   EXPECT_GT(valid, 300);
   EXPECT_GT(invalid, 300);
-  RecordProperty("worst_clearance_difference_m", std::to_string(worst));
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", worst);
+  RecordProperty("worst_clearance_difference_m", text);
 }
 
 TEST(Collision, ClearanceIsMinimumOverObstacles) {
