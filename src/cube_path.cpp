@@ -268,16 +268,22 @@ std::size_t out_degree(std::size_t u, const CubeGraph& g) {
 }
 
 struct FoundGoal {};
+struct SearchCapped {};
 
+// Stops the search at the goal, or after max_examined cubes (0: no cap).
 class GoalVisitor : public boost::default_astar_visitor {
  public:
-  explicit GoalVisitor(std::size_t goal) : goal_(goal) {}
-  void examine_vertex(std::size_t u, const CubeGraph&) const {
+  GoalVisitor(std::size_t goal, std::size_t max_examined)
+      : goal_(goal), max_examined_(max_examined) {}
+  void examine_vertex(std::size_t u, const CubeGraph&) {
     if (u == goal_) throw FoundGoal{};
+    if (max_examined_ > 0 && ++examined_ > max_examined_) throw SearchCapped{};
   }
 
  private:
   std::size_t goal_;
+  std::size_t max_examined_;
+  std::size_t examined_ = 0;
 };
 
 class EuclideanHeuristic : public boost::astar_heuristic<CubeGraph, double> {
@@ -302,7 +308,9 @@ class EuclideanHeuristic : public boost::astar_heuristic<CubeGraph, double> {
 std::vector<CubeIndex> aStarInBox(const CubeBox& box, const CubeIndex& a, const CubeIndex& b,
                                   Connectivity connectivity,
                                   const std::function<bool(const CubeIndex&)>& usable,
-                                  double cube_size, double* length) {
+                                  double cube_size, std::size_t max_examined, double* length,
+                                  bool* capped) {
+  *capped = false;
   const CubeGraph graph(box, connectivity, usable, cube_size);
   const std::size_t s = graph.idOf(a);
   const std::size_t g = graph.idOf(b);
@@ -316,14 +324,17 @@ std::vector<CubeIndex> aStarInBox(const CubeBox& box, const CubeIndex& a, const 
   bool found = (s == g);
   if (!found) {
     try {
-      boost::astar_search_no_init(
-          graph, s, heuristic, GoalVisitor(g), GrowingMap<std::size_t>{{}, &graph.predecessor},
-          GrowingMap<double>{{}, &graph.cost}, GrowingMap<double>{{}, &graph.distance}, weight,
-          GrowingMap<boost::default_color_type>{{}, &graph.color},
-          boost::typed_identity_property_map<std::size_t>(), std::less<double>(),
-          boost::closed_plus<double>(inf), inf, 0.0);
+      boost::astar_search_no_init(graph, s, heuristic, GoalVisitor(g, max_examined),
+                                  GrowingMap<std::size_t>{{}, &graph.predecessor},
+                                  GrowingMap<double>{{}, &graph.cost},
+                                  GrowingMap<double>{{}, &graph.distance}, weight,
+                                  GrowingMap<boost::default_color_type>{{}, &graph.color},
+                                  boost::typed_identity_property_map<std::size_t>(),
+                                  std::less<double>(), boost::closed_plus<double>(inf), inf, 0.0);
     } catch (const FoundGoal&) {
       found = true;
+    } catch (const SearchCapped&) {
+      *capped = true;
     }
   }
   if (!found) return {};
@@ -368,8 +379,14 @@ CubeBox searchLimits(const CubeIndex& a, const CubeIndex& b, const CubePathOptio
 std::vector<CubeIndex> shortestWithin(const WorkspaceGrid& grid, const CubeIndex& a,
                                       const CubeIndex& b, const CubeBox& limits,
                                       const CubePathOptions& options, const QueryCubes& cubes,
-                                      double* length) {
-  return aStarInBox(limits, a, b, options.connectivity, cubes.usable, grid.cubeSize(), length);
+                                      double* length, bool* capped) {
+  return aStarInBox(limits, a, b, options.connectivity, cubes.usable, grid.cubeSize(),
+                    options.max_examined_cubes, length, capped);
+}
+
+std::string cappedNote(const CubePathOptions& options, bool capped) {
+  if (!capped) return "";
+  return " (search stopped after " + std::to_string(options.max_examined_cubes) + " cubes)";
 }
 
 CubePath failure(CubePathStatus status, int waypoint, std::string reason) {
@@ -434,12 +451,14 @@ CubePath shortestImpl(const WorkspaceGrid& grid, const CubeIndex& start, const C
     return failure(CubePathStatus::NoPath, 0, "the start or goal lies outside the search limits");
   }
   double length = 0.0;
+  bool capped = false;
   CubePath out;
-  out.cubes = shortestWithin(grid, start, goal, limits, options, cubes, &length);
+  out.cubes = shortestWithin(grid, start, goal, limits, options, cubes, &length, &capped);
   if (out.cubes.empty()) {
     return failure(CubePathStatus::NoPath, 0,
                    "no cube path from the start to the goal: obstacles or the reach limit "
-                   "block the way");
+                   "block the way" +
+                       cappedNote(options, capped));
   }
   out.waypoint_positions = {0, out.cubes.size() - 1};
   finish(grid, out);
@@ -495,6 +514,7 @@ CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& wa
   CubePath out;
   out.cubes.push_back(waypoint_cubes[0]);
   out.waypoint_positions.push_back(0);
+  bool capped = false;
   auto goTo = [&](const CubeIndex& target) -> bool {
     const CubeIndex& current = out.cubes.back();
     if (target == current) return true;
@@ -505,7 +525,7 @@ CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& wa
     if (!limits.contains(target) || !limits.contains(current)) return false;
     double length = 0.0;
     const std::vector<CubeIndex> detour =
-        shortestWithin(grid, current, target, limits, options, cubes, &length);
+        shortestWithin(grid, current, target, limits, options, cubes, &length, &capped);
     if (detour.empty()) return false;
     out.cubes.insert(out.cubes.end(), detour.begin() + 1, detour.end());
     return true;
@@ -522,7 +542,8 @@ CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& wa
     if (!goTo(waypoint_cubes[w + 1])) {
       return failure(CubePathStatus::NoPath, w,
                      "no cube path from waypoint " + std::to_string(w + 1) + " to waypoint " +
-                         std::to_string(w + 2) + ": obstacles or the reach limit block the way");
+                         std::to_string(w + 2) + ": obstacles or the reach limit block the way" +
+                         cappedNote(options, capped));
     }
     out.waypoint_positions.push_back(out.cubes.size() - 1);
   }

@@ -272,6 +272,21 @@ TEST(CubePath, TraceReportsTheFailingWaypoint) {
   EXPECT_EQ(path.status, CubePathStatus::NoPath);
   EXPECT_EQ(path.failed_waypoint, 0);
   EXPECT_NE(path.reason.find("waypoint 1 to waypoint 2"), std::string::npos) << path.reason;
+  EXPECT_EQ(path.reason.find("search stopped"), std::string::npos) << path.reason;
+
+  // A cap on the examined cubes bounds the cost of proving that: the reason says so.
+  limited.max_examined_cubes = 50;
+  path = traceCubePath(grid, {{0.005, 0.005, 0.005}, {0.205, 0.005, 0.005}}, sealed, limited);
+  EXPECT_EQ(path.status, CubePathStatus::NoPath);
+  EXPECT_NE(path.reason.find("search stopped after 50 cubes"), std::string::npos) << path.reason;
+  // The cap does not stop a detour found in time: a line straight through the shell goes
+  // around it (the sealed pocket inside is skipped).
+  limited.max_examined_cubes = 2000;
+  path = traceCubePath(grid, {{0.155, 0.005, 0.005}, {0.255, 0.005, 0.005}}, sealed, limited);
+  ASSERT_TRUE(path.ok()) << path.reason;
+  for (const CubeIndex& c : path.cubes) {
+    EXPECT_GT(std::max({std::abs(c.i - 20), std::abs(c.j), std::abs(c.k)}), 2);
+  }
 }
 
 TEST(CubePath, RejectsMalformedInput) {

@@ -75,6 +75,9 @@ struct CubePathOptions {
   /// default_limit_margin_cubes. Pass ReachabilityMap::bounds() for the IK planners.
   CubeBox limits;
   int default_limit_margin_cubes = 100;  ///< margin of the default limits [cubes], >= 1
+  /// Each shortest-path search gives up (NoPath, the reason says so) after examining this many
+  /// cubes; 0: no cap. Bounds the cost of proving "no path" with an expensive classifier.
+  std::size_t max_examined_cubes = 0;
   /// Called for a waypoint cube the classifier says is OutOfReach; true makes that cube usable
   /// for this query (e.g. ikWaypointFallback). Empty: no fallback.
   std::function<bool(const CubeIndex&)> waypoint_fallback;
