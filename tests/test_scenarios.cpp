@@ -22,8 +22,11 @@ class ScenarioTest : public ::testing::Test {
   static void SetUpTestSuite() {
     ReachabilityOptions options;  // the defaults docs/scenarios.md quotes: 4 M samples, seed 1
     options.threads = 2;
-    map_ = std::make_unique<ReachabilityMap>(
-        ReachabilityMap::build(arm_, WorkspaceGrid(0.01), options));
+    // ctest runs every test in its own process: the first builds the map, the others load it.
+    map_ = std::make_unique<ReachabilityMap>(ReachabilityMap::loadOrBuild(
+        ::testing::TempDir() + "continuum_test_scenarios_reach_1cm.bin", arm_,
+        WorkspaceGrid(0.01), options));
+    ASSERT_EQ(map_->reachableCubeCount(), 1143248u);  // the figure docs/scenarios.md quotes
   }
   static void TearDownTestSuite() { map_.reset(); }
 
