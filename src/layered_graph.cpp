@@ -15,17 +15,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kPatternCodes = 1 << (2 * kConfigurationSize);  // pos bits | neg bits << 6
 
-/// Sign pattern of a move as two 6-bit masks: bit j of the low half set when dl_j > tol, bit j
-/// of the high half when dl_j < -tol.
-inline std::uint16_t patternCode(const Configuration& delta, double tol) {
-  unsigned pos = 0, neg = 0;
-  for (int j = 0; j < kConfigurationSize; ++j) {
-    if (delta[j] > tol) pos |= 1u << j;
-    if (delta[j] < -tol) neg |= 1u << j;
-  }
-  return static_cast<std::uint16_t>(pos | (neg << kConfigurationSize));
-}
-
+// A move's sign pattern is coded as two 6-bit masks: bit j of the low half set when dl_j > tol,
+// bit j of the high half when dl_j < -tol (EdgeTimes::code).
 inline unsigned reversalMask(std::uint16_t previous, std::uint16_t current) {
   constexpr unsigned low = (1u << kConfigurationSize) - 1;
   const unsigned prev_pos = previous & low, prev_neg = previous >> kConfigurationSize;
