@@ -80,7 +80,29 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     throw InputError("planner bf needs a look-up table");
   }
 
+  if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood < 0) {
+    throw InputError("BF neighbourhood must be >= 1 grid step (0 = automatic), got " +
+                     std::to_string(options.bf_neighbourhood));
+  }
+  if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood == 0) {
+    constexpr int kMaxAutomaticNeighbourhood = 3;
+    PlanResult r;
+    double population_s = 0.0, search_s = 0.0;
+    for (int w = 1; w <= kMaxAutomaticNeighbourhood; ++w) {
+      PlannerOptions o = options;
+      o.bf_neighbourhood = w;
+      r = planOnCubePath(arm, centres, size, valid, o);
+      population_s += r.population_time_s;
+      search_s += r.search_time_s;
+      if (r.planned() || r.layer_empty || r.failed_layer < 0) break;  // widening cannot help
+    }
+    r.population_time_s = population_s;
+    r.search_time_s = search_s;
+    return r;
+  }
+
   PlanResult result;
+  if (options.kind == PlannerKind::BruteForce) result.bf_neighbourhood = options.bf_neighbourhood;
   if (options.start && valid && !valid(*options.start)) {
     result.reason = "the start configuration collides with an obstacle";
     return result;
@@ -114,6 +136,7 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   for (std::size_t k = 0; k < graph.layers.size(); ++k) {
     if (!graph.layers[k].empty()) continue;
     result.failed_layer = static_cast<int>(k);
+    result.layer_empty = true;
     result.reason = describeCube(k, centres[k]) + " is empty: ";
     if (options.kind == PlannerKind::BruteForce) {
       result.reason += binned[k] == 0 ? "the look-up table holds no configuration in this cube"
@@ -141,7 +164,9 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     const auto k = static_cast<std::size_t>(std::max(best.blocked_layer, 0));
     result.failed_layer = static_cast<int>(k);
     result.reason = "no path reaches " + describeCube(k, centres[k]) +
-                    ": no configuration of it is joined to the previous layer (C-grid neighbours)";
+                    ": no configuration of it is joined to the previous layer (C-grid neighbours within " +
+                    std::to_string(options.bf_neighbourhood) + " step" +
+                    (options.bf_neighbourhood == 1 ? "" : "s") + "; a wider BF neighbourhood may help)";
     return result;
   }
 

@@ -188,11 +188,25 @@ TEST(Planner, BruteForcePlansThroughTableCubes) {
   } else {
     EXPECT_NE(one.reason.find("no path reaches"), std::string::npos) << one.reason;
   }
+  // Automatic neighbourhood: the smallest that plans, never wider than needed.
+  o.bf_neighbourhood = 0;
+  const PlanResult automatic = planOnCubePath(kArm, path, size, {}, o);
+  ASSERT_TRUE(automatic.planned()) << automatic.reason;
+  EXPECT_GE(automatic.bf_neighbourhood, 1);
+  EXPECT_LE(automatic.bf_neighbourhood, 2);
+  if (automatic.bf_neighbourhood == 2) {
+    EXPECT_FALSE(one.planned());
+    EXPECT_NEAR(automatic.metric_cost, r.metric_cost, 1e-12 * r.metric_cost);
+  }
+  o.bf_neighbourhood = -1;
+  EXPECT_THROW(planOnCubePath(kArm, path, size, {}, o), InputError);
+  o.bf_neighbourhood = 2;
   // A cube without configurations is named.
   std::vector<Vector3> bad{path[0], Vector3(2.0, 0, 0)};
   const PlanResult f = planOnCubePath(kArm, bad, size, {}, o);
   EXPECT_FALSE(f.planned());
   EXPECT_NE(f.reason.find("holds no configuration"), std::string::npos) << f.reason;
+  EXPECT_TRUE(f.layer_empty);
   o.table = nullptr;
   EXPECT_THROW(planOnCubePath(kArm, path, size, {}, o), InputError);
   o.table = &table;

@@ -51,7 +51,9 @@ struct PlannerOptions {
   int threads = 0;           ///< worker threads, 0 = all cores; results do not depend on it
   std::optional<Configuration> start;  ///< start configuration [m] (source of the graph)
   const LookupTable* table = nullptr;  ///< BF only: the table (not owned; same cube size)
-  int bf_neighbourhood = 1;            ///< BF only: grid steps joining configurations (>= 1)
+  /// BF only: grid steps joining configurations of consecutive layers (>= 1; 1 = reference
+  /// [6]); 0 = automatic: the smallest of 1, 2, 3 that plans.
+  int bf_neighbourhood = 1;
 };
 
 /// The time metric @p options describe for @p arm (defaults filled in, validated).
@@ -64,10 +66,12 @@ struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
   std::string reason;            ///< why it failed (empty when planned)
   int failed_layer = -1;         ///< the layer (cube index in the path) that failed, or -1
+  bool layer_empty = false;      ///< the failure is an empty layer (else: layers not joined)
+  int bf_neighbourhood = 0;      ///< BF: the neighbourhood used (0 for IK planners)
   std::vector<int> layer_counts;           ///< configurations per layer (after validity)
   std::vector<LayerStats> layer_stats;     ///< IK planners: per-layer details
-  double population_time_s = 0.0;          ///< wall time filling the layers [s]
-  double search_time_s = 0.0;              ///< wall time of the layered search [s]
+  double population_time_s = 0.0;          ///< wall time filling the layers [s] (BF auto: all tries)
+  double search_time_s = 0.0;              ///< wall time of the layered search [s] (all tries)
   std::vector<Configuration> chosen;       ///< the chosen configuration per layer [m]
   /// The trajectory: the start (if given), then the chosen configurations, timed by the time
   /// rule (consecutive identical configurations are merged so that times strictly increase).
