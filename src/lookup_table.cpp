@@ -168,36 +168,55 @@ LookupTable LookupTable::build(const ArmModel& arm, int samples, double cube_siz
   const double inv = 1.0 / cube_size_m;
   const auto lo = t.box_lo_;
   const auto dims = t.box_dims_;
-  std::vector<std::uint32_t> keys(N);
-  detail::parallelFor(S * S, threads, [&](std::size_t s01) {
-    const std::size_t s0 = s01 / S, s1 = s01 % S;
-    const Vector3 p01 = P[s0] + R[s0] * P[s1];
-    const Matrix3 r01 = R[s0] * R[s1];
-    std::uint32_t* out = keys.data() + s01 * S;
-    for (std::size_t s2 = 0; s2 < S; ++s2) {
-      const Vector3 tip = p01 + r01 * P[s2];
-      const auto i = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv)) - lo[0]);
-      const auto j = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv)) - lo[1]);
-      const auto k = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv)) - lo[2]);
-      out[s2] = (i * static_cast<std::uint32_t>(dims[1]) + j) * static_cast<std::uint32_t>(dims[2]) + k;
+  // Cube key of every configuration of the rows s01 in [begin, end), in index order.
+  auto forEachKey = [&](std::size_t begin, std::size_t end, auto&& fn) {
+    for (std::size_t s01 = begin; s01 < end; ++s01) {
+      const std::size_t s0 = s01 / S, s1 = s01 % S;
+      const Vector3 p01 = P[s0] + R[s0] * P[s1];
+      const Matrix3 r01 = R[s0] * R[s1];
+      for (std::size_t s2 = 0; s2 < S; ++s2) {
+        const Vector3 tip = p01 + r01 * P[s2];
+        const auto i = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv)) - lo[0]);
+        const auto j = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv)) - lo[1]);
+        const auto k = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv)) - lo[2]);
+        fn(s01 * S + s2, (i * static_cast<std::uint32_t>(dims[1]) + j) * static_cast<std::uint32_t>(dims[2]) + k);
+      }
     }
-  }, 16);
-  // Counting sort by cube key (stable: indices ascending within a cube).
+  };
+  // Two-pass counting sort over B contiguous blocks of indices (B independent histograms, so the
+  // passes run in parallel); the keys are recomputed in the second pass instead of stored. The
+  // layout (indices ascending within a cube) does not depend on B.
   const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-  std::vector<std::uint32_t> position(cells, 0);
-  for (std::size_t i = 0; i < N; ++i) ++position[keys[i]];
+  const std::size_t rows = S * S;
+  const std::size_t max_blocks = std::max<std::size_t>(1, (std::size_t{1} << 28) / cells);
+  const std::size_t B = std::min({static_cast<std::size_t>(detail::resolveThreads(threads)), max_blocks, rows});
+  std::vector<std::vector<std::uint32_t>> position(B);
+  detail::parallelFor(B, threads, [&](std::size_t b) {
+    auto& hist = position[b];
+    hist.assign(cells, 0);
+    forEachKey(rows * b / B, rows * (b + 1) / B, [&](std::size_t, std::uint32_t key) { ++hist[key]; });
+  });
   t.offsets_.push_back(0);
   std::uint64_t running = 0;
   for (std::size_t c = 0; c < cells; ++c) {
-    const std::uint32_t n = position[c];
-    if (n == 0) continue;
+    std::uint64_t total = 0;
+    for (std::size_t b = 0; b < B; ++b) total += position[b][c];
+    if (total == 0) continue;
     t.cube_keys_.push_back(static_cast<std::uint32_t>(c));
-    position[c] = static_cast<std::uint32_t>(running);
-    running += n;
+    for (std::size_t b = 0; b < B; ++b) {
+      const std::uint32_t n = position[b][c];
+      position[b][c] = static_cast<std::uint32_t>(running);
+      running += n;
+    }
     t.offsets_.push_back(running);
   }
   t.indices_.resize(N);
-  for (std::size_t i = 0; i < N; ++i) t.indices_[position[keys[i]]++] = static_cast<std::uint32_t>(i);
+  detail::parallelFor(B, threads, [&](std::size_t b) {
+    auto& next = position[b];
+    forEachKey(rows * b / B, rows * (b + 1) / B, [&](std::size_t index, std::uint32_t key) {
+      t.indices_[next[key]++] = static_cast<std::uint32_t>(index);
+    });
+  });
   return t;
 }
 
