@@ -198,6 +198,17 @@ TEST(Planner, BruteForcePlansThroughTableCubes) {
     EXPECT_FALSE(one.planned());
     EXPECT_NEAR(automatic.metric_cost, r.metric_cost, 1e-12 * r.metric_cost);
   }
+  // Thread count does not change BF's answer.
+  o.bf_neighbourhood = 2;
+  o.threads = 1;
+  const PlanResult bf1 = planOnCubePath(kArm, path, size, {}, o);
+  o.threads = 2;
+  const PlanResult bf2 = planOnCubePath(kArm, path, size, {}, o);
+  ASSERT_TRUE(bf1.planned());
+  ASSERT_TRUE(bf2.planned());
+  EXPECT_EQ(bf1.chosen, bf2.chosen);
+  EXPECT_EQ(bf1.layer_counts, bf2.layer_counts);
+  o.threads = 0;
   o.bf_neighbourhood = -1;
   EXPECT_THROW(planOnCubePath(kArm, path, size, {}, o), InputError);
   o.bf_neighbourhood = 2;

@@ -89,7 +89,8 @@ struct PlanResult {
 /// Throws InputError for bad input (empty path, non-finite centre, non-positive size, invalid
 /// options, bf without a table or with another cube size, an infeasible start); planning
 /// failures (an empty layer, no joined path, a colliding start) come back as status Failed
-/// with the reason, e.g. "layer 17 (cube centre (0.105, 0.045, 0.605) m) is empty".
+/// with the reason, e.g. "layer 17 (cube centre (0.105, 0.045, 0.605) m) is empty: ...".
+/// Pure: thread-safe if @p valid is; the result does not depend on options.threads.
 PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& cube_centres_m,
                           double cube_size_m, const Validity& valid, const PlannerOptions& options);
 

@@ -81,7 +81,8 @@ std::vector<Configuration> generateCubeConfigurations(const ArmModel& arm, const
 
 /// Populates every cube of the path @p cube_centres_m [m] (cube size @p cube_size_m [m]) by
 /// Global-IK or Sequential-IK (options.method) with richness on the fly. If @p start is given
-/// it is the first start of the first cube (the others random). Throws InputError for an empty
+/// it is the first start of the first cube (the others random). Sequential-IK falls back to
+/// random starts for a cube whose previous layer is empty. Thread-safe if @p valid is. Throws InputError for an empty
 /// path, non-finite centres, a non-positive size or invalid options. Layers can come out empty
 /// (e.g. an unreachable cube): that is reported by a zero count, not an exception.
 Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& cube_centres_m,
