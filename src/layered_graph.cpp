@@ -325,7 +325,10 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
           if (s_begin == s_end) return;
           const Configuration delta = cur[v] - prev[u];
           if (!timed) {
-            const double total = ps.states[s_begin].cost + delta.norm();
+            const double w = options.metric == EdgeMetric::Euclidean
+                                 ? delta.norm()
+                                 : delta.cwiseAbs().maxCoeff() * inv_th;  // first-order time
+            const double total = ps.states[s_begin].cost + w;
             if (total < best[0]) {
               if (best[0] == kInf) touched.push_back(0);
               best[0] = total;
@@ -479,6 +482,8 @@ LayeredPath exhaustiveLayeredSearch(const LayeredGraph& graph,
       double cost = 0.0;
       if (options.metric == EdgeMetric::Time) {
         for (double t : pathStepTimes(q, options.time)) cost += t;
+      } else if (options.metric == EdgeMetric::TimeFirstOrder) {
+        for (std::size_t k = 1; k < q.size(); ++k) cost += (q[k] - q[k - 1]).cwiseAbs().maxCoeff() / options.time.v_th_mps;
       } else {
         cost = pathEuclideanLength(q);
       }

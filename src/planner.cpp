@@ -40,12 +40,20 @@ PlannerKind parsePlannerKind(const std::string& name) {
   throw InputError("unknown planner '" + name + "' (choose ik-seq, ik-global or bf)");
 }
 
-std::string toString(EdgeMetric metric) { return metric == EdgeMetric::Time ? "time" : "euclidean"; }
+std::string toString(EdgeMetric metric) {
+  switch (metric) {
+    case EdgeMetric::Time: return "time";
+    case EdgeMetric::Euclidean: return "euclidean";
+    case EdgeMetric::TimeFirstOrder: return "time-first-order";
+  }
+  return "?";
+}
 
 EdgeMetric parseEdgeMetric(const std::string& name) {
   if (name == "time") return EdgeMetric::Time;
   if (name == "euclidean") return EdgeMetric::Euclidean;
-  throw InputError("unknown metric '" + name + "' (choose time or euclidean)");
+  if (name == "time-first-order") return EdgeMetric::TimeFirstOrder;
+  throw InputError("unknown metric '" + name + "' (choose time, euclidean or time-first-order)");
 }
 
 TimeMetric timeMetricOf(const ArmModel& arm, const PlannerOptions& o) {

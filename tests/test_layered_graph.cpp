@@ -113,6 +113,11 @@ LayeredGraph randomGraph(Rng& rng, bool sparse) {
 
 double recomputedCost(const LayeredPath& p, const LayeredSearchOptions& o) {
   if (o.metric == EdgeMetric::Euclidean) return pathEuclideanLength(p.q);
+  if (o.metric == EdgeMetric::TimeFirstOrder) {
+    double s = 0.0;
+    for (std::size_t k = 1; k < p.q.size(); ++k) s += (p.q[k] - p.q[k - 1]).cwiseAbs().maxCoeff() / o.time.v_th_mps;
+    return s;
+  }
   double s = 0.0;
   for (double t : pathStepTimes(p.q, o.time)) s += t;
   return s;
@@ -166,6 +171,25 @@ TEST(LayeredSearch, TimeMetricFastReversalEqualsExhaustive) { compareWithExhaust
 TEST(LayeredSearch, TimeMetricStrongPenaltyEqualsExhaustive) { compareWithExhaustive(5, EdgeMetric::Time, true, false, 1.1); }
 TEST(LayeredSearch, EuclideanEqualsExhaustive) { compareWithExhaustive(6, EdgeMetric::Euclidean, false, false, 1.5); }
 TEST(LayeredSearch, EuclideanSparseWithStartEqualsExhaustive) { compareWithExhaustive(7, EdgeMetric::Euclidean, true, true, 1.5); }
+TEST(LayeredSearch, FirstOrderTimeEqualsExhaustive) { compareWithExhaustive(8, EdgeMetric::TimeFirstOrder, true, true, 1.5); }
+
+// The exact search is never slower than the first-order one (timed by the exact rule), which
+// is a lower bound on its own path's duration.
+TEST(LayeredSearch, ExactTimeBeatsFirstOrder) {
+  Rng rng(12);
+  for (int trial = 0; trial < 100; ++trial) {
+    const LayeredGraph g = randomGraph(rng, false);
+    LayeredSearchOptions o;
+    o.time = defaultTimeMetric(kArm);
+    const LayeredPath exact = searchLayeredGraph(g, std::nullopt, o);
+    o.metric = EdgeMetric::TimeFirstOrder;
+    const LayeredPath first = searchLayeredGraph(g, std::nullopt, o);
+    ASSERT_TRUE(exact.found);
+    EXPECT_LE(exact.cost, first.duration_s * (1 + 1e-12));
+    EXPECT_LE(first.cost, first.duration_s * (1 + 1e-12));
+    EXPECT_LE(first.cost, exact.cost * (1 + 1e-12));
+  }
+}
 
 // The reversal rule changes the optimum: a path that ignores it (static weights) is worse.
 TEST(LayeredSearch, ReversalRuleChangesTheChoice) {

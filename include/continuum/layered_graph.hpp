@@ -8,6 +8,7 @@
 ///
 /// Edge weights:
 /// - Euclidean: |q_{k+1} - q_k|_2 [m] (reference [6] of the seed).
+/// - TimeFirstOrder: max_j |dl_j| / V_th [s], the time metric without the reversal rule.
 /// - Time (seed Sec. V): t = max_j |dl_j| / v_j over the 6 actuators, v_j = V_th, except when
 ///   actuator j reverses, i.e. its step dl_j has the strictly opposite sign of its step in the
 ///   previous move: then v_j = V_delta - V_th. A zero step (|dl_j| <= zero_tolerance_m) has sign
@@ -39,6 +40,9 @@ namespace continuum {
 enum class EdgeMetric {
   Time,       ///< seconds, seed Sec. V, with the reversal rule (exact search)
   Euclidean,  ///< metres, |dq|_2 (reference [6])
+  /// seconds, first-order approximation of Time: max_j |dl_j| / V_th, reversals ignored in the
+  /// search (one state per vertex, O(edges)); the chosen path is still timed with them
+  TimeFirstOrder,
 };
 
 /// Parameters of the time metric.
@@ -100,7 +104,7 @@ struct LayeredPath {
   std::vector<std::uint32_t> vertex;  ///< chosen vertex index per layer (layers.size())
   /// The path's configurations [m]: the start (if given) then one per layer.
   std::vector<Configuration> q;
-  double cost = 0.0;                ///< total weight: seconds (Time) or metres (Euclidean)
+  double cost = 0.0;                ///< total weight: seconds (Time, TimeFirstOrder) or metres
   std::vector<double> step_time_s;  ///< time-rule step times of q (q.size() - 1) [s]
   double duration_s = 0.0;          ///< sum of step_time_s [s]
 };

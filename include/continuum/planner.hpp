@@ -30,9 +30,9 @@ enum class PlannerKind {
 std::string toString(PlannerKind kind);
 /// Parses "ik-seq" | "ik-global" | "bf"; InputError naming the choices otherwise.
 PlannerKind parsePlannerKind(const std::string& name);
-/// "time", "euclidean".
+/// "time", "euclidean", "time-first-order".
 std::string toString(EdgeMetric metric);
-/// Parses "time" | "euclidean"; InputError otherwise.
+/// Parses "time" | "euclidean" | "time-first-order"; InputError otherwise.
 EdgeMetric parseEdgeMetric(const std::string& name);
 
 /// Options of planOnCubePath. Defaults: n = 100, time metric with V_th = l_max / 3 per second
