@@ -121,6 +121,41 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Layered search alone on fixed layers (the large circle), per metric and thread count.
+  std::printf("\nLayered search alone, %s (layers populated once):\n", shapes[1].name.c_str());
+  std::printf("%-10s %-17s %8s %11s %11s %10s\n", "layers", "metric", "edges", "1thread_s", "2threads_s", "cost");
+  for (PopulationMethod method : {PopulationMethod::Sequential, PopulationMethod::Global}) {
+    PopulationOptions po;
+    po.method = method;
+    po.per_cube = per_cube;
+    po.threads = threads;
+    const Population pop = populateCubes(arm, shapes[1].cubes, size, {}, po);
+    LayeredGraph g;
+    g.layers = pop.layers;
+    double edges = 0;
+    for (std::size_t k = 1; k < g.layers.size(); ++k) edges += static_cast<double>(g.layers[k].size() * g.layers[k - 1].size());
+    for (EdgeMetric metric : {EdgeMetric::Time, EdgeMetric::TimeFirstOrder, EdgeMetric::Euclidean}) {
+      double t_s[2] = {0, 0};
+      LayeredPath p;
+      for (int th = 1; th <= 2; ++th) {
+        LayeredSearchOptions so;
+        so.metric = metric;
+        so.time = defaultTimeMetric(arm);
+        so.threads = th;
+        std::vector<double> times;
+        for (int run = 0; run < runs; ++run) {
+          const double t0 = now_s();
+          p = searchLayeredGraph(g, std::nullopt, so);
+          times.push_back(now_s() - t0);
+        }
+        t_s[th - 1] = median(times);
+      }
+      std::printf("%-10s %-17s %8.0f %11.4f %11.4f %10.4f\n",
+                  method == PopulationMethod::Sequential ? "ik-seq" : "ik-global", toString(metric).c_str(), edges,
+                  t_s[0], t_s[1], p.cost);
+    }
+  }
+
   std::vector<int> samples = bf_samples;
   if (full) samples.push_back(kPaperSamplesPerCoordinate);
   std::printf("\nBF on the small circle (cubes holding no configuration are left out of its path);\n"

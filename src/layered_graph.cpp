@@ -66,6 +66,8 @@ struct State {
   std::uint16_t code;
 };
 
+constexpr double kMinParallelWork = 2.0e5;  // edge-state evaluations per layer
+
 constexpr int kTernary = 729;                      // 3^6
 constexpr int kPow3[kConfigurationSize] = {1, 3, 9, 27, 81, 243};
 constexpr int kAllFree = 364;                      // every digit 1: no constraint
@@ -313,7 +315,12 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
     const double kappa = options.time.v_th_mps / slow;  // >= 1 on the fast path
     const double inv_th = 1.0 / options.time.v_th_mps, inv_slow = 1.0 / slow;
     // Dynamic chunks of vertices; one scratch per worker (allocated once).
-    detail::parallelForWorker(cur.size(), threads, [&](std::size_t v, int w) {
+    // Threads only pay off for layers with enough work (a thread start costs tens of us).
+    const double work = static_cast<double>(sparse ? cur.size() * 16 : prev.size()) *
+                        static_cast<double>(cur.size()) *
+                        (timed ? static_cast<double>(ps.states.size()) / std::max<std::size_t>(prev.size(), 1) : 1.0);
+    const int layer_threads = work >= kMinParallelWork ? threads : 1;
+    detail::parallelForWorker(cur.size(), layer_threads, [&](std::size_t v, int w) {
       Scratch& sc = scratch[static_cast<std::size_t>(w)];
       auto& best = sc.best;
       auto& found = sc.found;
