@@ -37,7 +37,8 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
   c.add_option("--cube-size", o.cube_size, "cube edge [m] (default 0.01)");
   c.add_option("--per-cube", o.per_cube, "configurations per cube n for the IK planners (100)")
       ->check(CLI::Range(1, 100000));
-  c.add_option("--metric", o.metric, "layered-graph edge weight: time | euclidean (default time)");
+  c.add_option("--metric", o.metric,
+               "layered-graph edge weight: time | euclidean | time-first-order (default time)");
   c.add_option("--vth", o.vth, "velocity threshold V_th [m/s] (default l_max/3 per second)");
   c.add_option("--vdelta", o.vdelta, "change limit V_delta [m/s], > V_th (default 1.5 V_th)");
   c.add_option("--safety-margin", o.safety_margin,
@@ -48,9 +49,13 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
   c.add_option("--lut", o.lut_file,
                "bf: look-up table file; loaded if it exists, else built and saved there");
   c.add_option("--lut-samples", o.lut_samples,
-               "bf: samples per coordinate of a table to build (default 21: 36 M configurations; "
-               "31: 375 M, the paper's scale)")
+               "bf: samples per coordinate of a table to build (default 31: 375 M configurations, "
+               "the paper's scale, about 1 min and 1.5 GiB; 21: 36 M)")
       ->check(CLI::Range(2, 46));
+  c.add_option("--bf-neighbourhood", o.bf_neighbourhood,
+               "bf: C-grid steps (in every coordinate) that join configurations of consecutive "
+               "cubes; 1 is reference [6]'s rule; 0 (default) = the smallest of 1, 2, 3 that plans")
+      ->check(CLI::Range(0, 8));
   c.add_option("--reach-cache", o.reach_cache,
                "reachability map cache file (loaded if it matches, else built and saved)");
 }
@@ -167,6 +172,7 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   if (!o.vdelta.empty()) t.planner.v_delta_mps = parsePositive(o.vdelta, "--vdelta");
   const continuum::TimeMetric metric = continuum::timeMetricOf(arm, t.planner);  // validates
   (void)metric;
+  t.planner.bf_neighbourhood = o.bf_neighbourhood;
   t.planner.seed = o.seed;
   t.planner.threads = o.threads;
   if (!o.start.empty()) {
@@ -195,6 +201,9 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
   j["waypoints"] = setup.request.waypoints_m.size();
   j["obstacles"] = setup.request.obstacles.size();
   j["cubes"] = result.cube_path.size();
+  if (setup.options.planner.kind == continuum::PlannerKind::BruteForce && result.plan.bf_neighbourhood > 0) {
+    j["bf_neighbourhood"] = result.plan.bf_neighbourhood;
+  }
   std::vector<int> counts = result.plan.layer_counts;
   if (!counts.empty()) {
     std::sort(counts.begin(), counts.end());

@@ -36,7 +36,8 @@ struct TraceCliOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string lut_file;
-  int lut_samples = 21;
+  int lut_samples = continuum::kPaperSamplesPerCoordinate;  ///< 31: 375 M configurations
+  int bf_neighbourhood = 0;  ///< 0: the smallest of 1, 2, 3 that plans
   std::string safety_margin;  ///< empty: 0.01 m or the scenario's
   std::string reach_cache;
   std::string out;
