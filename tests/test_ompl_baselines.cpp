@@ -16,6 +16,7 @@
 
 #include "continuum/kinematics.hpp"
 #include "continuum_ompl/length_state_space.hpp"
+#include "continuum_ompl/problems.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
 
@@ -36,31 +37,25 @@ struct Problem {
   std::shared_ptr<TipPositionGoal> goal;
 };
 
-// Start: the straight arm (tip (0, 0, 0.834)); target beside a sphere that blocks the direct
-// swing of the tip.
+// The seed's obstacle trial 1: a 40 cm move among three spheres (start: a collision-free IK
+// solution at the line's start).
 Problem makeProblem() {
   const continuum::ArmModel arm;
-  auto space = std::make_shared<LengthStateSpace>(arm);
-  auto ss = std::make_shared<og::SimpleSetup>(space);
-  Sphere obstacle;
-  obstacle.centre_m = Vector3(0.18, 0.0, 0.72);
-  obstacle.radius_m = 0.06;
-  configureSpaceInformation(ss->getSpaceInformation(),
-                            std::make_shared<continuum::CollisionChecker>(arm, std::vector<Sphere>{obstacle}));
-  ob::ScopedState<> start(space);
-  fromConfiguration(Configuration::Zero(), start.get());
-  ss->setStartState(start);
-  auto goal = std::make_shared<TipPositionGoal>(ss->getSpaceInformation(), Vector3(0.35, 0.05, 0.6),
-                                                0.005, 3);
-  ss->setGoal(goal);
-  return {ss, goal};
+  const PointToPointProblem trial = seedObstacleTrials(arm).at(0);
+  auto ss = makeSimpleSetup(arm, trial);
+  return {ss, std::dynamic_pointer_cast<TipPositionGoal>(ss->getGoal())};
+}
+
+const Configuration& trialStart() {
+  static const Configuration q = seedObstacleTrials(continuum::ArmModel()).at(0).start;
+  return q;
 }
 
 void expectValidSolution(const Problem& p) {
   auto& path = p.setup->getSolutionPath();
   const auto si = p.setup->getSpaceInformation();
   ASSERT_GE(path.getStateCount(), 2u);
-  EXPECT_EQ(toConfiguration(path.getState(0)), Configuration::Zero());
+  EXPECT_EQ(toConfiguration(path.getState(0)), trialStart());
   for (std::size_t k = 0; k < path.getStateCount(); ++k) EXPECT_TRUE(si->isValid(path.getState(k)));
   for (std::size_t k = 0; k + 1 < path.getStateCount(); ++k) {
     EXPECT_TRUE(si->checkMotion(path.getState(k), path.getState(k + 1))) << k;
@@ -97,8 +92,8 @@ TEST_F(OmplBaselines, PrmSolvesTheObstacleProblem) { solveWith<og::PRM>(3.0); }
 
 TEST_F(OmplBaselines, StartInsideAnObstacleIsReportedNotACrash) {
   auto p = makeProblem();
-  // A sphere on the straight arm's tip makes the start invalid.
-  const Vector3 tip = continuum::tipPosition(continuum::ArmModel(), Configuration::Zero());
+  // A sphere on the start's tip makes the start invalid.
+  const Vector3 tip = continuum::tipPosition(continuum::ArmModel(), trialStart());
   Sphere s;
   s.centre_m = tip;
   s.radius_m = 0.05;

@@ -18,7 +18,9 @@
 #include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
+#include "continuum/feasible_set.hpp"
 #include "continuum_ompl/length_state_space.hpp"
+#include "continuum_ompl/problems.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
 
@@ -341,4 +343,89 @@ TEST_F(OmplCubePlanners, WaypointsAreTracedInOrder) {
   }
   EXPECT_TRUE(p.goal->isSatisfied(
       p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>()->getStates().back()));
+}
+
+TEST_F(OmplCubePlanners, WorksWithAnyValidityCheckerAndWithoutObstacles) {
+  // A plain OMPL checker (not ours): the planner validates through si->isValid and has no
+  // obstacle cubes to avoid.
+  auto space = std::make_shared<LengthStateSpace>(kArm);
+  og::SimpleSetup ss(space);
+  const double l_max = kArm.lengthLimit();
+  ss.setStateValidityChecker([l_max](const ob::State* s) {
+    return continuum::isFeasible(toConfiguration(s), l_max);
+  });
+  ob::ScopedState<> start(space);
+  fromConfiguration(startConfiguration(), start.get());
+  ss.setStartState(start);
+  auto goal = std::make_shared<TipPositionGoal>(ss.getSpaceInformation(), Vector3(-0.3, 0.1, 0.65), 0.005);
+  ss.setGoal(goal);
+  auto planner = makePlanner<CubeIKSequential>(ss.getSpaceInformation());
+  ss.setPlanner(planner);
+  ASSERT_EQ(ss.solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  EXPECT_TRUE(goal->isSatisfied(ss.getSolutionPath().getStates().back()));
+}
+
+TEST_F(OmplCubePlanners, ProblemFactoryRejectsAnInfeasibleStart) {
+  PointToPointProblem problem;
+  problem.name = "bad";
+  problem.start = Configuration::Constant(0.05);  // beyond l_max
+  problem.target_m = Vector3(0.2, 0.0, 0.7);
+  EXPECT_THROW(makeSimpleSetup(kArm, problem), continuum::InputError);
+  EXPECT_THROW(randomObstacleScenes(kArm, -1, 1), continuum::InputError);
+  // Seeded scenes are reproducible and keep both ends collision-free.
+  const auto a = randomObstacleScenes(kArm, 3, 5);
+  const auto b = randomObstacleScenes(kArm, 3, 5);
+  ASSERT_EQ(a.size(), 3u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].start, b[k].start);
+    EXPECT_EQ(a[k].target_m, b[k].target_m);
+    ASSERT_EQ(a[k].obstacles.size(), 3u);
+    const continuum::CollisionChecker checker(kArm, a[k].obstacles);
+    EXPECT_TRUE(checker.isValid(a[k].start));
+    for (const auto& s : a[k].obstacles) {
+      EXPECT_GE(s.radius_m, 0.04);
+      EXPECT_LE(s.radius_m, 0.15);
+    }
+  }
+}
+
+TEST_F(OmplCubePlanners, SeedObstacleTrialsHaveValidStartsAndReachableTargets) {
+  const auto trials = seedObstacleTrials(kArm);
+  ASSERT_EQ(trials.size(), 2u);
+  for (const auto& t : trials) {
+    auto ss = makeSimpleSetup(kArm, t);
+    ob::ScopedState<> s(ss->getStateSpace());
+    fromConfiguration(t.start, s.get());
+    EXPECT_TRUE(ss->getSpaceInformation()->isValid(s.get())) << t.name;
+    auto goal = std::dynamic_pointer_cast<TipPositionGoal>(ss->getGoal());
+    ASSERT_TRUE(goal);
+    EXPECT_TRUE(goal->probe()) << t.name;
+    EXPECT_EQ(t.obstacles.size(), 3u);
+  }
+}
+
+TEST_F(OmplCubePlanners, AllThreeSolveTheSeedObstacleTrialThroughSimpleSetup) {
+  const PointToPointProblem trial = seedObstacleTrials(kArm).at(0);
+  for (int which = 0; which < 3; ++which) {
+    auto ss = makeSimpleSetup(kArm, trial);
+    std::shared_ptr<CubePlannerBase> planner;
+    if (which == 0) planner = makePlanner<CubeIKSequential>(ss->getSpaceInformation());
+    if (which == 1) planner = makePlanner<CubeIKGlobal>(ss->getSpaceInformation());
+    if (which == 2) planner = makePlanner<CubeBruteForce>(ss->getSpaceInformation());
+    ss->setPlanner(planner);
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(ss->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->getName() << ": "
+                                                                   << planner->lastRun().message;
+    EXPECT_LT(seconds(t0), 5.5);
+    const og::PathGeometric& path = ss->getSolutionPath();
+    EXPECT_EQ(toConfiguration(path.getState(0)), trial.start);
+    for (std::size_t k = 0; k < path.getStateCount(); ++k) {
+      EXPECT_TRUE(ss->getSpaceInformation()->isValid(path.getState(k)));
+    }
+    for (std::size_t k = 0; k + 1 < path.getStateCount(); ++k) {
+      EXPECT_TRUE(ss->getSpaceInformation()->checkMotion(path.getState(k), path.getState(k + 1)));
+    }
+    EXPECT_LE(planner->lastRun().tip_error_m, trial.tolerance_m);
+    EXPECT_GT(planner->lastTimedPath().duration(), 0.0);
+  }
 }
