@@ -14,7 +14,9 @@
 #include <string>
 
 #include "continuum/error.hpp"
+#include "continuum/inverse_kinematics.hpp"
 #include "continuum/kinematics.hpp"
+#include "continuum/scenarios.hpp"
 #include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
@@ -428,4 +430,39 @@ TEST_F(OmplCubePlanners, AllThreeSolveTheSeedObstacleTrialThroughSimpleSetup) {
     EXPECT_LE(planner->lastRun().tip_error_m, trial.tolerance_m);
     EXPECT_GT(planner->lastTimedPath().duration(), 0.0);
   }
+}
+
+TEST_F(OmplCubePlanners, SolveReturnsWithinItsTimeBudgetOnALongTrace) {
+  // The seed's large rotated cube: ~370 cubes; Global-IK with n = 100 needs more than the
+  // budgets below on this machine, so solve() must give up on time, then work normally again.
+  const std::vector<Vector3> shape = continuum::findScenario("large-rotated-cube").waypoints();
+  auto space = std::make_shared<LengthStateSpace>(kArm);
+  og::SimpleSetup ss(space);
+  configureSpaceInformation(ss.getSpaceInformation(),
+                            std::make_shared<continuum::CollisionChecker>(kArm, std::vector<Sphere>{}));
+  continuum::Rng rng(7);
+  const continuum::IkResult ik = continuum::solveIkRandomRestarts(kArm, shape.front(), rng, 50);
+  ASSERT_TRUE(ik.converged());
+  ob::ScopedState<> start(space);
+  fromConfiguration(ik.q, start.get());
+  ss.setStartState(start);
+  ss.setGoal(std::make_shared<TipPositionGoal>(ss.getSpaceInformation(), shape.back(), 0.005));
+  auto planner = makePlanner<CubeIKGlobal>(ss.getSpaceInformation());
+  planner->setConfigurationsPerCube(100);
+  planner->setWaypoints(shape);
+  ss.setPlanner(planner);
+  ss.setup();
+  for (double limit : {0.1, 0.3}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const ob::PlannerStatus status = planner->solve(limit);
+    const double elapsed = seconds(t0);
+    EXPECT_LE(elapsed, 1.1 * limit + 0.01) << status.asString();
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+          << status.asString();
+    }
+    planner->clear();  // joins the abandoned population
+  }
+  ss.getProblemDefinition()->clearSolutionPaths();
+  EXPECT_EQ(planner->solve(30.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
 }

@@ -82,16 +82,21 @@ continuum::CubeClassifier CubeBruteForce::makeCubeClassifier(const continuum::Wo
   };
 }
 
-CubeLayersResult CubeBruteForce::populate(const CubeLayersRequest& request) {
+std::function<CubeLayersResult()> CubeBruteForce::populationJob(const CubeLayersRequest& request) {
   std::shared_ptr<const continuum::LookupTable> table = lookupTable();
-  continuum::BruteForceLayers bf = continuum::bruteForceLayers(
-      *table, request.cube_centres_m, request.cube_size_m, request.valid, neighbourhood_, threads_);
-  CubeLayersResult result;
-  result.layers = std::move(bf.graph.layers);
-  result.predecessors = std::move(bf.graph.predecessors);
-  for (const auto& layer : result.layers) result.configurations_generated += layer.size();
-  progress_layers_ = static_cast<int>(result.layers.size());
-  return result;
+  std::atomic<int>* progress = &progress_layers_;
+  const int neighbourhood = neighbourhood_;
+  const int threads = threads_;
+  return [table, request, neighbourhood, threads, progress] {
+    continuum::BruteForceLayers bf = continuum::bruteForceLayers(
+        *table, request.cube_centres_m, request.cube_size_m, request.valid, neighbourhood, threads);
+    CubeLayersResult result;
+    result.layers = std::move(bf.graph.layers);
+    result.predecessors = std::move(bf.graph.predecessors);
+    for (const auto& layer : result.layers) result.configurations_generated += layer.size();
+    *progress = static_cast<int>(result.layers.size());
+    return result;
+  };
 }
 
 }  // namespace continuum_ompl

@@ -27,7 +27,7 @@ continuum::CubeClassifier CubeIKSequential::makeCubeClassifier(const continuum::
   return ikCubeClassifier(*this, arm(), grid, obstacles, options);
 }
 
-CubeLayersResult CubeIKSequential::populate(const CubeLayersRequest& request) {
+std::function<CubeLayersResult()> CubeIKSequential::populationJob(const CubeLayersRequest& request) {
   IkPopulationSettings settings;
   settings.method = IkPopulationSettings::Method::Sequential;
   settings.per_cube = configurations_per_cube_;
@@ -35,7 +35,8 @@ CubeLayersResult CubeIKSequential::populate(const CubeLayersRequest& request) {
   settings.max_extra_solves = max_extra_solves_;
   settings.seed = seed_;
   settings.threads = threads_;
-  return populateByIk(request, settings, progress_layers_);
+  std::atomic<int>* progress = &progress_layers_;
+  return [request, settings, progress] { return populateByIk(request, settings, *progress); };
 }
 
 }  // namespace continuum_ompl

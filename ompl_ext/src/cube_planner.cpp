@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <future>
 #include <mutex>
 #include <set>
 
@@ -72,7 +73,20 @@ CubePlannerBase::CubePlannerBase(const ob::SpaceInformationPtr& si, const std::s
                              [this] { return std::to_string(progress_configurations_.load()); });
 }
 
-CubePlannerBase::~CubePlannerBase() { freeDataStates(); }
+CubePlannerBase::~CubePlannerBase() {
+  joinAbandoned();
+  freeDataStates();
+}
+
+void CubePlannerBase::joinAbandoned() {
+  if (!abandoned_.valid()) return;
+  try {
+    (void)abandoned_.get();
+  } catch (...) {
+    // the result of an abandoned run is dropped, errors included
+  }
+  abandoned_ = std::future<CubeLayersResult>();
+}
 
 const continuum::ArmModel& CubePlannerBase::arm() const {
   return si_->getStateSpace()->as<LengthStateSpace>()->arm();
@@ -170,6 +184,7 @@ continuum::TimeMetric CubePlannerBase::timeMetric() const {
 }
 
 void CubePlannerBase::setup() {
+  joinAbandoned();
   ob::Planner::setup();
   (void)timeMetric();  // throws InputError for V_delta <= V_th
   prepare();
@@ -181,6 +196,7 @@ void CubePlannerBase::freeDataStates() const {
 }
 
 void CubePlannerBase::clear() {
+  joinAbandoned();
   ob::Planner::clear();
   last_run_ = CubeRunInfo();
   last_timed_path_ = continuum::TimedPath();
@@ -191,6 +207,7 @@ void CubePlannerBase::clear() {
 
 ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& ptc) {
   const auto t0 = std::chrono::steady_clock::now();
+  joinAbandoned();
   checkValidity();
   last_run_ = CubeRunInfo();
   last_timed_path_ = continuum::TimedPath();
@@ -250,11 +267,6 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
       return ok;
     };
   }
-  std::mutex stop_mutex;  // the termination condition may not be thread-safe
-  auto should_stop = [&ptc, &stop_mutex] {
-    std::lock_guard<std::mutex> lock(stop_mutex);
-    return ptc.eval();
-  };
 
   // 1. Cube path: shortest (A*) from the start tip's cube to the goal's, or the trace of
   // the polyline start tip -> waypoints, through cubes the subclass calls usable and no grown
@@ -310,8 +322,24 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
     request.cube_size_m = cube_size_m_;
     request.start = start;
     request.valid = valid;
-    request.should_stop = should_stop;
-    CubeLayersResult attempt = populate(request);
+    std::future<CubeLayersResult> job = std::async(std::launch::async, populationJob(request));
+    bool abandoned = false;
+    while (job.wait_for(std::chrono::milliseconds(2)) != std::future_status::ready) {
+      if (ptc.eval()) {
+        abandoned = true;
+        break;
+      }
+    }
+    if (abandoned) {
+      abandoned_ = std::move(job);  // finishes in the background; joined later
+      if (cube_centres.empty()) {
+        last_run_.cube_centres_m = cube_path.centres_m;
+        return finish(ob::PlannerStatus::TIMEOUT, "time limit hit while filling the layers");
+      }
+      layers.stopped = true;
+      break;  // keep the best earlier attempt
+    }
+    CubeLayersResult attempt = job.get();
     total_generated += attempt.configurations_generated;
     total_solves += attempt.ik_solves;
     progress_configurations_ = static_cast<long long>(total_generated);

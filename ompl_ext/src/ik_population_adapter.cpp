@@ -28,8 +28,9 @@ CubeLayersResult populateByIk(const CubeLayersRequest& request, const IkPopulati
   options.max_extra_solves = settings.max_extra_solves;
   options.seed = settings.seed;
   options.threads = settings.threads;
+  const continuum::ArmModel arm = *request.arm;  // the job may outlive the caller's stack
   const continuum::Population population = continuum::populateCubes(
-      *request.arm, request.cube_centres_m, request.cube_size_m, request.valid, options, request.start);
+      arm, request.cube_centres_m, request.cube_size_m, request.valid, options, request.start);
   CubeLayersResult result;
   result.layers = population.layers;
   for (const auto& s : population.stats) {

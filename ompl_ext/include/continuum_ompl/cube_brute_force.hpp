@@ -45,7 +45,7 @@ class CubeBruteForce : public CubePlannerBase {
   continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
                                                const continuum::CubeObstacles* obstacles,
                                                continuum::CubePathOptions& options) override;
-  CubeLayersResult populate(const CubeLayersRequest& request) override;
+  std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) override;
 
  private:
   std::string table_file_;

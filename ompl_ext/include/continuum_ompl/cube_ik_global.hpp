@@ -30,7 +30,7 @@ class CubeIKGlobal : public CubePlannerBase {
   continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
                                                const continuum::CubeObstacles* obstacles,
                                                continuum::CubePathOptions& options) override;
-  CubeLayersResult populate(const CubeLayersRequest& request) override;
+  std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) override;
 
  private:
   int min_per_cube_ = 10;

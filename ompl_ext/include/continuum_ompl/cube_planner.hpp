@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,8 +53,6 @@ struct CubeLayersRequest {
   continuum::Configuration start;                   ///< start configuration [m]
   /// Thread-safe validity predicate over configurations.
   std::function<bool(const continuum::Configuration&)> valid;
-  /// Polled by the population; true: stop and return the layers filled so far.
-  std::function<bool()> should_stop;
 };
 /// What it returns.
 struct CubeLayersResult {
@@ -86,8 +85,10 @@ struct CubeLayersResult {
 ///  6. the configurations become a PathGeometric added with addSolutionPath(path,
 ///     approximate, tip distance to the goal, getName()). Exact when the goal is satisfied and
 ///     every motion passes the motion validator.
-/// The termination condition is polled between the steps and inside the population (per cube);
-/// when it fires, the layers filled so far give an approximate solution.
+/// The termination condition is polled between the steps, every 2 ms while the layers are being
+/// filled (on a worker thread, abandoned when the condition fires), in the cube-repair loop and
+/// in the lazy search loop; when it fires after a first complete population, the best layers so
+/// far give an (approximate) solution.
 ///
 /// Parameters (declareParam, visible to ompl::tools::Benchmark): cube_size [m],
 /// configurations_per_cube, metric ("time" | "euclidean"), v_th [m/s], v_delta [m/s], seed,
@@ -188,8 +189,12 @@ class CubePlannerBase : public ompl::base::Planner {
                                                        continuum::CubePathOptions& options) = 0;
   /// Builds the problem-independent data (called by setup()).
   virtual void prepare() {}
-  /// Fills the layers for the cube path (IK population or look-up table).
-  virtual CubeLayersResult populate(const CubeLayersRequest& request) = 0;
+  /// The job that fills the layers for the cube path (IK population or look-up table). It must
+  /// be self-contained (copies of the settings, shared pointers to shared data): solve() runs it
+  /// on a worker thread and, when the termination condition fires first, returns without
+  /// waiting; the abandoned job finishes in the background and is joined (its result dropped)
+  /// by the next solve(), clear(), setup() or the destructor.
+  virtual std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) = 0;
 
   /// The arm of the LengthStateSpace.
   const continuum::ArmModel& arm() const;
@@ -219,6 +224,8 @@ class CubePlannerBase : public ompl::base::Planner {
   CubeRunInfo last_run_;
   continuum::TimedPath last_timed_path_;
   mutable std::vector<ompl::base::State*> data_states_;  // owned, for getPlannerData
+  std::future<CubeLayersResult> abandoned_;  // a population job left running by a timed-out solve
+  void joinAbandoned();
 };
 
 }  // namespace continuum_ompl
