@@ -135,7 +135,9 @@ int run(const Settings& s) {
       benchmark.addPlanner(planner);
     }
     installBenchmarkEvents(benchmark, metric, continuum::childSeed(s.seed, n));
-    ompl::tools::Benchmark::Request request(s.time_limit_s, 4096.0, s.runs, 0.05, !s.quiet, true, true);
+    // saveConsoleOutput = false: the Benchmark would otherwise write <host>_<date>.console files
+    // into the working directory.
+    ompl::tools::Benchmark::Request request(s.time_limit_s, 4096.0, s.runs, 0.05, !s.quiet, false, true);
     benchmark.benchmark(request);
     const std::string file = s.output_dir + "/" + problem.name + ".log";
     if (!benchmark.saveResultsToFile(file.c_str())) {

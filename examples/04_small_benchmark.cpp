@@ -30,6 +30,7 @@ int main() {
 
   ompl::tools::Benchmark::Request request(2.0, 2048.0, 3);
   request.displayProgress = false;
+  request.saveConsoleOutput = false;  // else a <host>_<date>.console file appears here
   benchmark.benchmark(request);
   if (!benchmark.saveResultsToFile("04_small_benchmark.log")) return 1;
 
