@@ -134,9 +134,16 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     p.ik = options.ik;
     p.seed = options.seed;
     p.threads = options.threads;
+    p.should_stop = options.should_stop;
     Population pop = populateCubes(arm, centres, size, valid, p, options.start);
     graph.layers = std::move(pop.layers);
     result.layer_stats = std::move(pop.stats);
+    if (pop.stopped) {
+      result.population_time_s = secondsSince(t0);
+      result.stopped = true;
+      result.reason = "stopped before every layer was filled";
+      return result;
+    }
   }
   result.population_time_s = secondsSince(t0);
   for (const auto& layer : graph.layers) result.layer_counts.push_back(static_cast<int>(layer.size()));

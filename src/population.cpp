@@ -1,5 +1,7 @@
 #include "continuum/population.hpp"
 
+#include <atomic>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -19,6 +21,10 @@ struct Candidate {
   Configuration q = Configuration::Zero();
 };
 
+bool stopRequested(const PopulationOptions& options) {
+  return options.should_stop && options.should_stop();
+}
+
 /// IK from every start to the cube's centre, in parallel, results by start index.
 std::vector<Candidate> solveAll(const ArmModel& arm, const Vector3& centre, double size,
                                 const Validity& valid, const std::vector<Configuration>& starts,
@@ -27,6 +33,7 @@ std::vector<Candidate> solveAll(const ArmModel& arm, const Vector3& centre, doub
   ik.tolerance_m = std::min(ik.tolerance_m, 0.25 * size);
   std::vector<Candidate> out(starts.size());
   detail::parallelFor(starts.size(), options.threads, [&](std::size_t i) {
+    if (options.should_stop && options.should_stop()) return;  // caller discards the layer
     const IkResult r = solveIk(arm, starts[i], centre, ik);
     Candidate& c = out[i];
     c.q = r.q;
@@ -185,7 +192,13 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
     IkOptions ik = options.ik;
     ik.tolerance_m = std::min(ik.tolerance_m, 0.25 * size);
     std::vector<Candidate> all(K * n);
+    std::atomic<bool> stopped{false};
     detail::parallelFor(K * n, options.threads, [&](std::size_t i) {
+      if (stopped.load(std::memory_order_relaxed)) return;
+      if (options.should_stop && options.should_stop()) {
+        stopped = true;
+        return;
+      }
       const std::size_t k = i / n, s = i % n;
       const IkResult r = solveIk(arm, starts[k][s], centres[k], ik);
       Candidate& c = all[i];
@@ -194,6 +207,11 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
                    (r.tip - centres[k]).cwiseAbs().maxCoeff() <= 0.5 * size;
       c.valid = c.accepted && (!valid || valid(r.q));
     }, 4);
+    if (stopped) {
+      pop.layers.assign(K, {});
+      pop.stopped = true;
+      return pop;
+    }
     for (std::size_t k = 0; k < K; ++k) {
       auto& layer = pop.layers[k];
       LayerStats& st = pop.stats[k];
@@ -219,12 +237,25 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
       st.count = static_cast<int>(layer.size());
     }
     const std::vector<bool> usable(K, true);
-    for (std::size_t k = 0; k < K; ++k) refill(arm, centres, size, valid, options, k, usable, pop);
+    for (std::size_t k = 0; k < K; ++k) {
+      if (stopRequested(options)) {
+        pop.layers.assign(K, {});
+        pop.stopped = true;
+        return pop;
+      }
+      refill(arm, centres, size, valid, options, k, usable, pop);
+    }
     return pop;
   }
 
   // Sequential-IK.
   for (std::size_t k = 0; k < K; ++k) {
+    if (stopRequested(options)) {
+      // Layers before k are complete; k and later are left empty.
+      for (std::size_t m = k; m < K; ++m) pop.layers[m].clear();
+      pop.stopped = true;
+      return pop;
+    }
     if (k == 0 || pop.layers[k - 1].empty()) {
       // The first cube (and, as a fallback, a cube after an empty one) starts from random ones.
       appendGenerated(arm, centres[k], size, valid, initialStarts(k), options, pop.layers[k], pop.stats[k]);
@@ -234,6 +265,11 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
     std::vector<bool> neighbours(K, false);
     for (std::size_t m = 0; m + 1 < k; ++m) neighbours[m] = true;  // k-1 was the start set
     refill(arm, centres, size, valid, options, k, neighbours, pop);
+    if (stopRequested(options)) {
+      for (std::size_t m = k; m < K; ++m) pop.layers[m].clear();  // layer k may be partial
+      pop.stopped = true;
+      return pop;
+    }
   }
   return pop;
 }

@@ -191,3 +191,42 @@ TEST(Population, BadInputThrows) {
 
 }  // namespace
 }  // namespace continuum
+
+namespace continuum {
+namespace {
+
+// The stop hook: polled between IK solves; once it fires the population returns promptly.
+TEST(PopulationStop, AHookThatNeverFiresChangesNothingAndOneThatFiresStopsEarly) {
+  const ArmModel arm;
+  std::vector<Vector3> centres;
+  for (int k = 0; k < 40; ++k) centres.push_back(Vector3(0.005 + 0.01 * k, 0.005, 0.605));
+  for (PopulationMethod method : {PopulationMethod::Sequential, PopulationMethod::Global}) {
+    PopulationOptions options;
+    options.method = method;
+    options.per_cube = 30;
+    options.threads = 2;
+    const Population plain = populateCubes(arm, centres, 0.01, {}, options);
+    options.should_stop = [] { return false; };
+    const Population hooked = populateCubes(arm, centres, 0.01, {}, options);
+    EXPECT_FALSE(hooked.stopped);
+    ASSERT_EQ(hooked.layers.size(), plain.layers.size());
+    for (std::size_t k = 0; k < plain.layers.size(); ++k) {
+      EXPECT_EQ(hooked.layers[k], plain.layers[k]);
+    }
+    std::atomic<int> polls{0};
+    options.should_stop = [&polls] { return ++polls > 200; };
+    const Population stopped = populateCubes(arm, centres, 0.01, {}, options);
+    EXPECT_TRUE(stopped.stopped);
+    // Complete layers come first, then only empty ones; never a partial layer after a gap.
+    std::size_t filled = 0;
+    while (filled < stopped.layers.size() && !stopped.layers[filled].empty()) ++filled;
+    EXPECT_LT(filled, centres.size());
+    for (std::size_t k = 0; k < filled; ++k) EXPECT_EQ(stopped.layers[k], plain.layers[k]);
+    for (std::size_t k = filled; k < stopped.layers.size(); ++k) {
+      EXPECT_TRUE(stopped.layers[k].empty());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace continuum

@@ -51,6 +51,9 @@ struct PopulationOptions {
   IkOptions ik;                          ///< IK settings (tolerance capped at cube size / 4)
   std::uint64_t seed = 1;                ///< seed of all random starts
   int threads = 0;                       ///< worker threads, 0 = all cores
+  /// Polled (from any worker thread, so it must be thread-safe) between IK solves; once it
+  /// returns true the population stops early and Population::stopped is set. Empty = never.
+  std::function<bool()> should_stop;
 };
 
 /// What happened in one layer.
@@ -68,6 +71,9 @@ struct LayerStats {
 struct Population {
   std::vector<std::vector<Configuration>> layers;  ///< configurations [m] per cube
   std::vector<LayerStats> stats;                   ///< one per cube
+  /// should_stop fired: only the layers before the first empty one are complete (Global-IK:
+  /// none are kept).
+  bool stopped = false;
 };
 
 /// Cube Configuration Generation for one cube from explicit @p starts [m] (used in order; see

@@ -331,7 +331,8 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
       }
     }
     if (abandoned) {
-      abandoned_ = std::move(job);  // finishes in the background; joined later
+      request.stop->store(true);    // the IK population polls it and returns promptly
+      abandoned_ = std::move(job);  // joined later
       if (cube_centres.empty()) {
         last_run_.cube_centres_m = cube_path.centres_m;
         return finish(ob::PlannerStatus::TIMEOUT, "time limit hit while filling the layers");

@@ -28,10 +28,13 @@ CubeLayersResult populateByIk(const CubeLayersRequest& request, const IkPopulati
   options.max_extra_solves = settings.max_extra_solves;
   options.seed = settings.seed;
   options.threads = settings.threads;
+  const std::shared_ptr<std::atomic<bool>> stop = request.stop;
+  options.should_stop = [stop] { return stop->load(std::memory_order_relaxed); };
   const continuum::ArmModel arm = *request.arm;  // the job may outlive the caller's stack
   const continuum::Population population = continuum::populateCubes(
       arm, request.cube_centres_m, request.cube_size_m, request.valid, options, request.start);
   CubeLayersResult result;
+  result.stopped = population.stopped;
   result.layers = population.layers;
   for (const auto& s : population.stats) {
     result.configurations_generated += static_cast<std::uint64_t>(s.count);

@@ -53,6 +53,8 @@ struct CubeLayersRequest {
   continuum::Configuration start;                   ///< start configuration [m]
   /// Thread-safe validity predicate over configurations.
   std::function<bool(const continuum::Configuration&)> valid;
+  /// Set by solve() when its termination condition fires: the job stops early (IK planners).
+  std::shared_ptr<std::atomic<bool>> stop = std::make_shared<std::atomic<bool>>(false);
 };
 /// What it returns.
 struct CubeLayersResult {
