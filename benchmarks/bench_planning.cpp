@@ -21,6 +21,8 @@
 
 #include "continuum/lookup_table.hpp"
 #include "continuum/planner.hpp"
+#include "continuum/scenarios.hpp"
+#include "continuum/trace.hpp"
 
 namespace {
 
@@ -69,6 +71,8 @@ int main(int argc, char** argv) {
   std::vector<int> bf_samples{11, 16, 21, 26};
   bool full = false;
   std::string save_file;
+  bool scenarios = true;
+  app.add_option("--scenarios", scenarios, "plan every built-in scenario with ik-seq and ik-global (default true)");
   app.add_option("--runs", runs, "runs per measurement (median)")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   app.add_option("--per-cube", per_cube, "n, IK starts per cube")->check(CLI::PositiveNumber);
@@ -118,6 +122,40 @@ int main(int argc, char** argv) {
                   median(search), median(total), r.planned() ? r.cost_s : 0.0,
                   r.planned() ? "" : ("  FAILED: " + r.reason).c_str());
       if (kind == PlannerKind::IkSequential && &shape == &shapes.front()) ik_seq_small = median(total);
+    }
+  }
+
+  // Every built-in scenario through the whole road (cube path, population, search), the
+  // reachability map built once, as `continuum-plan trace` runs it.
+  if (scenarios) {
+    const ReachabilityMap reach = ReachabilityMap::build(arm, WorkspaceGrid(size));
+    std::printf("\nScenarios (planTrace, n = %d, median of %d runs; map built once):\n", per_cube, runs);
+    std::printf("%-20s %-10s %6s %8s %8s %10s %10s %10s %9s\n", "scenario", "planner", "cubes",
+                "min_lay", "med_lay", "pop_s", "search_s", "total_s", "cost_s");
+    for (const Scenario& scenario : builtinScenarios()) {
+      for (PlannerKind kind : {PlannerKind::IkSequential, PlannerKind::IkGlobal}) {
+        TraceRequest request{scenario.waypoints(), scenario.group == "obstacles", scenario.obstacles};
+        TraceOptions options;
+        options.safety_margin_m = scenario.safety_margin_m;
+        options.planner.kind = kind;
+        options.planner.per_cube = per_cube;
+        options.planner.threads = threads;
+        std::vector<double> pop, search, total;
+        TraceResult r;
+        for (int run = 0; run < runs; ++run) {
+          r = planTrace(arm, request, options, &reach, nullptr);
+          total.push_back(r.total_time_s);
+          pop.push_back(r.plan.population_time_s);
+          search.push_back(r.plan.search_time_s);
+        }
+        std::vector<int> counts = r.plan.layer_counts;
+        std::sort(counts.begin(), counts.end());
+        std::printf("%-20s %-10s %6zu %8d %8d %10.4f %10.4f %10.4f %9.3f%s\n", scenario.id.c_str(),
+                    toString(kind).c_str(), r.cube_path.size(), counts.empty() ? 0 : counts.front(),
+                    counts.empty() ? 0 : counts[counts.size() / 2], median(pop), median(search),
+                    median(total), r.planned() ? r.plan.cost_s : 0.0,
+                    r.planned() ? "" : ("  FAILED: " + r.reason).c_str());
+      }
     }
   }
 
