@@ -54,5 +54,6 @@ void registerDemo(CLI::App& app, Context& context);
 void registerTrace(CLI::App& app, Context& context);
 void registerValidate(CLI::App& app, Context& context);
 void registerScenarios(CLI::App& app, Context& context);
+void registerReproduce(CLI::App& app, Context& context);
 
 }  // namespace cli

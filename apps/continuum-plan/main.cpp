@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::registerTrace(app, context);
   cli::registerValidate(app, context);
   cli::registerScenarios(app, context);
+  cli::registerReproduce(app, context);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,628 @@
+// continuum-plan reproduce: the seed's Tables I and II. Every built-in scenario is planned with
+// BF, Global-IK and Sequential-IK (time metric), every planned trajectory is validated by the
+// dynamic simulation (shortest passing duration, DSF, or Failure when there is no path), and the
+// table, the trajectories and the plots are written into --out (docs/reproduce.md).
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli_common.hpp"
+#include "continuum/error.hpp"
+#include "continuum/feasible_set.hpp"
+#include "continuum/file_io.hpp"
+#include "continuum/kinematics.hpp"
+#include "continuum/lookup_table.hpp"
+#include "continuum/population.hpp"
+#include "continuum/random.hpp"
+#include "continuum/scenarios.hpp"
+#include "continuum/timed_path.hpp"
+#include "continuum/trace.hpp"
+#include "continuum/validation.hpp"
+#include "plots.hpp"
+#include "trace_setup.hpp"
+
+namespace cli {
+namespace {
+
+namespace fs = std::filesystem;
+using continuum::InputError;
+using continuum::PlannerKind;
+using continuum::Vector3;
+
+constexpr double kCubeSize_m = 0.01;
+
+/// The planners in the seed's column order.
+const PlannerKind kPlanners[3] = {PlannerKind::BruteForce, PlannerKind::IkGlobal,
+                                  PlannerKind::IkSequential};
+const char* const kPlannerColumns[3] = {"BF", "IK-Global", "IK-Seq"};
+
+struct ReproduceOptions {
+  std::string out = "results";
+  bool quick = false;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string lut_file;
+  int lut_samples = 0;  // 0: the mode's default
+  int per_cube = 0;     // 0: the mode's default
+  std::string only;
+  bool no_plots = false;
+  bool json = false;
+};
+
+/// Settings of one run after the mode's defaults are applied.
+struct Settings {
+  int lut_samples = continuum::kPaperSamplesPerCoordinate;
+  int per_cube = 100;
+  int threads = 1;
+  continuum::ValidationOptions validation;
+};
+
+/// One scenario x planner.
+struct Cell {
+  const continuum::Scenario* scenario = nullptr;
+  int planner = 0;  // index into kPlanners
+  continuum::TraceResult trace;
+  continuum::ValidationResult validation;
+  std::vector<Vector3> simulated_tip_m;  // for the plot (at the validated duration)
+  std::string status;                    // "pass" | "DSF" | "Failure"
+  std::string trajectory_file;           // relative to the out dir, empty if no path
+};
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string fixed(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+std::string plannerFileName(int planner) {
+  return continuum::toString(kPlanners[planner]);  // "bf", "ik-global", "ik-seq"
+}
+
+std::vector<continuum::Scenario> selectScenarios(const std::string& only) {
+  const std::vector<continuum::Scenario> all = continuum::builtinScenarios();
+  if (only.empty()) return all;
+  std::vector<std::string> ids;
+  std::stringstream in(only);
+  std::string id;
+  while (std::getline(in, id, ',')) {
+    if (id.empty()) throw InputError("--only has an empty scenario id in '" + only + "'");
+    continuum::findScenario(id);  // throws InputError listing the known ids
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+  }
+  std::vector<continuum::Scenario> selected;  // in the table's order
+  for (const auto& s : all) {
+    if (std::find(ids.begin(), ids.end(), s.id) != ids.end()) selected.push_back(s);
+  }
+  return selected;
+}
+
+/// Creates @p dir (and parents) and checks that a file can be written in it.
+void prepareOutputDirectory(const std::string& dir) {
+  if (dir.empty()) throw InputError("--out must not be empty");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError("cannot create the --out directory '" + dir + "'" +
+                     (ec ? ": " + ec.message() : std::string(": not a directory")));
+  }
+  for (const char* sub : {"trajectories", "plots"}) {
+    fs::create_directories(fs::path(dir) / sub, ec);
+    if (ec) {
+      throw InputError("cannot create '" + (fs::path(dir) / sub).string() + "': " + ec.message());
+    }
+  }
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw InputError("the --out directory '" + dir + "' is not writable");
+  }
+}
+
+std::string cellText(const Cell& c) {
+  if (c.status == "Failure") return "Failure";
+  if (c.status == "DSF") return "DSF";
+  return fixed(c.validation.duration_s, 2);
+}
+
+std::string layerMin(const Cell& c) {
+  const auto& v = c.trace.plan.layer_counts;
+  return v.empty() ? std::string() : std::to_string(*std::min_element(v.begin(), v.end()));
+}
+
+std::string layerMedian(const Cell& c) {
+  std::vector<int> v = c.trace.plan.layer_counts;
+  if (v.empty()) return std::string();
+  std::sort(v.begin(), v.end());
+  return std::to_string(v[v.size() / 2]);
+}
+
+std::string groupTitle(const std::string& group) {
+  if (group == "small") return "Table I, small shapes";
+  if (group == "large") return "Table I, large shapes";
+  return "Table II, obstacle trials";
+}
+
+/// The markdown tables: validated times in the seed's layout, then planning times and planned
+/// (time-metric) durations.
+std::string markdownTables(const std::vector<continuum::Scenario>& scenarios,
+                           const std::vector<Cell>& cells, const std::string& header) {
+  std::ostringstream out;
+  out << header << "\n"
+      << "Validated traversal time: the shortest duration whose RMS tip error in the dynamic "
+         "simulation is below the limit (DSF: none up to the cap; Failure: no path).\n\n"
+      << "| Scenario | BF Time(s) | IK-Global Time(s) | IK-Seq Time(s) |\n"
+      << "| --- | ---: | ---: | ---: |\n";
+  std::string group;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    if (scenarios[s].group != group) {
+      group = scenarios[s].group;
+      out << "| *" << groupTitle(group) << "* | | | |\n";
+    }
+    out << "| " << scenarios[s].display_name << " (" << scenarios[s].id << ")";
+    for (int p = 0; p < 3; ++p) out << " | " << cellText(cells[s * 3 + p]);
+    out << " |\n";
+  }
+  out << "\nPlanning time (s) and planned duration by the time metric (s), per planner "
+         "(planning times are wall times and vary between runs; everything else is "
+         "deterministic for the seed).\n\n"
+      << "| Scenario | BF plan | BF planned | IK-Global plan | IK-Global planned | IK-Seq plan "
+         "| IK-Seq planned |\n"
+      << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    out << "| " << scenarios[s].display_name << " (" << scenarios[s].id << ")";
+    for (int p = 0; p < 3; ++p) {
+      const Cell& c = cells[s * 3 + p];
+      out << " | " << fixed(c.trace.total_time_s, 2) << " | "
+          << (c.trace.planned() ? fixed(c.trace.plan.cost_s, 2) : std::string("Failure"));
+    }
+    out << " |\n";
+  }
+  return out.str();
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string numberOrEmpty(bool present, double value) {
+  return present ? formatNumber(value) : std::string();
+}
+
+std::string tableCsv(const std::vector<Cell>& cells) {
+  std::ostringstream out;
+  out << "scenario,display_name,table,group,planner,status,planned_cost_s,validated_duration_s,"
+         "rms_m,simulations,planning_time_s,cubes,layer_min,layer_median,trajectory,reason\n";
+  for (const Cell& c : cells) {
+    const bool planned = c.trace.planned();
+    const bool rms_finite = planned && std::isfinite(c.validation.rms_m);
+    out << c.scenario->id << ',' << csvField(c.scenario->display_name) << ','
+        << c.scenario->table << ',' << c.scenario->group << ',' << plannerFileName(c.planner)
+        << ',' << c.status << ',' << numberOrEmpty(planned, c.trace.plan.cost_s) << ','
+        << numberOrEmpty(c.status == "pass", c.validation.duration_s) << ','
+        << numberOrEmpty(rms_finite, c.validation.rms_m) << ','
+        << (planned ? std::to_string(c.validation.simulations) : std::string()) << ','
+        << formatNumber(c.trace.total_time_s) << ',' << c.trace.cube_path.size() << ','
+        << layerMin(c) << ',' << layerMedian(c) << ',' << c.trajectory_file << ','
+        << csvField(c.trace.reason) << '\n';
+  }
+  return out.str();
+}
+
+nlohmann::json cellJson(const Cell& c) {
+  nlohmann::json j;
+  j["planner"] = plannerFileName(c.planner);
+  j["status"] = c.status;
+  j["planning_time_s"] = c.trace.total_time_s;
+  j["cubes"] = c.trace.cube_path.size();
+  if (!c.trace.planned()) {
+    j["reason"] = c.trace.reason;
+    return j;
+  }
+  j["planned_cost_s"] = c.trace.plan.cost_s;
+  j["validated_duration_s"] =
+      c.status == "pass" ? nlohmann::json(c.validation.duration_s) : nlohmann::json(nullptr);
+  j["rms_m"] = std::isfinite(c.validation.rms_m) ? nlohmann::json(c.validation.rms_m)
+                                                 : nlohmann::json(nullptr);
+  j["simulations"] = c.validation.simulations;
+  j["trajectory"] = c.trajectory_file;
+  return j;
+}
+
+// ---- plots -------------------------------------------------------------------------------
+
+const char* const kPlannerColours[3] = {"#d62728", "#1f77b4", "#2ca02c"};
+
+/// Three great circles of a sphere (x-y, x-z, y-z planes) as one polyline per circle.
+std::vector<PlotLine> sphereLines(const continuum::Sphere& s, bool titled) {
+  std::vector<PlotLine> lines;
+  for (int plane = 0; plane < 3; ++plane) {
+    PlotLine line;
+    for (int k = 0; k <= 48; ++k) {
+      const double a = 2.0 * M_PI * k / 48.0;
+      Vector3 d = Vector3::Zero();
+      const int u = plane == 2 ? 1 : 0;
+      const int v = plane == 0 ? 1 : 2;
+      d[u] = std::cos(a);
+      d[v] = std::sin(a);
+      line.points.push_back(s.centre_m + s.radius_m * d);
+    }
+    line.style = "lines lw 1 lc rgb '#7f7f7f'";
+    if (titled && plane == 0) line.title = "obstacles";
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string scenarioPlot(const continuum::ArmModel& arm, const std::string& png,
+                         const continuum::Scenario& scenario, const Cell* cells) {
+  std::vector<PlotLine> lines;
+  PlotLine target{scenario.waypoints(), "target", "lines lw 3 lc rgb '#000000'"};
+  lines.push_back(target);
+  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) {
+    for (auto& l : sphereLines(scenario.obstacles[k], k == 0)) lines.push_back(l);
+  }
+  // A few arm shapes along the first planned trajectory in the order IK-Seq, IK-Global, BF.
+  for (int p : {2, 1, 0}) {
+    const Cell& c = cells[p];
+    if (!c.trace.planned()) continue;
+    const auto& q = c.trace.plan.path.q;
+    const int shapes = 5;
+    for (int k = 0; k < shapes; ++k) {
+      const std::size_t index = (q.size() - 1) * k / (shapes - 1);
+      PlotLine arm_line{continuum::backbonePoints(arm, q[index], 12),
+                        k == 0 ? std::string("arm shapes (") + kPlannerColumns[p] + ")" : "",
+                        "lines lw 1.5 lc rgb '#9467bd'"};
+      lines.push_back(arm_line);
+    }
+    break;
+  }
+  for (int p = 0; p < 3; ++p) {
+    const Cell& c = cells[p];
+    if (!c.trace.planned()) continue;
+    lines.push_back(PlotLine{c.trace.plan.path.tip_m, std::string(kPlannerColumns[p]) + " planned",
+                             std::string("lines lw 2 dt 2 lc rgb '") + kPlannerColours[p] + "'"});
+    if (!c.simulated_tip_m.empty()) {
+      lines.push_back(PlotLine{c.simulated_tip_m,
+                               std::string(kPlannerColumns[p]) + " simulated" +
+                                   (c.status == "pass" ? "" : " (DSF, at the cap)"),
+                               std::string("lines lw 1 lc rgb '") + kPlannerColours[p] + "'"});
+    }
+  }
+  return renderPathPlot(png, scenario.display_name + " (" + scenario.id +
+                                 "): target, planned and simulated tip paths",
+                        lines);
+}
+
+/// The 12 edges of the cube of centre @p c and edge @p size as one polyline.
+std::vector<Vector3> cubeOutline(const Vector3& c, double size) {
+  const double h = size / 2.0;
+  auto corner = [&](int i) {
+    return Vector3(c.x() + ((i & 1) ? h : -h), c.y() + ((i & 2) ? h : -h),
+                   c.z() + ((i & 4) ? h : -h));
+  };
+  const int order[] = {0, 1, 3, 2, 0, 4, 5, 7, 6, 4, 5, 1, 3, 7, 6, 2};
+  std::vector<Vector3> points;
+  for (int i : order) points.push_back(corner(i));
+  return points;
+}
+
+/// The seed's Fig. 2: configurations of one cube from the BF table vs Cube Configuration
+/// Generation. Returns the plotting error (empty on success) and fills the counts.
+std::string cubeConfigurationPlot(const continuum::ArmModel& arm, const std::string& png,
+                                  const continuum::LookupTable& table, const Vector3& point_m,
+                                  const Settings& settings, std::uint64_t seed,
+                                  std::size_t* bf_count, std::size_t* ccg_count) {
+  const continuum::CubeCoordinates cube = continuum::cubeCoordinatesOf(point_m, kCubeSize_m);
+  const Vector3 centre = continuum::cubeCentreOf(cube, kCubeSize_m);
+  const continuum::IndexSpan bf = table.configurationsIn(cube);
+  continuum::PopulationOptions population;
+  population.per_cube = settings.per_cube;
+  population.seed = seed;
+  population.threads = settings.threads;
+  continuum::Rng rng(continuum::childSeed(seed, 0xF162));
+  std::vector<continuum::Configuration> starts;
+  for (int k = 0; k < settings.per_cube; ++k) {
+    starts.push_back(continuum::sampleFeasible(arm.lengthLimit(), rng));
+  }
+  const std::vector<continuum::Configuration> ccg = continuum::generateCubeConfigurations(
+      arm, centre, kCubeSize_m, continuum::Validity{}, starts, population);
+  *bf_count = bf.size;
+  *ccg_count = ccg.size();
+
+  std::vector<PlotLine> lines;
+  const std::size_t shown = 25;
+  for (std::size_t k = 0; k < std::min(shown, bf.size); ++k) {
+    const std::uint32_t index = bf.data[k * bf.size / std::min(shown, bf.size)];
+    lines.push_back(PlotLine{continuum::backbonePoints(arm, table.configuration(index), 12),
+                             k == 0 ? "BF table configurations" : "",
+                             "lines lw 1 lc rgb '#d62728'"});
+  }
+  for (std::size_t k = 0; k < std::min(shown, ccg.size()); ++k) {
+    lines.push_back(PlotLine{continuum::backbonePoints(arm, ccg[k * ccg.size() /
+                                                                std::min(shown, ccg.size())],
+                                                       12),
+                             k == 0 ? "Cube Configuration Generation" : "",
+                             "lines lw 1 lc rgb '#1f77b4'"});
+  }
+  lines.push_back(PlotLine{cubeOutline(centre, kCubeSize_m), "the cube",
+                           "lines lw 2 lc rgb '#000000'"});
+  std::ostringstream title;
+  title << "Fig. 2: cube at (" << fixed(centre.x(), 3) << ", " << fixed(centre.y(), 3) << ", "
+        << fixed(centre.z(), 3) << ") m: " << bf.size << " BF configurations (m = "
+        << table.samplesPerCoordinate() << ") vs " << ccg.size()
+        << " by Cube Configuration Generation (n = " << settings.per_cube << "); "
+        << std::min(shown, bf.size) << " + " << std::min(shown, ccg.size()) << " shown";
+  return renderPathPlot(png, title.str(), lines);
+}
+
+// ---- the run -----------------------------------------------------------------------------
+
+int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Validate everything before writing anything.
+  const std::vector<continuum::Scenario> scenarios = selectScenarios(o.only);
+  Settings settings;
+  settings.lut_samples = o.lut_samples > 0 ? o.lut_samples : (o.quick ? 11 : 31);
+  settings.per_cube = o.per_cube > 0 ? o.per_cube : (o.quick ? 20 : 100);
+  settings.threads = o.threads > 0
+                         ? o.threads
+                         : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (o.quick) {
+    settings.validation.resolution = 0.05;
+    settings.validation.simulation.step_s = 2.0e-3;
+  }
+  prepareOutputDirectory(o.out);
+  const fs::path out(o.out);
+  std::mutex log_mutex;
+  auto log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    std::cerr << "[" << fixed(secondsSince(t0), 1) << " s] " << line << '\n' << std::flush;
+  };
+
+  // The reachability map (IK planners) and the BF table: built once, cached in the out dir.
+  auto phase = std::chrono::steady_clock::now();
+  const std::string reach_file = (out / "reachability_c0.01.bin").string();
+  const auto reach = reachabilityFor(arm, kCubeSize_m, reach_file);
+  const double reach_time_s = secondsSince(phase);
+  log("reachability map ready (" + fixed(reach_time_s, 1) + " s, cached in " + reach_file + ")");
+  phase = std::chrono::steady_clock::now();
+  const std::string lut_file =
+      !o.lut_file.empty()
+          ? o.lut_file
+          : (out / ("lut_m" + std::to_string(settings.lut_samples) + "_c0.01.bin")).string();
+  bool built = false;
+  const auto table = std::make_shared<const continuum::LookupTable>(
+      continuum::loadOrBuildLookupTable(lut_file, arm,
+                                        !o.lut_file.empty() && o.lut_samples == 0 &&
+                                                fs::exists(lut_file)
+                                            ? 0  // an existing --lut file: any m
+                                            : settings.lut_samples,
+                                        kCubeSize_m,
+                                        settings.threads, &built));
+  const double lut_time_s = secondsSince(phase);
+  log(std::string("BF table ") + (built ? "built" : "loaded") + ": m = " +
+      std::to_string(table->samplesPerCoordinate()) + ", " +
+      std::to_string(table->configurationCount()) + " configurations in " +
+      std::to_string(table->cubeCount()) + " cubes (" + fixed(lut_time_s, 1) + " s, " + lut_file +
+      ")");
+
+  // Planning: one cell at a time, each planner on all threads (results independent of them).
+  const std::size_t total = scenarios.size() * 3;
+  std::vector<Cell> cells(total);
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    const continuum::Scenario& scenario = scenarios[s];
+    continuum::TraceRequest request;
+    request.waypoints_m = scenario.waypoints();
+    request.obstacles = scenario.obstacles;
+    request.point_to_point = scenario.group == "obstacles";
+    for (int p = 0; p < 3; ++p) {
+      Cell& cell = cells[s * 3 + p];
+      cell.scenario = &scenario;
+      cell.planner = p;
+      continuum::TraceOptions options;
+      options.cube_size_m = kCubeSize_m;
+      options.safety_margin_m = scenario.safety_margin_m;
+      options.planner.kind = kPlanners[p];
+      options.planner.per_cube = settings.per_cube;
+      options.planner.min_per_cube = std::min(options.planner.min_per_cube, settings.per_cube);
+      options.planner.seed = o.seed;
+      options.planner.threads = settings.threads;
+      cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
+      if (cell.trace.planned()) {
+        cell.trajectory_file =
+            (fs::path("trajectories") / (scenario.id + "_" + plannerFileName(p) + ".csv"))
+                .string();
+        continuum::writeTimedPathCsv((out / cell.trajectory_file).string(), cell.trace.plan.path);
+      } else {
+        cell.status = "Failure";
+      }
+      log("planned  " + scenario.id + " " + kPlannerColumns[p] + ": " +
+          (cell.trace.planned() ? "cost " + fixed(cell.trace.plan.cost_s, 2) + " s over " +
+                                      std::to_string(cell.trace.cube_path.size()) + " cubes"
+                                : "Failure (" + cell.trace.reason + ")") +
+          ", planning " + fixed(cell.trace.total_time_s, 2) + " s");
+    }
+  }
+  const double planning_phase_s = secondsSince(t0);
+
+  // Validation: independent simulations, spread over the threads; each result has its slot.
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  const bool record = !o.no_plots;
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < total; k = next++) {
+      Cell& cell = cells[k];
+      if (cell.trace.planned()) {
+        cell.validation = continuum::validateTrajectory(arm, cell.trace.plan.path,
+                                                        settings.validation);
+        cell.status = cell.validation.passed ? "pass" : "DSF";
+        if (record) {
+          continuum::SimulationOptions sim = settings.validation.simulation;
+          sim.record = true;
+          const double duration = cell.validation.passed ? cell.validation.duration_s
+                                                         : cell.trace.plan.path.duration();
+          const auto r = continuum::simulateTrajectory(arm, cell.trace.plan.path, duration, sim);
+          for (const auto& sample : r.samples) cell.simulated_tip_m.push_back(sample.tip_m);
+        }
+      }
+      const int finished = ++done;
+      std::string line = "[" + std::to_string(finished) + "/" + std::to_string(total) + "] " +
+                         cell.scenario->id + " " + kPlannerColumns[cell.planner] + ": ";
+      if (cell.status == "Failure") {
+        line += "Failure (no path)";
+      } else {
+        line += (cell.status == "pass" ? fixed(cell.validation.duration_s, 2) + " s"
+                                       : std::string("DSF")) +
+                " (planned " + fixed(cell.trace.plan.cost_s, 2) + " s, rms " +
+                fixed(cell.validation.rms_m * 1000.0, 2) + " mm, " +
+                std::to_string(cell.validation.simulations) + " simulations, planning " +
+                fixed(cell.trace.total_time_s, 2) + " s)";
+      }
+      log(line);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(settings.threads, static_cast<int>(total)); ++t) {
+    pool.emplace_back(worker);
+  }
+  worker();
+  for (auto& t : pool) t.join();
+  const double validation_phase_s = secondsSince(t0) - planning_phase_s;
+
+  // Plots (failures only warn).
+  std::vector<std::string> plot_files;
+  std::size_t fig2_bf = 0, fig2_ccg = 0;
+  if (!o.no_plots) {
+    auto plot = [&](const std::string& relative, const std::string& error) {
+      if (error.empty()) {
+        plot_files.push_back(relative);
+      } else {
+        log("warning: plot " + relative + " not written: " + error);
+      }
+    };
+    for (std::size_t s = 0; s < scenarios.size(); ++s) {
+      const std::string relative = (fs::path("plots") / (scenarios[s].id + ".png")).string();
+      plot(relative, scenarioPlot(arm, (out / relative).string(), scenarios[s], &cells[s * 3]));
+    }
+    const std::string relative = "plots/fig2_cube_configurations.png";
+    const Vector3 point = continuum::findScenario("small-circle-1").waypoints().front();
+    plot(relative, cubeConfigurationPlot(arm, (out / relative).string(), *table, point, settings,
+                                         o.seed, &fig2_bf, &fig2_ccg));
+    log("plots written: " + std::to_string(plot_files.size()));
+  }
+
+  const double total_s = secondsSince(t0);
+  std::ostringstream header;
+  header << "# Reproduction of the seed's Tables I and II\n\n"
+         << "Settings: " << (o.quick ? "--quick" : "full (default)") << ", seed " << o.seed
+         << ", BF table m = " << table->samplesPerCoordinate() << " ("
+         << table->configurationCount() << " configurations), n = " << settings.per_cube
+         << " configurations per cube (IK), cube 0.01 m, time metric, RMS limit "
+         << formatNumber(settings.validation.rms_limit_m) << " m, validation resolution "
+         << formatNumber(settings.validation.resolution) << ", step "
+         << formatNumber(settings.validation.simulation.step_s) << " s.\n"
+         << "Wall time " << fixed(total_s, 1) << " s on " << settings.threads
+         << " threads (reachability map " << fixed(reach_time_s, 1) << " s, BF table "
+         << (built ? "build " : "load ") << fixed(lut_time_s, 1) << " s, planning phase "
+         << fixed(planning_phase_s, 1) << " s, validation phase " << fixed(validation_phase_s, 1)
+         << " s).\n";
+  const std::string markdown = markdownTables(scenarios, cells, header.str());
+  continuum::writeFileAtomically((out / "table.md").string(), markdown);
+  continuum::writeFileAtomically((out / "table.csv").string(), tableCsv(cells));
+
+  std::ostringstream stdout_text;
+  if (o.json) {
+    nlohmann::json j;
+    j["quick"] = o.quick;
+    j["seed"] = o.seed;
+    j["threads"] = settings.threads;
+    j["lut_samples"] = table->samplesPerCoordinate();
+    j["lut_configurations"] = table->configurationCount();
+    j["per_cube"] = settings.per_cube;
+    j["out"] = o.out;
+    j["total_time_s"] = total_s;
+    j["reachability_time_s"] = reach_time_s;
+    j["lut_time_s"] = lut_time_s;
+    j["lut_built"] = built;
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t s = 0; s < scenarios.size(); ++s) {
+      nlohmann::json row{{"scenario", scenarios[s].id},
+                         {"display_name", scenarios[s].display_name},
+                         {"table", scenarios[s].table},
+                         {"group", scenarios[s].group}};
+      nlohmann::json row_cells = nlohmann::json::array();
+      for (int p = 0; p < 3; ++p) row_cells.push_back(cellJson(cells[s * 3 + p]));
+      row["cells"] = row_cells;
+      rows.push_back(row);
+    }
+    j["rows"] = rows;
+    j["plots"] = plot_files;
+    if (!o.no_plots) j["fig2"] = {{"bf_configurations", fig2_bf}, {"ccg_configurations", fig2_ccg}};
+    stdout_text << j.dump() << '\n';
+  } else {
+    stdout_text << markdown << "\nWritten to " << o.out
+                << "/: table.md, table.csv, trajectories/ (" << [&] {
+                     int n = 0;
+                     for (const Cell& c : cells) n += c.trace.planned();
+                     return n;
+                   }() << " trajectories), plots/ (" << plot_files.size() << " PNG)\n";
+  }
+  std::cout << stdout_text.str();
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerReproduce(CLI::App& app, Context& context) {
+  auto options = std::make_shared<ReproduceOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce",
+      "Reproduce the seed's Tables I and II: plan every built-in scenario with BF, IK-Global and "
+      "IK-Seq (time metric), validate each trajectory by dynamic simulation, write table.md, "
+      "table.csv, trajectories/ and plots/ into --out. Progress lines go to stderr, the table "
+      "to stdout. Exit 0 when the table was produced (DSF and Failure cells are results)");
+  cmd->add_option("--out", options->out, "output directory (created; default results)");
+  cmd->add_flag("--quick", options->quick,
+                "reduced run for tests: BF table m = 11, n = 20, coarser validation (~1 min)");
+  cmd->add_option("--seed", options->seed, "seed of every random draw (default 1)");
+  cmd->add_option("--threads", options->threads, "worker threads, 0 = all cores (default 0)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--lut", options->lut_file,
+                  "BF table file: loaded if it exists, else built and saved there (default "
+                  "OUT/lut_m<M>_c0.01.bin)");
+  cmd->add_option("--lut-samples", options->lut_samples,
+                  "BF table samples per coordinate M (default 31 = 375 M configurations, the "
+                  "paper's scale; --quick 11)")
+      ->check(CLI::Range(2, continuum::LookupTable::kMaxSamplesPerCoordinate));
+  cmd->add_option("--per-cube", options->per_cube,
+                  "configurations per cube n for the IK planners (default 100; --quick 20)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--only", options->only,
+                  "comma-separated scenario ids to run (default all; see `continuum-plan "
+                  "scenarios`)");
+  cmd->add_flag("--no-plots", options->no_plots, "do not render the PNG plots");
+  cmd->add_flag("--json", options->json,
+                "print the results as one JSON object instead of the markdown table");
+  cmd->callback([&context, options] {
+    context.action = [&context, options]() -> int {
+      return runReproduce(context.arm(), *options);
+    };
+  });
+}
+
+}  // namespace cli

@@ -1,0 +1,220 @@
+// continuum-plan reproduce --quick: the table's structure, validated IK results, parseable
+// trajectories, valid plots; bad input writes nothing.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "cli_runner.hpp"
+#include "continuum/scenarios.hpp"
+#include "continuum/timed_path.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using continuum_test::runCli;
+
+std::string tempDir(const std::string& name) {
+  const std::string d = "/tmp/continuum_reproduce_" + std::to_string(::getpid()) + "_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+bool isPng(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  char header[8] = {};
+  if (!in.read(header, 8)) return false;
+  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  for (int k = 0; k < 8; ++k) {
+    if (static_cast<unsigned char>(header[k]) != signature[k]) return false;
+  }
+  return fs::file_size(file) > 1000;
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.push_back(field);
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  fields.push_back(field);
+  return fields;
+}
+
+bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+TEST(Reproduce, QuickRunProducesTheWholeTable) {
+  const std::string out = tempDir("quick");
+  const auto r = runCli("reproduce --quick --threads 2 --json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto scenarios = continuum::builtinScenarios();
+
+  // Every scenario is a row, in the seed's order, with the three planner columns.
+  ASSERT_EQ(j["rows"].size(), scenarios.size());
+  const continuum::ArmModel arm;
+  int ik_cells = 0;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    const auto& row = j["rows"][s];
+    EXPECT_EQ(row["scenario"], scenarios[s].id);
+    EXPECT_EQ(row["display_name"], scenarios[s].display_name);
+    ASSERT_EQ(row["cells"].size(), 3u);
+    const std::vector<std::string> planners{"bf", "ik-global", "ik-seq"};
+    for (int p = 0; p < 3; ++p) {
+      const auto& cell = row["cells"][p];
+      EXPECT_EQ(cell["planner"], planners[p]);
+      const std::string status = cell["status"];
+      ASSERT_TRUE(status == "pass" || status == "DSF" || status == "Failure") << status;
+      EXPECT_GE(cell["planning_time_s"].get<double>(), 0.0);
+      if (status == "Failure") {
+        EXPECT_FALSE(cell["reason"].get<std::string>().empty());
+        continue;
+      }
+      const double planned = cell["planned_cost_s"];
+      EXPECT_GT(planned, 0.0);
+      EXPECT_GE(cell["simulations"].get<int>(), 1);
+      // The trajectory file parses (header, FK, feasibility, times) and has the planned cost.
+      const continuum::TimedPath path =
+          continuum::readTimedPathCsv(out + "/" + cell["trajectory"].get<std::string>(), arm);
+      EXPECT_NEAR(path.duration(), planned, 1e-9 * planned);
+      if (status == "pass") {
+        const double validated = cell["validated_duration_s"];
+        EXPECT_GT(validated, 0.0);
+        EXPECT_LT(cell["rms_m"].get<double>(), 0.01);
+      }
+      if (p > 0) {
+        ++ik_cells;
+        // Every IK result plans and passes validation (the seed's IK columns have no DSF).
+        EXPECT_EQ(status, "pass") << scenarios[s].id << " " << planners[p];
+      }
+    }
+  }
+  // Every IK cell planned (no Failure) in the quick run.
+  EXPECT_EQ(ik_cells, 2 * static_cast<int>(scenarios.size()));
+
+  // table.md: a row per scenario with three cells; table.csv: a row per scenario x planner.
+  std::ifstream md(out + "/table.md");
+  ASSERT_TRUE(md.good());
+  std::stringstream md_text;
+  md_text << md.rdbuf();
+  EXPECT_NE(md_text.str().find("| Scenario | BF Time(s) | IK-Global Time(s) | IK-Seq Time(s) |"),
+            std::string::npos);
+  for (const auto& s : scenarios) {
+    const std::string prefix = "| " + s.display_name + " (" + s.id + ") | ";
+    const auto at = md_text.str().find(prefix);
+    ASSERT_NE(at, std::string::npos) << s.id;
+    const std::string line = md_text.str().substr(at, md_text.str().find('\n', at) - at);
+    EXPECT_EQ(std::count(line.begin(), line.end(), '|'), 5) << line;
+  }
+  std::ifstream csv(out + "/table.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const auto header = splitCsv(line);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
+  for (const char* name : {"scenario", "planner", "status", "planned_cost_s",
+                           "validated_duration_s", "rms_m", "simulations", "planning_time_s",
+                           "cubes", "layer_min", "layer_median"}) {
+    EXPECT_TRUE(column.count(name)) << name;
+  }
+  std::set<std::string> seen;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const auto f = splitCsv(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    seen.insert(f[column["scenario"]] + "/" + f[column["planner"]]);
+    ++rows;
+    if (f[column["status"]] != "Failure") {
+      EXPECT_GT(std::stoi(f[column["cubes"]]), 0);
+      EXPECT_GE(std::stoi(f[column["layer_min"]]), 1);
+      EXPECT_GE(std::stoi(f[column["layer_median"]]), std::stoi(f[column["layer_min"]]));
+    }
+  }
+  EXPECT_EQ(rows, 3 * static_cast<int>(scenarios.size()));
+  EXPECT_EQ(seen.size(), 3 * scenarios.size());
+
+  // Plots: one per scenario and Fig. 2, each a valid PNG (when gnuplot is installed).
+  if (gnuplotAvailable()) {
+    ASSERT_EQ(j["plots"].size(), scenarios.size() + 1);
+    for (const auto& plot : j["plots"]) {
+      EXPECT_TRUE(isPng(out + "/" + plot.get<std::string>())) << plot;
+    }
+    EXPECT_TRUE(isPng(out + "/plots/fig2_cube_configurations.png"));
+    EXPECT_GT(j["fig2"]["bf_configurations"].get<int>(), 0);
+    EXPECT_GT(j["fig2"]["ccg_configurations"].get<int>(), 0);
+  }
+
+  // A second run loads the cached BF table, and the table is the same for another thread
+  // count (only wall times may differ).
+  const auto again =
+      runCli("reproduce --quick --threads 1 --json --no-plots --only small-circle-1,obstacle-trial-1"
+             " --out " + out);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto k = nlohmann::json::parse(again.out);
+  EXPECT_FALSE(k["lut_built"].get<bool>());
+  ASSERT_EQ(k["rows"].size(), 2u);
+  for (const auto& row : k["rows"]) {
+    std::size_t s = 0;
+    while (j["rows"][s]["scenario"] != row["scenario"]) ++s;
+    for (int p = 0; p < 3; ++p) {
+      const auto& a = j["rows"][s]["cells"][p];
+      const auto& b = row["cells"][p];
+      EXPECT_EQ(a["status"], b["status"]);
+      if (a["status"] != "Failure") {
+        EXPECT_EQ(a["planned_cost_s"].get<double>(), b["planned_cost_s"].get<double>());
+        EXPECT_EQ(a["validated_duration_s"], b["validated_duration_s"]);
+        EXPECT_EQ(a["simulations"], b["simulations"]);
+      }
+    }
+  }
+  fs::remove_all(out);
+}
+
+TEST(Reproduce, UnknownScenarioIsBadInputAndWritesNothing) {
+  const std::string out = tempDir("unknown");
+  const auto r = runCli("reproduce --quick --only small-circle-1,no-such-shape --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("no-such-shape"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Reproduce, BadOutLocationIsBadInput) {
+  const std::string file = tempDir("file");
+  { std::ofstream(file) << "not a directory\n"; }
+  const auto r = runCli("reproduce --quick --out " + file + "/sub");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  std::ifstream in(file);
+  std::string content;
+  std::getline(in, content);
+  EXPECT_EQ(content, "not a directory");
+  fs::remove(file);
+}
+
+TEST(Reproduce, HelpListsTheOptions) {
+  const auto r = runCli("reproduce --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* option : {"--out", "--quick", "--seed", "--threads", "--lut", "--lut-samples",
+                             "--per-cube", "--only", "--no-plots", "--json"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
+}
+
+}  // namespace
