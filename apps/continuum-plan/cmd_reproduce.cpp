@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -54,6 +55,7 @@ struct ReproduceOptions {
   std::string lut_file;
   int lut_samples = 0;  // 0: the mode's default
   int per_cube = 0;     // 0: the mode's default
+  int bf_neighbourhood = 2;
   std::string only;
   bool no_plots = false;
   bool json = false;
@@ -327,7 +329,19 @@ std::string cubeConfigurationPlot(const continuum::ArmModel& arm, const std::str
                                   const continuum::LookupTable& table, const Vector3& point_m,
                                   const Settings& settings, std::uint64_t seed,
                                   std::size_t* bf_count, std::size_t* ccg_count) {
-  const continuum::CubeCoordinates cube = continuum::cubeCoordinatesOf(point_m, kCubeSize_m);
+  // The cube of @p point_m, or, when the table holds nothing there (a coarse table), the
+  // non-empty table cube nearest to it.
+  continuum::CubeCoordinates cube = continuum::cubeCoordinatesOf(point_m, kCubeSize_m);
+  if (!table.holdsConfigurations(cube) && table.cubeCount() > 0) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < table.cubeCount(); ++c) {
+      const double d = (continuum::cubeCentreOf(table.cube(c), kCubeSize_m) - point_m).norm();
+      if (d < best) {
+        best = d;
+        cube = table.cube(c);
+      }
+    }
+  }
   const Vector3 centre = continuum::cubeCentreOf(cube, kCubeSize_m);
   const continuum::IndexSpan bf = table.configurationsIn(cube);
   continuum::PopulationOptions population;
@@ -442,6 +456,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
       options.planner.min_per_cube = std::min(options.planner.min_per_cube, settings.per_cube);
       options.planner.seed = o.seed;
       options.planner.threads = settings.threads;
+      options.planner.bf_neighbourhood = o.bf_neighbourhood;
       cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
       if (cell.trace.planned()) {
         cell.trajectory_file =
@@ -532,7 +547,8 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
          << "Settings: " << (o.quick ? "--quick" : "full (default)") << ", seed " << o.seed
          << ", BF table m = " << table->samplesPerCoordinate() << " ("
          << table->configurationCount() << " configurations), n = " << settings.per_cube
-         << " configurations per cube (IK), cube 0.01 m, time metric, RMS limit "
+         << " configurations per cube (IK), BF neighbourhood " << o.bf_neighbourhood
+         << ", cube 0.01 m, time metric, RMS limit "
          << formatNumber(settings.validation.rms_limit_m) << " m, validation resolution "
          << formatNumber(settings.validation.resolution) << ", step "
          << formatNumber(settings.validation.simulation.step_s) << " s.\n"
@@ -554,6 +570,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     j["lut_samples"] = table->samplesPerCoordinate();
     j["lut_configurations"] = table->configurationCount();
     j["per_cube"] = settings.per_cube;
+    j["bf_neighbourhood"] = o.bf_neighbourhood;
     j["out"] = o.out;
     j["total_time_s"] = total_s;
     j["reachability_time_s"] = reach_time_s;
@@ -612,6 +629,10 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_option("--per-cube", options->per_cube,
                   "configurations per cube n for the IK planners (default 100; --quick 20)")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--bf-neighbourhood", options->bf_neighbourhood,
+                  "BF: grid steps (per coordinate) joining configurations of consecutive cubes; "
+                  "1 = reference [6]'s rule, which fails on every scenario at m = 31 (default 2)")
+      ->check(CLI::Range(1, 8));
   cmd->add_option("--only", options->only,
                   "comma-separated scenario ids to run (default all; see `continuum-plan "
                   "scenarios`)");

@@ -69,8 +69,8 @@ std::string renderPathPlot(const std::string& png_file, const std::string& title
        << "set title 'top view (x-y)'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
        << "set size ratio -1\nset grid\nset key outside bottom center horizontal\n"
        << top.str() << "\n"
-       << "unset size\nset size ratio 0\nset title '3-D view'\nset zlabel 'z [m]'\n"
-       << "set view 60,30\nset view equal xyz\nset zrange [*:*] reverse\n"
+       << "set size noratio\nset title '3-D view'\nset zlabel 'z [m]'\n"
+       << "set view 60,30\nset view equal xy\nset zrange [*:*] reverse\n"
        << three_d.str() << "\n"
        << "unset multiplot\n";
     if (!gp) return "cannot write plot script '" + script + "'";
