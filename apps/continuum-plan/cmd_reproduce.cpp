@@ -435,6 +435,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
       std::to_string(table->cubeCount()) + " cubes (" + fixed(lut_time_s, 1) + " s, " + lut_file +
       ")");
 
+  const auto planning_start = std::chrono::steady_clock::now();
   // Planning: one cell at a time, each planner on all threads (results independent of them).
   const std::size_t total = scenarios.size() * 3;
   std::vector<Cell> cells(total);
@@ -473,7 +474,8 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
           ", planning " + fixed(cell.trace.total_time_s, 2) + " s");
     }
   }
-  const double planning_phase_s = secondsSince(t0);
+  const double planning_phase_s = secondsSince(planning_start);
+  const auto validation_start = std::chrono::steady_clock::now();
 
   // Validation: independent simulations, spread over the threads; each result has its slot.
   std::atomic<std::size_t> next{0};
@@ -517,9 +519,10 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   }
   worker();
   for (auto& t : pool) t.join();
-  const double validation_phase_s = secondsSince(t0) - planning_phase_s;
+  const double validation_phase_s = secondsSince(validation_start);
 
   // Plots (failures only warn).
+  const auto plot_start = std::chrono::steady_clock::now();
   std::vector<std::string> plot_files;
   std::size_t fig2_bf = 0, fig2_ccg = 0;
   if (!o.no_plots) {
@@ -541,6 +544,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     log("plots written: " + std::to_string(plot_files.size()));
   }
 
+  const double plot_phase_s = secondsSince(plot_start);
   const double total_s = secondsSince(t0);
   std::ostringstream header;
   header << "# Reproduction of the seed's Tables I and II\n\n"
@@ -556,7 +560,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
          << " threads (reachability map " << fixed(reach_time_s, 1) << " s, BF table "
          << (built ? "build " : "load ") << fixed(lut_time_s, 1) << " s, planning phase "
          << fixed(planning_phase_s, 1) << " s, validation phase " << fixed(validation_phase_s, 1)
-         << " s).\n";
+         << " s, plots " << fixed(plot_phase_s, 1) << " s).\n";
   const std::string markdown = markdownTables(scenarios, cells, header.str());
   continuum::writeFileAtomically((out / "table.md").string(), markdown);
   continuum::writeFileAtomically((out / "table.csv").string(), tableCsv(cells));
@@ -576,6 +580,9 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     j["reachability_time_s"] = reach_time_s;
     j["lut_time_s"] = lut_time_s;
     j["lut_built"] = built;
+    j["planning_phase_s"] = planning_phase_s;
+    j["validation_phase_s"] = validation_phase_s;
+    j["plot_phase_s"] = plot_phase_s;
     nlohmann::json rows = nlohmann::json::array();
     for (std::size_t s = 0; s < scenarios.size(); ++s) {
       nlohmann::json row{{"scenario", scenarios[s].id},
