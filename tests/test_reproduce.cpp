@@ -69,6 +69,7 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   ASSERT_EQ(j["rows"].size(), scenarios.size());
   const continuum::ArmModel arm;
   int ik_cells = 0;
+  int bf_planned = 0;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     const auto& row = j["rows"][s];
     EXPECT_EQ(row["scenario"], scenarios[s].id);
@@ -97,6 +98,7 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
         EXPECT_GT(validated, 0.0);
         EXPECT_LT(cell["rms_m"].get<double>(), 0.01);
       }
+      if (p == 0) ++bf_planned;
       if (p > 0) {
         ++ik_cells;
         // Every IK result plans and passes validation (the seed's IK columns have no DSF).
@@ -106,6 +108,8 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   }
   // Every IK cell planned (no Failure) in the quick run.
   EXPECT_EQ(ik_cells, 2 * static_cast<int>(scenarios.size()));
+  // The BF column is exercised end to end: the quick table plans some of the scenarios.
+  EXPECT_GT(bf_planned, 0);
 
   // table.md: a row per scenario with three cells; table.csv: a row per scenario x planner.
   std::ifstream md(out + "/table.md");

@@ -55,7 +55,7 @@ struct ReproduceOptions {
   std::string lut_file;
   int lut_samples = 0;  // 0: the mode's default
   int per_cube = 0;     // 0: the mode's default
-  int bf_neighbourhood = 2;
+  int bf_neighbourhood = 0;  // 0: the mode's default
   std::string only;
   bool no_plots = false;
   bool json = false;
@@ -65,6 +65,7 @@ struct ReproduceOptions {
 struct Settings {
   int lut_samples = continuum::kPaperSamplesPerCoordinate;
   int per_cube = 100;
+  int bf_neighbourhood = 2;
   int threads = 1;
   continuum::ValidationOptions validation;
 };
@@ -391,8 +392,12 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   // Validate everything before writing anything.
   const std::vector<continuum::Scenario> scenarios = selectScenarios(o.only);
   Settings settings;
-  settings.lut_samples = o.lut_samples > 0 ? o.lut_samples : (o.quick ? 11 : 31);
+  settings.lut_samples = o.lut_samples > 0 ? o.lut_samples : (o.quick ? 21 : 31);
   settings.per_cube = o.per_cube > 0 ? o.per_cube : (o.quick ? 20 : 100);
+  // The BF neighbourhood in grid steps: the full run's 2 steps of the m = 31 grid are 2.7 mm of
+  // actuator length; --quick's coarser m = 21 grid needs 3 steps (6 mm) to join its cubes.
+  settings.bf_neighbourhood =
+      o.bf_neighbourhood > 0 ? o.bf_neighbourhood : (o.quick ? 3 : 2);
   settings.threads = o.threads > 0
                          ? o.threads
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -457,7 +462,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
       options.planner.min_per_cube = std::min(options.planner.min_per_cube, settings.per_cube);
       options.planner.seed = o.seed;
       options.planner.threads = settings.threads;
-      options.planner.bf_neighbourhood = o.bf_neighbourhood;
+      options.planner.bf_neighbourhood = settings.bf_neighbourhood;
       cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
       if (cell.trace.planned()) {
         cell.trajectory_file =
@@ -551,7 +556,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
          << "Settings: " << (o.quick ? "--quick" : "full (default)") << ", seed " << o.seed
          << ", BF table m = " << table->samplesPerCoordinate() << " ("
          << table->configurationCount() << " configurations), n = " << settings.per_cube
-         << " configurations per cube (IK), BF neighbourhood " << o.bf_neighbourhood
+         << " configurations per cube (IK), BF neighbourhood " << settings.bf_neighbourhood
          << ", cube 0.01 m, time metric, RMS limit "
          << formatNumber(settings.validation.rms_limit_m) << " m, validation resolution "
          << formatNumber(settings.validation.resolution) << ", step "
@@ -574,7 +579,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     j["lut_samples"] = table->samplesPerCoordinate();
     j["lut_configurations"] = table->configurationCount();
     j["per_cube"] = settings.per_cube;
-    j["bf_neighbourhood"] = o.bf_neighbourhood;
+    j["bf_neighbourhood"] = settings.bf_neighbourhood;
     j["out"] = o.out;
     j["total_time_s"] = total_s;
     j["reachability_time_s"] = reach_time_s;
@@ -622,7 +627,8 @@ void registerReproduce(CLI::App& app, Context& context) {
       "to stdout. Exit 0 when the table was produced (DSF and Failure cells are results)");
   cmd->add_option("--out", options->out, "output directory (created; default results)");
   cmd->add_flag("--quick", options->quick,
-                "reduced run for tests: BF table m = 11, n = 20, coarser validation (~1 min)");
+                "reduced run for tests: BF table m = 21, BF neighbourhood 3, n = 20, coarser "
+                "validation (~30 s)");
   cmd->add_option("--seed", options->seed, "seed of every random draw (default 1)");
   cmd->add_option("--threads", options->threads, "worker threads, 0 = all cores (default 0)")
       ->check(CLI::Range(0, 1024));
@@ -631,14 +637,15 @@ void registerReproduce(CLI::App& app, Context& context) {
                   "OUT/lut_m<M>_c0.01.bin)");
   cmd->add_option("--lut-samples", options->lut_samples,
                   "BF table samples per coordinate M (default 31 = 375 M configurations, the "
-                  "paper's scale; --quick 11)")
+                  "paper's scale; --quick 21)")
       ->check(CLI::Range(2, continuum::LookupTable::kMaxSamplesPerCoordinate));
   cmd->add_option("--per-cube", options->per_cube,
                   "configurations per cube n for the IK planners (default 100; --quick 20)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--bf-neighbourhood", options->bf_neighbourhood,
                   "BF: grid steps (per coordinate) joining configurations of consecutive cubes; "
-                  "1 = reference [6]'s rule, which fails on every scenario at m = 31 (default 2)")
+                  "1 = reference [6]'s rule, which fails on every scenario at m = 31 (default 2; "
+                  "--quick 3)")
       ->check(CLI::Range(1, 8));
   cmd->add_option("--only", options->only,
                   "comma-separated scenario ids to run (default all; see `continuum-plan "
