@@ -405,6 +405,13 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     settings.validation.resolution = 0.05;
     settings.validation.simulation.step_s = 2.0e-3;
   }
+  if (!o.lut_file.empty() && !fs::exists(o.lut_file)) {
+    const fs::path parent = fs::absolute(o.lut_file).parent_path();
+    if (!fs::is_directory(parent) || ::access(parent.c_str(), W_OK) != 0) {
+      throw InputError("--lut '" + o.lut_file + "' does not exist and cannot be created (no "
+                       "writable folder '" + parent.string() + "')");
+    }
+  }
   prepareOutputDirectory(o.out);
   const fs::path out(o.out);
   std::mutex log_mutex;
