@@ -15,17 +15,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kPatternCodes = 1 << (2 * kConfigurationSize);  // pos bits | neg bits << 6
 
-/// Sign pattern of a move as two 6-bit masks: bit j of the low half set when dl_j > tol, bit j
-/// of the high half when dl_j < -tol.
-inline std::uint16_t patternCode(const Configuration& delta, double tol) {
-  unsigned pos = 0, neg = 0;
-  for (int j = 0; j < kConfigurationSize; ++j) {
-    if (delta[j] > tol) pos |= 1u << j;
-    if (delta[j] < -tol) neg |= 1u << j;
-  }
-  return static_cast<std::uint16_t>(pos | (neg << kConfigurationSize));
-}
-
+// A move's sign pattern is coded as two 6-bit masks: bit j of the low half set when dl_j > tol,
+// bit j of the high half when dl_j < -tol (EdgeTimes::code).
 inline unsigned reversalMask(std::uint16_t previous, std::uint16_t current) {
   constexpr unsigned low = (1u << kConfigurationSize) - 1;
   const unsigned prev_pos = previous & low, prev_neg = previous >> kConfigurationSize;
@@ -74,6 +65,8 @@ struct State {
   std::uint32_t pred_state;
   std::uint16_t code;
 };
+
+constexpr double kMinParallelWork = 2.0e5;  // edge-state evaluations per layer
 
 constexpr int kTernary = 729;                      // 3^6
 constexpr int kPow3[kConfigurationSize] = {1, 3, 9, 27, 81, 243};
@@ -322,7 +315,12 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
     const double kappa = options.time.v_th_mps / slow;  // >= 1 on the fast path
     const double inv_th = 1.0 / options.time.v_th_mps, inv_slow = 1.0 / slow;
     // Dynamic chunks of vertices; one scratch per worker (allocated once).
-    detail::parallelForWorker(cur.size(), threads, [&](std::size_t v, int w) {
+    // Threads only pay off for layers with enough work (a thread start costs tens of us).
+    const double work = static_cast<double>(sparse ? cur.size() * 16 : prev.size()) *
+                        static_cast<double>(cur.size()) *
+                        (timed ? static_cast<double>(ps.states.size()) / std::max<std::size_t>(prev.size(), 1) : 1.0);
+    const int layer_threads = work >= kMinParallelWork ? threads : 1;
+    detail::parallelForWorker(cur.size(), layer_threads, [&](std::size_t v, int w) {
       Scratch& sc = scratch[static_cast<std::size_t>(w)];
       auto& best = sc.best;
       auto& found = sc.found;
@@ -334,7 +332,10 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
           if (s_begin == s_end) return;
           const Configuration delta = cur[v] - prev[u];
           if (!timed) {
-            const double total = ps.states[s_begin].cost + delta.norm();
+            const double w = options.metric == EdgeMetric::Euclidean
+                                 ? delta.norm()
+                                 : delta.cwiseAbs().maxCoeff() * inv_th;  // first-order time
+            const double total = ps.states[s_begin].cost + w;
             if (total < best[0]) {
               if (best[0] == kInf) touched.push_back(0);
               best[0] = total;
@@ -488,6 +489,8 @@ LayeredPath exhaustiveLayeredSearch(const LayeredGraph& graph,
       double cost = 0.0;
       if (options.metric == EdgeMetric::Time) {
         for (double t : pathStepTimes(q, options.time)) cost += t;
+      } else if (options.metric == EdgeMetric::TimeFirstOrder) {
+        for (std::size_t k = 1; k < q.size(); ++k) cost += (q[k] - q[k - 1]).cwiseAbs().maxCoeff() / options.time.v_th_mps;
       } else {
         cost = pathEuclideanLength(q);
       }

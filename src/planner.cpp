@@ -40,12 +40,20 @@ PlannerKind parsePlannerKind(const std::string& name) {
   throw InputError("unknown planner '" + name + "' (choose ik-seq, ik-global or bf)");
 }
 
-std::string toString(EdgeMetric metric) { return metric == EdgeMetric::Time ? "time" : "euclidean"; }
+std::string toString(EdgeMetric metric) {
+  switch (metric) {
+    case EdgeMetric::Time: return "time";
+    case EdgeMetric::Euclidean: return "euclidean";
+    case EdgeMetric::TimeFirstOrder: return "time-first-order";
+  }
+  return "?";
+}
 
 EdgeMetric parseEdgeMetric(const std::string& name) {
   if (name == "time") return EdgeMetric::Time;
   if (name == "euclidean") return EdgeMetric::Euclidean;
-  throw InputError("unknown metric '" + name + "' (choose time or euclidean)");
+  if (name == "time-first-order") return EdgeMetric::TimeFirstOrder;
+  throw InputError("unknown metric '" + name + "' (choose time, euclidean or time-first-order)");
 }
 
 TimeMetric timeMetricOf(const ArmModel& arm, const PlannerOptions& o) {
@@ -80,7 +88,29 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     throw InputError("planner bf needs a look-up table");
   }
 
+  if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood < 0) {
+    throw InputError("BF neighbourhood must be >= 1 grid step (0 = automatic), got " +
+                     std::to_string(options.bf_neighbourhood));
+  }
+  if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood == 0) {
+    constexpr int kMaxAutomaticNeighbourhood = 3;
+    PlanResult r;
+    double population_s = 0.0, search_s = 0.0;
+    for (int w = 1; w <= kMaxAutomaticNeighbourhood; ++w) {
+      PlannerOptions o = options;
+      o.bf_neighbourhood = w;
+      r = planOnCubePath(arm, centres, size, valid, o);
+      population_s += r.population_time_s;
+      search_s += r.search_time_s;
+      if (r.planned() || r.layer_empty || r.failed_layer < 0) break;  // widening cannot help
+    }
+    r.population_time_s = population_s;
+    r.search_time_s = search_s;
+    return r;
+  }
+
   PlanResult result;
+  if (options.kind == PlannerKind::BruteForce) result.bf_neighbourhood = options.bf_neighbourhood;
   if (options.start && valid && !valid(*options.start)) {
     result.reason = "the start configuration collides with an obstacle";
     return result;
@@ -114,6 +144,7 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   for (std::size_t k = 0; k < graph.layers.size(); ++k) {
     if (!graph.layers[k].empty()) continue;
     result.failed_layer = static_cast<int>(k);
+    result.layer_empty = true;
     result.reason = describeCube(k, centres[k]) + " is empty: ";
     if (options.kind == PlannerKind::BruteForce) {
       result.reason += binned[k] == 0 ? "the look-up table holds no configuration in this cube"
@@ -141,7 +172,9 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     const auto k = static_cast<std::size_t>(std::max(best.blocked_layer, 0));
     result.failed_layer = static_cast<int>(k);
     result.reason = "no path reaches " + describeCube(k, centres[k]) +
-                    ": no configuration of it is joined to the previous layer (C-grid neighbours)";
+                    ": no configuration of it is joined to the previous layer (C-grid neighbours within " +
+                    std::to_string(options.bf_neighbourhood) + " step" +
+                    (options.bf_neighbourhood == 1 ? "" : "s") + "; a wider BF neighbourhood may help)";
     return result;
   }
 

@@ -30,9 +30,9 @@ enum class PlannerKind {
 std::string toString(PlannerKind kind);
 /// Parses "ik-seq" | "ik-global" | "bf"; InputError naming the choices otherwise.
 PlannerKind parsePlannerKind(const std::string& name);
-/// "time", "euclidean".
+/// "time", "euclidean", "time-first-order".
 std::string toString(EdgeMetric metric);
-/// Parses "time" | "euclidean"; InputError otherwise.
+/// Parses "time" | "euclidean" | "time-first-order"; InputError otherwise.
 EdgeMetric parseEdgeMetric(const std::string& name);
 
 /// Options of planOnCubePath. Defaults: n = 100, time metric with V_th = l_max / 3 per second
@@ -51,7 +51,9 @@ struct PlannerOptions {
   int threads = 0;           ///< worker threads, 0 = all cores; results do not depend on it
   std::optional<Configuration> start;  ///< start configuration [m] (source of the graph)
   const LookupTable* table = nullptr;  ///< BF only: the table (not owned; same cube size)
-  int bf_neighbourhood = 1;            ///< BF only: grid steps joining configurations (>= 1)
+  /// BF only: grid steps joining configurations of consecutive layers (>= 1; 1 = reference
+  /// [6]); 0 = automatic: the smallest of 1, 2, 3 that plans.
+  int bf_neighbourhood = 1;
 };
 
 /// The time metric @p options describe for @p arm (defaults filled in, validated).
@@ -64,10 +66,12 @@ struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
   std::string reason;            ///< why it failed (empty when planned)
   int failed_layer = -1;         ///< the layer (cube index in the path) that failed, or -1
+  bool layer_empty = false;      ///< the failure is an empty layer (else: layers not joined)
+  int bf_neighbourhood = 0;      ///< BF: the neighbourhood used (0 for IK planners)
   std::vector<int> layer_counts;           ///< configurations per layer (after validity)
   std::vector<LayerStats> layer_stats;     ///< IK planners: per-layer details
-  double population_time_s = 0.0;          ///< wall time filling the layers [s]
-  double search_time_s = 0.0;              ///< wall time of the layered search [s]
+  double population_time_s = 0.0;          ///< wall time filling the layers [s] (BF auto: all tries)
+  double search_time_s = 0.0;              ///< wall time of the layered search [s] (all tries)
   std::vector<Configuration> chosen;       ///< the chosen configuration per layer [m]
   /// The trajectory: the start (if given), then the chosen configurations, timed by the time
   /// rule (consecutive identical configurations are merged so that times strictly increase).
@@ -85,7 +89,8 @@ struct PlanResult {
 /// Throws InputError for bad input (empty path, non-finite centre, non-positive size, invalid
 /// options, bf without a table or with another cube size, an infeasible start); planning
 /// failures (an empty layer, no joined path, a colliding start) come back as status Failed
-/// with the reason, e.g. "layer 17 (cube centre (0.105, 0.045, 0.605) m) is empty".
+/// with the reason, e.g. "layer 17 (cube centre (0.105, 0.045, 0.605) m) is empty: ...".
+/// Pure: thread-safe if @p valid is; the result does not depend on options.threads.
 PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& cube_centres_m,
                           double cube_size_m, const Validity& valid, const PlannerOptions& options);
 
