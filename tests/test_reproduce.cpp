@@ -98,7 +98,12 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
         EXPECT_GT(validated, 0.0);
         EXPECT_LT(cell["rms_m"].get<double>(), 0.01);
       }
-      if (p == 0) ++bf_planned;
+      if (p == 0) {
+        ++bf_planned;
+        // The automatic neighbourhood records the one that planned.
+        EXPECT_GE(cell["bf_neighbourhood"].get<int>(), 1);
+        EXPECT_LE(cell["bf_neighbourhood"].get<int>(), 3);
+      }
       if (p > 0) {
         ++ik_cells;
         // Every IK result plans and passes validation (the seed's IK columns have no DSF).
@@ -133,7 +138,7 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   for (std::size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
   for (const char* name : {"scenario", "planner", "status", "planned_cost_s",
                            "validated_duration_s", "rms_m", "simulations", "planning_time_s",
-                           "cubes", "layer_min", "layer_median"}) {
+                           "cubes", "layer_min", "layer_median", "bf_neighbourhood"}) {
     EXPECT_TRUE(column.count(name)) << name;
   }
   std::set<std::string> seen;

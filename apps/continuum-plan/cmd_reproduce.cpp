@@ -55,7 +55,7 @@ struct ReproduceOptions {
   std::string lut_file;
   int lut_samples = 0;  // 0: the mode's default
   int per_cube = 0;     // 0: the mode's default
-  int bf_neighbourhood = 0;  // 0: the mode's default
+  int bf_neighbourhood = 0;  // 0: automatic, the smallest of 1, 2, 3 that plans
   std::string only;
   bool no_plots = false;
   bool json = false;
@@ -65,7 +65,6 @@ struct ReproduceOptions {
 struct Settings {
   int lut_samples = continuum::kPaperSamplesPerCoordinate;
   int per_cube = 100;
-  int bf_neighbourhood = 2;
   int threads = 1;
   continuum::ValidationOptions validation;
 };
@@ -209,7 +208,8 @@ std::string numberOrEmpty(bool present, double value) {
 std::string tableCsv(const std::vector<Cell>& cells) {
   std::ostringstream out;
   out << "scenario,display_name,table,group,planner,status,planned_cost_s,validated_duration_s,"
-         "rms_m,simulations,planning_time_s,cubes,layer_min,layer_median,trajectory,reason\n";
+         "rms_m,simulations,planning_time_s,cubes,layer_min,layer_median,bf_neighbourhood,trajectory,"
+         "reason\n";
   for (const Cell& c : cells) {
     const bool planned = c.trace.planned();
     const bool rms_finite = planned && std::isfinite(c.validation.rms_m);
@@ -220,7 +220,10 @@ std::string tableCsv(const std::vector<Cell>& cells) {
         << numberOrEmpty(rms_finite, c.validation.rms_m) << ','
         << (planned ? std::to_string(c.validation.simulations) : std::string()) << ','
         << formatNumber(c.trace.total_time_s) << ',' << c.trace.cube_path.size() << ','
-        << layerMin(c) << ',' << layerMedian(c) << ',' << c.trajectory_file << ','
+        << layerMin(c) << ',' << layerMedian(c) << ','
+        << (c.trace.plan.bf_neighbourhood > 0 ? std::to_string(c.trace.plan.bf_neighbourhood)
+                                              : std::string())
+        << ',' << c.trajectory_file << ','
         << csvField(c.trace.reason) << '\n';
   }
   return out.str();
@@ -232,6 +235,7 @@ nlohmann::json cellJson(const Cell& c) {
   j["status"] = c.status;
   j["planning_time_s"] = c.trace.total_time_s;
   j["cubes"] = c.trace.cube_path.size();
+  if (c.trace.plan.bf_neighbourhood > 0) j["bf_neighbourhood"] = c.trace.plan.bf_neighbourhood;
   if (!c.trace.planned()) {
     j["reason"] = c.trace.reason;
     return j;
@@ -394,10 +398,6 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   Settings settings;
   settings.lut_samples = o.lut_samples > 0 ? o.lut_samples : (o.quick ? 21 : 31);
   settings.per_cube = o.per_cube > 0 ? o.per_cube : (o.quick ? 20 : 100);
-  // The BF neighbourhood in grid steps: the full run's 2 steps of the m = 31 grid are 2.7 mm of
-  // actuator length; --quick's coarser m = 21 grid needs 3 steps (6 mm) to join its cubes.
-  settings.bf_neighbourhood =
-      o.bf_neighbourhood > 0 ? o.bf_neighbourhood : (o.quick ? 3 : 2);
   settings.threads = o.threads > 0
                          ? o.threads
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -469,7 +469,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
       options.planner.min_per_cube = std::min(options.planner.min_per_cube, settings.per_cube);
       options.planner.seed = o.seed;
       options.planner.threads = settings.threads;
-      options.planner.bf_neighbourhood = settings.bf_neighbourhood;
+      options.planner.bf_neighbourhood = o.bf_neighbourhood;
       cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
       if (cell.trace.planned()) {
         cell.trajectory_file =
@@ -483,6 +483,9 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
           (cell.trace.planned() ? "cost " + fixed(cell.trace.plan.cost_s, 2) + " s over " +
                                       std::to_string(cell.trace.cube_path.size()) + " cubes"
                                 : "Failure (" + cell.trace.reason + ")") +
+          (cell.trace.plan.bf_neighbourhood > 0
+               ? ", BF neighbourhood " + std::to_string(cell.trace.plan.bf_neighbourhood)
+               : std::string()) +
           ", planning " + fixed(cell.trace.total_time_s, 2) + " s");
     }
   }
@@ -563,7 +566,9 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
          << "Settings: " << (o.quick ? "--quick" : "full (default)") << ", seed " << o.seed
          << ", BF table m = " << table->samplesPerCoordinate() << " ("
          << table->configurationCount() << " configurations), n = " << settings.per_cube
-         << " configurations per cube (IK), BF neighbourhood " << settings.bf_neighbourhood
+         << " configurations per cube (IK), BF neighbourhood "
+         << (o.bf_neighbourhood > 0 ? std::to_string(o.bf_neighbourhood)
+                                    : std::string("automatic (the smallest of 1, 2, 3 that plans)"))
          << ", cube 0.01 m, time metric, RMS limit "
          << formatNumber(settings.validation.rms_limit_m) << " m, validation resolution "
          << formatNumber(settings.validation.resolution) << ", step "
@@ -586,7 +591,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     j["lut_samples"] = table->samplesPerCoordinate();
     j["lut_configurations"] = table->configurationCount();
     j["per_cube"] = settings.per_cube;
-    j["bf_neighbourhood"] = settings.bf_neighbourhood;
+    j["bf_neighbourhood"] = o.bf_neighbourhood;  // 0: automatic
     j["out"] = o.out;
     j["total_time_s"] = total_s;
     j["reachability_time_s"] = reach_time_s;
@@ -634,7 +639,7 @@ void registerReproduce(CLI::App& app, Context& context) {
       "to stdout. Exit 0 when the table was produced (DSF and Failure cells are results)");
   cmd->add_option("--out", options->out, "output directory (created; default results)");
   cmd->add_flag("--quick", options->quick,
-                "reduced run for tests: BF table m = 21, BF neighbourhood 3, n = 20, coarser "
+                "reduced run for tests: BF table m = 21, n = 20, coarser "
                 "validation (~30 s)");
   cmd->add_option("--seed", options->seed, "seed of every random draw (default 1)");
   cmd->add_option("--threads", options->threads, "worker threads, 0 = all cores (default 0)")
@@ -651,9 +656,9 @@ void registerReproduce(CLI::App& app, Context& context) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--bf-neighbourhood", options->bf_neighbourhood,
                   "BF: grid steps (per coordinate) joining configurations of consecutive cubes; "
-                  "1 = reference [6]'s rule, which fails on every scenario at m = 31 (default 2; "
-                  "--quick 3)")
-      ->check(CLI::Range(1, 8));
+                  "1 = reference [6]'s rule, which fails on every scenario at m = 31; 0 (default) = "
+                  "the smallest of 1, 2, 3 that plans, as in `trace`")
+      ->check(CLI::Range(0, 8));
   cmd->add_option("--only", options->only,
                   "comma-separated scenario ids to run (default all; see `continuum-plan "
                   "scenarios`)");
