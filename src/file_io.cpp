@@ -1,5 +1,6 @@
 #include "continuum/file_io.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -23,6 +24,7 @@ void writeFileAtomically(const std::string& file, const std::string& content) {
     throw InputError("cannot write '" + file + "': " + std::strerror(errno));
   }
   temp = name.data();
+  ::fchmod(fd, 0644);  // mkstemp creates 0600; results are meant to be shared like any file
   const char* data = content.data();
   std::size_t left = content.size();
   bool ok = true;
