@@ -2,39 +2,19 @@
 /// The seed paper's Global-IK planner as an OMPL planner.
 #pragma once
 
-#include "continuum_ompl/cube_planner.hpp"
+#include "continuum_ompl/cube_ik_planner.hpp"
 
 namespace continuum_ompl {
 
-/// Global-IK (seed Algorithm 1): random IK starts for every cube; richness on the fly refills sparse layers; then the layered-graph search (see
-/// CubePlannerBase for solve(), the parameters and the outputs).
+/// Global-IK (seed Algorithm 1): random IK starts for every cube; richness on the fly refills
+/// sparse layers; then the layered-graph search (see CubePlannerBase for solve(), the parameters
+/// and the outputs, and CubeIKPlanner for the refill parameters).
 ///
-/// Extra parameters: min_per_cube (refill threshold, 0 = never), max_extra_solves (refill cap
-/// per layer).
-///
-/// Thread-safety: as CubePlannerBase (solve() not reentrant, internally multi-threaded with a
-/// result independent of the thread count).
-class CubeIKGlobal : public CubePlannerBase {
+/// Thread-safety: as CubePlannerBase.
+class CubeIKGlobal : public CubeIKPlanner {
  public:
-  explicit CubeIKGlobal(const ompl::base::SpaceInformationPtr& si);
-
-  void setMinPerCube(int n);
-  int getMinPerCube() const { return min_per_cube_; }
-  void setMaxExtraSolves(int n);
-  int getMaxExtraSolves() const { return max_extra_solves_; }
-
- protected:
-  void prepare() override { reachabilityMap(); }
-  /// Usable: reachable per reachabilityMap() and not blocked; waypoint cubes the map misses are
-  /// confirmed by IK; the search stays inside the map's bounds.
-  continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
-                                               const continuum::CubeObstacles* obstacles,
-                                               continuum::CubePathOptions& options) override;
-  std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) override;
-
- private:
-  int min_per_cube_ = 10;
-  int max_extra_solves_ = 400;
+  explicit CubeIKGlobal(const ompl::base::SpaceInformationPtr& si)
+      : CubeIKPlanner(si, "CubeIKGlobal", Starts::Global) {}
 };
 
 }  // namespace continuum_ompl

@@ -1,0 +1,48 @@
+/// @file cube_ik_planner.hpp
+/// What the two IK planners (CubeIKSequential, CubeIKGlobal) share: layers filled by Cube
+/// Configuration Generation, the refill parameters, the reachability-map cube classifier.
+#pragma once
+
+#include "continuum_ompl/cube_planner.hpp"
+
+namespace continuum_ompl {
+
+/// A cube planner whose layers come from repeated IK (continuum::populateCubes) with one of the
+/// seed's two start strategies.
+///
+/// Extra parameters: min_per_cube (refill threshold, 0 = never), max_extra_solves (refill cap
+/// per layer).
+///
+/// Thread-safety: as CubePlannerBase (solve() not reentrant, internally multi-threaded with a
+/// result independent of the thread count).
+class CubeIKPlanner : public CubePlannerBase {
+ public:
+  /// Which starts the IK solves of a cube use.
+  enum class Starts {
+    Sequential,  ///< seed Algorithm 2: the previous layer's configurations
+    Global,      ///< seed Algorithm 1: random starts for every cube
+  };
+
+  CubeIKPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name, Starts starts);
+
+  void setMinPerCube(int n);
+  int getMinPerCube() const { return min_per_cube_; }
+  void setMaxExtraSolves(int n);
+  int getMaxExtraSolves() const { return max_extra_solves_; }
+
+ protected:
+  void prepare() override { reachabilityMap(); }
+  /// Usable: reachable per reachabilityMap() and not blocked; waypoint cubes the map misses are
+  /// confirmed by IK; the search stays inside the map's bounds.
+  continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
+                                               const continuum::CubeObstacles* obstacles,
+                                               continuum::CubePathOptions& options) override;
+  std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) override;
+
+ private:
+  Starts starts_;
+  int min_per_cube_ = 10;
+  int max_extra_solves_ = 400;
+};
+
+}  // namespace continuum_ompl
