@@ -415,9 +415,31 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   prepareOutputDirectory(o.out);
   const fs::path out(o.out);
   std::mutex log_mutex;
+  // On a terminal a live bar (phase, cells done, elapsed) stays below the progress lines.
+  const bool live_bar = ::isatty(STDERR_FILENO) == 1;
+  std::string bar_phase;
+  std::size_t bar_done = 0, bar_total = 0;
+  auto drawBar = [&]() {
+    if (!live_bar || bar_total == 0) return;
+    const int width = 30;
+    const int filled = static_cast<int>(width * bar_done / bar_total);
+    std::cerr << "\r\033[K" << bar_phase << " [" << std::string(filled, '#')
+              << std::string(width - filled, '.') << "] " << bar_done << "/" << bar_total << "  "
+              << fixed(secondsSince(t0), 0) << " s" << std::flush;
+  };
   auto log = [&](const std::string& line) {
     std::lock_guard<std::mutex> lock(log_mutex);
-    std::cerr << "[" << fixed(secondsSince(t0), 1) << " s] " << line << '\n' << std::flush;
+    if (live_bar) std::cerr << "\r\033[K";
+    std::cerr << "[" << fixed(secondsSince(t0), 1) << " s] " << line << '\n';
+    drawBar();
+    std::cerr << std::flush;
+  };
+  auto setBar = [&](const std::string& phase, std::size_t done_cells, std::size_t total_cells) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    bar_phase = phase;
+    bar_done = done_cells;
+    bar_total = total_cells;
+    drawBar();
   };
 
   // The reachability map (IK planners) and the BF table: built once, cached in the out dir.
@@ -479,6 +501,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
       } else {
         cell.status = "Failure";
       }
+      setBar("planning  ", s * 3 + p + 1, scenarios.size() * 3);
       log("planned  " + scenario.id + " " + kPlannerColumns[p] + ": " +
           (cell.trace.planned() ? "cost " + fixed(cell.trace.plan.cost_s, 2) + " s over " +
                                       std::to_string(cell.trace.cube_path.size()) + " cubes"
@@ -513,6 +536,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
         }
       }
       const int finished = ++done;
+      setBar("validating", static_cast<std::size_t>(finished), total);
       std::string line = "[" + std::to_string(finished) + "/" + std::to_string(total) + "] " +
                          cell.scenario->id + " " + kPlannerColumns[cell.planner] + ": ";
       if (cell.status == "Failure") {
@@ -536,6 +560,8 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   for (auto& t : pool) t.join();
   const double validation_phase_s = secondsSince(validation_start);
 
+  setBar("", 0, 0);  // no bar from here on
+  if (live_bar) std::cerr << "\r\033[K" << std::flush;
   // Plots (failures only warn).
   const auto plot_start = std::chrono::steady_clock::now();
   std::vector<std::string> plot_files;
