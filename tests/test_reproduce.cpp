@@ -217,6 +217,22 @@ TEST(Reproduce, BadOutLocationIsBadInput) {
   fs::remove(file);
 }
 
+TEST(Reproduce, MissingGnuplotOnlyWarns) {
+  const std::string out = tempDir("nognuplot");
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", "/nonexistent", 1);  // the shell finds no gnuplot
+  const auto r = runCli("reproduce --quick --only small-circle-2 --json --out " + out);
+  ::setenv("PATH", path.c_str(), 1);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: plot"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["plots"].empty());
+  ASSERT_EQ(j["rows"].size(), 1u);
+  EXPECT_TRUE(fs::exists(out + "/table.md"));
+  EXPECT_TRUE(fs::exists(out + "/table.csv"));
+  fs::remove_all(out);
+}
+
 TEST(Reproduce, HelpListsTheOptions) {
   const auto r = runCli("reproduce --help");
   EXPECT_EQ(r.exit_code, 0);
