@@ -16,5 +16,11 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
     CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} continuum-plan)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  if(name STREQUAL "test_ompl_planners")
+    # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these
+    # alone so that a parallel test does not steal the CPU they are timed on.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
