@@ -287,6 +287,12 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
     sc.found.resize(timed ? kPatternCodes : 1);
   }
   for (std::size_t i = 1; i < layer_count; ++i) {
+    if (options.should_stop && options.should_stop()) {
+      LayeredPath stopped;
+      stopped.stopped = true;
+      stopped.blocked_layer = static_cast<int>(i);
+      return stopped;
+    }
     const auto& prev = configs(i - 1);
     const auto& cur = configs(i);
     const LayerStates& ps = all[i - 1];

@@ -173,8 +173,14 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   so.metric = options.metric;
   so.time = metric;
   so.threads = options.threads;
+  so.should_stop = options.should_stop;
   const LayeredPath best = searchLayeredGraph(graph, options.start, so);
   result.search_time_s = secondsSince(t1);
+  if (best.stopped) {
+    result.stopped = true;
+    result.reason = "stopped during the layered search";
+    return result;
+  }
   if (!best.found) {
     const auto k = static_cast<std::size_t>(std::max(best.blocked_layer, 0));
     result.failed_layer = static_cast<int>(k);

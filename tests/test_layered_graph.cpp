@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "continuum/error.hpp"
+#include "continuum/feasible_set.hpp"
 #include "continuum/layered_graph.hpp"
 #include "continuum/random.hpp"
 
@@ -295,6 +296,38 @@ TEST(LayeredSearch, MalformedInputThrows) {
   g.predecessors.resize(2);
   g.predecessors[1].push_back({5});
   EXPECT_THROW(searchLayeredGraph(g, std::nullopt, {}), InputError);
+}
+
+}  // namespace
+}  // namespace continuum
+
+namespace continuum {
+namespace {
+
+TEST(LayeredSearchStop, AStopHookEndsTheSearchAndANeverFiringOneChangesNothing) {
+  Rng rng(3);
+  LayeredGraph graph;
+  for (int k = 0; k < 6; ++k) {
+    std::vector<Configuration> layer;
+    for (int v = 0; v < 4; ++v) layer.push_back(sampleFeasible(0.02, rng));
+    graph.layers.push_back(layer);
+  }
+  LayeredSearchOptions options;
+  options.time = defaultTimeMetric(ArmModel());
+  const LayeredPath plain = searchLayeredGraph(graph, std::nullopt, options);
+  ASSERT_TRUE(plain.found);
+  options.should_stop = [] { return false; };
+  const LayeredPath hooked = searchLayeredGraph(graph, std::nullopt, options);
+  EXPECT_TRUE(hooked.found);
+  EXPECT_FALSE(hooked.stopped);
+  EXPECT_EQ(hooked.vertex, plain.vertex);
+  EXPECT_EQ(hooked.cost, plain.cost);
+  int polls = 0;
+  options.should_stop = [&polls] { return ++polls > 2; };
+  const LayeredPath stopped = searchLayeredGraph(graph, std::nullopt, options);
+  EXPECT_FALSE(stopped.found);
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_EQ(stopped.blocked_layer, 3);
 }
 
 }  // namespace

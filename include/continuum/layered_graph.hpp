@@ -28,6 +28,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -95,11 +96,15 @@ struct LayeredSearchOptions {
   /// states than this use a 3^6 compatibility table (O(729 * 6) per vertex, O(7) per edge)
   /// instead of scanning their states per edge; 0 = always. Used when V_delta <= 2 V_th.
   int table_min_states = 64;
+  /// Polled on the calling thread before each layer; once it returns true the search gives up
+  /// and returns found = false with stopped = true. Empty = never.
+  std::function<bool()> should_stop;
 };
 
 /// The optimum path of a layered graph.
 struct LayeredPath {
   bool found = false;               ///< false when no source-to-last-layer path exists
+  bool stopped = false;             ///< the search was stopped by should_stop (found = false)
   int blocked_layer = -1;           ///< if !found: first layer no path reaches
   std::vector<std::uint32_t> vertex;  ///< chosen vertex index per layer (layers.size())
   /// The path's configurations [m]: the start (if given) then one per layer.

@@ -55,8 +55,9 @@ struct PlannerOptions {
   /// BF only: grid steps joining configurations of consecutive layers (>= 1; 1 = reference
   /// [6]); 0 = automatic: the smallest of 1, 2, 3 that plans.
   int bf_neighbourhood = 1;
-  /// IK planners: polled between IK solves (thread-safe); when it returns true the population
-  /// stops and planOnCubePath returns Failed with PlanResult::stopped set. Empty = never.
+  /// Polled between IK solves (thread-safe; IK planners) and before each layer of the search;
+  /// when it returns true planOnCubePath returns Failed with PlanResult::stopped set.
+  /// Empty = never.
   std::function<bool()> should_stop;
 };
 
@@ -70,7 +71,7 @@ struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
   std::string reason;            ///< why it failed (empty when planned)
   int failed_layer = -1;         ///< the layer (cube index in the path) that failed, or -1
-  bool stopped = false;           ///< should_stop fired (IK planners)
+  bool stopped = false;           ///< should_stop fired
   bool layer_empty = false;      ///< the failure is an empty layer (else: layers not joined)
   int bf_neighbourhood = 0;      ///< BF: the neighbourhood used (0 for IK planners)
   std::vector<int> layer_counts;           ///< configurations per layer (after validity)

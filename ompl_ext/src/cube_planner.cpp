@@ -381,6 +381,7 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   std::vector<Configuration> q{start};
   int lazy_rounds = 0, removed_edges = 0, blocked_layer = -1;
   bool motions_valid = true;
+  bool search_stopped = false;  // the termination condition fired during the layered search
   if (usable > 0) {
     continuum::LayeredGraph graph;
     graph.layers.reserve(usable + 1);
@@ -404,12 +405,18 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
     search.metric = metric_ == "euclidean" ? continuum::EdgeMetric::Euclidean : continuum::EdgeMetric::Time;
     search.time = timeMetric();
     search.threads = threads_;
+    search.should_stop = [&ptc] { return ptc.eval(); };
     ob::State* a = si_->allocState();
     ob::State* b = si_->allocState();
     std::vector<Configuration> best_prefix{start};
     for (;;) {
       ++lazy_rounds;
       const continuum::LayeredPath best = continuum::searchLayeredGraph(graph, std::nullopt, search);
+      if (best.stopped) {
+        motions_valid = false;
+        search_stopped = true;
+        break;
+      }
       if (!best.found) {
         motions_valid = false;
         blocked_layer = best.blocked_layer - 1;  // index in layers (the start is layer 0 here)
@@ -497,10 +504,13 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   if (q.size() < 2) {
     std::string why = "the first cube has no valid configuration";
     if (layers.stopped) why = "time limit hit before the first layer was filled";
+    else if (search_stopped) why = "time limit hit during the layered search";
     else if (blocked_layer >= 0) why = "no path through the layers: layer " + std::to_string(blocked_layer) +
                                        " is not joined to the previous one";
     else if (usable > 0) why = "every motion out of the start configuration is in collision";
-    return finish(layers.stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT, why);
+    return finish(layers.stopped || search_stopped ? ob::PlannerStatus::TIMEOUT
+                                                   : ob::PlannerStatus::ABORT,
+                  why);
   }
   pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance, getName());
   std::string message = "ok";
@@ -508,6 +518,8 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
     message = layers.stopped ? "time limit hit after " + std::to_string(usable) + " of " +
                                    std::to_string(cube_centres.size()) + " layers"
                              : "cube " + std::to_string(usable) + " of the path has no valid configuration";
+  } else if (search_stopped) {
+    message = "time limit hit during the layered search";
   } else if (!reached_last_layer && blocked_layer >= 0) {
     message = "no path through the layers: layer " + std::to_string(blocked_layer) +
               " is not joined to the previous one";
