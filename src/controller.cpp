@@ -78,8 +78,8 @@ const ControllerOutput& PressureController::update(const Configuration& q_ref,
   for (int j = 0; j < kConfigurationSize; ++j) {
     const double e = q_ref[j] - measured[j];
     const double integral = integral_[j] + e * period_s_;
-    const double wanted = par_.pressure_bias_bar + feedforward_bar[j] +
-                          par_.gain_p_bar_per_m * e + par_.gain_i_bar_per_m_s * integral;
+    const double wanted = par_.pressure_bias_bar + feedforward_bar[j] + par_.gain_p_bar_per_m * e +
+                          par_.gain_i_bar_per_m_s * integral;
     const double saturated = std::clamp(wanted, par_.pressure_min_bar, par_.pressure_max_bar);
     const double u = std::clamp(saturated, previous_[j] - max_step, previous_[j] + max_step);
     // Anti-windup (conditional integration): while the command is limited, integrate only

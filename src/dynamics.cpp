@@ -29,7 +29,9 @@ inline Jet operator*(const Jet& a, const Jet& b) {
   return {a.v * b.v, a.g0 * b.v + a.v * b.g0, a.g1 * b.v + a.v * b.g1, a.d * b.v + a.v * b.d,
           a.h * b.v + 2.0 * a.d * b.d + a.v * b.h};
 }
-inline Jet operator*(double s, const Jet& a) { return {s * a.v, s * a.g0, s * a.g1, s * a.d, s * a.h}; }
+inline Jet operator*(double s, const Jet& a) {
+  return {s * a.v, s * a.g0, s * a.g1, s * a.d, s * a.h};
+}
 inline Jet constant(double c) { return {c, 0.0, 0.0, 0.0, 0.0}; }
 // f(a) given f, f', f'' at a.v.
 inline Jet apply(const Jet& a, double f0, double f1, double f2) {
@@ -196,8 +198,8 @@ void accumulate(const ArmModel& arm, const QuadratureRule& rule, const Configura
   LocalJets local;
   PointJacobian J;
   for (int k = 0; k < kSectionCount; ++k) {
-    const int c0 = 2 * k;        // first column of this section
-    const int active = c0 + 2;   // columns that can be non-zero
+    const int c0 = 2 * k;       // first column of this section
+    const int active = c0 + 2;  // columns that can be non-zero
     const SectionInputs in = sectionInputs(r, q[c0], q[c0 + 1], qd[c0], qd[c0 + 1]);
     for (std::size_t n = 0; n < rule.node.size(); ++n) {
       localJets(in, L, rule.node[n], false, local);
@@ -386,8 +388,7 @@ double ArmDynamics::totalEnergy(const Configuration& q, const Vector6& qd) const
   return kineticEnergy(q, qd) + gravityEnergy(q) + elasticEnergy(q);
 }
 
-void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& tau,
-                   double h) {
+void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& tau, double h) {
   const double gamma = 1.0 + 1.0 / std::sqrt(2.0);
   const double d = dynamics.arm().parameters().dynamics.damping_Nspm;
   DynamicsTerms t;
@@ -408,8 +409,7 @@ void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& 
   const Configuration q2 = state.q + h * k1q;
   const Vector6 qd2 = state.qd + h * k1v;
   dynamics.evaluate(q2, qd2, t);
-  const Vector6 a2 =
-      t.mass.llt().solve(tau - t.coriolis - t.damping - t.gravity - t.elastic);
+  const Vector6 a2 = t.mass.llt().solve(tau - t.coriolis - t.damping - t.gravity - t.elastic);
   const Vector6 bq = qd2 - 2.0 * k1q;
   const Vector6 bv = a2 - 2.0 * k1v;
   const Vector6 k2v = Wf.solve(Mn * bv - gh * Kp.cwiseProduct(bq));

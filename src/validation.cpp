@@ -15,6 +15,12 @@ void checkPath(const TimedPath& path, double duration_s) {
   if (path.size() == 0 || path.time_s.size() != path.size()) {
     throw InputError("trajectory is empty or its times and configurations differ in number");
   }
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if (!(path.time_s[k] > path.time_s[k - 1])) {
+      throw InputError("trajectory times must be strictly increasing (step " + std::to_string(k) +
+                       ")");
+    }
+  }
   if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
     throw InputError("simulation duration must be positive and finite");
   }
@@ -25,8 +31,7 @@ void checkPath(const TimedPath& path, double duration_s) {
 class Interpolator {
  public:
   Interpolator(const TimedPath& path, double duration_s)
-      : times_(path.time_s),
-        scale_(path.duration() > 0.0 ? duration_s / path.duration() : 0.0) {}
+      : times_(path.time_s), scale_(path.duration() > 0.0 ? duration_s / path.duration() : 0.0) {}
 
   // Finds k and w with t between times k and k+1 (w in [0, 1]).
   void locate(double t_s, std::size_t& k, double& w) {
@@ -43,8 +48,8 @@ class Interpolator {
       return;
     }
     if (cursor_ >= n - 1 || times_[cursor_] > tau) {
-      cursor_ = static_cast<std::size_t>(
-          std::upper_bound(times_.begin(), times_.end(), tau) - times_.begin());
+      cursor_ = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), tau) -
+                                         times_.begin());
       cursor_ = cursor_ == 0 ? 0 : cursor_ - 1;
     }
     while (cursor_ + 2 < n && times_[cursor_ + 1] <= tau) ++cursor_;
@@ -86,8 +91,7 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
   const ArmModel& arm = dynamics.arm();
   const ActuationParameters& act = arm.parameters().actuation;
   const double h = options.step_s;
-  const long steps_per_sample =
-      std::max(1L, std::lround(options.sample_period_s / h));
+  const long steps_per_sample = std::max(1L, std::lround(options.sample_period_s / h));
   const double end_s = duration_s + options.settle_time_s;
   const long total_steps = static_cast<long>(std::floor(end_s / h + 1e-9));
   const long total_samples = total_steps / steps_per_sample + 1;
@@ -164,8 +168,8 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
     result.rms_m = std::numeric_limits<double>::infinity();
   } else {
     // Aborted runs divide by the full sample count: a lower bound of the full run's RMS.
-    result.rms_m = std::sqrt(sum_sq / static_cast<double>(
-                                          result.aborted ? total_samples : result.sample_count));
+    result.rms_m = std::sqrt(
+        sum_sq / static_cast<double>(result.aborted ? total_samples : result.sample_count));
   }
   return result;
 }

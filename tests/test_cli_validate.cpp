@@ -72,7 +72,8 @@ TEST_F(CliValidate, SearchPrintsTheMinimalDuration) {
 }
 
 TEST_F(CliValidate, AtDurationSimulatesOnce) {
-  const auto slow = nlohmann::json::parse(runCli("validate " + good_ + " --at-duration 20 --json").out);
+  const auto slow =
+      nlohmann::json::parse(runCli("validate " + good_ + " --at-duration 20 --json").out);
   EXPECT_EQ(slow["verdict"], "pass");
   EXPECT_EQ(slow["simulations"], 1);
   EXPECT_DOUBLE_EQ(slow["duration_s"].get<double>(), 20.0);
@@ -117,10 +118,10 @@ TEST_F(CliValidate, BadInputExitsTwo) {
                                                              "1,0,0,0,0,0,0,0,0,0.834\n"),
                  "increasing");
   expectBadInput("validate " + write("infeasible.csv", header + "0,0,0,0,0,0,0,0,0,0.834\n"
-                                                                 "1,0.03,0,0,0,0,0,0,0,0.834\n"),
+                                                                "1,0.03,0,0,0,0,0,0,0,0.834\n"),
                  "feasible");
   expectBadInput("validate " + write("text.csv", header + "0,0,0,0,0,0,0,0,0,0.834\n"
-                                                           "1,x,0,0,0,0,0,0,0,0.834\n"),
+                                                          "1,x,0,0,0,0,0,0,0,0.834\n"),
                  "");
   expectBadInput("validate " + good_ + " --rms-limit -1", "--rms-limit");
   expectBadInput("validate " + good_ + " --rms-limit abc", "--rms-limit");

@@ -40,8 +40,8 @@ struct LoopRun {
 };
 
 // Closed loop at 1 kHz from @p q_start at rest, controller reset at @p q_hold, reference q_ref.
-LoopRun closedLoop(const ArmDynamics& dyn, const Configuration& q_hold, const Configuration& q_start,
-               const Configuration& q_ref, double seconds) {
+LoopRun closedLoop(const ArmDynamics& dyn, const Configuration& q_hold,
+                   const Configuration& q_start, const Configuration& q_ref, double seconds) {
   const double h = 1e-3;
   PressureController controller(dyn, h);
   controller.reset(q_hold);
@@ -123,7 +123,8 @@ TEST(Controller, FeedbackArrivesAfterTheTransportDelay) {
   const Configuration moved = Configuration::Constant(0.001);
   const int ticks = static_cast<int>(std::lround(delay / 1e-3));
   for (int n = 0; n <= ticks; ++n) {
-    const Vector6 seen = controller.update(Configuration::Zero(), Vector6::Zero(), moved).measured_m;
+    const Vector6 seen =
+        controller.update(Configuration::Zero(), Vector6::Zero(), moved).measured_m;
     EXPECT_EQ(seen[0], n < ticks ? 0.0 : 0.001) << n;
   }
 }

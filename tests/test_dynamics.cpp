@@ -73,7 +73,8 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefiniteAndMatchesBruteForce) {
       for (std::size_t k = 0; k < dyn.quadrature().node.size(); ++k) {
         const PointJacobian J = backboneJacobian(arm, q, s, dyn.quadrature().node[k]);
         ref += m * dyn.quadrature().weight[k] * J.transpose() * J;
-        gref -= m * dyn.quadrature().weight[k] * J.transpose() * arm.parameters().dynamics.gravity_mps2;
+        gref -=
+            m * dyn.quadrature().weight[k] * J.transpose() * arm.parameters().dynamics.gravity_mps2;
       }
     }
     EXPECT_LT((M - ref).norm(), 1e-10 * ref.norm()) << q.transpose();
@@ -98,7 +99,8 @@ TEST(Dynamics, QuadratureConverges) {
   for (const auto& q : testPoses(2, 10)) {
     const Vector6 qd = randomVelocity(rng, 0.01);
     EXPECT_LT((a.massMatrix(q) - b.massMatrix(q)).norm(), 1e-9 * b.massMatrix(q).norm());
-    EXPECT_LT((a.gravityForce(q) - b.gravityForce(q)).norm(), 1e-9 * (1 + b.gravityForce(q).norm()));
+    EXPECT_LT((a.gravityForce(q) - b.gravityForce(q)).norm(),
+              1e-9 * (1 + b.gravityForce(q).norm()));
     EXPECT_LT((a.coriolisForce(q, qd) - b.coriolisForce(q, qd)).norm(),
               1e-7 * (1e-6 + b.coriolisForce(q, qd).norm()));
   }
@@ -115,8 +117,9 @@ TEST(Dynamics, CoriolisVectorMatchesFiniteDifferencesOfTheLagrangian) {
     const Matrix6 Mdot = (dyn.massMatrix(q + eps * qd) - dyn.massMatrix(q - eps * qd)) / (2 * eps);
     Vector6 dT;
     for (int j = 0; j < kConfigurationSize; ++j) {
-      dT[j] = (dyn.kineticEnergy(q + eps * unit(j), qd) - dyn.kineticEnergy(q - eps * unit(j), qd)) /
-              (2 * eps);
+      dT[j] =
+          (dyn.kineticEnergy(q + eps * unit(j), qd) - dyn.kineticEnergy(q - eps * unit(j), qd)) /
+          (2 * eps);
     }
     const Vector6 fd = Mdot * qd - dT;
     const Vector6 C = dyn.coriolisForce(q, qd);
@@ -139,8 +142,10 @@ TEST(Dynamics, ForcesAreGradientsOfTheirPotentials) {
     const double eps = 1e-7;
     Vector6 G, F, K;
     for (int j = 0; j < kConfigurationSize; ++j) {
-      G[j] = (dyn.gravityEnergy(q + eps * unit(j)) - dyn.gravityEnergy(q - eps * unit(j))) / (2 * eps);
-      F[j] = (dyn.elasticEnergy(q + eps * unit(j)) - dyn.elasticEnergy(q - eps * unit(j))) / (2 * eps);
+      G[j] =
+          (dyn.gravityEnergy(q + eps * unit(j)) - dyn.gravityEnergy(q - eps * unit(j))) / (2 * eps);
+      F[j] =
+          (dyn.elasticEnergy(q + eps * unit(j)) - dyn.elasticEnergy(q - eps * unit(j))) / (2 * eps);
       K[j] = (dyn.elasticForce(q + eps * unit(j))[j] - dyn.elasticForce(q - eps * unit(j))[j]) /
              (2 * eps);
     }
@@ -239,7 +244,7 @@ TEST(Dynamics, IntegratorIsSecondOrderConvergentUnderConstantInput) {
   };
   const Configuration ref = run(1.25e-5);
   const double e1 = (run(2e-3) - ref).norm(), e2 = (run(1e-3) - ref).norm();
-  EXPECT_LT(e2, 1e-6);   // at the simulation's default step: below 1 um after 0.5 s
+  EXPECT_LT(e2, 1e-6);  // at the simulation's default step: below 1 um after 0.5 s
   EXPECT_GT(e1 / e2, 3.0);
 }
 
@@ -251,8 +256,7 @@ TEST(Dynamics, AccelerationSolvesTheEquationOfMotion) {
     const Vector6 qdd = dyn.acceleration(q, qd, tau);
     DynamicsTerms t;
     dyn.evaluate(q, qd, t);
-    const Vector6 residual =
-        t.mass * qdd + t.coriolis + t.damping + t.gravity + t.elastic - tau;
+    const Vector6 residual = t.mass * qdd + t.coriolis + t.damping + t.gravity + t.elastic - tau;
     EXPECT_LT(residual.norm(), 1e-8 * tau.norm());
   }
 }

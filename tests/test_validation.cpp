@@ -53,9 +53,9 @@ Configuration pose(double a, double b, double c, double d, double e, double f) {
 
 TEST(Reference, InterpolatesLinearlyAndScalesTime) {
   const ArmModel arm;
-  const TimedPath path =
-      makeTimedPath(arm, {Configuration::Zero(), Configuration::Constant(0.002), Configuration::Constant(0.001)},
-                    {0.0, 1.0, 3.0});
+  const TimedPath path = makeTimedPath(
+      arm, {Configuration::Zero(), Configuration::Constant(0.002), Configuration::Constant(0.001)},
+      {0.0, 1.0, 3.0});
   EXPECT_NEAR(referenceAt(path, 3.0, 0.5)[0], 0.001, 1e-15);
   EXPECT_NEAR(referenceAt(path, 3.0, 2.0)[0], 0.0015, 1e-15);
   EXPECT_NEAR(referenceAt(path, 6.0, 1.0)[0], 0.001, 1e-15);  // stretched x2
@@ -203,6 +203,8 @@ TEST(Validation, RejectsBadInput) {
   bad.rms_limit_m = 0.0;
   EXPECT_THROW(validateTrajectory(arm, path, bad), InputError);
   EXPECT_THROW(simulateTrajectory(arm, path, -1.0), InputError);
+  const TimedPath repeated = makeTimedPath(arm, {path.q[0], path.q[1]}, {0.0, 0.0});
+  EXPECT_THROW(simulateTrajectory(arm, repeated, 1.0), InputError);
 }
 
 }  // namespace

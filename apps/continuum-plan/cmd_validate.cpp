@@ -86,7 +86,8 @@ void registerValidate(CLI::App& app, Context& context) {
       if (at_duration > 0.0) {
         continuum::SimulationOptions sim;
         sim.record = !options->sim_out.empty();
-        const continuum::SimulationResult r = continuum::simulateTrajectory(arm, path, at_duration, sim);
+        const continuum::SimulationResult r =
+            continuum::simulateTrajectory(arm, path, at_duration, sim);
         passed = !r.diverged && r.rms_m < limit;
         duration = at_duration;
         j["verdict"] = passed ? "pass" : "DSF";

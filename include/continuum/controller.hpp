@@ -68,8 +68,8 @@ class PressureController {
   ActuationParameters par_;
   double period_s_;
   DelayLine delay_;
-  Vector6 integral_;   // integral of the error [m s]
-  Vector6 previous_;   // previous command [bar]
+  Vector6 integral_;  // integral of the error [m s]
+  Vector6 previous_;  // previous command [bar]
   ControllerOutput out_;
 };
 

@@ -35,11 +35,11 @@ QuadratureRule gaussLegendreUnit(int count);
 
 /// Every term of the equation of motion at one state.
 struct DynamicsTerms {
-  Matrix6 mass;          ///< M(q) [kg], symmetric positive definite
-  Vector6 coriolis;      ///< C(q, qd) qd [N]
-  Vector6 gravity;       ///< G(q) = dV_gravity/dq [N]
-  Vector6 elastic;       ///< K(q) q [N] (stiffness with the barrier at the limits)
-  Vector6 damping;       ///< D qd [N]
+  Matrix6 mass;      ///< M(q) [kg], symmetric positive definite
+  Vector6 coriolis;  ///< C(q, qd) qd [N]
+  Vector6 gravity;   ///< G(q) = dV_gravity/dq [N]
+  Vector6 elastic;   ///< K(q) q [N] (stiffness with the barrier at the limits)
+  Vector6 damping;   ///< D qd [N]
 };
 
 /// The dynamic model of an arm: the arm's parameters and the quadrature rule, fixed at
@@ -101,7 +101,6 @@ struct ArmState {
 /// ROS2 is second order for any W-matrix, and L-stable for the heavily damped light modes whose
 /// time constants (~m_min / d, tens of microseconds) would force an explicit method to tiny
 /// steps. Cost: two evaluate() calls and three 6 x 6 Cholesky solves.
-void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& tau,
-                   double step_s);
+void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& tau, double step_s);
 
 }  // namespace continuum

@@ -33,23 +33,23 @@ struct SimulationOptions {
 
 /// One sample of a simulation (at the sampling period).
 struct SimulationSample {
-  double t_s;                 ///< time [s]
-  Configuration q_m;          ///< simulated lengths [m]
-  Configuration q_ref_m;      ///< reference lengths [m]
-  Vector3 tip_m;              ///< simulated tip [m]
-  Vector3 ref_tip_m;          ///< planned tip FK(q_ref) [m]
-  Vector6 pressure_bar;       ///< pressure command [bar]
+  double t_s;             ///< time [s]
+  Configuration q_m;      ///< simulated lengths [m]
+  Configuration q_ref_m;  ///< reference lengths [m]
+  Vector3 tip_m;          ///< simulated tip [m]
+  Vector3 ref_tip_m;      ///< planned tip FK(q_ref) [m]
+  Vector6 pressure_bar;   ///< pressure command [bar]
 };
 
 /// The outcome of one tracking simulation.
 struct SimulationResult {
-  double duration_s = 0.0;    ///< the trajectory's (scaled) duration [s], without the tail
-  double rms_m = 0.0;         ///< RMS tip error over all samples, t = 0 .. duration + tail [m]
-  double max_error_m = 0.0;   ///< largest sampled tip error [m]
-  int sample_count = 0;       ///< samples in the RMS
-  long steps = 0;             ///< integration steps taken
-  bool aborted = false;       ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
-  bool diverged = false;      ///< the state left the divergence bound or became non-finite
+  double duration_s = 0.0;   ///< the trajectory's (scaled) duration [s], without the tail
+  double rms_m = 0.0;        ///< RMS tip error over all samples, t = 0 .. duration + tail [m]
+  double max_error_m = 0.0;  ///< largest sampled tip error [m]
+  int sample_count = 0;      ///< samples in the RMS
+  long steps = 0;            ///< integration steps taken
+  bool aborted = false;      ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
+  bool diverged = false;     ///< the state left the divergence bound or became non-finite
   std::vector<SimulationSample> samples;  ///< with `record`
 };
 
@@ -71,11 +71,11 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
 
 /// How the shortest passing duration is searched.
 struct ValidationOptions {
-  double rms_limit_m = 0.01;       ///< pass: RMS tip error < this [m]
-  double max_scale = 8.0;          ///< cap: durations up to max_scale x planned duration
-  double min_scale = 1.0 / 64.0;   ///< floor: durations down to min_scale x planned duration
-  double resolution = 0.01;        ///< bisection stops when hi / lo - 1 <= resolution
-  SimulationOptions simulation;    ///< per simulation (abort_above_rms_m is set to the limit)
+  double rms_limit_m = 0.01;      ///< pass: RMS tip error < this [m]
+  double max_scale = 8.0;         ///< cap: durations up to max_scale x planned duration
+  double min_scale = 1.0 / 64.0;  ///< floor: durations down to min_scale x planned duration
+  double resolution = 0.01;       ///< bisection stops when hi / lo - 1 <= resolution
+  SimulationOptions simulation;   ///< per simulation (abort_above_rms_m is set to the limit)
 };
 
 /// One simulation of a search.
@@ -87,13 +87,13 @@ struct ValidationTrial {
 
 /// The outcome of a duration search.
 struct ValidationResult {
-  bool passed = false;            ///< a passing duration <= cap was found (else: DSF)
-  double duration_s = 0.0;        ///< the shortest passing duration found [s] (the cap if DSF)
-  double scale = 0.0;             ///< duration_s / planned duration
-  double rms_m = 0.0;             ///< RMS at duration_s [m] (lower bound at the cap if DSF)
+  bool passed = false;      ///< a passing duration <= cap was found (else: DSF)
+  double duration_s = 0.0;  ///< the shortest passing duration found [s] (the cap if DSF)
+  double scale = 0.0;       ///< duration_s / planned duration
+  double rms_m = 0.0;       ///< RMS at duration_s [m] (lower bound at the cap if DSF)
   double planned_duration_s = 0.0;
-  bool at_floor = false;          ///< even min_scale passed: duration_s is the floor, not a limit
-  int simulations = 0;            ///< simulations run
+  bool at_floor = false;  ///< even min_scale passed: duration_s is the floor, not a limit
+  int simulations = 0;    ///< simulations run
   std::vector<ValidationTrial> trials;  ///< in the order run
 };
 
