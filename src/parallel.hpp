@@ -70,39 +70,7 @@ void parallelForWorker(std::size_t count, int threads, F&& fn, std::size_t chunk
 /// of @p chunk consecutive items. The first exception thrown by any item is rethrown.
 template <class F>
 void parallelFor(std::size_t count, int threads, F&& fn, std::size_t chunk = 1) {
-  if (count == 0) return;
-  chunk = std::max<std::size_t>(chunk, 1);
-  const std::size_t chunks = (count + chunk - 1) / chunk;
-  const int workers = static_cast<int>(std::min<std::size_t>(
-      static_cast<std::size_t>(resolveThreads(threads)), chunks));
-  if (workers <= 1) {
-    for (std::size_t i = 0; i < count; ++i) fn(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&]() {
-    for (;;) {
-      const std::size_t c = next.fetch_add(1);
-      if (c >= chunks) return;
-      try {
-        const std::size_t end = std::min(count, (c + 1) * chunk);
-        for (std::size_t i = c * chunk; i < end; ++i) fn(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next.store(chunks);
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(workers - 1));
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallelForWorker(count, threads, [&fn](std::size_t i, int) { fn(i); }, chunk);
 }
 
 }  // namespace detail
