@@ -134,7 +134,10 @@ int main(int argc, char** argv) {
                 "min_lay", "med_lay", "pop_s", "search_s", "total_s", "cost_s");
     for (const Scenario& scenario : builtinScenarios()) {
       for (PlannerKind kind : {PlannerKind::IkSequential, PlannerKind::IkGlobal}) {
-        TraceRequest request{scenario.waypoints(), scenario.group == "obstacles", scenario.obstacles};
+        TraceRequest request;
+        request.waypoints_m = scenario.waypoints();
+        request.point_to_point = scenario.group == "obstacles";
+        request.obstacles = scenario.obstacles;
         TraceOptions options;
         options.safety_margin_m = scenario.safety_margin_m;
         options.planner.kind = kind;

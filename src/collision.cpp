@@ -199,6 +199,56 @@ double CollisionChecker::clearance(const Configuration& q) const {
   return fclClearance(scene);
 }
 
+double backboneDisplacementBound(const ArmModel& arm, const Configuration& dq) {
+  constexpr double kLever[kSectionCount] = {2.5, 1.5, 0.5};  // integral of (3L - sigma) / L^2
+  double sum = 0.0;
+  for (int i = 0; i < kSectionCount; ++i) sum += kLever[i] * dq.segment<2>(2 * i).norm();
+  return std::sqrt(2.0) * arm.sectionLength() / arm.actuatorOffset() * sum;
+}
+
+MotionCheck CollisionChecker::checkMotion(const Configuration& from, const Configuration& to,
+                                          double tolerance_m, bool ordered) const {
+  if (!(tolerance_m > 0.0) || !std::isfinite(tolerance_m)) {
+    throw InputError("motion check: the tolerance must be positive and finite [m]");
+  }
+  MotionCheck out;
+  if (impl_->obstacles.empty()) return out;
+  const Configuration delta = to - from;
+  const double reach = backboneDisplacementBound(impl_->arm, delta);  // whole motion [m]
+  auto clearanceAt = [&](double t) {
+    ++out.evaluations;
+    return clearance(from + t * delta);
+  };
+  // [s, t]: the unknown middle of the motion; cs, ct: clearances at its ends.
+  double s = 0.0, t = 1.0;
+  double cs = clearanceAt(0.0);
+  double ct = ordered ? std::numeric_limits<double>::infinity() : clearanceAt(1.0);
+  if (!(cs > 0.0) || !(ct > 0.0)) {
+    out.valid = false;
+    out.last_valid_fraction = 0.0;
+    return out;
+  }
+  while (reach * (t - s) > (ordered ? cs : cs + ct)) {
+    const double step = std::max(cs, tolerance_m) / reach;
+    const bool forward = ordered || cs >= ct;  // step from the clearer end: the longer step
+    const double at = forward ? s + step : t - std::max(ct, tolerance_m) / reach;
+    if (forward ? at >= t : at <= s) break;  // the step covers the rest
+    const double c = clearanceAt(at);
+    if (!(c > 0.0)) {
+      out.valid = false;
+      out.last_valid_fraction = s;
+      return out;
+    }
+    (forward ? s : t) = at;
+    (forward ? cs : ct) = c;
+  }
+  if (ordered && !(clearanceAt(1.0) > 0.0)) {
+    out.valid = false;
+    out.last_valid_fraction = s;
+  }
+  return out;
+}
+
 bool CollisionChecker::pointValid(const Vector3& point_m, double radius_m) const {
   for (std::size_t s = 0; s < impl_->obstacles.size(); ++s) {
     if ((point_m - impl_->obstacles[s].centre_m).norm() <= impl_->grown_radius_m[s] + radius_m) {

@@ -149,6 +149,7 @@ void checkGraph(const LayeredGraph& graph) {
                        " layers, the graph " + std::to_string(graph.layers.size()));
     }
     for (std::size_t k = 1; k < graph.layers.size(); ++k) {
+      if (graph.predecessors[k].empty()) continue;  // completely joined to layer k - 1
       if (graph.predecessors[k].size() != graph.layers[k].size()) {
         throw InputError("layered graph adjacency of layer " + std::to_string(k) +
                          " does not list every vertex");
@@ -297,7 +298,7 @@ LayeredPath searchLayeredGraph(const LayeredGraph& graph, const std::optional<Co
     const auto& cur = configs(i);
     const LayerStates& ps = all[i - 1];
     const std::size_t g = i - shift;  // index in graph.layers
-    const bool sparse = !graph.predecessors.empty() && !(start && i == 1);
+    const bool sparse = !graph.predecessors.empty() && !(start && i == 1) && !graph.predecessors[g].empty();
     std::vector<std::vector<State>> per_vertex(cur.size());
     // Compatibility tables for the vertices of the previous layer with many states (exact fast
     // path of the time metric when reversals are slower, V_delta - V_th <= V_th).
@@ -484,6 +485,7 @@ LayeredPath exhaustiveLayeredSearch(const LayeredGraph& graph,
     bool joined = true;
     if (!graph.predecessors.empty()) {
       for (std::size_t k = 1; k < n && joined; ++k) {
+        if (graph.predecessors[k].empty()) continue;
         const auto& list = graph.predecessors[k][index[k]];
         joined = std::find(list.begin(), list.end(), index[k - 1]) != list.end();
       }

@@ -70,8 +70,10 @@ TimeMetric timeMetricOf(const ArmModel& arm, const PlannerOptions& o) {
   return m;
 }
 
-PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
-                          const Validity& valid, const PlannerOptions& options) {
+namespace {
+
+void checkInputs(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
+                 const PlannerOptions& options) {
   if (centres.empty()) throw InputError("the cube path is empty");
   if (!std::isfinite(size) || !(size > 0.0)) {
     throw InputError("cube size must be positive and finite [m], got " + std::to_string(size));
@@ -79,7 +81,7 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   for (std::size_t k = 0; k < centres.size(); ++k) {
     if (!centres[k].allFinite()) throw InputError("cube centre " + std::to_string(k) + " is not finite");
   }
-  const TimeMetric metric = timeMetricOf(arm, options);
+  (void)timeMetricOf(arm, options);
   detail::resolveThreads(options.threads);
   if (options.start && !isFeasible(*options.start, arm.lengthLimit(), 1e-9)) {
     throw InputError("the start configuration is outside the feasible set (|l| <= l_max per actuator)");
@@ -87,43 +89,59 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   if (options.kind == PlannerKind::BruteForce && options.table == nullptr) {
     throw InputError("planner bf needs a look-up table");
   }
-
   if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood < 0) {
     throw InputError("BF neighbourhood must be >= 1 grid step (0 = automatic), got " +
                      std::to_string(options.bf_neighbourhood));
   }
-  if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood == 0) {
-    constexpr int kMaxAutomaticNeighbourhood = 3;
-    PlanResult r;
-    double population_s = 0.0, search_s = 0.0;
-    for (int w = 1; w <= kMaxAutomaticNeighbourhood; ++w) {
-      PlannerOptions o = options;
-      o.bf_neighbourhood = w;
-      r = planOnCubePath(arm, centres, size, valid, o);
-      population_s += r.population_time_s;
-      search_s += r.search_time_s;
-      if (r.planned() || r.layer_empty || r.failed_layer < 0) break;  // widening cannot help
-    }
-    r.population_time_s = population_s;
-    r.search_time_s = search_s;
-    return r;
+  if (options.full_check_after < 1) {
+    throw InputError("full_check_after must be >= 1, got " + std::to_string(options.full_check_after));
   }
+}
 
-  PlanResult result;
-  if (options.kind == PlannerKind::BruteForce) result.bf_neighbourhood = options.bf_neighbourhood;
-  if (options.start && valid && !valid(*options.start)) {
-    result.reason = "the start configuration collides with an obstacle";
-    return result;
+// BF's automatic neighbourhood: the smallest of 1, 2, 3 grid steps that plans.
+PlanResult planWithAutomaticNeighbourhood(const ArmModel& arm, const std::vector<Vector3>& centres,
+                                          double size, const Validity& valid,
+                                          const PlannerOptions& options) {
+  constexpr int kMaxAutomaticNeighbourhood = 3;
+  PlanResult r;
+  double population_s = 0.0, search_s = 0.0;
+  MotionCheckStats motion;
+  for (int w = 1; w <= kMaxAutomaticNeighbourhood; ++w) {
+    PlannerOptions o = options;
+    o.bf_neighbourhood = w;
+    r = planOnCubePath(arm, centres, size, valid, o);
+    population_s += r.population_time_s;
+    search_s += r.search_time_s;
+    motion.searches += r.motion.searches;
+    motion.edges_checked += r.motion.edges_checked;
+    motion.edges_rejected += r.motion.edges_rejected;
+    motion.pairs_checked_fully += r.motion.pairs_checked_fully;
+    if (r.planned() || r.layer_empty || r.stopped || r.failed_layer < 0) break;  // wider cannot help
   }
+  r.population_time_s = population_s;
+  r.search_time_s = search_s;
+  r.motion = motion;
+  return r;
+}
 
+// The layers of the cube path (IK population or the BF table) with the start, if given, as
+// a one-vertex layer 0. False when stopped (result says so).
+bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
+                const Validity& valid, const PlannerOptions& options, LayeredGraph& graph,
+                std::vector<std::size_t>& binned, PlanResult& result) {
   const auto t0 = std::chrono::steady_clock::now();
-  LayeredGraph graph;
-  std::vector<std::size_t> binned;  // BF: configurations in each cube before the validity filter
+  if (options.start) graph.layers.push_back({*options.start});
   if (options.kind == PlannerKind::BruteForce) {
     BruteForceLayers bf =
         bruteForceLayers(*options.table, centres, size, valid, options.bf_neighbourhood, options.threads);
-    graph = std::move(bf.graph);
     binned = std::move(bf.binned);
+    for (auto& layer : bf.graph.layers) graph.layers.push_back(std::move(layer));
+    // Layer k of the table is graph layer k + shift; the start joins all of the first one.
+    const std::size_t shift = options.start ? 1 : 0;
+    graph.predecessors.assign(graph.layers.size(), {});
+    for (std::size_t k = 1; k < bf.graph.predecessors.size(); ++k) {
+      graph.predecessors[k + shift] = std::move(bf.graph.predecessors[k]);
+    }
   } else {
     PopulationOptions p;
     p.method = options.kind == PlannerKind::IkGlobal ? PopulationMethod::Global : PopulationMethod::Sequential;
@@ -136,68 +154,62 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     p.threads = options.threads;
     p.should_stop = options.should_stop;
     Population pop = populateCubes(arm, centres, size, valid, p, options.start);
-    graph.layers = std::move(pop.layers);
+    for (auto& layer : pop.layers) graph.layers.push_back(std::move(layer));
     result.layer_stats = std::move(pop.stats);
     if (pop.stopped) {
       result.population_time_s = secondsSince(t0);
       result.stopped = true;
       result.reason = "stopped before every layer was filled";
-      return result;
+      return false;
     }
+  }
+  if (!options.goal_layer.empty()) {
+    std::vector<Configuration> goals;
+    for (const auto& g : options.goal_layer) {
+      if (!valid || valid(g)) goals.push_back(g);
+    }
+    graph.layers.push_back(std::move(goals));
+    if (!graph.predecessors.empty()) graph.predecessors.emplace_back();  // joined to all
   }
   result.population_time_s = secondsSince(t0);
-  for (const auto& layer : graph.layers) result.layer_counts.push_back(static_cast<int>(layer.size()));
+  return true;
+}
 
-  for (std::size_t k = 0; k < graph.layers.size(); ++k) {
-    if (!graph.layers[k].empty()) continue;
-    result.failed_layer = static_cast<int>(k);
-    result.layer_empty = true;
-    result.reason = describeCube(k, centres[k]) + " is empty: ";
-    if (options.kind == PlannerKind::BruteForce) {
-      result.reason += binned[k] == 0 ? "the look-up table holds no configuration in this cube"
-                                      : "all " + std::to_string(binned[k]) +
-                                            " configurations of the table in this cube collide";
-    } else {
-      const LayerStats& st = result.layer_stats[k];
-      result.reason += st.converged == 0
-                           ? "no IK solution reached the cube in " + std::to_string(st.solves) +
-                                 " solves (out of reach?)"
-                           : "all " + std::to_string(st.converged) +
-                                 " IK solutions in the cube collide";
-    }
-    return result;
+// The reason of an empty layer k (cube index k of the path).
+std::string emptyLayerReason(std::size_t k, const Vector3& centre, const PlannerOptions& options,
+                             const std::vector<std::size_t>& binned, const PlanResult& result) {
+  std::string reason = describeCube(k, centre) + " is empty: ";
+  if (options.kind == PlannerKind::BruteForce) {
+    return reason + (binned[k] == 0 ? "the look-up table holds no configuration in this cube"
+                                    : "all " + std::to_string(binned[k]) +
+                                          " configurations of the table in this cube collide");
   }
+  const LayerStats& st = result.layer_stats[k];
+  return reason + (st.converged == 0 ? "no IK solution reached the cube in " +
+                                           std::to_string(st.solves) + " solves (out of reach?)"
+                                     : "all " + std::to_string(st.converged) +
+                                           " IK solutions in the cube collide");
+}
 
-  const auto t1 = std::chrono::steady_clock::now();
-  LayeredSearchOptions so;
-  so.metric = options.metric;
-  so.time = metric;
-  so.threads = options.threads;
-  so.should_stop = options.should_stop;
-  const LayeredPath best = searchLayeredGraph(graph, options.start, so);
-  result.search_time_s = secondsSince(t1);
-  if (best.stopped) {
-    result.stopped = true;
-    result.reason = "stopped during the layered search";
-    return result;
+// Why no path reaches cube k of the path (k >= 0; k = 0 and a start: no motion leaves it).
+std::string blockedReason(std::size_t k, const std::vector<Vector3>& centres,
+                          const PlannerOptions& options, bool motions_blocked) {
+  const std::string from = k == 0 ? std::string("the start configuration") : describeCube(k - 1, centres[k - 1]);
+  if (motions_blocked) {
+    return "no collision-free motion joins " + from + " to " + describeCube(k, centres[k]) +
+           " (every joining motion passes through an obstacle)";
   }
-  if (!best.found) {
-    const auto k = static_cast<std::size_t>(std::max(best.blocked_layer, 0));
-    result.failed_layer = static_cast<int>(k);
-    result.reason = "no path reaches " + describeCube(k, centres[k]) +
-                    ": no configuration of it is joined to the previous layer (C-grid neighbours within " +
-                    std::to_string(options.bf_neighbourhood) + " step" +
-                    (options.bf_neighbourhood == 1 ? "" : "s") + "; a wider BF neighbourhood may help)";
-    return result;
-  }
+  const int w = options.bf_neighbourhood;
+  return "no path reaches " + describeCube(k, centres[k]) + ": no configuration of it is joined to " + from +
+         " (C-grid neighbours within " + std::to_string(w) + " step" + (w == 1 ? "" : "s") +
+         "; a wider BF neighbourhood may help)";
+}
 
-  result.status = PlanStatus::Planned;
-  result.metric_cost = best.cost;
-  for (std::size_t k = 0; k < graph.layers.size(); ++k) result.chosen.push_back(graph.layers[k][best.vertex[k]]);
-  // Merge consecutive identical configurations (|dq|_inf <= zero tolerance: zero-time steps),
-  // then time by the rule.
+// Merges consecutive identical configurations (zero-time steps) and times the path by the rule.
+void timeChosenPath(const ArmModel& arm, const std::vector<Configuration>& path, const TimeMetric& metric,
+                    PlanResult& result) {
   std::vector<Configuration> q;
-  for (const auto& c : best.q) {
+  for (const auto& c : path) {
     if (q.empty() || (c - q.back()).cwiseAbs().maxCoeff() > metric.zero_tolerance_m) q.push_back(c);
   }
   std::vector<double> t{0.0};
@@ -205,6 +217,73 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   result.cost_s = t.back();
   result.euclidean_length_m = pathEuclideanLength(q);
   result.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
+
+}  // namespace
+
+PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
+                          const Validity& valid, const PlannerOptions& options) {
+  checkInputs(arm, centres, size, options);
+  if (options.kind == PlannerKind::BruteForce && options.bf_neighbourhood == 0) {
+    return planWithAutomaticNeighbourhood(arm, centres, size, valid, options);
+  }
+  PlanResult result;
+  if (options.kind == PlannerKind::BruteForce) result.bf_neighbourhood = options.bf_neighbourhood;
+  if (options.start && valid && !valid(*options.start)) {
+    result.reason = "the start configuration collides with an obstacle";
+    return result;
+  }
+  LayeredGraph graph;
+  std::vector<std::size_t> binned;  // BF: configurations in each cube before the validity filter
+  if (!fillLayers(arm, centres, size, valid, options, graph, binned, result)) return result;
+  const std::size_t shift = options.start ? 1 : 0;  // graph layer of cube k is k + shift
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    result.layer_counts.push_back(static_cast<int>(graph.layers[k + shift].size()));
+  }
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    if (!graph.layers[k + shift].empty()) continue;
+    result.failed_layer = static_cast<int>(k);
+    result.layer_empty = true;
+    result.reason = emptyLayerReason(k, centres[k], options, binned, result);
+    return result;
+  }
+  if (!options.goal_layer.empty() && graph.layers.back().empty()) {
+    result.reason = "all " + std::to_string(options.goal_layer.size()) + " goal configurations collide";
+    return result;
+  }
+  if (options.keep_layers) result.layers.assign(graph.layers.begin() + static_cast<long>(shift), graph.layers.end());
+
+  const auto t1 = std::chrono::steady_clock::now();
+  MotionCheckedSearchOptions so;
+  so.search.metric = options.metric;
+  so.search.time = timeMetricOf(arm, options);
+  so.search.threads = options.threads;
+  so.search.should_stop = options.should_stop;
+  so.full_check_after = options.full_check_after;
+  const LayeredPath best = searchWithMotionChecks(graph, options.motion_valid, so, result.motion);
+  result.search_time_s = secondsSince(t1);
+  if (best.stopped) {
+    result.stopped = true;
+    result.reason = "stopped during the layered search";
+    return result;
+  }
+  if (!best.found) {
+    const auto k = static_cast<std::size_t>(std::max(best.blocked_layer - static_cast<int>(shift), 0));
+    result.motions_blocked = result.motion.edges_rejected > 0;
+    if (k >= centres.size()) {  // the goal layer
+      result.reason = "no collision-free motion joins " + describeCube(k - 1, centres[k - 1]) +
+                      " to a goal configuration";
+      return result;
+    }
+    result.failed_layer = static_cast<int>(k);
+    result.reason = blockedReason(k, centres, options, result.motions_blocked);
+    return result;
+  }
+
+  result.status = PlanStatus::Planned;
+  result.metric_cost = best.cost;
+  for (std::size_t k = 0; k < centres.size(); ++k) result.chosen.push_back(graph.layers[k + shift][best.vertex[k + shift]]);
+  timeChosenPath(arm, best.q, so.search.time, result);
   return result;
 }
 

@@ -2,9 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <optional>
+#include <set>
 
 #include "continuum/error.hpp"
+#include "continuum/kinematics.hpp"
 
 namespace continuum {
 namespace {
@@ -13,16 +16,19 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-}  // namespace
-
-TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
-                      const TraceOptions& options, const ReachabilityMap* reach,
-                      const LookupTable* table) {
-  const auto started = std::chrono::steady_clock::now();
+void checkRequest(const TraceRequest& request, const TraceOptions& options,
+                  const ReachabilityMap* reach, const LookupTable* table) {
   if (request.waypoints_m.empty()) throw InputError("the target has no waypoints");
   if (request.point_to_point && request.waypoints_m.size() < 2) {
     throw InputError("a point-to-point problem needs a start and a goal point");
   }
+  if (!(request.goal_tolerance_m > 0.0) || !std::isfinite(request.goal_tolerance_m)) {
+    throw InputError("the goal tolerance must be positive and finite [m]");
+  }
+  if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
+    throw InputError("the motion tolerance must be positive and finite [m]");
+  }
+  if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
   const bool bf = options.planner.kind == PlannerKind::BruteForce;
   if (bf && table == nullptr) throw InputError("the bf planner needs a look-up table");
   if (!bf && reach == nullptr) throw InputError("the IK planners need a reachability map");
@@ -34,58 +40,188 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   if (!bf && std::abs(reach->grid().cubeSize() - options.cube_size_m) > 1e-12) {
     throw InputError("the reachability map's cube size differs from the planning cube size");
   }
+}
 
-  const WorkspaceGrid grid = bf ? WorkspaceGrid(options.cube_size_m) : reach->grid();
-  const CubeObstacles cube_obstacles = cubeObstaclesForArm(
-      grid, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m);
-  const CubeObstacles* obstacles = request.obstacles.empty() ? nullptr : &cube_obstacles;
+// What the road checks configurations and motions with.
+struct Checks {
+  std::optional<CollisionChecker> checker;  // owned when derived from the obstacles
+  Validity valid;
+  MotionValidity motion_valid;
+};
 
-  CubeClassifier classify;
-  CubePathOptions path_options;
-  path_options.connectivity = options.connectivity;
-  if (bf) {
-    classify = [table, obstacles](const CubeIndex& c) {
+void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
+                Checks& checks) {
+  if (options.valid || options.motion_valid) {
+    checks.valid = options.valid;
+    checks.motion_valid = options.motion_valid;
+    return;
+  }
+  if (request.obstacles.empty()) return;
+  CollisionOptions collision;
+  collision.margin_m = options.safety_margin_m;
+  collision.samples_per_section = options.body_samples_per_section;
+  checks.checker.emplace(arm, request.obstacles, collision);
+  const CollisionChecker* c = &*checks.checker;
+  const double tolerance = options.motion_tolerance_m;
+  checks.valid = [c](const Configuration& q) { return c->isValid(q); };
+  checks.motion_valid = [c, tolerance](const Configuration& a, const Configuration& b) {
+    return c->checkMotion(a, b, tolerance).valid;
+  };
+}
+
+// The cube graph's classifier: the planner's usable cubes minus the grown obstacles and the
+// banned cubes; the start configuration's own cube stays usable (the start is valid).
+CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
+                              const CubeObstacles* obstacles, const TraceOptions& options,
+                              const ReachabilityMap* reach, const LookupTable* table,
+                              const std::set<CubeIndex>* banned, CubePathOptions& path_options) {
+  CubeClassifier inner;
+  if (options.planner.kind == PlannerKind::BruteForce) {
+    inner = [table, obstacles](const CubeIndex& c) {
       if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
       return table->holdsConfigurations(CubeCoordinates{c.i, c.j, c.k}) ? CubeState::Usable
                                                                         : CubeState::OutOfReach;
     };
   } else {
-    classify = workspaceClassifier(*reach, obstacles);
+    inner = workspaceClassifier(*reach, obstacles);
     path_options.limits = reach->bounds();
     path_options.waypoint_fallback = ikWaypointFallback(arm, grid, options.planner.seed);
   }
+  std::optional<CubeIndex> start_cube;
+  if (options.planner.start) start_cube = grid.cubeOf(tipPosition(arm, *options.planner.start));
+  return [inner, start_cube, banned](const CubeIndex& c) {
+    if (start_cube && c == *start_cube) return CubeState::Usable;
+    if (banned->count(c) != 0) return CubeState::Unusable;
+    return inner(c);
+  };
+}
 
-  TraceResult result;
-  const auto path_started = std::chrono::steady_clock::now();
-  result.cube_path =
-      request.point_to_point
-          ? pointToPointCubePath(grid, request.waypoints_m.front(), request.waypoints_m.back(),
-                                 classify, path_options)
-          : traceCubePath(grid, request.waypoints_m, classify, path_options);
-  result.cube_path_time_s = secondsSince(path_started);
-  if (!result.cube_path.ok()) {
-    result.reason = result.cube_path.reason;
-    result.total_time_s = secondsSince(started);
-    return result;
+// One local IK step from the path's last configuration onto the last target, kept when valid,
+// collision-free in motion and nearer the target; the path is re-timed.
+void endOnTarget(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
+                 const Checks& checks, PlanResult& plan) {
+  const Vector3& target = request.waypoints_m.back();
+  const Configuration last = plan.path.q.back();
+  IkOptions ik = planner.ik;
+  ik.tolerance_m = 0.5 * request.goal_tolerance_m;
+  ik.max_restarts = 0;  // stay local: a small, smooth last move
+  const IkResult step = solveIk(arm, last, target, ik);
+  if (!(step.error_m < (tipPosition(arm, last) - target).norm())) return;
+  if (checks.valid && !checks.valid(step.q)) return;
+  if (checks.motion_valid) {
+    ++plan.motion.edges_checked;
+    if (!checks.motion_valid(last, step.q)) {
+      ++plan.motion.edges_rejected;
+      return;
+    }
   }
+  std::vector<Configuration> q = plan.path.q;
+  q.push_back(step.q);
+  const TimeMetric metric = timeMetricOf(arm, planner);
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(q);
+  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
 
-  std::optional<CollisionChecker> checker;
-  Validity valid;
-  if (!request.obstacles.empty()) {
-    CollisionOptions collision;
-    collision.margin_m = options.safety_margin_m;
-    collision.samples_per_section = options.body_samples_per_section;
-    checker.emplace(arm, request.obstacles, collision);
-    const CollisionChecker* c = &*checker;
-    valid = [c](const Configuration& q) { return c->isValid(q); };
+// Whether a failed plan may be repaired by banning its failed cube and re-planning.
+bool repairable(const TraceRequest& request, const TraceResult& result, const std::set<CubeIndex>& banned) {
+  const PlanResult& p = result.plan;
+  if (p.stopped || p.failed_layer < 0) return false;
+  if (!request.point_to_point && request.obstacles.empty()) return false;  // the seed's Table I as is
+  const CubeIndex& cube = result.cube_path.cubes[static_cast<std::size_t>(p.failed_layer)];
+  return p.failed_layer > 0 && banned.count(cube) == 0;
+}
+
+// The polyline the cube path follows: with a start configuration, point to point starts at its
+// tip, and a trace starts there when the tip is not in the first waypoint's cube.
+std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid, const TraceRequest& request,
+                             const PlannerOptions& planner) {
+  std::vector<Vector3> route = request.waypoints_m;
+  if (!planner.start) return route;
+  const Vector3 tip = tipPosition(arm, *planner.start);
+  if (request.point_to_point) {
+    route.front() = tip;
+  } else if (!(grid.cubeOf(tip) == grid.cubeOf(route.front()))) {
+    route.insert(route.begin(), tip);
   }
+  return route;
+}
+
+}  // namespace
+
+TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
+                      const TraceOptions& options, const ReachabilityMap* reach,
+                      const LookupTable* table) {
+  const auto started = std::chrono::steady_clock::now();
+  checkRequest(request, options, reach, table);
+  const bool bf = options.planner.kind == PlannerKind::BruteForce;
+  const WorkspaceGrid grid = bf ? WorkspaceGrid(options.cube_size_m) : reach->grid();
+  const CubeObstacles cube_obstacles = cubeObstaclesForArm(
+      grid, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m);
+  const CubeObstacles* obstacles = request.obstacles.empty() ? nullptr : &cube_obstacles;
+  std::set<CubeIndex> banned;
+  CubePathOptions path_options;
+  path_options.connectivity = options.connectivity;
+  const CubeClassifier classify =
+      makeClassifier(arm, grid, obstacles, options, reach, table, &banned, path_options);
+  Checks checks;
+  makeChecks(arm, request, options, checks);
   PlannerOptions planner = options.planner;
   if (bf) planner.table = table;
-  result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, valid, planner);
-  if (result.plan.planned()) {
-    result.status = TraceStatus::Planned;
-  } else {
+  planner.motion_valid = checks.motion_valid;
+  planner.goal_layer = request.goal_configurations;
+
+  const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
+  TraceResult result;
+  std::string first_failure;
+  MotionCheckStats motion;  // over every attempt
+  double population_s = 0.0, search_s = 0.0;
+  for (;;) {
+    const auto path_started = std::chrono::steady_clock::now();
+    CubePath cube_path =
+        request.point_to_point
+            ? pointToPointCubePath(grid, route.front(), route.back(), classify, path_options)
+            : traceCubePath(grid, route, classify, path_options);
+    result.cube_path_time_s += secondsSince(path_started);
+    if (!cube_path.ok()) {
+      if (first_failure.empty()) result.cube_path = cube_path;  // no cube path at all
+      result.reason = first_failure.empty()
+                          ? cube_path.reason
+                          : first_failure + "; no way around it after " +
+                                std::to_string(result.cube_repairs) + " cube repairs (" + cube_path.reason + ")";
+      break;
+    }
+    result.cube_path = std::move(cube_path);
+    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, planner);
+    population_s += result.plan.population_time_s;
+    search_s += result.plan.search_time_s;
+    motion.searches += result.plan.motion.searches;
+    motion.edges_checked += result.plan.motion.edges_checked;
+    motion.edges_rejected += result.plan.motion.edges_rejected;
+    motion.pairs_checked_fully += result.plan.motion.pairs_checked_fully;
+    if (result.plan.planned()) {
+      result.status = TraceStatus::Planned;
+      result.reason.clear();
+      break;
+    }
+    if (first_failure.empty()) first_failure = result.plan.reason;
     result.reason = result.plan.reason;
+    if (!repairable(request, result, banned) || result.cube_repairs >= options.max_cube_repairs ||
+        (planner.should_stop && planner.should_stop())) {
+      break;
+    }
+    banned.insert(result.cube_path.cubes[static_cast<std::size_t>(result.plan.failed_layer)]);
+    ++result.cube_repairs;
+  }
+  result.plan.motion = motion;
+  result.plan.population_time_s = population_s;
+  result.plan.search_time_s = search_s;
+  if (result.planned()) {
+    if (request.end_on_target && request.goal_configurations.empty()) endOnTarget(arm, request, planner, checks, result.plan);
+    result.tip_error_m = (result.plan.path.tip_m.back() - request.waypoints_m.back()).norm();
+    result.on_target = result.tip_error_m <= request.goal_tolerance_m;
   }
   result.total_time_s = secondsSince(started);
   return result;

@@ -5,6 +5,7 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/util/Console.h>
@@ -291,16 +292,82 @@ TEST_F(OmplCubePlanners, UnreachableGoalIsInvalidGoalWithTheReason) {
   EXPECT_FALSE(p.setup->getProblemDefinition()->hasSolution());
 }
 
-TEST_F(OmplCubePlanners, GoalOfAnotherTypeNeedsWaypoints) {
+// A goal configuration reached from the start: the tip of another bent pose.
+Configuration goalConfiguration() {
+  Configuration q;
+  q << -0.004, 0.006, 0.002, -0.006, 0.003, 0.004;
+  return q;
+}
+
+TEST_F(OmplCubePlanners, GoalStateIsReachedExactlyWithCheckedMotions) {
   auto p = makeProblem(Vector3(-0.3, 0.1, 0.65), false);
   auto goal = std::make_shared<ob::GoalState>(p.setup->getSpaceInformation());
   ob::ScopedState<> g(p.setup->getStateSpace());
-  fromConfiguration(Configuration::Zero(), g.get());
+  fromConfiguration(goalConfiguration(), g.get());
   goal->setState(g);
   p.setup->setGoal(goal);
   auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
   p.setup->setPlanner(planner);
   p.setup->setup();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  const auto& q = planner->lastRun().path_q;
+  EXPECT_EQ(q.front(), startConfiguration());
+  EXPECT_EQ(q.back(), goalConfiguration());  // the given state itself, not a nearby one
+  expectValidPath(*p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>(),
+                  p.setup->getSpaceInformation());
+}
+
+TEST_F(OmplCubePlanners, GoalStatesEndOnOneOfThemAndSkipInvalidOnes) {
+  auto p = makeProblem(Vector3(-0.3, 0.1, 0.65), false);
+  const auto si = p.setup->getSpaceInformation();
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  ob::ScopedState<> g(p.setup->getStateSpace());
+  Configuration infeasible = Configuration::Constant(0.03);  // outside the hexagons: invalid
+  fromConfiguration(infeasible, g.get());
+  goal->addState(g);
+  fromConfiguration(goalConfiguration(), g.get());
+  goal->addState(g);
+  p.setup->setGoal(goal);
+  auto planner = makePlanner<CubeIKGlobal>(si);
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  EXPECT_EQ(planner->lastRun().path_q.back(), goalConfiguration());
+}
+
+TEST_F(OmplCubePlanners, SampleableRegionsAreSampledAndPlainRegionsNeedWaypoints) {
+  // A TipPositionGoal seen only as a GoalSampleableRegion would take the TipPositionGoal road;
+  // a sampleable region of another class is sampled: wrap the tip goal's sampler.
+  class SampledTipGoal : public ob::GoalSampleableRegion {
+   public:
+    SampledTipGoal(const ob::SpaceInformationPtr& si, std::shared_ptr<TipPositionGoal> tip)
+        : ob::GoalSampleableRegion(si), tip_(std::move(tip)) {
+      setThreshold(tip_->getThreshold());
+    }
+    double distanceGoal(const ob::State* s) const override { return tip_->distanceGoal(s); }
+    void sampleGoal(ob::State* s) const override { tip_->sampleGoal(s); }
+    unsigned int maxSampleCount() const override { return 8; }
+
+   private:
+    std::shared_ptr<TipPositionGoal> tip_;
+  };
+  class PlainRegion : public ob::GoalRegion {
+   public:
+    explicit PlainRegion(const ob::SpaceInformationPtr& si) : ob::GoalRegion(si) {}
+    double distanceGoal(const ob::State*) const override { return 1.0; }
+  };
+  auto p = makeProblem(Vector3(-0.3, 0.1, 0.65), false);
+  const auto si = p.setup->getSpaceInformation();
+  p.setup->setGoal(std::make_shared<SampledTipGoal>(si, p.goal));
+  auto planner = makePlanner<CubeIKSequential>(si);
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  EXPECT_LE(planner->lastRun().tip_error_m, 0.005);
+
+  p.setup->setGoal(std::make_shared<PlainRegion>(si));
+  p.setup->setup();
+  planner->clear();
   EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
 }
 

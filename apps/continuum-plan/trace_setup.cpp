@@ -156,6 +156,7 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
     if (safety_margin < 0.0) throw InputError("--safety-margin must be non-negative");
   }
   setup.request.point_to_point = point_to_point;
+  setup.request.end_on_target = point_to_point;  // a goal point is reached exactly, not its cube
   if (point_to_point && setup.request.waypoints_m.size() < 2) {
     throw InputError("--point-to-point needs at least two waypoints (start and goal)");
   }
@@ -216,7 +217,13 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
   j["population_time_s"] = result.plan.population_time_s;
   j["search_time_s"] = result.plan.search_time_s;
   j["planning_time_s"] = result.total_time_s;
+  j["cube_repairs"] = result.cube_repairs;
+  j["motions"] = {{"searches", result.plan.motion.searches},
+                  {"checked", result.plan.motion.edges_checked},
+                  {"rejected", result.plan.motion.edges_rejected},
+                  {"layer_pairs_checked_fully", result.plan.motion.pairs_checked_fully}};
   if (result.planned()) {
+    j["tip_error_m"] = result.tip_error_m;
     j["cost_s"] = result.plan.cost_s;
     j["trajectory_points"] = result.plan.path.size();
     j["euclidean_length_m"] = result.plan.euclidean_length_m;
@@ -243,7 +250,13 @@ std::string formatTraceSummary(const nlohmann::json& j) {
       << formatNumber(j["population_time_s"].get<double>()) << " s, graph search "
       << formatNumber(j["search_time_s"].get<double>()) << " s, planning total "
       << formatNumber(j["planning_time_s"].get<double>()) << " s\n";
+  const auto& m = j["motions"];
+  out << "motions checked " << m["checked"].get<long long>() << ", rejected "
+      << m["rejected"].get<long long>() << " (" << m["searches"].get<int>() << " searches, "
+      << m["layer_pairs_checked_fully"].get<int>() << " layer pairs checked fully), cube repairs "
+      << j["cube_repairs"].get<int>() << '\n';
   if (j.contains("cost_s")) {
+    out << "final tip error " << formatNumber(j["tip_error_m"].get<double>()) << " m\n";
     out << "cost " << formatNumber(j["cost_s"].get<double>()) << " s over "
         << j["trajectory_points"].get<int>() << " trajectory points\n";
   }

@@ -38,6 +38,28 @@ struct CollisionOptions {
   CollisionBackend backend = CollisionBackend::Analytic;  ///< distance computation
 };
 
+/// Upper bound [m] on how far any backbone point (and so any point of the body's capsule axes)
+/// moves along the straight C-space motion q -> q + @p dq [m]:
+///
+///     B(dq) = (sqrt(2) L / r) (2.5 |dq_0| + 1.5 |dq_1| + 0.5 |dq_2|)   (dq_i: section i's pair)
+///
+/// A change of section i's curvature turns the distal body about each backbone point; the
+/// largest singular value of d(u, v)/d(l2, l3) is sqrt(2) / r and integrating the lever arm
+/// (s - sigma) over section i for the tip gives L^2 (2.5, 1.5, 0.5); points nearer the base get
+/// smaller factors. Along a straight motion the bound is linear in the travelled fraction, so
+/// the part t0 -> t1 of the motion moves no point more than B((t1 - t0) dq). Default arm: at most
+/// 89.4 m/m times |dq|_2. Derivation in docs/ompl.md; tested against sampled motions.
+double backboneDisplacementBound(const ArmModel& arm, const Configuration& dq);
+
+/// A straight C-space motion checked against the (margin-grown) obstacles.
+struct MotionCheck {
+  bool valid = true;        ///< no interpolated state's body penetrates a grown obstacle
+  /// Fraction in [0, 1] of the motion known collision-free from its start (1 when valid; the
+  /// last checked free fraction before the first collision otherwise).
+  double last_valid_fraction = 1.0;
+  int evaluations = 0;      ///< clearance evaluations spent
+};
+
 /// Distance [m] from point @p p to the segment [@p a, @p b] (all in metres); a == b is allowed.
 double segmentPointDistance(const Vector3& a, const Vector3& b, const Vector3& p);
 
@@ -56,6 +78,22 @@ class CollisionChecker {
   /// Smallest signed distance [m] between the body's surface and a (margin-grown) obstacle's
   /// surface: negative when penetrating; +infinity without obstacles.
   double clearance(const Configuration& q) const;
+
+  /// Checks the straight motion @p from -> @p to [m] (both feasible) against the grown
+  /// obstacles by conservative advancement: a state with clearance c keeps the body clear for
+  /// every part of the motion that moves no body point more than c (backboneDisplacementBound),
+  /// so the check steps by the clearance and needs no fixed resolution. Where the clearance is
+  /// below @p tolerance_m [m] (> 0) it steps by the tolerance instead, so an accepted motion's
+  /// body may come at most @p tolerance_m closer than the margin to an obstacle, never nearer;
+  /// every evaluated state must have clearance > 0. @p ordered: walk from @p from only (gives
+  /// last_valid_fraction); else from both ends (fewer evaluations). Thread-safe.
+  MotionCheck checkMotion(const Configuration& from, const Configuration& to,
+                          double tolerance_m = 1e-4, bool ordered = false) const;
+
+  /// checkMotion(from, to).valid.
+  bool motionValid(const Configuration& from, const Configuration& to) const {
+    return checkMotion(from, to).valid;
+  }
 
   /// The backbone points [m] that the body's capsules join (backbonePoints with the options'
   /// samples_per_section): 3 N + 1 points, base first.

@@ -82,8 +82,8 @@ struct LayeredGraph {
   std::vector<std::vector<Configuration>> layers;
   /// Optional sparse adjacency: if non-empty it has layers.size() entries and predecessors[k][v]
   /// lists (ascending) the indices in layers[k-1] joined to vertex v of layers[k], for k >= 1
-  /// (predecessors[0] is ignored: the start joins all of layer 0). Empty: consecutive layers are
-  /// completely joined.
+  /// (predecessors[0] is ignored: the start joins all of layer 0); an empty predecessors[k]
+  /// joins layer k completely to layer k - 1. Empty: consecutive layers are completely joined.
   std::vector<std::vector<std::vector<std::uint32_t>>> predecessors;
 };
 

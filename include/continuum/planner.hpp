@@ -1,7 +1,9 @@
 /// @file planner.hpp
-/// The planning pipeline on a given cube path: populate the layers (Sequential-IK, Global-IK or
-/// the BF look-up table), search the layered graph (time or Euclidean metric), time the chosen
-/// path by the time rule. This is what `continuum-plan trace` and the OMPL planners call.
+/// The planning stage on a given cube path: populate the layers (Sequential-IK, Global-IK or
+/// the BF look-up table), search the layered graph (time or Euclidean metric) over edges whose
+/// motions are collision-free (checked lazily, motion_checked_search.hpp), time the chosen path
+/// by the time rule. planTrace (trace.hpp), the one planning road that `continuum-plan trace`,
+/// `reproduce` and the OMPL cube planners call, runs it on the cube paths it finds.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +16,7 @@
 #include "continuum/inverse_kinematics.hpp"
 #include "continuum/layered_graph.hpp"
 #include "continuum/lookup_table.hpp"
+#include "continuum/motion_checked_search.hpp"
 #include "continuum/population.hpp"
 #include "continuum/timed_path.hpp"
 #include "continuum/types.hpp"
@@ -55,6 +58,18 @@ struct PlannerOptions {
   /// BF only: grid steps joining configurations of consecutive layers (>= 1; 1 = reference
   /// [6]); 0 = automatic: the smallest of 1, 2, 3 that plans.
   int bf_neighbourhood = 1;
+  /// Collision-free predicate of the straight motion between consecutive configurations
+  /// (thread-safe, e.g. CollisionChecker::motionValid); empty = every motion is free (no
+  /// obstacles). The chosen path uses only motions it accepts.
+  MotionValidity motion_valid;
+  /// Goal configurations [m]: when non-empty, the path must end on one of them; they form one
+  /// more layer after the last cube's, joined to all of it (motion-checked), invalid ones
+  /// dropped. Empty: the path ends anywhere in the last cube's layer.
+  std::vector<Configuration> goal_layer;
+  /// Keep every layer's configurations in PlanResult::layers (for planner data).
+  bool keep_layers = false;
+  /// Lazy motion checks: a layer pair is checked completely after this many rejected edges.
+  int full_check_after = 2;
   /// Polled between IK solves (thread-safe; IK planners) and before each layer of the search;
   /// when it returns true planOnCubePath returns Failed with PlanResult::stopped set.
   /// Empty = never.
@@ -73,11 +88,17 @@ struct PlanResult {
   int failed_layer = -1;         ///< the layer (cube index in the path) that failed, or -1
   bool stopped = false;           ///< should_stop fired
   bool layer_empty = false;      ///< the failure is an empty layer (else: layers not joined)
+  /// The failure is that no collision-free motion joins layer failed_layer - 1 to failed_layer
+  /// (the layers are joined only through motions in collision).
+  bool motions_blocked = false;
   int bf_neighbourhood = 0;      ///< BF: the neighbourhood used (0 for IK planners)
   std::vector<int> layer_counts;           ///< configurations per layer (after validity)
   std::vector<LayerStats> layer_stats;     ///< IK planners: per-layer details
   double population_time_s = 0.0;          ///< wall time filling the layers [s] (BF auto: all tries)
   double search_time_s = 0.0;              ///< wall time of the layered search [s] (all tries)
+  MotionCheckStats motion;                 ///< lazy motion checks: searches, edges checked, rejected
+  /// With keep_layers: the configurations of every cube's layer [m] (then the goal layer).
+  std::vector<std::vector<Configuration>> layers;
   std::vector<Configuration> chosen;       ///< the chosen configuration per layer [m]
   /// The trajectory: the start (if given), then the chosen configurations, timed by the time
   /// rule (consecutive identical configurations are merged so that times strictly increase).
@@ -91,11 +112,13 @@ struct PlanResult {
 /// Plans on the cube path @p cube_centres_m (ordered cube centres [m], consecutive cubes grid
 /// neighbours, cube size @p cube_size_m [m]); @p valid is the thread-safe collision-free
 /// predicate (e.g. CollisionChecker::isValid; empty = all valid). The chosen configuration of
-/// layer k is feasible, valid, and its tip lies in cube k (|tip - centre|_inf <= size / 2).
+/// layer k is feasible, valid, and its tip lies in cube k (|tip - centre|_inf <= size / 2);
+/// every motion of the path (from the start, if given) passes options.motion_valid.
 /// Throws InputError for bad input (empty path, non-finite centre, non-positive size, invalid
 /// options, bf without a table or with another cube size, an infeasible start); planning
-/// failures (an empty layer, no joined path, a colliding start) come back as status Failed
-/// with the reason, e.g. "layer 17 (cube centre (0.105, 0.045, 0.605) m) is empty: ...".
+/// failures (an empty layer, no joined path, only colliding motions between two layers, a
+/// colliding start) come back as status Failed with the reason, e.g. "layer 17 (cube centre
+/// (0.105, 0.045, 0.605) m) is empty: ...".
 /// Pure: thread-safe if @p valid is; the result does not depend on options.threads.
 PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& cube_centres_m,
                           double cube_size_m, const Validity& valid, const PlannerOptions& options);

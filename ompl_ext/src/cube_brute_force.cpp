@@ -70,33 +70,12 @@ std::shared_ptr<const continuum::LookupTable> CubeBruteForce::lookupTable() {
   return table_;
 }
 
-continuum::CubeClassifier CubeBruteForce::makeCubeClassifier(const continuum::WorkspaceGrid& grid,
-                                                             const continuum::CubeObstacles* obstacles,
-                                                             continuum::CubePathOptions& /*options*/) {
-  (void)grid;
-  std::shared_ptr<const continuum::LookupTable> table = lookupTable();
-  return [table, obstacles](const continuum::CubeIndex& c) {
-    if (obstacles != nullptr && !obstacles->cubeFree(c)) return continuum::CubeState::InObstacle;
-    return table->holdsConfigurations({c.i, c.j, c.k}) ? continuum::CubeState::Usable
-                                                       : continuum::CubeState::OutOfReach;
-  };
-}
-
-std::function<CubeLayersResult()> CubeBruteForce::populationJob(const CubeLayersRequest& request) {
-  std::shared_ptr<const continuum::LookupTable> table = lookupTable();
-  std::atomic<int>* progress = &progress_layers_;
-  const int neighbourhood = neighbourhood_;
-  const int threads = threads_;
-  return [table, request, neighbourhood, threads, progress] {
-    continuum::BruteForceLayers bf = continuum::bruteForceLayers(
-        *table, request.cube_centres_m, request.cube_size_m, request.valid, neighbourhood, threads);
-    CubeLayersResult result;
-    result.layers = std::move(bf.graph.layers);
-    result.predecessors = std::move(bf.graph.predecessors);
-    for (const auto& layer : result.layers) result.configurations_generated += layer.size();
-    *progress = static_cast<int>(result.layers.size());
-    return result;
-  };
+void CubeBruteForce::configureRoad(continuum::TraceOptions& options,
+                                   std::shared_ptr<const continuum::ReachabilityMap>& /*reach*/,
+                                   std::shared_ptr<const continuum::LookupTable>& table) {
+  options.planner.kind = continuum::PlannerKind::BruteForce;
+  options.planner.bf_neighbourhood = neighbourhood_;
+  table = lookupTable();
 }
 
 }  // namespace continuum_ompl

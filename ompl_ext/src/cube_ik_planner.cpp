@@ -1,7 +1,7 @@
 #include "continuum_ompl/cube_ik_planner.hpp"
 
 #include "continuum/error.hpp"
-#include "ik_population_adapter.hpp"
+#include <algorithm>
 
 namespace continuum_ompl {
 
@@ -24,23 +24,14 @@ void CubeIKPlanner::setMaxExtraSolves(int n) {
   max_extra_solves_ = n;
 }
 
-continuum::CubeClassifier CubeIKPlanner::makeCubeClassifier(
-    const continuum::WorkspaceGrid& grid, const continuum::CubeObstacles* obstacles,
-    continuum::CubePathOptions& options) {
-  return ikCubeClassifier(*this, arm(), grid, obstacles, options);
-}
-
-std::function<CubeLayersResult()> CubeIKPlanner::populationJob(const CubeLayersRequest& request) {
-  IkPopulationSettings settings;
-  settings.method = starts_ == Starts::Sequential ? IkPopulationSettings::Method::Sequential
-                                                  : IkPopulationSettings::Method::Global;
-  settings.per_cube = configurations_per_cube_;
-  settings.min_per_cube = min_per_cube_;
-  settings.max_extra_solves = max_extra_solves_;
-  settings.seed = seed_;
-  settings.threads = threads_;
-  std::atomic<int>* progress = &progress_layers_;
-  return [request, settings, progress] { return populateByIk(request, settings, *progress); };
+void CubeIKPlanner::configureRoad(continuum::TraceOptions& options,
+                                  std::shared_ptr<const continuum::ReachabilityMap>& reach,
+                                  std::shared_ptr<const continuum::LookupTable>& /*table*/) {
+  options.planner.kind = starts_ == Starts::Sequential ? continuum::PlannerKind::IkSequential
+                                                       : continuum::PlannerKind::IkGlobal;
+  options.planner.min_per_cube = std::min(min_per_cube_, configurations_per_cube_);
+  options.planner.max_extra_solves = max_extra_solves_;
+  reach = reachabilityMap();
 }
 
 }  // namespace continuum_ompl

@@ -4,15 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <future>
-#include <mutex>
-#include <set>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include "continuum/cube_path.hpp"
+#include "continuum/trace.hpp"
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/inverse_kinematics.hpp"
@@ -28,18 +28,6 @@ namespace og = ompl::geometric;
 using continuum::Configuration;
 using continuum::Vector3;
 
-namespace {
-
-// Removes consecutive configurations that do not move (they would give zero-time steps).
-std::vector<Configuration> withoutRepeats(const std::vector<Configuration>& q) {
-  std::vector<Configuration> out;
-  for (const auto& c : q) {
-    if (out.empty() || (c - out.back()).lpNorm<Eigen::Infinity>() > 1e-12) out.push_back(c);
-  }
-  return out;
-}
-
-}  // namespace
 
 CubePlannerBase::CubePlannerBase(const ob::SpaceInformationPtr& si, const std::string& name)
     : ob::Planner(si, name) {
@@ -73,20 +61,7 @@ CubePlannerBase::CubePlannerBase(const ob::SpaceInformationPtr& si, const std::s
                              [this] { return std::to_string(progress_configurations_.load()); });
 }
 
-CubePlannerBase::~CubePlannerBase() {
-  joinAbandoned();
-  freeDataStates();
-}
-
-void CubePlannerBase::joinAbandoned() {
-  if (!abandoned_.valid()) return;
-  try {
-    (void)abandoned_.get();
-  } catch (...) {
-    // the result of an abandoned run is dropped, errors included
-  }
-  abandoned_ = std::future<CubeLayersResult>();
-}
+CubePlannerBase::~CubePlannerBase() { freeDataStates(); }
 
 const continuum::ArmModel& CubePlannerBase::arm() const {
   return si_->getStateSpace()->as<LengthStateSpace>()->arm();
@@ -105,9 +80,10 @@ void CubePlannerBase::setConfigurationsPerCube(int n) {
 }
 
 void CubePlannerBase::setMetric(const std::string& metric) {
-  if (metric != "time" && metric != "euclidean") {
-    throw continuum::InputError(getName() + ": metric must be \"time\" or \"euclidean\", got \"" +
-                                metric + "\"");
+  try {
+    (void)continuum::parseEdgeMetric(metric);
+  } catch (const continuum::InputError& e) {
+    throw continuum::InputError(getName() + ": " + e.what());
   }
   metric_ = metric;
 }
@@ -184,7 +160,6 @@ continuum::TimeMetric CubePlannerBase::timeMetric() const {
 }
 
 void CubePlannerBase::setup() {
-  joinAbandoned();
   ob::Planner::setup();
   (void)timeMetric();  // throws InputError for V_delta <= V_th
   prepare();
@@ -196,7 +171,6 @@ void CubePlannerBase::freeDataStates() const {
 }
 
 void CubePlannerBase::clear() {
-  joinAbandoned();
   ob::Planner::clear();
   last_run_ = CubeRunInfo();
   last_timed_path_ = continuum::TimedPath();
@@ -205,9 +179,133 @@ void CubePlannerBase::clear() {
   progress_configurations_ = 0;
 }
 
+namespace {
+
+// Goal states of a GoalStates / GoalState / other sampleable goal: valid states only, at most
+// kMaxGoalStates (sampled ones: up to that many samples).
+constexpr unsigned kMaxGoalStates = 32;
+
+std::vector<Configuration> goalStates(const ob::SpaceInformationPtr& si, const ob::Goal* goal) {
+  std::vector<Configuration> out;
+  if (const auto* states = dynamic_cast<const ob::GoalStates*>(goal)) {
+    for (std::size_t i = 0; i < states->getStateCount() && out.size() < kMaxGoalStates; ++i) {
+      if (si->isValid(states->getState(i))) out.push_back(toConfiguration(states->getState(i)));
+    }
+  } else if (const auto* state = dynamic_cast<const ob::GoalState*>(goal)) {
+    if (si->isValid(state->getState())) out.push_back(toConfiguration(state->getState()));
+  } else if (const auto* region = dynamic_cast<const ob::GoalSampleableRegion*>(goal)) {
+    ob::State* s = si->allocState();
+    const unsigned samples = std::min(kMaxGoalStates, region->maxSampleCount());
+    for (unsigned i = 0; i < samples && region->canSample(); ++i) {
+      region->sampleGoal(s);
+      if (si->satisfiesBounds(s) && si->isValid(s) && region->isSatisfied(s)) {
+        out.push_back(toConfiguration(s));
+      }
+    }
+    si->freeState(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRequest& request,
+                                  ob::PlannerStatus& status, std::string& message) {
+  const continuum::ArmModel& model = arm();
+  const ob::Goal* goal = pdef_->getGoal().get();
+  request.waypoints_m.push_back(continuum::tipPosition(model, start));
+  request.end_on_target = true;
+  if (!waypoints_m_.empty()) {  // trace start tip -> waypoints
+    request.waypoints_m.insert(request.waypoints_m.end(), waypoints_m_.begin(), waypoints_m_.end());
+    request.goal_tolerance_m = waypoint_tolerance_m_;
+    return true;
+  }
+  request.point_to_point = true;
+  if (const auto* tip_goal = dynamic_cast<const TipPositionGoal*>(goal)) {
+    request.waypoints_m.push_back(tip_goal->target());
+    request.goal_tolerance_m = tip_goal->tolerance();
+    return true;
+  }
+  if (dynamic_cast<const ob::GoalSampleableRegion*>(goal) == nullptr) {
+    status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+    message = "the goal is neither a TipPositionGoal nor sampleable, and no waypoints were set";
+    return false;
+  }
+  std::vector<Configuration> states = goalStates(si_, goal);
+  if (states.empty()) {
+    status = ob::PlannerStatus::INVALID_GOAL;
+    message = "the goal has no valid state (none given, or none sampled)";
+    return false;
+  }
+  // Head for the tip of the goal state the slowest actuator reaches first.
+  std::stable_sort(states.begin(), states.end(), [&](const Configuration& a, const Configuration& b) {
+    return (a - start).cwiseAbs().maxCoeff() < (b - start).cwiseAbs().maxCoeff();
+  });
+  request.waypoints_m.push_back(continuum::tipPosition(model, states.front()));
+  request.goal_configurations = std::move(states);
+  return true;
+}
+
+void CubePlannerBase::roadValidity(continuum::TraceRequest& request,
+                                   continuum::TraceOptions& options) const {
+  const auto* ours = dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
+  if (ours != nullptr) {
+    const std::shared_ptr<const continuum::CollisionChecker> collision = ours->collisionCheckerPtr();
+    request.obstacles = collision->obstacles();
+    options.safety_margin_m = collision->options().margin_m;
+    options.body_samples_per_section = collision->options().samples_per_section;
+    const double l_max = arm().lengthLimit();
+    const double tolerance = options.motion_tolerance_m;
+    options.valid = [collision, l_max](const Configuration& q) {
+      return continuum::isFeasible(q, l_max) && collision->isValid(q);
+    };
+    options.motion_valid = [collision, tolerance](const Configuration& a, const Configuration& b) {
+      return collision->checkMotion(a, b, tolerance).valid;
+    };
+    return;
+  }
+  const ob::SpaceInformationPtr si = si_;
+  options.valid = [si](const Configuration& q) {
+    ob::ScopedState<> s(si);
+    fromConfiguration(q, s.get());
+    return si->isValid(s.get());
+  };
+  options.motion_valid = [si](const Configuration& a, const Configuration& b) {
+    ob::ScopedState<> sa(si), sb(si);
+    fromConfiguration(a, sa.get());
+    fromConfiguration(b, sb.get());
+    return si->checkMotion(sa.get(), sb.get());
+  };
+}
+
+ob::PlannerStatus CubePlannerBase::addSolution(const continuum::TraceResult& result,
+                                               const continuum::TraceRequest& request) {
+  const std::vector<Configuration>& q = result.plan.path.q;
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  for (const auto& c : q) {
+    ob::ScopedState<> s(si_);
+    fromConfiguration(c, s.get());
+    path->append(s.get());
+  }
+  for (std::size_t k = 0; k + 1 < path->getStateCount(); ++k) {
+    if (!si_->checkMotion(path->getState(k), path->getState(k + 1))) ++last_run_.invalid_motions;
+  }
+  double distance = 0.0;
+  const bool satisfied = pdef_->getGoal()->isSatisfied(path->getStates().back(), &distance);
+  const bool exact = satisfied && last_run_.invalid_motions == 0 &&
+                     (waypoints_m_.empty() || result.tip_error_m <= request.goal_tolerance_m);
+  last_run_.exact = exact;
+  last_timed_path_ = result.plan.path;
+  pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance, getName());
+  if (exact) return ob::PlannerStatus::EXACT_SOLUTION;
+  last_run_.message = last_run_.invalid_motions > 0
+                          ? std::to_string(last_run_.invalid_motions) + " motions of the path are in collision"
+                          : "the final state misses the goal by " + std::to_string(distance);
+  return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
 ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& ptc) {
   const auto t0 = std::chrono::steady_clock::now();
-  joinAbandoned();
   checkValidity();
   last_run_ = CubeRunInfo();
   last_timed_path_ = continuum::TimedPath();
@@ -215,325 +313,67 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   progress_layers_ = 0;
   progress_configurations_ = 0;
   auto finish = [&](ob::PlannerStatus status, const std::string& message) {
-    last_run_.message = message;
-    last_run_.planning_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) {
-      OMPL_WARN("%s: %s", getName().c_str(), message.c_str());
-    }
+    if (!message.empty()) last_run_.message = message;
+    last_run_.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) OMPL_WARN("%s: %s", getName().c_str(), last_run_.message.c_str());
     return status;
   };
-
   const ob::State* start_state = pis_.nextStart();
-  if (start_state == nullptr) {
-    return finish(ob::PlannerStatus::INVALID_START, "no valid start state");
-  }
-  const continuum::ArmModel& model = arm();
+  if (start_state == nullptr) return finish(ob::PlannerStatus::INVALID_START, "no valid start state");
   const Configuration start = toConfiguration(start_state);
-  const Vector3 start_tip = continuum::tipPosition(model, start);
 
-  // Targets: the waypoints, else the goal's target.
-  const ob::GoalPtr& goal = pdef_->getGoal();
-  const auto* tip_goal = dynamic_cast<const TipPositionGoal*>(goal.get());
-  std::vector<Vector3> targets = waypoints_m_;
-  double final_tolerance = waypoint_tolerance_m_;
-  if (targets.empty()) {
-    if (tip_goal == nullptr) {
-      return finish(ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE,
-                    "the goal is not a TipPositionGoal and no waypoints were set");
-    }
-    targets.push_back(tip_goal->target());
-  }
-  if (tip_goal != nullptr && waypoints_m_.empty()) final_tolerance = tip_goal->tolerance();
+  continuum::TraceRequest request;
+  ob::PlannerStatus status = ob::PlannerStatus::UNKNOWN;
+  std::string message;
+  if (!goalRequest(start, request, status, message)) return finish(status, message);
+  continuum::TraceOptions options;
+  options.cube_size_m = cube_size_m_;
+  options.max_cube_repairs = max_cube_repairs_;
+  options.planner.per_cube = configurations_per_cube_;
+  options.planner.metric = continuum::parseEdgeMetric(metric_);
+  options.planner.v_th_mps = v_th_mps_;
+  options.planner.v_delta_mps = v_delta_mps_;
+  options.planner.seed = seed_;
+  options.planner.threads = threads_;
+  options.planner.start = start;
+  options.planner.keep_layers = true;
+  options.planner.should_stop = [&ptc] { return ptc.eval(); };
+  roadValidity(request, options);
+  std::shared_ptr<const continuum::ReachabilityMap> reach;
+  std::shared_ptr<const continuum::LookupTable> table;
+  configureRoad(options, reach, table);
 
-  // Validity: our checker directly (thread-safe, no OMPL state), else through OMPL.
-  const auto* our_checker =
-      dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
-  std::shared_ptr<const continuum::CollisionChecker> collision;
-  std::function<bool(const Configuration&)> valid;
-  const double l_max = model.lengthLimit();
-  if (our_checker != nullptr) {
-    collision = our_checker->collisionCheckerPtr();
-    valid = [collision, l_max](const Configuration& q) {
-      return continuum::isFeasible(q, l_max) && collision->isValid(q);
-    };
-  } else {
-    const ob::SpaceInformationPtr si = si_;
-    valid = [si](const Configuration& q) {
-      ob::State* s = si->allocState();
-      fromConfiguration(q, s);
-      const bool ok = si->isValid(s);
-      si->freeState(s);
-      return ok;
-    };
+  const continuum::TraceResult result = continuum::planTrace(arm(), request, options, reach.get(), table.get());
+  recordRun(result);
+  if (!result.planned()) {
+    if (result.plan.stopped || ptc.eval()) return finish(ob::PlannerStatus::TIMEOUT, "time limit hit: " + result.reason);
+    return finish(result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL,
+                  (result.cube_path.ok() ? "" : "no cube path: ") + result.reason);
   }
+  last_run_.message = "ok";
+  return finish(addSolution(result, request), "");
+}
 
-  // 1. Cube path: shortest (A*) from the start tip's cube to the goal's, or the trace of
-  // the polyline start tip -> waypoints, through cubes the subclass calls usable and no grown
-  // obstacle blocks.
-  // 2. Layers. A cube whose layer comes out empty (e.g. the arm's body, not its tip, hits an
-  // obstacle there) is banned and the cube path re-planned around it, at most
-  // max_cube_repairs_ times while time remains; the attempt with the most filled layers wins.
-  std::vector<Vector3> cube_centres;
-  CubeLayersResult layers;
-  std::size_t usable = 0;
-  std::set<continuum::CubeIndex> banned;
-  std::uint64_t total_generated = 0, total_solves = 0;
-  int repairs = 0;
-  const continuum::WorkspaceGrid grid(cube_size_m_);
-  std::optional<continuum::CubeObstacles> blocked;
-  if (collision && !collision->obstacles().empty()) {
-    blocked.emplace(continuum::cubeObstaclesForArm(grid, collision->obstacles(),
-                                                   model.parameters().body_radius_m,
-                                                   collision->options().margin_m));
+void CubePlannerBase::recordRun(const continuum::TraceResult& result) {
+  const continuum::PlanResult& plan = result.plan;
+  last_run_.solved = result.planned();
+  last_run_.cube_centres_m = result.cube_path.centres_m;
+  last_run_.layers = plan.layers;
+  if (!plan.layers.empty() && plan.layers.size() > result.cube_path.size()) {
+    last_run_.layers.resize(result.cube_path.size());  // the goal layer is not a cube's
   }
-  continuum::CubePathOptions path_options;
-  const continuum::CubeClassifier inner =
-      makeCubeClassifier(grid, blocked ? &*blocked : nullptr, path_options);
-  // The start is valid, so its cube is usable even if a grown obstacle touches it.
-  const continuum::CubeIndex start_cube = grid.cubeOf(start_tip);
-  const continuum::CubeClassifier classify = [&](const continuum::CubeIndex& c) {
-    if (c == start_cube) return continuum::CubeState::Usable;
-    if (banned.count(c) != 0) return continuum::CubeState::Unusable;
-    return inner(c);
-  };
-  std::vector<Vector3> polyline{start_tip};
-  polyline.insert(polyline.end(), targets.begin(), targets.end());
-  for (;;) {
-    continuum::CubePath cube_path;
-    try {
-      cube_path = polyline.size() == 2
-                      ? continuum::pointToPointCubePath(grid, polyline[0], polyline[1], classify, path_options)
-                      : continuum::traceCubePath(grid, polyline, classify, path_options);
-    } catch (const continuum::InputError& e) {
-      return finish(ob::PlannerStatus::INVALID_GOAL, std::string("no cube path: ") + e.what());
-    }
-    if (!cube_path.ok()) {
-      if (repairs == 0) return finish(ob::PlannerStatus::INVALID_GOAL, "no cube path: " + cube_path.reason);
-      break;  // no way around the banned cubes: keep the best attempt so far
-    }
-    if (ptc.eval()) {
-      if (repairs == 0) return finish(ob::PlannerStatus::TIMEOUT, "time limit hit while finding the cube path");
-      break;
-    }
-    CubeLayersRequest request;
-    request.arm = &model;
-    request.cube_centres_m = cube_path.centres_m;
-    request.cube_size_m = cube_size_m_;
-    request.start = start;
-    request.valid = valid;
-    std::future<CubeLayersResult> job = std::async(std::launch::async, populationJob(request));
-    bool abandoned = false;
-    while (job.wait_for(std::chrono::milliseconds(2)) != std::future_status::ready) {
-      if (ptc.eval()) {
-        abandoned = true;
-        break;
-      }
-    }
-    if (abandoned) {
-      request.stop->store(true);    // the IK population polls it and returns promptly
-      abandoned_ = std::move(job);  // joined later
-      if (cube_centres.empty()) {
-        last_run_.cube_centres_m = cube_path.centres_m;
-        return finish(ob::PlannerStatus::TIMEOUT, "time limit hit while filling the layers");
-      }
-      layers.stopped = true;
-      break;  // keep the best earlier attempt
-    }
-    CubeLayersResult attempt = job.get();
-    total_generated += attempt.configurations_generated;
-    total_solves += attempt.ik_solves;
-    progress_configurations_ = static_cast<long long>(total_generated);
-    // The start configuration lies in the first cube: an empty layer 0 (IK aimed at its centre
-    // may fail, e.g. near the rim of the workspace) becomes {start}.
-    if (!attempt.layers.empty() && attempt.layers[0].empty()) {
-      attempt.layers[0].push_back(start);
-      // A sparse adjacency (look-up table) cannot know the start: join it to all of layer 1.
-      if (attempt.predecessors.size() > 1) {
-        for (auto& p : attempt.predecessors[1]) p.assign(1, 0u);
-      }
-    }
-    std::size_t filled = 0;
-    while (filled < attempt.layers.size() && !attempt.layers[filled].empty()) ++filled;
-    const bool attempt_complete = filled == cube_path.centres_m.size();
-    if (cube_centres.empty() || attempt_complete || filled > usable) {
-      cube_centres = cube_path.centres_m;
-      layers = std::move(attempt);
-      usable = filled;
-    }
-    if (attempt_complete || layers.stopped || ptc.eval() || repairs >= max_cube_repairs_) break;
-    banned.insert(cube_path.cubes[filled]);
-    ++repairs;
-  }
-  last_run_.cube_centres_m = cube_centres;
-  last_run_.cube_repairs = repairs;
-  last_run_.configurations_generated = total_generated;
-  last_run_.ik_solves = total_solves;
-  // Keep the layers up to the first empty one (a partial graph for an approximate solution).
-  layers.layers.resize(usable);
-  progress_layers_ = static_cast<int>(usable);
-  last_run_.layers = layers.layers;
-  const bool complete = usable == cube_centres.size();
-
-  // 3. Layered graph search over the usable prefix, with lazy motion checking: the start is
-  // its own first layer; a motion of the best path that the motion validator rejects is
-  // removed from the graph (sparse adjacency) and the search repeated.
-  std::vector<Configuration> q{start};
-  int lazy_rounds = 0, removed_edges = 0, blocked_layer = -1;
-  bool motions_valid = true;
-  bool search_stopped = false;  // the termination condition fired during the layered search
-  if (usable > 0) {
-    continuum::LayeredGraph graph;
-    graph.layers.reserve(usable + 1);
-    graph.layers.push_back({start});
-    graph.layers.insert(graph.layers.end(), layers.layers.begin(), layers.layers.end());
-    auto complete_lists = [&](std::size_t k) {  // layer k joined to all of layer k - 1
-      std::vector<std::uint32_t> all(graph.layers[k - 1].size());
-      for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
-      return std::vector<std::vector<std::uint32_t>>(graph.layers[k].size(), all);
-    };
-    auto materialize = [&] {
-      if (!graph.predecessors.empty()) return;
-      graph.predecessors.resize(graph.layers.size());
-      for (std::size_t k = 1; k < graph.layers.size(); ++k) {
-        graph.predecessors[k] = (k >= 2 && !layers.predecessors.empty()) ? layers.predecessors[k - 1]
-                                                                          : complete_lists(k);
-      }
-    };
-    if (!layers.predecessors.empty()) materialize();
-    continuum::LayeredSearchOptions search;
-    search.metric = metric_ == "euclidean" ? continuum::EdgeMetric::Euclidean : continuum::EdgeMetric::Time;
-    search.time = timeMetric();
-    search.threads = threads_;
-    search.should_stop = [&ptc] { return ptc.eval(); };
-    ob::State* a = si_->allocState();
-    ob::State* b = si_->allocState();
-    std::vector<Configuration> best_prefix{start};
-    for (;;) {
-      ++lazy_rounds;
-      const continuum::LayeredPath best = continuum::searchLayeredGraph(graph, std::nullopt, search);
-      if (best.stopped) {
-        motions_valid = false;
-        search_stopped = true;
-        break;
-      }
-      if (!best.found) {
-        motions_valid = false;
-        blocked_layer = best.blocked_layer - 1;  // index in layers (the start is layer 0 here)
-        break;
-      }
-      // Check every motion; forbid the rejected ones.
-      std::vector<std::size_t> bad;
-      for (std::size_t k = 0; k + 1 < best.q.size(); ++k) {
-        fromConfiguration(best.q[k], a);
-        fromConfiguration(best.q[k + 1], b);
-        if (!si_->checkMotion(a, b)) bad.push_back(k);
-      }
-      const std::size_t valid_prefix = bad.empty() ? best.q.size() : bad.front() + 1;
-      if (valid_prefix > best_prefix.size() || bad.empty()) {
-        best_prefix.assign(best.q.begin(), best.q.begin() + static_cast<long>(valid_prefix));
-      }
-      if (bad.empty()) break;
-      if (ptc.eval() || lazy_rounds >= max_lazy_rounds_) {
-        motions_valid = false;
-        break;
-      }
-      materialize();
-      for (std::size_t k : bad) {
-        auto& list = graph.predecessors[k + 1][best.vertex[k + 1]];
-        list.erase(std::remove(list.begin(), list.end(), best.vertex[k]), list.end());
-        ++removed_edges;
-      }
-    }
-    si_->freeState(a);
-    si_->freeState(b);
-    q = best_prefix;
-  }
-  last_run_.lazy_rounds = lazy_rounds;
-  last_run_.removed_edges = removed_edges;
-  // 4. The last local step onto the final target.
-  const Vector3& final_target = targets.back();
-  const bool reached_last_layer = complete && motions_valid && q.size() == usable + 1;
-  if (reached_last_layer) {
-    continuum::IkOptions ik;
-    ik.tolerance_m = 0.5 * final_tolerance;
-    ik.max_restarts = 0;  // stay local: a small, smooth last move
-    const continuum::IkResult last = continuum::solveIk(model, q.back(), final_target, ik);
-    if (last.error_m < (continuum::tipPosition(model, q.back()) - final_target).norm() && valid(last.q)) {
-      ob::State* a = si_->allocState();
-      ob::State* b = si_->allocState();
-      fromConfiguration(q.back(), a);
-      fromConfiguration(last.q, b);
-      if (si_->checkMotion(a, b)) q.push_back(last.q);
-      si_->freeState(a);
-      si_->freeState(b);
-    }
-  }
-  q = withoutRepeats(q);
-
-  // 5. The PathGeometric.
-  auto path = std::make_shared<og::PathGeometric>(si_);
-  for (const auto& c : q) {
-    ob::State* s = si_->allocState();
-    fromConfiguration(c, s);
-    path->append(s);
-    si_->freeState(s);
-  }
-  int invalid_motions = 0;
-  for (std::size_t k = 0; k + 1 < path->getStateCount(); ++k) {
-    if (!si_->checkMotion(path->getState(k), path->getState(k + 1))) ++invalid_motions;
-  }
-  double distance = 0.0;
-  const bool satisfied = goal->isSatisfied(path->getStates().back(), &distance);
-  const double tip_error = (continuum::tipPosition(model, q.back()) - final_target).norm();
-  const bool exact = reached_last_layer && satisfied && invalid_motions == 0 &&
-                     (waypoints_m_.empty() || tip_error <= final_tolerance);
-
-  last_run_.path_q = q;
-  last_run_.solved = reached_last_layer;
-  last_run_.exact = exact;
-  last_run_.invalid_motions = invalid_motions;
-  last_run_.tip_error_m = tip_error;
-  last_run_.euclidean_length_m = continuum::pathEuclideanLength(q);
-  const std::vector<double> steps = continuum::pathStepTimes(q, timeMetric());
-  std::vector<double> times{0.0};
-  for (double dt : steps) times.push_back(times.back() + dt);
-  last_run_.time_metric_cost_s = times.back();
-  if (q.size() >= 2) last_timed_path_ = continuum::makeTimedPath(model, q, times);
-
-  if (q.size() < 2) {
-    std::string why = "the first cube has no valid configuration";
-    if (layers.stopped) why = "time limit hit before the first layer was filled";
-    else if (search_stopped) why = "time limit hit during the layered search";
-    else if (blocked_layer >= 0) why = "no path through the layers: layer " + std::to_string(blocked_layer) +
-                                       " is not joined to the previous one";
-    else if (usable > 0) why = "every motion out of the start configuration is in collision";
-    return finish(layers.stopped || search_stopped ? ob::PlannerStatus::TIMEOUT
-                                                   : ob::PlannerStatus::ABORT,
-                  why);
-  }
-  pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance, getName());
-  std::string message = "ok";
-  if (!complete) {
-    message = layers.stopped ? "time limit hit after " + std::to_string(usable) + " of " +
-                                   std::to_string(cube_centres.size()) + " layers"
-                             : "cube " + std::to_string(usable) + " of the path has no valid configuration";
-  } else if (search_stopped) {
-    message = "time limit hit during the layered search";
-  } else if (!reached_last_layer && blocked_layer >= 0) {
-    message = "no path through the layers: layer " + std::to_string(blocked_layer) +
-              " is not joined to the previous one";
-  } else if (!reached_last_layer) {
-    message = "every path through the layers has a motion in collision (" +
-              std::to_string(removed_edges) + " edges removed in " + std::to_string(lazy_rounds) +
-              " searches)";
-  } else if (invalid_motions > 0) {
-    message = std::to_string(invalid_motions) + " motions of the path are in collision";
-  } else if (!exact) {
-    message = "the final state misses the goal by " + std::to_string(distance);
-  }
-  return finish(exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION,
-                message);
+  for (const auto& layer : last_run_.layers) last_run_.configurations_generated += layer.size();
+  for (const auto& s : plan.layer_stats) last_run_.ik_solves += static_cast<std::uint64_t>(s.solves);
+  last_run_.path_q = plan.path.q;
+  last_run_.time_metric_cost_s = result.planned() ? plan.cost_s : 0.0;
+  last_run_.euclidean_length_m = result.planned() ? plan.euclidean_length_m : 0.0;
+  last_run_.tip_error_m = result.tip_error_m;
+  last_run_.lazy_rounds = plan.motion.searches;
+  last_run_.cube_repairs = result.cube_repairs;
+  last_run_.motions_checked = plan.motion.edges_checked;
+  last_run_.removed_edges = plan.motion.edges_rejected;
+  progress_layers_ = static_cast<int>(last_run_.layers.size());
+  progress_configurations_ = static_cast<long long>(last_run_.configurations_generated);
 }
 
 void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
@@ -571,6 +411,7 @@ void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
   data.properties["cube repairs INTEGER"] = std::to_string(last_run_.cube_repairs);
   data.properties["lazy searches INTEGER"] = std::to_string(last_run_.lazy_rounds);
   data.properties["removed edges INTEGER"] = std::to_string(last_run_.removed_edges);
+  data.properties["motions checked INTEGER"] = std::to_string(last_run_.motions_checked);
 }
 
 }  // namespace continuum_ompl

@@ -42,13 +42,6 @@ double ContinuumValidityChecker::clearance(const ob::State* state) const {
   return checker_->clearance(continuum::projectToFeasible(q, checker_->arm().lengthLimit()));
 }
 
-double backboneDisplacementBound(const continuum::ArmModel& arm, const Configuration& dq) {
-  constexpr double kFactor[continuum::kSectionCount] = {2.5, 1.5, 0.5};
-  double sum = 0.0;
-  for (int i = 0; i < continuum::kSectionCount; ++i) sum += kFactor[i] * dq.segment<2>(2 * i).norm();
-  return std::sqrt(2.0) * arm.sectionLength() / arm.actuatorOffset() * sum;
-}
-
 namespace {
 
 const LengthStateSpace& lengthSpace(const ob::SpaceInformationPtr& si) {
@@ -82,36 +75,35 @@ bool BackboneMotionValidator::checkMotion(const ob::State* s1, const ob::State* 
 
 bool BackboneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                           std::pair<ob::State*, double>& last_valid) const {
-  const unsigned int n = segmentCount(s1, s2);
   const auto& space = si_->getStateSpace();
-  ob::State* test = si_->allocState();
-  bool ok = true;
-  unsigned int k = 1;
-  // The end state first (cheap rejection), then the interior in order.
-  if (!si_->isValid(s2)) {
-    ok = false;
-    for (k = 1; k < n; ++k) {
-      space->interpolate(s1, s2, static_cast<double>(k) / n, test);
-      if (!si_->isValid(test)) break;
-    }
-  } else {
-    for (k = 1; k < n; ++k) {
-      space->interpolate(s1, s2, static_cast<double>(k) / n, test);
-      if (!si_->isValid(test)) {
-        ok = false;
-        break;
-      }
-    }
-  }
-  if (!ok) {
-    last_valid.second = static_cast<double>(k - 1) / n;
-    if (last_valid.first != nullptr) space->interpolate(s1, s2, last_valid.second, last_valid.first);
+  auto reject = [&](double fraction) {
+    last_valid.second = fraction;
+    if (last_valid.first != nullptr) space->interpolate(s1, s2, fraction, last_valid.first);
     ++invalid_;
-  } else {
+    return false;
+  };
+  const auto* ours = dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
+  if (ours != nullptr) {
+    const double l_max = arm_.lengthLimit();
+    const Configuration a = toConfiguration(s1), b = toConfiguration(s2);
+    if (!continuum::isFeasible(a, l_max)) return reject(0.0);
+    const continuum::MotionCheck check = ours->collisionChecker().checkMotion(a, b, 1e-4, true);
+    if (!check.valid) return reject(check.last_valid_fraction);
+    if (!continuum::isFeasible(b, l_max)) return reject(0.0);  // feasible set is convex
     ++valid_;
+    return true;
+  }
+  const unsigned int n = segmentCount(s1, s2);
+  ob::State* test = si_->allocState();
+  unsigned int k = 1;
+  for (; k <= n; ++k) {  // the interior in order, then the end state (k = n)
+    space->interpolate(s1, s2, static_cast<double>(k) / n, test);
+    if (!si_->isValid(test)) break;
   }
   si_->freeState(test);
-  return ok;
+  if (k <= n) return reject(static_cast<double>(k - 1) / n);
+  ++valid_;
+  return true;
 }
 
 void configureSpaceInformation(const ob::SpaceInformationPtr& si,

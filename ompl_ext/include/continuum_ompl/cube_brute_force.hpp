@@ -41,11 +41,10 @@ class CubeBruteForce : public CubePlannerBase {
 
  protected:
   void prepare() override { lookupTable(); }
-  /// Usable: the cube holds table configurations and no grown obstacle blocks it.
-  continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
-                                               const continuum::CubeObstacles* obstacles,
-                                               continuum::CubePathOptions& options) override;
-  std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) override;
+  /// The look-up table with this planner's neighbourhood.
+  void configureRoad(continuum::TraceOptions& options,
+                     std::shared_ptr<const continuum::ReachabilityMap>& reach,
+                     std::shared_ptr<const continuum::LookupTable>& table) override;
 
  private:
   std::string table_file_;

@@ -32,12 +32,10 @@ class CubeIKPlanner : public CubePlannerBase {
 
  protected:
   void prepare() override { reachabilityMap(); }
-  /// Usable: reachable per reachabilityMap() and not blocked; waypoint cubes the map misses are
-  /// confirmed by IK; the search stays inside the map's bounds.
-  continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
-                                               const continuum::CubeObstacles* obstacles,
-                                               continuum::CubePathOptions& options) override;
-  std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) override;
+  /// Sequential-IK or Global-IK with this planner's refill settings over reachabilityMap().
+  void configureRoad(continuum::TraceOptions& options,
+                     std::shared_ptr<const continuum::ReachabilityMap>& reach,
+                     std::shared_ptr<const continuum::LookupTable>& table) override;
 
  private:
   Starts starts_;

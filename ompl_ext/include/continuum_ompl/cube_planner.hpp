@@ -7,7 +7,6 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,78 +18,54 @@
 #include "continuum/collision.hpp"
 #include "continuum/cube_path.hpp"
 #include "continuum/layered_graph.hpp"
+#include "continuum/lookup_table.hpp"
 #include "continuum/reachability.hpp"
 #include "continuum/timed_path.hpp"
+#include "continuum/trace.hpp"
 #include "continuum/types.hpp"
 
 namespace continuum_ompl {
 
 /// What one solve() produced, kept for the caller (lastRun()) and for getPlannerData().
 struct CubeRunInfo {
-  bool solved = false;                 ///< a complete path through every layer was found
+  bool solved = false;                 ///< the road planned a complete path
   bool exact = false;                  ///< the final state satisfies the goal
   std::string message;                 ///< why it failed, or "ok"
   std::vector<continuum::Vector3> cube_centres_m;  ///< the cube path [m]
   std::vector<std::vector<continuum::Configuration>> layers;  ///< one per cube [m]
   std::vector<continuum::Configuration> path_q;  ///< the solution's configurations [m]
-  std::uint64_t configurations_generated = 0;    ///< IK solutions kept (or table entries)
+  std::uint64_t configurations_generated = 0;    ///< configurations in the layers
   std::uint64_t ik_solves = 0;                   ///< IK solves spent (0 for the table)
   double time_metric_cost_s = 0.0;     ///< duration of path_q under the time rule [s]
   double euclidean_length_m = 0.0;     ///< sum of |dq|_2 along path_q [m]
   double tip_error_m = 0.0;            ///< |tip(last) - final target| [m]
-  int invalid_motions = 0;             ///< motions of path_q the motion validator rejected
+  int invalid_motions = 0;             ///< motions of path_q the space's motion validator rejects
   int lazy_rounds = 0;                 ///< layered-graph searches run (lazy motion checking)
-  int cube_repairs = 0;                ///< cube paths re-planned around a cube with no valid configuration
-  int removed_edges = 0;               ///< graph edges removed as colliding motions
+  int cube_repairs = 0;                ///< cube paths re-planned around an unusable cube
+  std::uint64_t motions_checked = 0;   ///< motions checked by the road
+  std::uint64_t removed_edges = 0;     ///< graph edges removed as colliding motions
   double planning_time_s = 0.0;        ///< wall time of solve() [s]
-};
-
-/// What a cube planner's population step gets.
-struct CubeLayersRequest {
-  const continuum::ArmModel* arm = nullptr;
-  std::vector<continuum::Vector3> cube_centres_m;  ///< the cube path [m]
-  double cube_size_m = 0.01;                        ///< [m]
-  continuum::Configuration start;                   ///< start configuration [m]
-  /// Thread-safe validity predicate over configurations.
-  std::function<bool(const continuum::Configuration&)> valid;
-  /// Set by solve() when its termination condition fires: the job stops early (IK planners).
-  std::shared_ptr<std::atomic<bool>> stop = std::make_shared<std::atomic<bool>>(false);
-};
-/// What it returns.
-struct CubeLayersResult {
-  std::vector<std::vector<continuum::Configuration>> layers;  ///< one per cube (may be fewer)
-  std::uint64_t configurations_generated = 0;
-  std::uint64_t ik_solves = 0;
-  bool stopped = false;  ///< should_stop fired before every layer was filled
-  /// Optional sparse adjacency as in continuum::LayeredGraph::predecessors (empty: complete).
-  std::vector<std::vector<std::vector<std::uint32_t>>> predecessors;
 };
 
 /// Base class of CubeIKSequential, CubeIKGlobal and CubeBruteForce.
 ///
-/// solve(ptc):
+/// solve(ptc) is a thin adapter over the one planning road, continuum::planTrace (trace.hpp):
 ///  1. the start is the first valid start state of the problem (else INVALID_START);
-///  2. the targets are the waypoints given by setWaypoints(), else the target of the goal, which
-///     must then be a TipPositionGoal (else UNRECOGNIZED_GOAL_TYPE);
-///  3. a cube path (26-connected grid of cube size "cube_size") runs from the start tip's cube
-///     through the cube of each target, avoiding cubes that the obstacles of the space's
-///     ContinuumValidityChecker block and cubes the tip cannot reach;
-///  4. the layers are filled (populate(): IK or the look-up table) with valid configurations;
-///     a cube whose layer stays empty (the body, not the tip, collides there) is banned and
-///     the cube path re-planned around it (at most 30 times, while time remains);
-///     and the layered graph is searched from the start configuration under "metric"; motions
-///     are checked lazily: a motion of the optimum path that the space's motion validator
-///     rejects is removed from the graph and the search repeated (at most 200 searches), so
-///     the result is the optimum over collision-free motions;
-///  5. a last local IK step moves the tip from the last cube's centre onto the final target
-///     (kept only if valid and if the goal then holds);
-///  6. the configurations become a PathGeometric added with addSolutionPath(path,
-///     approximate, tip distance to the goal, getName()). Exact when the goal is satisfied and
-///     every motion passes the motion validator.
-/// The termination condition is polled between the steps, every 2 ms while the layers are being
-/// filled (on a worker thread, abandoned when the condition fires), in the cube-repair loop and
-/// in the lazy search loop; when it fires after a first complete population, the best layers so
-/// far give an (approximate) solution.
+///  2. the target: the waypoints given by setWaypoints() (traced from the start's tip), else
+///     the goal: a TipPositionGoal's point (the path ends within its tolerance by a last local
+///     IK step), a GoalState's / GoalStates' states, or states sampled from any other
+///     GoalSampleableRegion (the path ends exactly on one of them; the cube path heads for the
+///     tip of the one nearest the start in the time metric); any other goal needs waypoints
+///     (else UNRECOGNIZED_GOAL_TYPE);
+///  3. validity: the space's ContinuumValidityChecker (its obstacles also shape the cube graph,
+///     its checker's conservative motion check joins the layers), else the space's own
+///     isValid / checkMotion;
+///  4. planTrace: cube path, layers, lazily motion-checked layered search, cube repair, the
+///     final step; ptc is its stop hook (polled between IK solves and searches);
+///  5. a planned path becomes a PathGeometric added with addSolutionPath (exact when the goal
+///     is satisfied; approximate, with the tip distance, otherwise). A road that finds no path
+///     adds nothing: TIMEOUT when ptc fired, INVALID_GOAL when no cube path exists, ABORT
+///     otherwise, with the reason in lastRun().message.
 ///
 /// Parameters (declareParam, visible to ompl::tools::Benchmark): cube_size [m],
 /// configurations_per_cube, metric ("time" | "euclidean"), v_th [m/s], v_delta [m/s], seed,
@@ -184,19 +159,15 @@ class CubePlannerBase : public ompl::base::Planner {
   /// @p name: the planner's name (e.g. "CubeIKSequential").
   CubePlannerBase(const ompl::base::SpaceInformationPtr& si, const std::string& name);
 
-  /// The classifier of the cube graph's cubes for this planner (@p obstacles may be null); it
-  /// may also set search @p options (e.g. limits, a waypoint fallback).
-  virtual continuum::CubeClassifier makeCubeClassifier(const continuum::WorkspaceGrid& grid,
-                                                       const continuum::CubeObstacles* obstacles,
-                                                       continuum::CubePathOptions& options) = 0;
+  /// What a subclass sets for the road: the planner kind and its own settings in @p options
+  /// (refill parameters, BF neighbourhood), and the reachability map (IK planners) or look-up
+  /// table (BF) that planTrace needs, in @p reach / @p table.
+  virtual void configureRoad(continuum::TraceOptions& options,
+                             std::shared_ptr<const continuum::ReachabilityMap>& reach,
+                             std::shared_ptr<const continuum::LookupTable>& table) = 0;
+
   /// Builds the problem-independent data (called by setup()).
   virtual void prepare() {}
-  /// The job that fills the layers for the cube path (IK population or look-up table). It must
-  /// be self-contained (copies of the settings, shared pointers to shared data): solve() runs it
-  /// on a worker thread and, when the termination condition fires first, returns without
-  /// waiting; the abandoned job finishes in the background and is joined (its result dropped)
-  /// by the next solve(), clear(), setup() or the destructor.
-  virtual std::function<CubeLayersResult()> populationJob(const CubeLayersRequest& request) = 0;
 
   /// The arm of the LengthStateSpace.
   const continuum::ArmModel& arm() const;
@@ -209,7 +180,6 @@ class CubePlannerBase : public ompl::base::Planner {
   unsigned int seed_ = 1;
   int threads_ = 0;
   double waypoint_tolerance_m_ = 0.005;
-  int max_lazy_rounds_ = 200;
   int max_cube_repairs_ = 30;
   std::vector<continuum::Vector3> waypoints_m_;
   unsigned int reachability_samples_ = 1000000;
@@ -222,12 +192,21 @@ class CubePlannerBase : public ompl::base::Planner {
 
  private:
   void freeDataStates() const;
+  /// Fills the road's request from the goal (or the waypoints); false with @p status set when
+  /// the goal cannot be used.
+  bool goalRequest(const continuum::Configuration& start, continuum::TraceRequest& request,
+                   ompl::base::PlannerStatus& status, std::string& message);
+  /// The road's validity from the space's checker.
+  void roadValidity(continuum::TraceRequest& request, continuum::TraceOptions& options) const;
+  /// Adds the planned path as a solution; the status.
+  /// Copies what the road did into last_run_.
+  void recordRun(const continuum::TraceResult& result);
+  ompl::base::PlannerStatus addSolution(const continuum::TraceResult& result,
+                                        const continuum::TraceRequest& request);
 
   CubeRunInfo last_run_;
   continuum::TimedPath last_timed_path_;
   mutable std::vector<ompl::base::State*> data_states_;  // owned, for getPlannerData
-  std::future<CubeLayersResult> abandoned_;  // a population job left running by a timed-out solve
-  void joinAbandoned();
 };
 
 }  // namespace continuum_ompl

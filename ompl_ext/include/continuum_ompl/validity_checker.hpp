@@ -44,27 +44,16 @@ class ContinuumValidityChecker : public ompl::base::StateValidityChecker {
   std::shared_ptr<const continuum::CollisionChecker> checker_;
 };
 
-/// Upper bound [m] on how far any backbone point moves along the straight C-space motion from
-/// q to q + @p dq [m]:
-///
-///     |p(q + t dq, s) - p(q, s)| <= (sqrt(2) L / r) * (2.5 |dq_0| + 1.5 |dq_1| + 0.5 |dq_2|)
-///
-/// for every t in [0, 1] and every arc-length position s, where dq_i is section i's pair
-/// (dl_i2, dl_i3) and |.| the Euclidean norm. Derivation (docs/ompl.md): a change dk(s) of the
-/// material curvature rotates the distal body about p(s), so dp(s_p) = int_0^{s_p} R dk(sigma)
-/// x (p(s_p) - p(sigma)) dsigma with |p(s_p) - p(sigma)| <= s_p - sigma; section i has constant
-/// curvature w_i / L with |dw_i| = |d(u, v)| <= sqrt(2) |dq_i| / r (the largest singular value
-/// of d(u, v)/d(l2, l3) is sqrt(2) / r); integrating (s_p - sigma) over section i for the tip
-/// gives L^2 (2.5, 1.5, 0.5); points nearer the base have smaller factors. Along the straight
-/// motion dw_i/dt is constant, so the bound integrates to the finite motion. With the default
-/// arm (L = 0.278 m, r = 0.013 m) this is at most 89.4 m/m times |dq|_2.
-double backboneDisplacementBound(const continuum::ArmModel& arm,
-                                 const continuum::Configuration& dq);
+/// The core's bound (continuum::backboneDisplacementBound, derivation in docs/ompl.md).
+using continuum::backboneDisplacementBound;
 
-/// Checks the straight motion between two states at n + 1 equally spaced states, n =
-/// ceil(backboneDisplacementBound(dq) / resolution), so that between consecutive checks no
-/// point of the backbone moves more than @p resolution_m. The end state is checked, the start
-/// state is assumed valid (OMPL's convention).
+/// Checks the straight motion between two states. With a ContinuumValidityChecker on the space
+/// it is continuum::CollisionChecker::checkMotion (conservative advancement on the clearance:
+/// no interpolated state's body comes more than 0.1 mm closer than the margin to an obstacle,
+/// the same check the cube planners use). With any other validity checker it checks n + 1
+/// equally spaced states, n = ceil(backboneDisplacementBound(dq) / resolution), so that between
+/// consecutive checks no point of the backbone moves more than @p resolution_m. The end state
+/// is checked, and so is the feasibility of both states.
 ///
 /// Thread-safety: as thread-safe as the space's validity checker (ContinuumValidityChecker is);
 /// the valid/invalid counters of ompl::base::MotionValidator are not atomic (statistics only).
