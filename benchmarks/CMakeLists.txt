@@ -20,3 +20,8 @@ target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warni
 add_executable(continuum-bench-ompl bench_ompl.cpp)
 target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings
   CLI11::CLI11)
+
+# Deng 2019's 1000-case point-to-point test: our planners vs RRTConnect and PRM (README "Performance").
+add_executable(continuum-bench-p2p bench_point_to_point.cpp)
+target_link_libraries(continuum-bench-p2p PRIVATE continuum_ompl continuum continuum_warnings
+  CLI11::CLI11)

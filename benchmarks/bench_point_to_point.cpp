@@ -1,0 +1,501 @@
+// continuum-bench-p2p: Deng 2019's point-to-point test. N seeded cases, each a random feasible
+// start configuration and a goal point (the tip of another random feasible configuration), in
+// free space and/or among three spheres near the route; the project's planners (ik-seq,
+// ik-global, bf through continuum::planTrace) and OMPL's RRTConnect and PRM (simplified) plan
+// each case. Prints per planner: success rate, planning time (median, p90, max), cost / LB
+// (median, p90), where cost is the time-rule duration of the returned path and LB the time
+// lower bound (goal_configuration.hpp), and the paths that penetrate a sphere by an independent
+// dense check. --csv FILE writes one row per case and planner. See README "Performance".
+//
+// Scenes (--obstacles): sphere 1 is centred near the body of the straight C-space motion's
+// midpoint (start + goal configuration) / 2, spheres 2 and 3 near the straight tip segment from
+// the start tip to the goal; radii uniform in [0.03, 0.15] m. A scene is kept only when (a) the
+// start and the goal configuration are collision-free with the safety margin, (b) both tips are
+// at least body radius + margin + half the 3 cm cube diagonal from every sphere (so that the
+// end cubes of the cube planners are usable), and (c) a witness path is known: the straight
+// motion start -> goal configuration, or a two-leg motion through one of 40 random feasible
+// configurations, collision-free with the margin when checked densely. Otherwise the spheres are
+// redrawn (up to 200 times, then a new start and goal are drawn).
+//
+// Exit codes: 0 ok, 1 internal error, 2 bad input.
+#include <CLI/CLI.hpp>
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "continuum/collision.hpp"
+#include "continuum/error.hpp"
+#include "continuum/feasible_set.hpp"
+#include "continuum/goal_configuration.hpp"
+#include "continuum/kinematics.hpp"
+#include "continuum/layered_graph.hpp"
+#include "continuum/lookup_table.hpp"
+#include "continuum/reachability.hpp"
+#include "continuum/trace.hpp"
+#include "continuum_ompl/length_state_space.hpp"
+#include "continuum_ompl/problems.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using continuum::Configuration;
+using continuum::Sphere;
+using continuum::Vector3;
+
+namespace {
+
+struct Settings {
+  int cases = 1000;
+  std::uint64_t seed = 1;
+  std::string mode = "both";  // free | obstacles | both
+  std::vector<std::string> planners{"ik-seq", "ik-global", "bf", "RRTConnect", "PRM"};
+  double time_limit_s = 1.0;
+  double simplify_time_s = 0.2;
+  double goal_tolerance_m = 0.001;
+  double safety_margin_m = 0.01;
+  double cube_size_m = 0.01;
+  double bf_cube_size_m = 0.03;
+  int bf_samples = 17;
+  int per_cube = 100;
+  int threads = 1;
+  double motion_resolution_m = 0.01;
+  std::string csv;
+  std::string reachability_file;
+};
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double duration(const std::vector<Configuration>& q, const continuum::TimeMetric& metric) {
+  double s = 0.0;
+  for (double t : continuum::pathStepTimes(q, metric)) s += t;
+  return s;
+}
+
+// Densely checked straight motion (every 0.1 mm of the largest actuator change).
+bool motionValid(const continuum::CollisionChecker& checker, const Configuration& a,
+                 const Configuration& b) {
+  const int n = 1 + static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / 1e-4));
+  for (int s = 0; s <= n; ++s) {
+    if (!checker.isValid(a + (b - a) * (static_cast<double>(s) / n))) return false;
+  }
+  return true;
+}
+
+// The independent check: backbone points (20 per section) against the bare spheres (body radius
+// added, no margin), every 0.1 mm of the largest actuator change between consecutive rows.
+// Returns the deepest penetration [m] (<= 0: none).
+double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Configuration>& q,
+                          const std::vector<Sphere>& spheres) {
+  double deepest = -std::numeric_limits<double>::infinity();
+  const double body = arm.parameters().body_radius_m;
+  auto check = [&](const Configuration& c) {
+    for (const Vector3& p : continuum::backbonePoints(arm, c, 20)) {
+      for (const Sphere& s : spheres) {
+        deepest = std::max(deepest, s.radius_m + body - (p - s.centre_m).norm());
+      }
+    }
+  };
+  if (spheres.empty() || q.empty()) return deepest;
+  check(q.front());
+  for (std::size_t k = 1; k < q.size(); ++k) {
+    const int n = 1 + static_cast<int>(std::ceil((q[k] - q[k - 1]).cwiseAbs().maxCoeff() / 1e-4));
+    for (int s = 1; s <= n; ++s) check(q[k - 1] + (q[k] - q[k - 1]) * (static_cast<double>(s) / n));
+  }
+  return deepest;
+}
+
+Vector3 randomUnit(continuum::Rng& rng) {
+  for (;;) {
+    const Vector3 v(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const double n = v.norm();
+    if (n > 0.1 && n <= 1.0) return v / n;
+  }
+}
+
+struct Case {
+  Configuration start;
+  Configuration goal_configuration;
+  Vector3 goal;
+  std::vector<Sphere> spheres;
+  int redraws = 0;            // sphere sets rejected before this one
+  bool straight_blocked = false;  // the witness needed two legs
+};
+
+// The scene rule of the file comment. Returns false when no scene was found for this start/goal.
+bool placeSpheres(const continuum::ArmModel& arm, Case& c, const Settings& s,
+                  continuum::Rng& rng) {
+  const double body = arm.parameters().body_radius_m;
+  const double end_clearance = body + s.safety_margin_m + 0.5 * std::sqrt(3.0) * s.bf_cube_size_m;
+  const Vector3 tip0 = continuum::tipPosition(arm, c.start);
+  const Configuration mid = 0.5 * (c.start + c.goal_configuration);
+  const std::vector<Vector3> mid_body = continuum::backbonePoints(arm, mid, 8);
+  continuum::CollisionOptions grown;
+  grown.margin_m = s.safety_margin_m;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    std::vector<Sphere> spheres;
+    for (int k = 0; k < 3; ++k) {
+      Sphere sp;
+      sp.radius_m = rng.uniform(0.03, 0.15);
+      Vector3 anchor;
+      if (k == 0) {
+        anchor = mid_body[1 + rng.below(mid_body.size() - 1)];
+      } else {
+        anchor = tip0 + rng.uniform(0.2, 0.8) * (c.goal - tip0);
+      }
+      sp.centre_m = anchor + (sp.radius_m + body + rng.uniform(-0.02, 0.04)) * randomUnit(rng);
+      spheres.push_back(sp);
+    }
+    bool ends_clear = true;
+    for (const Sphere& sp : spheres) {
+      if ((tip0 - sp.centre_m).norm() - sp.radius_m < end_clearance ||
+          (c.goal - sp.centre_m).norm() - sp.radius_m < end_clearance) {
+        ends_clear = false;
+      }
+    }
+    if (!ends_clear) {
+      ++c.redraws;
+      continue;
+    }
+    const continuum::CollisionChecker checker(arm, spheres, grown);
+    if (!checker.isValid(c.start) || !checker.isValid(c.goal_configuration)) {
+      ++c.redraws;
+      continue;
+    }
+    bool witness = motionValid(checker, c.start, c.goal_configuration);
+    c.straight_blocked = !witness;
+    for (int m = 0; m < 40 && !witness; ++m) {
+      const Configuration via = continuum::sampleFeasible(arm.lengthLimit(), rng);
+      witness = checker.isValid(via) && motionValid(checker, c.start, via) &&
+                motionValid(checker, via, c.goal_configuration);
+    }
+    if (!witness) {
+      ++c.redraws;
+      continue;
+    }
+    c.spheres = spheres;
+    return true;
+  }
+  return false;
+}
+
+struct Row {
+  int case_index = 0;
+  std::string mode;
+  std::string planner;
+  bool planned = false;
+  double tip_error_m = NAN;
+  bool reached = false;
+  double penetration_m = NAN;  // deepest penetration (<= 0 none; NaN free space / no path)
+  double time_s = 0.0;
+  double cost_s = NAN;
+  double lb_s = NAN;
+  std::size_t rows = 0;
+  std::string reason;
+  bool success() const { return planned && reached && !(penetration_m > 0.0); }
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::string csvEscape(std::string s) {
+  std::replace(s.begin(), s.end(), ',', ';');
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+int run(const Settings& s) {
+  if (s.cases < 1) throw continuum::InputError("--cases must be >= 1");
+  if (s.mode != "free" && s.mode != "obstacles" && s.mode != "both") {
+    throw continuum::InputError("--mode must be free, obstacles or both");
+  }
+  if (!(s.time_limit_s > 0.0) || !(s.goal_tolerance_m > 0.0) || !(s.safety_margin_m >= 0.0)) {
+    throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
+  }
+  for (const std::string& p : s.planners) {
+    if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM") {
+      throw continuum::InputError("unknown planner \"" + p +
+                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM)");
+    }
+  }
+  const continuum::ArmModel arm;
+  const continuum::TimeMetric metric = continuum::defaultTimeMetric(arm);
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(s.seed));
+
+  const bool want_bf = std::find(s.planners.begin(), s.planners.end(), "bf") != s.planners.end();
+  auto t0 = std::chrono::steady_clock::now();
+  const continuum::ReachabilityMap reach = continuum::ReachabilityMap::loadOrBuild(
+      s.reachability_file, arm, continuum::WorkspaceGrid(s.cube_size_m));
+  std::fprintf(stderr, "reachability map: %.1f s\n", seconds(t0));
+  std::unique_ptr<continuum::LookupTable> table;
+  if (want_bf) {
+    t0 = std::chrono::steady_clock::now();
+    table = std::make_unique<continuum::LookupTable>(
+        continuum::LookupTable::build(arm, s.bf_samples, s.bf_cube_size_m, s.threads));
+    std::fprintf(stderr, "BF table m = %d (%llu configurations, %.0f mm cubes): %.1f s\n",
+                 s.bf_samples, static_cast<unsigned long long>(table->configurationCount()),
+                 1000 * s.bf_cube_size_m, seconds(t0));
+  }
+
+  std::vector<std::string> modes;
+  if (s.mode != "obstacles") modes.push_back("free");
+  if (s.mode != "free") modes.push_back("obstacles");
+
+  std::vector<Row> rows;
+  std::vector<double> lb_ms;
+  int redraws_total = 0, straight_blocked = 0, scenes = 0;
+  double scene_s = 0.0, check_s = 0.0;
+  const auto bench_started = std::chrono::steady_clock::now();
+  for (int n = 0; n < s.cases; ++n) {
+    continuum::Rng rng(continuum::childSeed(s.seed, static_cast<std::uint64_t>(n)));
+    Case base;
+    base.start = continuum::sampleFeasible(arm.lengthLimit(), rng);
+    base.goal_configuration = continuum::sampleFeasible(arm.lengthLimit(), rng);
+    base.goal = continuum::tipPosition(arm, base.goal_configuration);
+    for (const std::string& mode : modes) {
+      Case c = base;
+      if (mode == "obstacles") {
+        const auto scene_started = std::chrono::steady_clock::now();
+        while (!placeSpheres(arm, c, s, rng)) {
+          c.start = continuum::sampleFeasible(arm.lengthLimit(), rng);
+          c.goal_configuration = continuum::sampleFeasible(arm.lengthLimit(), rng);
+          c.goal = continuum::tipPosition(arm, c.goal_configuration);
+        }
+        redraws_total += c.redraws;
+        straight_blocked += c.straight_blocked ? 1 : 0;
+        ++scenes;
+        scene_s += seconds(scene_started);
+      }
+      continuum::CollisionOptions grown;
+      grown.margin_m = s.safety_margin_m;
+      const continuum::CollisionChecker checker(arm, c.spheres, grown);
+      // LB with a collision-free (margin) goal configuration.
+      continuum::GoalConfigurationOptions goal_options;
+      goal_options.tolerance_m = s.goal_tolerance_m;
+      goal_options.seed = continuum::childSeed(s.seed, 1000000 + n);
+      const auto lb_started = std::chrono::steady_clock::now();
+      continuum::ConfigurationPredicate valid;
+      if (!c.spheres.empty()) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
+      const continuum::GoalConfiguration lb =
+          continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, goal_options, valid);
+      lb_ms.push_back(1000.0 * seconds(lb_started));
+
+      for (const std::string& planner : s.planners) {
+        Row row;
+        row.case_index = n;
+        row.mode = mode;
+        row.planner = planner;
+        row.lb_s = lb.found ? lb.lower_bound_s : NAN;
+        std::vector<Configuration> path;
+        if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
+          continuum::TraceRequest request{{continuum::tipPosition(arm, c.start), c.goal}, true,
+                                          c.spheres};
+          continuum::TraceOptions options;
+          options.safety_margin_m = s.safety_margin_m;
+          options.planner.kind = continuum::parsePlannerKind(planner);
+          options.planner.start = c.start;
+          options.planner.per_cube = s.per_cube;
+          options.planner.threads = s.threads;
+          options.planner.seed = continuum::childSeed(s.seed, 2000000 + n);
+          options.planner.bf_neighbourhood = 0;
+          const auto deadline = std::chrono::steady_clock::now() +
+                                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(s.time_limit_s));
+          options.planner.should_stop = [deadline] {
+            return std::chrono::steady_clock::now() >= deadline;
+          };
+          const bool bf = planner == "bf";
+          options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
+          const auto started = std::chrono::steady_clock::now();
+          const continuum::TraceResult r =
+              continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
+          row.time_s = seconds(started);
+          row.planned = r.planned();
+          if (row.planned) path = r.plan.path.q;
+          else row.reason = r.reason;
+        } else {
+          continuum_ompl::PointToPointProblem problem;
+          problem.name = "case-" + std::to_string(n);
+          problem.start = c.start;
+          problem.target_m = c.goal;
+          problem.obstacles = c.spheres;
+          problem.tolerance_m = s.goal_tolerance_m;
+          problem.safety_margin_m = s.safety_margin_m;
+          auto ss = continuum_ompl::makeSimpleSetup(arm, problem, s.motion_resolution_m,
+                                                    continuum::childSeed(s.seed, 3000000 + n));
+          const auto si = ss->getSpaceInformation();
+          if (planner == "RRTConnect") {
+            ss->setPlanner(std::make_shared<og::RRTConnect>(si));
+          } else {
+            ss->setPlanner(std::make_shared<og::PRM>(si));
+            // Stop at the first solution (as RRTConnect does) instead of using all the time.
+            auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+            objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+            ss->setOptimizationObjective(objective);
+          }
+          const auto started = std::chrono::steady_clock::now();
+          const ob::PlannerStatus status = ss->solve(s.time_limit_s);
+          if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+            ss->simplifySolution(s.simplify_time_s);
+            const og::PathGeometric& p = ss->getSolutionPath();
+            for (std::size_t k = 0; k < p.getStateCount(); ++k) {
+              const Configuration q = continuum_ompl::toConfiguration(p.getState(k));
+              if (path.empty() || (q - path.back()).cwiseAbs().maxCoeff() > 1e-12) path.push_back(q);
+            }
+            row.planned = true;
+          } else {
+            row.reason = status.asString();
+          }
+          row.time_s = seconds(started);
+        }
+        if (row.planned) {
+          row.rows = path.size();
+          row.cost_s = duration(path, metric);
+          row.tip_error_m = (continuum::tipPosition(arm, path.back()) - c.goal).norm();
+          row.reached = row.tip_error_m <= s.goal_tolerance_m + 1e-12;
+          const auto check_started = std::chrono::steady_clock::now();
+          row.penetration_m = deepestPenetration(arm, path, c.spheres);
+          check_s += seconds(check_started);
+          if (path.front() != c.start) row.reason = "path does not start at the start";
+        }
+        rows.push_back(row);
+      }
+    }
+    if ((n + 1) % 50 == 0 || n + 1 == s.cases) {
+      std::fprintf(stderr, "%d / %d cases, %.0f s\n", n + 1, s.cases, seconds(bench_started));
+    }
+  }
+
+  if (!s.csv.empty()) {
+    std::ofstream out(s.csv);
+    if (!out) throw continuum::InputError("cannot write " + s.csv);
+    out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
+           "lb_s,cost_over_lb,rows,reason\n";
+    for (const Row& r : rows) {
+      out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
+          << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
+          << ',' << r.time_s << ',' << r.cost_s << ',' << r.lb_s << ',' << r.cost_s / r.lb_s
+          << ',' << r.rows << ',' << csvEscape(r.reason) << '\n';
+    }
+  }
+
+  std::printf("Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s, goal "
+              "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
+              s.cases, static_cast<unsigned long long>(s.seed), s.time_limit_s,
+              s.goal_tolerance_m, s.safety_margin_m, s.threads);
+  std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms\n",
+              percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0));
+  if (scenes > 0) {
+    std::printf("obstacle scenes: %d, %.1f sphere redraws per scene, straight C-space motion to "
+                "the witness goal configuration blocked in %d; scene generation %.1f s, "
+                "independent path checks %.1f s\n",
+                scenes, static_cast<double>(redraws_total) / scenes, straight_blocked, scene_s,
+                check_s);
+  }
+  for (const std::string& mode : modes) {
+    std::printf("\n%s\n", mode == "free" ? "free space" : "three spheres");
+    std::printf("| planner | success | planned | goal reached | penetrating | tip error median "
+                "[mm] | time median [s] | p90 | max | cost/LB median | p90 |\n| --- | --- | --- "
+                "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    for (const std::string& planner : s.planners) {
+      int total = 0, success = 0, planned = 0, reached = 0, penetrating = 0;
+      std::vector<double> times, ratios, tip_errors;
+      for (const Row& r : rows) {
+        if (r.mode != mode || r.planner != planner) continue;
+        ++total;
+        times.push_back(r.time_s);
+        planned += r.planned;
+        reached += r.planned && r.reached;
+        penetrating += r.penetration_m > 0.0;
+        success += r.success();
+        if (r.planned) tip_errors.push_back(1000.0 * r.tip_error_m);
+        if (r.planned && !(r.penetration_m > 0.0) && std::isfinite(r.lb_s) && r.lb_s > 0.0) {
+          ratios.push_back(r.cost_s / r.lb_s);
+        }
+      }
+      std::printf("| %s | %.1f %% | %d | %d | %d | %.2f | %.3f | %.3f | %.3f | %.2f | %.2f |\n",
+                  planner.c_str(), 100.0 * success / std::max(total, 1), planned, reached,
+                  penetrating, percentile(tip_errors, 0.5), percentile(times, 0.5),
+                  percentile(times, 0.9),
+                  percentile(times, 1.0), percentile(ratios, 0.5), percentile(ratios, 0.9));
+    }
+  }
+  std::printf("\nsuccess = planned, final tip within the goal tolerance and no penetration; "
+              "time = all planning time (OMPL: solve + simplify); cost/LB over planned paths "
+              "without penetration and with LB > 0 (whether or not they reach the goal); total "
+              "%.0f s\n",
+              seconds(bench_started));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Deng 2019's point-to-point test: our planners vs RRTConnect and PRM"};
+  Settings s;
+  bool free_only = false, obstacles_only = false, both = false;
+  app.add_option("--cases", s.cases, "number of seeded cases")->capture_default_str();
+  app.add_option("--seed", s.seed, "seed of the cases and the planners")->capture_default_str();
+  app.add_flag("--free", free_only, "free space only");
+  app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
+  app.add_flag("--both", both, "free space and three-sphere scenes (default)");
+  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM")
+      ->capture_default_str();
+  app.add_option("--time-limit", s.time_limit_s, "time limit per planner and case [s]")
+      ->capture_default_str();
+  app.add_option("--simplify-time", s.simplify_time_s, "OMPL simplification time [s]")
+      ->capture_default_str();
+  app.add_option("--goal-tol", s.goal_tolerance_m, "goal tolerance on the tip [m]")
+      ->capture_default_str();
+  app.add_option("--margin", s.safety_margin_m, "safety margin of planning [m]")
+      ->capture_default_str();
+  app.add_option("--per-cube", s.per_cube, "configurations per cube (IK planners)")
+      ->capture_default_str();
+  app.add_option("--bf-samples", s.bf_samples, "BF table samples per coordinate")
+      ->capture_default_str();
+  app.add_option("--bf-cube-size", s.bf_cube_size_m, "BF cube size [m]")->capture_default_str();
+  app.add_option("--threads", s.threads, "planner threads")->capture_default_str();
+  app.add_option("--reachability-file", s.reachability_file, "reachability map cache file");
+  app.add_option("--csv", s.csv, "write every case to this CSV file");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (free_only + obstacles_only + both > 1) {
+    std::cerr << "continuum-bench-p2p: give at most one of --free, --obstacles, --both\n";
+    return 2;
+  }
+  s.mode = free_only ? "free" : obstacles_only ? "obstacles" : "both";
+  try {
+    return run(s);
+  } catch (const continuum::InputError& e) {
+    std::cerr << "continuum-bench-p2p: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "continuum-bench-p2p: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
