@@ -42,10 +42,12 @@
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/goal_configuration.hpp"
+#include "continuum/inverse_kinematics.hpp"
 #include "continuum/kinematics.hpp"
 #include "continuum/layered_graph.hpp"
 #include "continuum/lookup_table.hpp"
 #include "continuum/reachability.hpp"
+#include "continuum/shortcut.hpp"
 #include "continuum/trace.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
@@ -62,7 +64,8 @@ struct Settings {
   int cases = 1000;
   std::uint64_t seed = 1;
   std::string mode = "both";  // free | obstacles | both
-  std::vector<std::string> planners{"ik-seq", "ik-global", "bf", "RRTConnect", "PRM"};
+  std::vector<std::string> planners{"ik-seq",    "ik-global",    "bf", "RRTConnect", "PRM",
+                                    "ik-seq+sc", "RRTConnect+sc"};
   double time_limit_s = 1.0;
   double simplify_time_s = 0.2;
   double goal_tolerance_m = 0.001;
@@ -118,6 +121,66 @@ double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Conf
     for (int s = 1; s <= n; ++s) check(q[k - 1] + (q[k] - q[k - 1]) * (static_cast<double>(s) / n));
   }
   return deepest;
+}
+
+// "<planner>+sc" (any planner): its path shortcut under the time rule with the densely checked
+// motion (margin-grown spheres), two ways, keeping the faster one that ends at the goal:
+// (a) with the time-optimal collision-free goal configuration appended (when the motion to it is
+// valid), (b) as it is if it already ends within the goal tolerance, else with an IK snap of its
+// last configuration onto the goal appended. A preview of goal_configuration.hpp + shortcut.hpp.
+std::vector<Configuration> polish(const continuum::ArmModel& arm, const std::vector<Configuration>& p,
+                                  const Vector3& goal, const continuum::CollisionChecker& checker,
+                                  const continuum::TimeMetric& metric,
+                                  const continuum::GoalConfigurationOptions& goal_options) {
+  const bool free_space = checker.obstacles().empty();
+  continuum::MotionPredicate motion;
+  if (!free_space) {
+    motion = [&checker](const Configuration& a, const Configuration& b) {
+      return motionValid(checker, a, b);
+    };
+  }
+  auto motionOk = [&](const Configuration& a, const Configuration& b) {
+    return !motion || motion(a, b);
+  };
+  const double tol = goal_options.tolerance_m;
+  auto reaches = [&](const Configuration& q) {
+    return (continuum::tipPosition(arm, q) - goal).norm() <= tol + 1e-12;
+  };
+  continuum::ShortcutOptions options;
+  options.time = metric;
+  options.max_checks = 300;
+  std::vector<Configuration> best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  auto consider = [&](const std::vector<Configuration>& candidate) {
+    const continuum::ShortcutResult r = continuum::shortcutPath(candidate, motion, options);
+    if (r.cost_after_s < best_cost) {
+      best_cost = r.cost_after_s;
+      best = r.path;
+    }
+  };
+  continuum::ConfigurationPredicate valid;
+  if (!free_space) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
+  const continuum::GoalConfiguration g =
+      continuum::timeOptimalGoalConfiguration(arm, p.front(), goal, goal_options, valid);
+  if (g.found && motionOk(p.back(), g.q)) {
+    std::vector<Configuration> a = p;
+    a.push_back(g.q);
+    consider(a);
+  }
+  if (reaches(p.back())) {
+    consider(p);
+  } else {
+    continuum::IkOptions ik;
+    ik.tolerance_m = 0.5 * tol;
+    const continuum::IkResult r = continuum::solveIk(arm, p.back(), goal, ik);
+    if (r.converged() && checker.isValid(r.q) && motionOk(p.back(), r.q)) {
+      std::vector<Configuration> b = p;
+      b.push_back(r.q);
+      consider(b);
+    }
+  }
+  if (best.empty()) consider(p);  // cannot reach the goal: shortcut what there is
+  return best;
 }
 
 Vector3 randomUnit(continuum::Rng& rng) {
@@ -233,10 +296,12 @@ int run(const Settings& s) {
   if (!(s.time_limit_s > 0.0) || !(s.goal_tolerance_m > 0.0) || !(s.safety_margin_m >= 0.0)) {
     throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
   }
-  for (const std::string& p : s.planners) {
+  for (const std::string& name : s.planners) {
+    const std::string p =
+        name.size() > 3 && name.compare(name.size() - 3, 3, "+sc") == 0 ? name.substr(0, name.size() - 3) : name;
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM") {
-      throw continuum::InputError("unknown planner \"" + p +
-                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM)");
+      throw continuum::InputError("unknown planner \"" + name +
+                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM, each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
@@ -244,7 +309,9 @@ int run(const Settings& s) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(s.seed));
 
-  const bool want_bf = std::find(s.planners.begin(), s.planners.end(), "bf") != s.planners.end();
+  const bool want_bf =
+      std::find(s.planners.begin(), s.planners.end(), "bf") != s.planners.end() ||
+      std::find(s.planners.begin(), s.planners.end(), "bf+sc") != s.planners.end();
   auto t0 = std::chrono::steady_clock::now();
   const continuum::ReachabilityMap reach = continuum::ReachabilityMap::loadOrBuild(
       s.reachability_file, arm, continuum::WorkspaceGrid(s.cube_size_m));
@@ -302,7 +369,9 @@ int run(const Settings& s) {
           continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, goal_options, valid);
       lb_ms.push_back(1000.0 * seconds(lb_started));
 
-      for (const std::string& planner : s.planners) {
+      // Each base planner runs once per case; "<planner>+sc" post-processes its path.
+      std::map<std::string, std::pair<Row, std::vector<Configuration>>> base_results;
+      auto planBase = [&](const std::string& planner) {
         Row row;
         row.case_index = n;
         row.mode = mode;
@@ -369,6 +438,21 @@ int run(const Settings& s) {
             row.reason = status.asString();
           }
           row.time_s = seconds(started);
+        }
+        return std::make_pair(row, path);
+      };
+      for (const std::string& name : s.planners) {
+        const bool polished = name.size() > 3 && name.compare(name.size() - 3, 3, "+sc") == 0;
+        const std::string base = polished ? name.substr(0, name.size() - 3) : name;
+        auto it = base_results.find(base);
+        if (it == base_results.end()) it = base_results.emplace(base, planBase(base)).first;
+        Row row = it->second.first;
+        std::vector<Configuration> path = it->second.second;
+        row.planner = name;
+        if (polished && row.planned) {
+          const auto started = std::chrono::steady_clock::now();
+          path = polish(arm, path, c.goal, checker, metric, goal_options);
+          row.time_s += seconds(started);
         }
         if (row.planned) {
           row.rows = path.size();
@@ -461,7 +545,8 @@ int main(int argc, char** argv) {
   app.add_flag("--free", free_only, "free space only");
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
-  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM")
+  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; NAME+sc: NAME's path with the "
+                 "time-optimal goal configuration appended, then shortcut")
       ->capture_default_str();
   app.add_option("--time-limit", s.time_limit_s, "time limit per planner and case [s]")
       ->capture_default_str();
