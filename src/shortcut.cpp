@@ -82,6 +82,26 @@ class Work {
     return true;
   }
 
+  // Tries replacing the part between the point a at fraction u of segment i and the point b at
+  // fraction v of segment j (i < j) by the straight motion a -> b; the pieces q[i] -> a and
+  // b -> q[j+1] are sub-motions of the path's motions and are checked as well. True when done.
+  bool tryPartial(std::size_t i, double u, std::size_t j, double v) {
+    const Configuration a = p_[i] + u * (p_[i + 1] - p_[i]);
+    const Configuration b = p_[j] + v * (p_[j + 1] - p_[j]);
+    std::vector<Configuration> candidate(p_.begin(), p_.begin() + static_cast<std::ptrdiff_t>(i + 1));
+    candidate.push_back(a);
+    candidate.push_back(b);
+    candidate.insert(candidate.end(), p_.begin() + static_cast<std::ptrdiff_t>(j + 1), p_.end());
+    const std::vector<double> t = pathStepTimes(candidate, options_.time);
+    if (std::accumulate(t.begin(), t.end(), 0.0) >= cost() - options_.min_improvement_s) {
+      return false;
+    }
+    if (!motionValid(a, b) || !motionValid(p_[i], a) || !motionValid(b, p_[j + 1])) return false;
+    p_ = std::move(candidate);
+    retime();
+    return true;
+  }
+
   // Tries moving vertex k to q; true when done.
   bool tryNudge(std::size_t k, const Configuration& q) {
     if (nudgeDelta(k, q) >= -options_.min_improvement_s) return false;
@@ -119,8 +139,10 @@ ShortcutResult shortcutPath(const std::vector<Configuration>& path,
                             const MotionPredicate& motion_valid,
                             const ShortcutOptions& options) {
   validate(options.time);
-  if (options.max_checks < 0 || options.random_pairs < 0 || options.nudge_passes < 0) {
-    throw InputError("shortcut: max_checks, random_pairs and nudge_passes must be >= 0");
+  if (options.max_checks < 0 || options.random_pairs < 0 || options.partial_pairs < 0 ||
+      options.nudge_passes < 0) {
+    throw InputError(
+        "shortcut: max_checks, random_pairs, partial_pairs and nudge_passes must be >= 0");
   }
   if (!(options.min_improvement_s >= 0.0) || !std::isfinite(options.min_improvement_s)) {
     throw InputError("shortcut: min_improvement_s must be finite and >= 0");
@@ -153,6 +175,15 @@ ShortcutResult shortcutPath(const std::vector<Configuration>& path,
     const std::size_t i = rng.below(work.last() - 1);
     const std::size_t j = i + 2 + rng.below(work.last() - i - 1);
     if (work.tryJump(i, j)) ++result.shortcuts;
+  }
+  // Pass 2b: random partial shortcuts between points inside two different segments.
+  for (int r = 0; r < options.partial_pairs && work.last() >= 2 && !work.exhausted(); ++r) {
+    const std::size_t segments = work.last();
+    const std::size_t i = rng.below(segments - 1);
+    const std::size_t j = i + 1 + rng.below(segments - i - 1);
+    const double u = rng.uniform01();
+    const double v = rng.uniform01();
+    if (work.tryPartial(i, u, j, v)) ++result.shortcuts;
   }
   // Pass 3: vertex nudges towards the neighbours' midpoint.
   for (int pass = 0; pass < options.nudge_passes && !work.exhausted(); ++pass) {

@@ -252,6 +252,7 @@ TEST(Shortcut, AJumpThatCausesAReversalAndIsSlowerIsNotTaken) {
   };
   ShortcutOptions o;
   o.nudge_passes = 0;
+  o.partial_pairs = 0;  // vertex jumps only
   const ShortcutResult r = shortcutPath(path, blocked, o);
   EXPECT_EQ(r.path, path);
   EXPECT_EQ(r.cost_after_s, r.cost_before_s);
@@ -267,6 +268,9 @@ TEST(Shortcut, BadInputThrows) {
   path[1][2] = 0.0;
   ShortcutOptions o;
   o.max_checks = -1;
+  EXPECT_THROW(shortcutPath(path, {}, o), InputError);
+  o = {};
+  o.partial_pairs = -1;
   EXPECT_THROW(shortcutPath(path, {}, o), InputError);
   o = {};
   o.time.v_delta_mps = o.time.v_th_mps;

@@ -7,7 +7,10 @@
 /// 1. Greedy farthest jump: from each vertex i in turn, try the jumps i -> j for j from the last
 ///    vertex down, at geometrically shrinking spans (n - i, then 0.7 of it, ... down to 2), and
 ///    take the first one that is faster and valid.
-/// 2. Random pairs (i, j), j >= i + 2, drawn from a seeded stream.
+/// 2. Random pairs (i, j), j >= i + 2, drawn from a seeded stream; then random partial
+///    shortcuts: a point a inside segment i and a point b inside a later segment j, the path
+///    between them replaced by a -> b (the kept pieces q[i] -> a and b -> q[j+1] are checked
+///    too, so every output motion has passed the predicate or is an input motion).
 /// 3. Vertex nudges: each interior vertex is moved a fraction (1/2, 1/4, 1/8) of the way to the
 ///    midpoint of its neighbours when both new motions are valid and the path gets faster.
 /// The time of a changed step depends on the previous step (reversal rule), so each candidate is
@@ -38,7 +41,8 @@ struct ShortcutOptions {
   TimeMetric time;             ///< the time rule that is minimised
   /// Cap on motion-predicate calls over the whole call (bounds the work), >= 0.
   int max_checks = 2000;
-  int random_pairs = 200;      ///< random pair attempts in pass 2, >= 0
+  int random_pairs = 200;      ///< random vertex-pair attempts in pass 2, >= 0
+  int partial_pairs = 200;     ///< random partial-shortcut attempts in pass 2b, >= 0
   int nudge_passes = 2;        ///< sweeps of pass 3 (stops early when a sweep changes nothing), >= 0
   /// Only changes that reduce the duration by more than this are taken [s], >= 0.
   double min_improvement_s = 1e-9;
@@ -54,7 +58,7 @@ struct ShortcutResult {
   double cost_before_s = 0.0;       ///< total of pathStepTimes of the input [s]
   double cost_after_s = 0.0;        ///< total of pathStepTimes of path [s], <= cost_before_s
   int checks = 0;                   ///< motion-predicate calls made
-  int shortcuts = 0;                ///< stretches replaced by a straight motion (passes 1, 2)
+  int shortcuts = 0;                ///< stretches replaced by a straight motion (passes 1, 2, 2b)
   int nudges = 0;                   ///< vertices moved (pass 3)
   bool stopped = false;             ///< should_stop fired
 };
