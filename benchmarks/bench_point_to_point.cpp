@@ -526,6 +526,19 @@ int run(const Settings& s) {
                   percentile(times, 1.0), percentile(ratios, 0.5), percentile(ratios, 0.9));
     }
   }
+  // LB check: no path that reaches the goal may be faster than the lower bound.
+  int lb_violations = 0, lb_checked = 0;
+  double worst = 0.0;
+  for (const Row& r : rows) {
+    if (!r.planned || !r.reached || !std::isfinite(r.lb_s)) continue;
+    ++lb_checked;
+    if (r.cost_s < r.lb_s - 1e-9) {
+      ++lb_violations;
+      worst = std::max(worst, r.lb_s - r.cost_s);
+    }
+  }
+  std::printf("\nLB check: %d of %d paths that reach the goal are faster than LB (worst by %.4f s)\n",
+              lb_violations, lb_checked, worst);
   std::printf("\nsuccess = planned, final tip within the goal tolerance and no penetration; "
               "time = all planning time (OMPL: solve + simplify); cost/LB over planned paths "
               "without penetration and with LB > 0 (whether or not they reach the goal); total "
