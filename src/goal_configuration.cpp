@@ -147,9 +147,12 @@ Configuration dampedStep(const Region& r, const PointJacobian& J, const Vector3&
   }
   if (!constrained) return free_step;
   if (columns == 0) return Configuration::Zero();
-  const Eigen::MatrixXd Jn = J * N.leftCols(columns);
-  const Eigen::VectorXd reduced =
-      Jn.transpose() * (Jn * Jn.transpose() + damping).llt().solve(error);
+  // Fixed-capacity matrices: no heap allocation in the inner loop.
+  using Reduced = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kConfigurationSize>;
+  using ReducedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kConfigurationSize, 1>;
+  const Reduced Jn = J * N.leftCols(columns);
+  const Matrix3 JJ = Jn * Jn.transpose() + damping;
+  const ReducedVector reduced = Jn.transpose() * JJ.llt().solve(error);
   return N.leftCols(columns) * reduced;
 }
 
