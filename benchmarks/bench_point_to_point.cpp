@@ -270,6 +270,8 @@ struct Row {
   double lb_s = NAN;
   std::size_t rows = 0;
   std::string reason;
+  continuum::MotionCheckStats motion;  // our planners: the road's motion checks
+  int repairs = 0;
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
 
@@ -379,8 +381,12 @@ int run(const Settings& s) {
         row.lb_s = lb.found ? lb.lower_bound_s : NAN;
         std::vector<Configuration> path;
         if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
-          continuum::TraceRequest request{{continuum::tipPosition(arm, c.start), c.goal}, true,
-                                          c.spheres};
+          continuum::TraceRequest request;
+          request.waypoints_m = {continuum::tipPosition(arm, c.start), c.goal};
+          request.point_to_point = true;
+          request.end_on_target = true;
+          request.goal_tolerance_m = s.goal_tolerance_m;
+          request.obstacles = c.spheres;
           continuum::TraceOptions options;
           options.safety_margin_m = s.safety_margin_m;
           options.planner.kind = continuum::parsePlannerKind(planner);
@@ -404,6 +410,8 @@ int run(const Settings& s) {
           row.planned = r.planned();
           if (row.planned) path = r.plan.path.q;
           else row.reason = r.reason;
+          row.motion = r.plan.motion;
+          row.repairs = r.cube_repairs;
         } else {
           continuum_ompl::PointToPointProblem problem;
           problem.name = "case-" + std::to_string(n);
@@ -476,12 +484,14 @@ int run(const Settings& s) {
     std::ofstream out(s.csv);
     if (!out) throw continuum::InputError("cannot write " + s.csv);
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
-           "lb_s,cost_over_lb,rows,reason\n";
+           "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,repairs,search_s,check_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
           << ',' << r.time_s << ',' << r.cost_s << ',' << r.lb_s << ',' << r.cost_s / r.lb_s
-          << ',' << r.rows << ',' << csvEscape(r.reason) << '\n';
+          << ',' << r.rows << ',' << r.motion.searches << ',' << r.motion.edges_checked << ','
+          << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs << ','
+          << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << csvEscape(r.reason) << '\n';
     }
   }
 

@@ -199,12 +199,52 @@ double CollisionChecker::clearance(const Configuration& q) const {
   return fclClearance(scene);
 }
 
+namespace {
+
+// |d(u, v)| of section i for the length changes @p dq: the change of its curvature vector
+// times L (u = (l2 + l3) / r, v = (l3 - l2) / (sqrt(3) r)); at most sqrt(2) |dq_i| / r.
+double curvatureChange(const ArmModel& arm, const Configuration& dq, int i) {
+  const double r = arm.actuatorOffset();
+  const double du = (dq[2 * i] + dq[2 * i + 1]) / r;
+  const double dv = (dq[2 * i + 1] - dq[2 * i]) / (std::sqrt(3.0) * r);
+  return std::sqrt(du * du + dv * dv);
+}
+
+}  // namespace
+
 double backboneDisplacementBound(const ArmModel& arm, const Configuration& dq) {
   constexpr double kLever[kSectionCount] = {2.5, 1.5, 0.5};  // integral of (3L - sigma) / L^2
   double sum = 0.0;
-  for (int i = 0; i < kSectionCount; ++i) sum += kLever[i] * dq.segment<2>(2 * i).norm();
-  return std::sqrt(2.0) * arm.sectionLength() / arm.actuatorOffset() * sum;
+  for (int i = 0; i < kSectionCount; ++i) sum += kLever[i] * curvatureChange(arm, dq, i);
+  return arm.sectionLength() * sum;
 }
+
+namespace {
+
+// Bound [m] on how far the points of capsule c (between backbone samples c and c + 1, N per
+// section) move along the motion by @p delta: the bound of its distal end, since the lever arm
+// int (s - sigma) dsigma over the proximal sections only grows with the arc length s.
+std::vector<double> capsuleDisplacementBounds(const ArmModel& arm, const Configuration& delta, int per_section) {
+  const double L = arm.sectionLength();
+  const double scale = 1.0 / L;
+  double norm[kSectionCount];
+  for (int i = 0; i < kSectionCount; ++i) norm[i] = curvatureChange(arm, delta, i);
+  std::vector<double> bounds(static_cast<std::size_t>(kSectionCount * per_section));
+  for (std::size_t c = 0; c < bounds.size(); ++c) {
+    const double s = static_cast<double>(c + 1) * L / per_section;  // distal end's arc length
+    double sum = 0.0;
+    for (int i = 0; i < kSectionCount; ++i) {
+      const double start = i * L;
+      if (s <= start) break;
+      const double lever = s >= start + L ? L * (s - start - 0.5 * L) : 0.5 * (s - start) * (s - start);
+      sum += norm[i] * lever;
+    }
+    bounds[c] = scale * sum;
+  }
+  return bounds;
+}
+
+}  // namespace
 
 MotionCheck CollisionChecker::checkMotion(const Configuration& from, const Configuration& to,
                                           double tolerance_m, bool ordered) const {
@@ -214,35 +254,56 @@ MotionCheck CollisionChecker::checkMotion(const Configuration& from, const Confi
   MotionCheck out;
   if (impl_->obstacles.empty()) return out;
   const Configuration delta = to - from;
-  const double reach = backboneDisplacementBound(impl_->arm, delta);  // whole motion [m]
-  auto clearanceAt = [&](double t) {
+  const int per_section = impl_->options.samples_per_section;
+  const std::vector<double> reach = capsuleDisplacementBounds(impl_->arm, delta, per_section);
+  const double largest = *std::max_element(reach.begin(), reach.end());
+  if (!(largest > 0.0)) {  // no motion
+    out.evaluations = 1;
+    out.valid = isValid(from);
+    out.last_valid_fraction = out.valid ? 1.0 : 0.0;
+    return out;
+  }
+  const double min_step = tolerance_m / largest;  // no capsule moves more than the tolerance
+  // The fraction of the motion a state at t certainly keeps clear on either side (<= 0: the
+  // state collides): capsule c, with gap g_c to the nearest grown sphere, stays clear while it
+  // moves less than g_c, i.e. for a fraction g_c / reach_c.
+  auto coverAt = [&](double t) {
     ++out.evaluations;
-    return clearance(from + t * delta);
+    const std::vector<Vector3> points = backbonePoints(impl_->arm, from + t * delta, per_section);
+    double cover = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c + 1 < points.size(); ++c) {
+      double gap = std::numeric_limits<double>::infinity();
+      for (std::size_t o = 0; o < impl_->obstacles.size(); ++o) {
+        gap = std::min(gap, segmentPointDistance(points[c], points[c + 1], impl_->obstacles[o].centre_m) -
+                                impl_->grown_radius_m[o] - impl_->body_radius_m);
+      }
+      if (!(gap > 0.0)) return -1.0;
+      if (reach[c] > 0.0) cover = std::min(cover, gap / reach[c]);
+    }
+    return cover;
   };
-  // [s, t]: the unknown middle of the motion; cs, ct: clearances at its ends.
-  double s = 0.0, t = 1.0;
-  double cs = clearanceAt(0.0);
-  double ct = ordered ? std::numeric_limits<double>::infinity() : clearanceAt(1.0);
-  if (!(cs > 0.0) || !(ct > 0.0)) {
+  double s = 0.0, t = 1.0;  // the unknown middle of the motion
+  double fs = coverAt(0.0);
+  double ft = ordered ? 0.0 : coverAt(1.0);
+  if (fs < 0.0 || ft < 0.0) {
     out.valid = false;
     out.last_valid_fraction = 0.0;
     return out;
   }
-  while (reach * (t - s) > (ordered ? cs : cs + ct)) {
-    const double step = std::max(cs, tolerance_m) / reach;
-    const bool forward = ordered || cs >= ct;  // step from the clearer end: the longer step
-    const double at = forward ? s + step : t - std::max(ct, tolerance_m) / reach;
+  while (t - s > fs + ft) {
+    const bool forward = ordered || fs >= ft;  // step from the clearer end: the longer step
+    const double at = forward ? s + std::max(fs, min_step) : t - std::max(ft, min_step);
     if (forward ? at >= t : at <= s) break;  // the step covers the rest
-    const double c = clearanceAt(at);
-    if (!(c > 0.0)) {
+    const double f = coverAt(at);
+    if (f < 0.0) {
       out.valid = false;
       out.last_valid_fraction = s;
       return out;
     }
     (forward ? s : t) = at;
-    (forward ? cs : ct) = c;
+    (forward ? fs : ft) = f;
   }
-  if (ordered && !(clearanceAt(1.0) > 0.0)) {
+  if (ordered && coverAt(1.0) < 0.0) {
     out.valid = false;
     out.last_valid_fraction = s;
   }

@@ -288,8 +288,8 @@ class GoalVisitor : public boost::default_astar_visitor {
 
 class EuclideanHeuristic : public boost::astar_heuristic<CubeGraph, double> {
  public:
-  EuclideanHeuristic(const CubeGraph& graph, const CubeIndex& goal, double cube_size)
-      : graph_(&graph), goal_(goal), cube_size_(cube_size) {}
+  EuclideanHeuristic(const CubeGraph& graph, const CubeIndex& goal, double scale)
+      : graph_(&graph), goal_(goal), cube_size_(scale) {}
   double operator()(std::size_t u) const {
     const CubeIndex& c = graph_->cube(u);
     const double di = c.i - goal_.i, dj = c.j - goal_.j, dk = c.k - goal_.k;
@@ -308,15 +308,16 @@ class EuclideanHeuristic : public boost::astar_heuristic<CubeGraph, double> {
 std::vector<CubeIndex> aStarInBox(const CubeBox& box, const CubeIndex& a, const CubeIndex& b,
                                   Connectivity connectivity,
                                   const std::function<bool(const CubeIndex&)>& usable,
-                                  double cube_size, std::size_t max_examined, double* length,
-                                  bool* capped) {
+                                  double cube_size, double weight_factor,
+                                  std::size_t max_examined, double* length, bool* capped) {
   *capped = false;
   const CubeGraph graph(box, connectivity, usable, cube_size);
   const std::size_t s = graph.idOf(a);
   const std::size_t g = graph.idOf(b);
   if (s == CubeGraph::null_vertex() || g == CubeGraph::null_vertex()) return {};
   const double inf = std::numeric_limits<double>::infinity();
-  const EuclideanHeuristic heuristic(graph, b, cube_size);
+  // Weighted A* (weight_factor > 1): the path is at most weight_factor times the shortest.
+  const EuclideanHeuristic heuristic(graph, b, weight_factor * cube_size);
   graph.distance[s] = 0.0;
   graph.cost[s] = heuristic(s);
   auto weight = boost::make_function_property_map<CubeEdge, double>(
@@ -381,7 +382,7 @@ std::vector<CubeIndex> shortestWithin(const WorkspaceGrid& grid, const CubeIndex
                                       const CubePathOptions& options, const QueryCubes& cubes,
                                       double* length, bool* capped) {
   return aStarInBox(limits, a, b, options.connectivity, cubes.usable, grid.cubeSize(),
-                    options.max_examined_cubes, length, capped);
+                    options.heuristic_weight, options.max_examined_cubes, length, capped);
 }
 
 std::string cappedNote(const CubePathOptions& options, bool capped) {
@@ -430,6 +431,9 @@ void finish(const WorkspaceGrid& grid, CubePath& path) {
 void validateOptions(const CubePathOptions& options) {
   if (options.default_limit_margin_cubes < 1) {
     throw InputError("cube path: default_limit_margin_cubes must be >= 1");
+  }
+  if (!(options.heuristic_weight >= 1.0) || !std::isfinite(options.heuristic_weight)) {
+    throw InputError("cube path: heuristic_weight must be finite and >= 1");
   }
 }
 

@@ -116,6 +116,8 @@ PlanResult planWithAutomaticNeighbourhood(const ArmModel& arm, const std::vector
     motion.edges_checked += r.motion.edges_checked;
     motion.edges_rejected += r.motion.edges_rejected;
     motion.pairs_checked_fully += r.motion.pairs_checked_fully;
+    motion.search_time_s += r.motion.search_time_s;
+    motion.check_time_s += r.motion.check_time_s;
     if (r.planned() || r.layer_empty || r.stopped || r.failed_layer < 0) break;  // wider cannot help
   }
   r.population_time_s = population_s;
@@ -161,6 +163,16 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
       result.stopped = true;
       result.reason = "stopped before every layer was filled";
       return false;
+    }
+  }
+  for (const auto& q : options.last_layer_extra) {
+    if (valid && !valid(q)) continue;
+    graph.layers.back().push_back(q);
+    if (!graph.predecessors.empty() && !graph.predecessors.back().empty()) {
+      // sparse (BF): join it to all of the layer before
+      std::vector<std::uint32_t> all(graph.layers[graph.layers.size() - 2].size());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
+      graph.predecessors.back().push_back(std::move(all));
     }
   }
   if (!options.goal_layer.empty()) {

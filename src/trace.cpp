@@ -7,6 +7,8 @@
 #include <set>
 
 #include "continuum/error.hpp"
+#include "continuum/goal_configuration.hpp"
+#include "continuum/shortcut.hpp"
 #include "continuum/kinematics.hpp"
 
 namespace continuum {
@@ -125,6 +127,54 @@ void endOnTarget(const ArmModel& arm, const TraceRequest& request, const Planner
   plan.path = makeTimedPath(arm, std::move(q), std::move(t));
 }
 
+// The time-optimal goal configuration for the last layer (point to point with a start).
+std::optional<Configuration> addTimeOptimalGoal(const ArmModel& arm, const TraceRequest& request,
+                                                const Checks& checks, PlannerOptions& planner,
+                                                TraceResult& result) {
+  GoalConfigurationOptions o;
+  o.tolerance_m = 0.5 * request.goal_tolerance_m;
+  o.v_th_mps = timeMetricOf(arm, planner).v_th_mps;
+  o.seed = planner.seed;
+  const GoalConfiguration goal =
+      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, checks.valid);
+  if (!goal.found) return std::nullopt;
+  planner.last_layer_extra.push_back(goal.q);
+  result.lower_bound_s = goal.lower_bound_s;
+  return goal.q;
+}
+
+// Time-metric shortcutting of the planned path, and of the path continued to the time-optimal
+// goal configuration @p goal (when given): the faster wins. Every new motion is checked.
+void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Checks& checks,
+                  const std::optional<Configuration>& goal, PlanResult& plan) {
+  ShortcutOptions o;
+  o.time = timeMetricOf(arm, planner);
+  o.seed = planner.seed;
+  o.should_stop = planner.should_stop;
+  MotionPredicate counted;
+  if (checks.motion_valid) {
+    counted = [&](const Configuration& a, const Configuration& b) {
+      ++plan.motion.edges_checked;
+      const bool ok = checks.motion_valid(a, b);
+      if (!ok) ++plan.motion.edges_rejected;
+      return ok;
+    };
+  }
+  ShortcutResult r = shortcutPath(plan.path.q, counted, o);
+  if (goal && !(plan.path.q.back() == *goal) && (!counted || counted(plan.path.q.back(), *goal))) {
+    std::vector<Configuration> to_goal = plan.path.q;
+    to_goal.push_back(*goal);
+    ShortcutResult g = shortcutPath(to_goal, counted, o);
+    if (g.cost_after_s < r.cost_after_s) r = std::move(g);
+  }
+  if (!(r.cost_after_s < plan.cost_s)) return;
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(r.path, o.time)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(r.path);
+  plan.path = makeTimedPath(arm, r.path, std::move(t));
+}
+
 // Whether a failed plan may be repaired by banning its failed cube and re-planning.
 bool repairable(const TraceRequest& request, const TraceResult& result, const std::set<CubeIndex>& banned) {
   const PlanResult& p = result.plan;
@@ -172,9 +222,22 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   if (bf) planner.table = table;
   planner.motion_valid = checks.motion_valid;
   planner.goal_layer = request.goal_configurations;
+  const bool refine = request.point_to_point && planner.start.has_value();
+  if (refine && (options.time_optimal_goal || options.shortcut)) {
+    path_options.heuristic_weight = options.refined_cube_path_weight;
+  }
+  if (refine && options.shortcut && planner.metric == EdgeMetric::Time) {
+    // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
+    // its first-order form, one state per vertex instead of up to 729 sign patterns.
+    planner.metric = EdgeMetric::TimeFirstOrder;
+  }
+  TraceResult result;
+  std::optional<Configuration> fast_goal;
+  if (refine && options.time_optimal_goal && request.goal_configurations.empty()) {
+    fast_goal = addTimeOptimalGoal(arm, request, checks, planner, result);
+  }
 
   const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
-  TraceResult result;
   std::string first_failure;
   MotionCheckStats motion;  // over every attempt
   double population_s = 0.0, search_s = 0.0;
@@ -201,6 +264,8 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     motion.edges_checked += result.plan.motion.edges_checked;
     motion.edges_rejected += result.plan.motion.edges_rejected;
     motion.pairs_checked_fully += result.plan.motion.pairs_checked_fully;
+    motion.search_time_s += result.plan.motion.search_time_s;
+    motion.check_time_s += result.plan.motion.check_time_s;
     if (result.plan.planned()) {
       result.status = TraceStatus::Planned;
       result.reason.clear();
@@ -220,6 +285,8 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   result.plan.search_time_s = search_s;
   if (result.planned()) {
     if (request.end_on_target && request.goal_configurations.empty()) endOnTarget(arm, request, planner, checks, result.plan);
+    result.seed_cost_s = result.plan.cost_s;
+    if (refine && options.shortcut) shortcutPlan(arm, planner, checks, fast_goal, result.plan);
     result.tip_error_m = (result.plan.path.tip_m.back() - request.waypoints_m.back()).norm();
     result.on_target = result.tip_error_m <= request.goal_tolerance_m;
   }

@@ -176,7 +176,7 @@ TEST(MotionCheckedSearch, EqualsBruteForceOverFreeMotionsAndConverges) {
     const std::size_t layers = c.graph.layers.size();
     const continuum::LayeredPath got = continuum::searchWithMotionChecks(c.graph, c.free, o, stats);
     ASSERT_EQ(got.found, expected_found) << seed;
-    EXPECT_LE(stats.searches, 2 * static_cast<int>(layers - 1) + 1) << seed;  // the stated bound
+    EXPECT_LE(stats.searches, o.full_check_after * static_cast<int>(layers - 1) + 1) << seed;  // the stated bound
     if (!expected_found) {
       ++blocked_cases;
       EXPECT_GE(got.blocked_layer, 1) << seed;
@@ -207,6 +207,7 @@ TEST(MotionCheckedSearch, AWallOfBlockedMotionsIsProvenInBoundedSearches) {
     return !into_wall || (x == a && y == b);
   };
   continuum::MotionCheckedSearchOptions o;
+  o.full_check_edges_per_vertex = 0;  // exact: the one free edge need not be among the fastest
   continuum::MotionCheckStats stats;
   continuum::LayeredGraph copy = g;
   const continuum::LayeredPath p = continuum::searchWithMotionChecks(copy, free, o, stats);
@@ -215,6 +216,14 @@ TEST(MotionCheckedSearch, AWallOfBlockedMotionsIsProvenInBoundedSearches) {
   EXPECT_EQ(p.q[20], b);
   EXPECT_LE(stats.searches, 3);
   EXPECT_EQ(stats.pairs_checked_fully, 1);
+  // With the default restriction to each vertex's 8 fastest in-edges the pair is still decided
+  // in one complete check (found through a kept edge, or proven blocked among them).
+  continuum::MotionCheckedSearchOptions fast;
+  continuum::MotionCheckStats stats3;
+  continuum::LayeredGraph copy3 = g;
+  (void)continuum::searchWithMotionChecks(copy3, free, fast, stats3);
+  EXPECT_LE(stats3.searches, 3);
+  EXPECT_LE(stats3.edges_checked, 40u * 30u);
   // Without the one free edge: proven unsolvable, naming layer 20.
   const auto none = [&](const Configuration& x, const Configuration& y) { return free(x, y) && !(x == a && y == b); };
   continuum::MotionCheckStats stats2;

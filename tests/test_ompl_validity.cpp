@@ -155,7 +155,10 @@ TEST(OmplMotionValidator, DisplacementBoundHoldsAlongRandomMotions) {
   // Linear in |dq| and 89.4 m/m times |dq|_2 at most for the default arm.
   Configuration dq = Configuration::Zero();
   dq[0] = 1e-3;
-  EXPECT_NEAR(backboneDisplacementBound(arm, dq), std::sqrt(2.0) * 0.278 / 0.013 * 2.5e-3, 1e-12);
+  // dl_12 = 1 mm: du = 1e-3 / r, dv = -1e-3 / (sqrt(3) r), |dw| = sqrt(4 / 3) 1e-3 / r.
+  EXPECT_NEAR(backboneDisplacementBound(arm, dq), 0.278 * 2.5 * std::sqrt(4.0 / 3.0) * 1e-3 / 0.013, 1e-12);
+  dq << 1e-3, 1e-3, 0, 0, 0, 0;  // the worst direction: sqrt(2) |dq_0| / r
+  EXPECT_NEAR(backboneDisplacementBound(arm, dq), std::sqrt(2.0) * 0.278 / 0.013 * 2.5 * std::sqrt(2.0) * 1e-3, 1e-12);
   for (int n = 0; n < 100; ++n) {
     Configuration d;
     for (int k = 0; k < 6; ++k) d[k] = rng.uniform(-1, 1);

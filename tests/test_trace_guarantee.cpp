@@ -64,7 +64,8 @@ continuum::TraceOptions optionsFor(PlannerKind kind) {
   return o;
 }
 
-continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks = true) {
+continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks = true,
+                            bool pure_seed = false) {
   continuum::TraceRequest r;
   r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
   r.point_to_point = true;
@@ -72,6 +73,7 @@ continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks
   r.obstacles = s.spheres;
   continuum::TraceOptions o = optionsFor(kind);
   o.planner.start = s.start;
+  o.time_optimal_goal = o.shortcut = !pure_seed;
   if (!motion_checks) {  // the old vertex-only road, as a negative control
     continuum::CollisionOptions c;
     c.margin_m = kMargin;
@@ -91,7 +93,8 @@ Scene randomScene(std::uint64_t seed) {
     s.start = continuum::sampleFeasible(kArm.lengthLimit(), rng);
     s.goal = continuum::tipPosition(kArm, continuum::sampleFeasible(kArm.lengthLimit(), rng));
     s.spheres.clear();
-    const continuum::TraceResult free = plan(s, PlannerKind::IkSequential);
+    // The seed's method alone: a path through the cubes (shortcutting would straighten it).
+    const continuum::TraceResult free = plan(s, PlannerKind::IkSequential, true, true);
     if (!free.planned() || free.plan.path.size() < 4) continue;
     const auto& q = free.plan.path.q;
     continuum::CollisionOptions c;
@@ -119,7 +122,7 @@ TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     const Scene s = randomScene(seed);
     for (int p = 0; p < 3; ++p) {
-      const continuum::TraceResult r = plan(s, kinds[p]);
+      const continuum::TraceResult r = plan(s, kinds[p], true, seed % 2 == 0);  // both roads
       if (!r.planned()) continue;
       ++planned[p];
       rejected_edges += static_cast<int>(r.plan.motion.edges_rejected);
@@ -144,7 +147,7 @@ TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
   double deepest = 0.0;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     const Scene s = randomScene(seed);
-    const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, false);
+    const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, false, true);
     if (!r.planned()) continue;
     const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
     if (gap < kMargin - 1.2e-3) ++penetrating;

@@ -33,6 +33,9 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
              "plan the shortest cube path from the first to the last waypoint instead of tracing "
              "(default for the obstacle-trial scenarios)");
   c.add_option("--start", o.start, "start configuration L12 L13 L22 L23 L32 L33 [m]")->expected(6);
+  c.add_flag("--pure-seed", o.pure_seed,
+             "point to point with --start: the seed's method only (no time-optimal goal "
+             "configuration in the last layer, no time-metric shortcutting)");
   c.add_option("--planner", o.planner, "ik-seq | ik-global | bf (default ik-seq)");
   c.add_option("--cube-size", o.cube_size, "cube edge [m] (default 0.01)");
   c.add_option("--per-cube", o.per_cube, "configurations per cube n for the IK planners (100)")
@@ -165,6 +168,8 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   t.cube_size_m = parsePositive(o.cube_size, "--cube-size");
   if (t.cube_size_m > 0.2) throw InputError("--cube-size must be at most 0.2 m");
   t.safety_margin_m = safety_margin;
+  t.time_optimal_goal = !o.pure_seed;
+  t.shortcut = !o.pure_seed;
   t.planner.kind = continuum::parsePlannerKind(o.planner);
   t.planner.per_cube = o.per_cube;
   t.planner.min_per_cube = std::min(t.planner.min_per_cube, o.per_cube);
@@ -224,6 +229,8 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
                   {"layer_pairs_checked_fully", result.plan.motion.pairs_checked_fully}};
   if (result.planned()) {
     j["tip_error_m"] = result.tip_error_m;
+    j["seed_cost_s"] = result.seed_cost_s;
+    if (result.lower_bound_s > 0.0) j["lower_bound_s"] = result.lower_bound_s;
     j["cost_s"] = result.plan.cost_s;
     j["trajectory_points"] = result.plan.path.size();
     j["euclidean_length_m"] = result.plan.euclidean_length_m;
@@ -257,6 +264,10 @@ std::string formatTraceSummary(const nlohmann::json& j) {
       << j["cube_repairs"].get<int>() << '\n';
   if (j.contains("cost_s")) {
     out << "final tip error " << formatNumber(j["tip_error_m"].get<double>()) << " m\n";
+    if (j.contains("lower_bound_s")) {
+      out << "lower bound " << formatNumber(j["lower_bound_s"].get<double>()) << " s, layered path "
+          << formatNumber(j["seed_cost_s"].get<double>()) << " s before shortcutting\n";
+    }
     out << "cost " << formatNumber(j["cost_s"].get<double>()) << " s over "
         << j["trajectory_points"].get<int>() << " trajectory points\n";
   }

@@ -26,6 +26,7 @@ struct TraceCliOptions {
   std::vector<std::string> line_start;
   std::vector<std::string> line_end;
   bool point_to_point = false;
+  bool pure_seed = false;
   std::vector<std::string> start;
   std::string planner = "ik-seq";
   std::string cube_size = "0.01";

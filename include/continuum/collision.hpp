@@ -41,12 +41,12 @@ struct CollisionOptions {
 /// Upper bound [m] on how far any backbone point (and so any point of the body's capsule axes)
 /// moves along the straight C-space motion q -> q + @p dq [m]:
 ///
-///     B(dq) = (sqrt(2) L / r) (2.5 |dq_0| + 1.5 |dq_1| + 0.5 |dq_2|)   (dq_i: section i's pair)
+///     B(dq) = L (2.5 |dw_0| + 1.5 |dw_1| + 0.5 |dw_2|),  |dw_i| = |(du_i, dv_i)|
 ///
-/// A change of section i's curvature turns the distal body about each backbone point; the
-/// largest singular value of d(u, v)/d(l2, l3) is sqrt(2) / r and integrating the lever arm
-/// (s - sigma) over section i for the tip gives L^2 (2.5, 1.5, 0.5); points nearer the base get
-/// smaller factors. Along a straight motion the bound is linear in the travelled fraction, so
+/// with du_i = (dl_i2 + dl_i3) / r, dv_i = (dl_i3 - dl_i2) / (sqrt(3) r): a change of section
+/// i's curvature (dw_i / L) turns the distal body about each backbone point, and integrating
+/// the lever arm (s - sigma) over section i for the tip gives L^2 (2.5, 1.5, 0.5); points nearer
+/// the base get smaller factors. |dw_i| <= sqrt(2) |dq_i| / r (the largest singular value). Along a straight motion the bound is linear in the travelled fraction, so
 /// the part t0 -> t1 of the motion moves no point more than B((t1 - t0) dq). Default arm: at most
 /// 89.4 m/m times |dq|_2. Derivation in docs/ompl.md; tested against sampled motions.
 double backboneDisplacementBound(const ArmModel& arm, const Configuration& dq);
@@ -80,9 +80,11 @@ class CollisionChecker {
   double clearance(const Configuration& q) const;
 
   /// Checks the straight motion @p from -> @p to [m] (both feasible) against the grown
-  /// obstacles by conservative advancement: a state with clearance c keeps the body clear for
-  /// every part of the motion that moves no body point more than c (backboneDisplacementBound),
-  /// so the check steps by the clearance and needs no fixed resolution. Where the clearance is
+  /// obstacles by conservative advancement: a capsule with gap g to the nearest grown sphere
+  /// stays clear for every part of the motion that moves its points less than g (the
+  /// backboneDisplacementBound of its distal end's arc length, so capsules near the base, which
+  /// move little, allow long steps), so the check steps by the smallest such part and needs no
+  /// fixed resolution. Where the clearance is
   /// below @p tolerance_m [m] (> 0) it steps by the tolerance instead, so an accepted motion's
   /// body may come at most @p tolerance_m closer than the margin to an obstacle, never nearer;
   /// every evaluated state must have clearance > 0. @p ordered: walk from @p from only (gives

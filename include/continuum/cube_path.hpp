@@ -81,6 +81,10 @@ struct CubePathOptions {
   /// Called for a waypoint cube the classifier says is OutOfReach; true makes that cube usable
   /// for this query (e.g. ikWaypointFallback). Empty: no fallback.
   std::function<bool(const CubeIndex&)> waypoint_fallback;
+  /// Weighted A*: the heuristic is multiplied by this (>= 1; 1 = the shortest path). A weight
+  /// w > 1 explores far fewer cubes around unreachable regions and returns a path at most w
+  /// times the shortest.
+  double heuristic_weight = 1.0;
 };
 
 /// Outcome of a cube-path query.

@@ -6,9 +6,10 @@
 /// again. In free space (or when the optimum's motions are all free) this costs one search and
 /// one check per edge of the path. To converge where many motions are blocked, a layer pair
 /// that has lost `full_check_after` edges is checked completely (every edge between the two
-/// layers, in parallel) and never again lazily; so at most full_check_after x (layers - 1) + 1
-/// searches run, and the answer is either the optimum over collision-free motions or a proof
-/// that no collision-free joined path exists in these layers.
+/// layers, in parallel; by default only each vertex's 16 fastest in-edges, the others dropped)
+/// and never again lazily; so at most full_check_after x (layers - 1) + 1 searches run, and the
+/// answer is either the optimum over the collision-free motions kept or a proof that no
+/// collision-free joined path exists among them.
 #pragma once
 
 #include <cstdint>
@@ -30,13 +31,20 @@ struct MotionCheckStats {
   std::uint64_t edges_checked = 0;   ///< motions checked
   std::uint64_t edges_rejected = 0;  ///< of them in collision (removed from the graph)
   int pairs_checked_fully = 0;  ///< layer pairs whose every edge was checked
+  double search_time_s = 0.0;   ///< wall time of the layered searches [s]
+  double check_time_s = 0.0;    ///< wall time of the motion checks [s]
 };
 
 /// Options of searchWithMotionChecks.
 struct MotionCheckedSearchOptions {
   LayeredSearchOptions search;  ///< metric, threads and the stop hook of each search
   /// A layer pair is checked completely once this many of its edges were rejected (>= 1).
-  int full_check_after = 2;
+  int full_check_after = 1;
+  /// A complete check of a layer pair keeps, per vertex, only collision-free edges among its
+  /// this-many fastest in-edges by the first-order time max_j |dq_j| (0 = all in-edges). The
+  /// optimum uses short motions; long ones are the expensive ones to certify (the conservative
+  /// check's work grows with the motion's reach over the clearance). >= 0.
+  int full_check_edges_per_vertex = 8;
 };
 
 /// The optimum path of @p graph (sources: every vertex of layer 0; put a start configuration in

@@ -66,10 +66,13 @@ struct PlannerOptions {
   /// more layer after the last cube's, joined to all of it (motion-checked), invalid ones
   /// dropped. Empty: the path ends anywhere in the last cube's layer.
   std::vector<Configuration> goal_layer;
+  /// Extra configurations [m] for the last cube's layer (e.g. the time-optimal goal
+  /// configuration), added before its IK configurations when valid.
+  std::vector<Configuration> last_layer_extra;
   /// Keep every layer's configurations in PlanResult::layers (for planner data).
   bool keep_layers = false;
   /// Lazy motion checks: a layer pair is checked completely after this many rejected edges.
-  int full_check_after = 2;
+  int full_check_after = 1;
   /// Polled between IK solves (thread-safe; IK planners) and before each layer of the search;
   /// when it returns true planOnCubePath returns Failed with PlanResult::stopped set.
   /// Empty = never.

@@ -64,6 +64,18 @@ struct TraceOptions {
   /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
   /// re-planned around it, at most this many times (0 = never).
   int max_cube_repairs = 30;
+  /// Point to point with a start configuration, beyond the seed's method (both on by default;
+  /// `pure_seed` turns both off for the reproduction): the last cube's layer also holds the
+  /// time-optimal goal configuration (timeOptimalGoalConfiguration: the valid IK solution of the
+  /// goal nearest the start in max_j |q_j - q0_j|), and the planned path is shortcut under the
+  /// time metric (shortcutPath), every new motion checked like the layered graph's.
+  bool time_optimal_goal = true;
+  bool shortcut = true;
+  /// Point to point, refined (time_optimal_goal or shortcut): weighted A* for the cube path
+  /// (CubePathOptions::heuristic_weight; the seed's shortest cube path with 1). Around the
+  /// unreachable middle of the workspace the shortest path explores up to ~10^5 cubes (0.7 s);
+  /// the shortcut replaces most of the path anyway.
+  double refined_cube_path_weight = 2.0;
   /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
   /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
   /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
@@ -81,6 +93,8 @@ struct TraceResult {
   CubePath cube_path;            ///< the cube path (its status says whether it was found)
   PlanResult plan;               ///< layers, search and trajectory (when a cube path exists)
   int cube_repairs = 0;          ///< cubes banned and the cube path re-planned
+  double seed_cost_s = 0.0;      ///< the layered path's duration before shortcutting [s]
+  double lower_bound_s = 0.0;    ///< point to point with a start: LB, the time-optimal goal's [s] (0: unknown)
   bool on_target = false;        ///< the final tip is within goal_tolerance_m of the last target
   double tip_error_m = 0.0;      ///< |final tip - last target| [m] (when planned)
   double cube_path_time_s = 0.0; ///< wall time of the cube-path searches [s]
