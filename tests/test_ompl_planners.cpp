@@ -24,6 +24,7 @@
 #include "continuum/feasible_set.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
+#include "continuum_ompl/time_metric_objective.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
 
@@ -202,7 +203,11 @@ TEST_F(OmplCubePlanners, SimpleSetupSolveAndPlannerDataExposeTheLayers) {
     if (tag < 1) continue;
     const Vector3 tip = continuum::tipPosition(kArm, toConfiguration(data.getVertex(v).getState()));
     const Vector3& centre = run.cube_centres_m[tag - 1];
-    if (tag > 1) {
+    // The last layer also holds the time-optimal goal configuration: its tip is within half
+    // the goal tolerance of the target, not necessarily in the cube.
+    const bool goal_configuration = static_cast<std::size_t>(tag) == run.layers.size() &&
+                                    (tip - p.goal->target()).norm() <= 0.5 * p.goal->tolerance() + 1e-9;
+    if (tag > 1 && !goal_configuration) {
       EXPECT_LE((tip - centre).lpNorm<Eigen::Infinity>(), 0.005 + 1e-9);
     }
     ++checked;
@@ -369,6 +374,38 @@ TEST_F(OmplCubePlanners, SampleableRegionsAreSampledAndPlainRegionsNeedWaypoints
   p.setup->setup();
   planner->clear();
   EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+}
+
+TEST_F(OmplCubePlanners, WithATimeObjectiveSolveKeepsImprovingUntilTheLimit) {
+  auto p = makeProblem();
+  const auto si = p.setup->getSpaceInformation();
+  auto planner = makePlanner<CubeIKSequential>(si);
+  p.setup->setPlanner(planner);
+  p.setup->setup();
+  ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  const double first = planner->lastRun().time_metric_cost_s;
+  EXPECT_EQ(planner->lastRun().improvements, 0);  // no objective: one solution, at once
+
+  const continuum::TimeMetric metric = planner->timeMetric();
+  auto objective = std::make_shared<TimeMetricObjective>(si, metric);
+  p.setup->getProblemDefinition()->setOptimizationObjective(objective);
+  p.setup->getProblemDefinition()->clearSolutionPaths();
+  planner->clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(planner->solve(1.5), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
+  EXPECT_GT(seconds(t0), 1.2);  // it used the time
+  EXPECT_LT(seconds(t0), 2.0);
+  EXPECT_LE(planner->lastRun().time_metric_cost_s, first + 1e-12);
+  // The objective's cost of the best path is its first-order time, a lower bound of the rule's.
+  const auto* best = p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>();
+  const double cost = best->cost(objective).value();
+  double first_order = 0.0;
+  for (std::size_t k = 1; k < best->getStateCount(); ++k) {
+    first_order += (toConfiguration(best->getState(k)) - toConfiguration(best->getState(k - 1))).cwiseAbs().maxCoeff() /
+                   metric.v_th_mps;
+  }
+  EXPECT_NEAR(cost, first_order, 1e-9);
+  EXPECT_LE(cost, first + 1e-9);  // the best by the objective is no slower than the first path
 }
 
 TEST_F(OmplCubePlanners, AnExpiredTerminationConditionReturnsAtOnce) {

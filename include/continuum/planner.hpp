@@ -115,7 +115,8 @@ struct PlanResult {
 /// Plans on the cube path @p cube_centres_m (ordered cube centres [m], consecutive cubes grid
 /// neighbours, cube size @p cube_size_m [m]); @p valid is the thread-safe collision-free
 /// predicate (e.g. CollisionChecker::isValid; empty = all valid). The chosen configuration of
-/// layer k is feasible, valid, and its tip lies in cube k (|tip - centre|_inf <= size / 2);
+/// layer k is feasible, valid, and its tip lies in cube k (|tip - centre|_inf <= size / 2;
+/// except the last layer's options.last_layer_extra, e.g. a goal configuration near the cube);
 /// every motion of the path (from the start, if given) passes options.motion_valid.
 /// Throws InputError for bad input (empty path, non-finite centre, non-positive size, invalid
 /// options, bf without a table or with another cube size, an infeasible start); planning

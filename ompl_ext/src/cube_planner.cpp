@@ -343,7 +343,7 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   std::shared_ptr<const continuum::LookupTable> table;
   configureRoad(options, reach, table);
 
-  const continuum::TraceResult result = continuum::planTrace(arm(), request, options, reach.get(), table.get());
+  continuum::TraceResult result = continuum::planTrace(arm(), request, options, reach.get(), table.get());
   recordRun(result);
   if (!result.planned()) {
     if (result.plan.stopped || ptc.eval()) return finish(ob::PlannerStatus::TIMEOUT, "time limit hit: " + result.reason);
@@ -351,12 +351,27 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
                   (result.cube_path.ok() ? "" : "no cube path: ") + result.reason);
   }
   last_run_.message = "ok";
-  return finish(addSolution(result, request), "");
+  status = addSolution(result, request);
+  // Anytime: with an optimization objective, re-plan with further seeds while time remains and
+  // keep the fastest path (by the time rule); every one is added, OMPL ranks them by the objective.
+  for (unsigned k = 1; pdef_->hasOptimizationObjective() && !ptc.eval(); ++k) {
+    options.planner.seed = seed_ + k;
+    continuum::TraceResult next = continuum::planTrace(arm(), request, options, reach.get(), table.get());
+    if (!next.planned() || !(next.plan.cost_s < result.plan.cost_s)) continue;
+    if (status == ob::PlannerStatus::EXACT_SOLUTION && !next.on_target) continue;  // keep exact
+    const int improvements = last_run_.improvements + 1;
+    recordRun(next);
+    status = addSolution(next, request);
+    result = std::move(next);
+    last_run_.improvements = improvements;
+  }
+  return finish(status, "");
 }
 
 void CubePlannerBase::recordRun(const continuum::TraceResult& result) {
   const continuum::PlanResult& plan = result.plan;
   last_run_.solved = result.planned();
+  last_run_.invalid_motions = 0;
   last_run_.cube_centres_m = result.cube_path.centres_m;
   last_run_.layers = plan.layers;
   if (!plan.layers.empty() && plan.layers.size() > result.cube_path.size()) {
@@ -412,6 +427,7 @@ void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
   data.properties["lazy searches INTEGER"] = std::to_string(last_run_.lazy_rounds);
   data.properties["removed edges INTEGER"] = std::to_string(last_run_.removed_edges);
   data.properties["motions checked INTEGER"] = std::to_string(last_run_.motions_checked);
+  data.properties["improvements INTEGER"] = std::to_string(last_run_.improvements);
 }
 
 }  // namespace continuum_ompl

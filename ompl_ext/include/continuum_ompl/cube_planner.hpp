@@ -45,6 +45,7 @@ struct CubeRunInfo {
   std::uint64_t motions_checked = 0;   ///< motions checked by the road
   std::uint64_t removed_edges = 0;     ///< graph edges removed as colliding motions
   double planning_time_s = 0.0;        ///< wall time of solve() [s]
+  int improvements = 0;                ///< faster solutions found after the first (anytime)
 };
 
 /// Base class of CubeIKSequential, CubeIKGlobal and CubeBruteForce.
@@ -62,7 +63,10 @@ struct CubeRunInfo {
 ///     isValid / checkMotion;
 ///  4. planTrace: cube path, layers, lazily motion-checked layered search, cube repair, the
 ///     final step; ptc is its stop hook (polled between IK solves and searches);
-///  5. a planned path becomes a PathGeometric added with addSolutionPath (exact when the goal
+///  5. with an optimization objective on the problem (e.g. TimeMetricObjective), the road is
+///     run again with further seeds while ptc allows, each faster path added as a solution
+///     (anytime; without an objective solve returns after the first solution);
+///  6. a planned path becomes a PathGeometric added with addSolutionPath (exact when the goal
 ///     is satisfied; approximate, with the tip distance, otherwise). A road that finds no path
 ///     adds nothing: TIMEOUT when ptc fired, INVALID_GOAL when no cube path exists, ABORT
 ///     otherwise, with the reason in lastRun().message.
