@@ -49,19 +49,26 @@ Vector6 PressureController::holdingPressure(const Configuration& q) const {
 }
 
 void PressureController::reset(const Configuration& q_hold) {
+  reset(q_hold, holdingPressure(q_hold));
+}
+
+void PressureController::reset(const Configuration& q_hold, const Vector6& hold_bar) {
   delay_.reset(q_hold);
-  const Vector6 hold = holdingPressure(q_hold);
   for (int j = 0; j < kConfigurationSize; ++j) {
-    if (hold[j] < par_.pressure_min_bar - 1e-9 || hold[j] > par_.pressure_max_bar + 1e-9) {
+    if (!(hold_bar[j] >= par_.pressure_min_bar - 1e-9 &&
+          hold_bar[j] <= par_.pressure_max_bar + 1e-9)) {
       throw InputError("configuration cannot be held: coordinate " + std::to_string(j + 1) +
-                       " needs " + std::to_string(hold[j]) + " bar, outside the pressure range");
+                       " needs " + std::to_string(hold_bar[j]) +
+                       " bar, outside the pressure range");
     }
   }
-  previous_ = hold.cwiseMax(par_.pressure_min_bar).cwiseMin(par_.pressure_max_bar);
-  if (par_.holding_feedforward) {
-    integral_.setZero();
-  } else if (par_.gain_i_bar_per_m_s > 0.0) {
-    integral_ = (previous_ - Vector6::Constant(par_.pressure_bias_bar)) / par_.gain_i_bar_per_m_s;
+  previous_ = hold_bar.cwiseMax(par_.pressure_min_bar).cwiseMin(par_.pressure_max_bar);
+  // What the integrator must carry: the holding command minus the bias and minus the
+  // feed-forward the caller adds at q_hold (the nominal holding pressure offset, if enabled).
+  Vector6 carried = previous_ - Vector6::Constant(par_.pressure_bias_bar);
+  if (par_.holding_feedforward) carried -= holdingPressure(q_hold) - Vector6::Constant(par_.pressure_bias_bar);
+  if (par_.gain_i_bar_per_m_s > 0.0) {
+    integral_ = carried / par_.gain_i_bar_per_m_s;
   } else {
     integral_.setZero();
   }

@@ -7,6 +7,7 @@
 #include "continuum/controller.hpp"
 #include "continuum/error.hpp"
 #include "continuum/kinematics.hpp"
+#include "continuum/random.hpp"
 
 namespace continuum {
 namespace {
@@ -83,39 +84,101 @@ SimulationResult simulateTrajectory(const ArmModel& arm, const TimedPath& path, 
 
 SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath& path,
                                     double duration_s, const SimulationOptions& options) {
+  return simulateTrajectory(dynamics, dynamics, path, duration_s, options);
+}
+
+double distanceToPolyline(const Vector3& point, const std::vector<Vector3>& polyline) {
+  if (polyline.empty()) return std::numeric_limits<double>::infinity();
+  double best = (point - polyline[0]).squaredNorm();
+  for (std::size_t k = 1; k < polyline.size(); ++k) {
+    const Vector3 a = polyline[k - 1];
+    const Vector3 ab = polyline[k] - a;
+    const double len2 = ab.squaredNorm();
+    const double w = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (point - (a + w * ab)).squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
+ArmParameters scaledPlant(const ArmParameters& nominal, const PlantScale& scale) {
+  for (const double f :
+       {scale.stiffness, scale.damping, scale.mass, scale.gravity, scale.actuator_gain}) {
+    if (!(f > 0.0) || !std::isfinite(f)) {
+      throw InputError("plant scale factors must be positive and finite");
+    }
+  }
+  ArmParameters p = nominal;
+  p.dynamics.stiffness_Npm *= scale.stiffness;
+  p.dynamics.damping_Nspm *= scale.damping;
+  p.section_mass_kg *= scale.mass;
+  p.dynamics.gravity_mps2 *= scale.gravity;
+  p.actuation.force_per_bar_N *= scale.actuator_gain;
+  return p;
+}
+
+PlantScale mismatchScale(double fraction, std::uint64_t seed) {
+  if (!(fraction >= 0.0 && fraction < 1.0)) {
+    throw InputError("plant mismatch must be in [0, 1)");
+  }
+  Rng rng(seed);
+  auto factor = [&]() { return rng.below(2) == 0 ? 1.0 - fraction : 1.0 + fraction; };
+  PlantScale s;
+  s.stiffness = factor();
+  s.damping = factor();
+  s.mass = factor();
+  s.gravity = factor();
+  s.actuator_gain = factor();
+  return s;
+}
+
+SimulationResult simulateTrajectory(const ArmDynamics& nominal, const ArmDynamics& plant,
+                                    const TimedPath& path, double duration_s,
+                                    const SimulationOptions& options) {
   checkPath(path, duration_s);
   if (!(options.step_s > 0.0) || !(options.sample_period_s > 0.0) ||
-      !(options.settle_time_s >= 0.0)) {
+      !(options.settle_time_s >= 0.0) || !(options.settle_fraction >= 0.0)) {
     throw InputError("simulation step and sample period must be positive, tail non-negative");
   }
-  const ArmModel& arm = dynamics.arm();
+  const ArmModel& arm = nominal.arm();
   const ActuationParameters& act = arm.parameters().actuation;
+  const ActuationParameters& plant_act = plant.arm().parameters().actuation;
   const double h = options.step_s;
   const long steps_per_sample = std::max(1L, std::lround(options.sample_period_s / h));
-  const double end_s = duration_s + options.settle_time_s;
+  const double end_s = duration_s * (1.0 + options.settle_fraction) + options.settle_time_s;
   const long total_steps = static_cast<long>(std::floor(end_s / h + 1e-9));
   const long total_samples = total_steps / steps_per_sample + 1;
   const double bound = options.divergence_factor * arm.lengthLimit();
 
-  // Per-waypoint feed-forward (holding pressure offset), interpolated like the reference.
+  // Per-waypoint feed-forward (nominal holding pressure offset), interpolated like the
+  // reference. Off by default: the PI does the work.
   std::vector<Vector6> feedforward(path.size(), Vector6::Zero());
   if (act.holding_feedforward) {
     for (std::size_t k = 0; k < path.size(); ++k) {
-      feedforward[k] = dynamics.holdingForce(path.q[k]) / act.force_per_bar_N;
+      feedforward[k] = nominal.holdingForce(path.q[k]) / act.force_per_bar_N;
     }
   }
 
   const double time_scale = duration_s / path.duration();
   const double damping_per_bar =
       arm.parameters().dynamics.damping_Nspm / act.force_per_bar_N;  // [bar s/m]
-  PressureController controller(dynamics, h);
-  controller.reset(path.q[0]);
+  PressureController controller(nominal, h);
+  // At rest at the start, held by the plant's true holding pressure.
+  Vector6 plant_hold = Vector6::Constant(plant_act.pressure_bias_bar) +
+                       plant.holdingForce(path.q[0]) / plant_act.force_per_bar_N;
+  if (&plant != &nominal) {
+    // A mismatched plant that the range cannot hold at the start starts from the saturated
+    // command (and sags): the validation measures that, it is not bad input.
+    plant_hold = plant_hold.cwiseMax(act.pressure_min_bar).cwiseMin(act.pressure_max_bar);
+  }
+  controller.reset(path.q[0], plant_hold);
   ArmState state;
   state.q = path.q[0];
   Interpolator interp(path, duration_s);
+  const bool with_target = !options.target.empty();
 
   SimulationResult result;
   result.duration_s = duration_s;
+  if (with_target) result.max_target_deviation_m = 0.0;
   const double abort_sum = options.abort_above_rms_m > 0.0
                                ? options.abort_above_rms_m * options.abort_above_rms_m *
                                      static_cast<double>(total_samples)
@@ -148,6 +211,10 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
       sum_sq += e * e;
       ++result.sample_count;
       result.max_error_m = std::max(result.max_error_m, e);
+      if (with_target) {
+        result.max_target_deviation_m =
+            std::max(result.max_target_deviation_m, distanceToPolyline(tip, options.target));
+      }
       if (options.record) {
         result.samples.push_back({t, state.q, q_ref, tip, ref_tip, u.pressure_bar});
       }
@@ -157,7 +224,10 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
       }
     }
     if (n == total_steps) break;
-    integrateStep(dynamics, state, u.force_N, h);
+    // The plant's own actuator: tau = c_plant (u - u_0).
+    const Vector6 tau = plant_act.force_per_bar_N *
+                        (u.pressure_bar - Vector6::Constant(plant_act.pressure_bias_bar));
+    integrateStep(plant, state, tau, h);
     ++result.steps;
     if (!state.q.allFinite() || !state.qd.allFinite() || state.q.cwiseAbs().maxCoeff() > bound) {
       result.diverged = true;
@@ -176,6 +246,11 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
 
 ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
                                     const ValidationOptions& options) {
+  return validateTrajectory(arm, arm, path, options);
+}
+
+ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_arm,
+                                    const TimedPath& path, const ValidationOptions& options) {
   if (path.size() < 2 || !(path.duration() > 0.0)) {
     throw InputError("trajectory needs at least 2 configurations and a positive duration");
   }
@@ -186,6 +261,9 @@ ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
         "0 < min_scale <= 1");
   }
   const ArmDynamics dynamics(arm);
+  const bool same_plant = (&arm == &plant_arm);
+  const ArmDynamics plant_dynamics(same_plant ? arm : plant_arm);
+  const ArmDynamics& plant = same_plant ? dynamics : plant_dynamics;
   SimulationOptions sim = options.simulation;
   sim.record = false;
   sim.abort_above_rms_m = options.rms_limit_m;
@@ -194,9 +272,10 @@ ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
   const double planned = path.duration();
 
   auto run = [&](double scale) {
-    const SimulationResult r = simulateTrajectory(dynamics, path, scale * planned, sim);
+    const SimulationResult r = simulateTrajectory(dynamics, plant, path, scale * planned, sim);
     const bool passed = !r.aborted && !r.diverged && r.rms_m < options.rms_limit_m;
-    result.trials.push_back({scale * planned, r.rms_m, passed});
+    result.trials.push_back(
+        {scale * planned, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});
     ++result.simulations;
     return std::make_pair(passed, r.rms_m);
   };
@@ -250,6 +329,8 @@ ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
     result.scale = options.max_scale;
     result.duration_s = options.max_scale * planned;
     result.rms_m = result.trials.back().rms_m;
+    result.max_error_m = result.trials.back().max_error_m;
+    result.max_target_deviation_m = result.trials.back().max_target_deviation_m;
     return result;
   }
   if (!result.at_floor) {
@@ -268,6 +349,12 @@ ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
   result.scale = pass_scale;
   result.duration_s = pass_scale * planned;
   result.rms_m = pass_rms;
+  for (const ValidationTrial& t : result.trials) {
+    if (t.passed && t.duration_s == result.duration_s) {
+      result.max_error_m = t.max_error_m;
+      result.max_target_deviation_m = t.max_target_deviation_m;
+    }
+  }
   return result;
 }
 

@@ -13,7 +13,7 @@ namespace continuum {
 /// calibration of docs/dynamics.md, not the reference sheet's starting values.
 struct DynamicsParameters {
   Vector3 gravity_mps2{0.0, 0.0, 9.81};      ///< gravity in the base frame; +z: the arm hangs
-  double damping_Nspm = 9400.0;              ///< d in D = d I [N s/m] (calibrated)
+  double damping_Nspm = 12500.0;             ///< d in D = d I [N s/m] (calibrated)
   double stiffness_Npm = 140000.0;           ///< k, stiffness inside the limits [N/m] (calibrated)
   double barrier_stiffness_Npm = 1.0e6;      ///< K_max, added stiffness past the limits [N/m]
   double barrier_sharpness_per_m = 2000.0;   ///< mu, sharpness of the tanh barrier [1/m]
@@ -30,14 +30,15 @@ struct ActuationParameters {
   double pressure_bias_bar = 3.0;            ///< u_0, mid-range bias of the command [bar]
   double slew_rate_bar_per_s = 1.0;          ///< |du/dt| limit of the command [bar/s]
   double feedback_delay_s = 0.025;           ///< transport delay of the length feedback [s]
-  double gain_p_bar_per_m = 7.0;             ///< P gain [bar/m]
-  double gain_i_bar_per_m_s = 30.0;          ///< I gain [bar/(m s)] (calibrated; seed: 420)
+  double gain_p_bar_per_m = 70.0;            ///< P gain [bar/m] (calibrated; seed: 7)
+  double gain_i_bar_per_m_s = 1120.0;        ///< I gain [bar/(m s)] (calibrated; seed: 420)
   double force_per_bar_N = 1000.0;           ///< c in tau = c (u - u_0) [N/bar] (calibrated)
-  /// Add the model-based static holding pressure (K(q_ref) q_ref + G(q_ref)) / c of the
-  /// reference to the command (docs/dynamics.md); off: a pure PI whose integrator holds.
-  bool holding_feedforward = true;
-  /// Also add the damping force of the reference velocity, d qd_ref / c (docs/dynamics.md).
-  bool damping_feedforward = true;
+  /// Option, off by default: add the nominal model's static holding pressure
+  /// (K(q_ref) q_ref + G(q_ref)) / c of the reference to the command (docs/dynamics.md). Off:
+  /// a pure PI on the length error whose integrator holds and tracks (the seed's controller).
+  bool holding_feedforward = false;
+  /// Option, off by default: also add the damping force of the reference velocity, d qd_ref / c.
+  bool damping_feedforward = false;
 };
 
 /// Every parameter of the arm. Defaults are those of docs/arm_model.md.

@@ -47,9 +47,15 @@ class PressureController {
   PressureController(const ArmDynamics& dynamics, double period_s);
 
   /// At rest holding @p q_hold [m]: delay history = q_hold, and the command equal to the
-  /// static holding pressure of q_hold (the integrator carries it when the feed-forward is off),
-  /// so that the arm stays put. Throws InputError if that pressure is outside the range.
+  /// static holding pressure of q_hold in the controller's own (nominal) model (the integrator
+  /// carries it when the feed-forward is off), so that the arm stays put. Throws InputError if
+  /// that pressure is outside the range.
   void reset(const Configuration& q_hold);
+  /// The same with the command @p hold_bar [bar] that really holds the plant at q_hold (the
+  /// state a PI reaches after holding a pose for long: its integrator carries the holding
+  /// pressure of the true plant, whatever the nominal model says). The integrator takes
+  /// hold_bar minus the feed-forward the controller will add at q_hold.
+  void reset(const Configuration& q_hold, const Vector6& hold_bar);
 
   /// One tick: @p q_ref [m] the reference now, @p q_now [m] the true lengths now (they enter
   /// the delay line; the controller sees them `feedback_delay_s` later), @p feedforward_bar the

@@ -5,6 +5,7 @@
 /// below a limit. All functions are pure and thread-safe (each simulation owns its state).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "continuum/arm_model.hpp"
@@ -19,9 +20,17 @@ struct SimulationOptions {
   double step_s = 1.0e-3;
   /// Tip-error sampling period [s], rounded to a whole number of steps.
   double sample_period_s = 0.01;
-  /// After the trajectory's end the reference stays at its last configuration for this long
-  /// [s]; the RMS includes these samples (a trajectory must also come to rest near its end).
-  double settle_time_s = 0.5;
+  /// After the trajectory's end the reference stays at its last configuration for a tail of
+  /// settle_fraction x duration + settle_time_s; the RMS includes the tail's samples (a
+  /// trajectory must also come to rest near its end). The default tail is proportional to the
+  /// duration (10 %), so that it weighs the same at every time scale: a fixed tail of
+  /// well-tracked samples would dilute the RMS of short trajectories more than of long ones.
+  double settle_fraction = 0.1;
+  double settle_time_s = 0.0;  ///< fixed part of the tail [s]
+  /// The target shape as a polyline [m] (e.g. the scenario's waypoints). If not empty, the
+  /// largest distance of the simulated tip from it is measured (SimulationResult::
+  /// max_target_deviation_m).
+  std::vector<Vector3> target;
   /// Keep the sampled time series in SimulationResult::samples.
   bool record = false;
   /// If > 0: stop as soon as the RMS over the whole run can no longer fall below this [m]
@@ -45,7 +54,9 @@ struct SimulationSample {
 struct SimulationResult {
   double duration_s = 0.0;   ///< the trajectory's (scaled) duration [s], without the tail
   double rms_m = 0.0;        ///< RMS tip error over all samples, t = 0 .. duration + tail [m]
-  double max_error_m = 0.0;  ///< largest sampled tip error [m]
+  double max_error_m = 0.0;  ///< largest sampled tip error, simulated vs planned tip [m]
+  /// Largest distance of the simulated tip from the target polyline [m] (-1 without a target).
+  double max_target_deviation_m = -1.0;
   int sample_count = 0;      ///< samples in the RMS
   long steps = 0;            ///< integration steps taken
   bool aborted = false;      ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
@@ -68,6 +79,27 @@ SimulationResult simulateTrajectory(const ArmModel& arm, const TimedPath& path, 
 /// The same with a prebuilt dynamic model (saves rebuilding the quadrature rule).
 SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath& path,
                                     double duration_s, const SimulationOptions& options = {});
+/// The plant apart from the controller: the controller (gains, limits, delay, any feed-forward)
+/// uses @p nominal, the simulated arm is @p plant (its stiffness, damping, masses, gravity and
+/// actuator gain tau = c_plant (u - u_0)). The run starts at rest at path.q[0] with the command
+/// that holds the *plant* there (the integrator's state after a long hold).
+SimulationResult simulateTrajectory(const ArmDynamics& nominal, const ArmDynamics& plant,
+                                    const TimedPath& path, double duration_s,
+                                    const SimulationOptions& options = {});
+
+/// Scale factors of a simulated plant against the nominal model (1 = nominal).
+struct PlantScale {
+  double stiffness = 1.0;      ///< k (dynamics.stiffness_Npm)
+  double damping = 1.0;        ///< d (dynamics.damping_Nspm)
+  double mass = 1.0;           ///< section mass (scales M and the gravity load)
+  double gravity = 1.0;        ///< g (dynamics.gravity_mps2)
+  double actuator_gain = 1.0;  ///< c (actuation.force_per_bar_N)
+};
+/// The nominal parameters with the plant's factors applied.
+ArmParameters scaledPlant(const ArmParameters& nominal, const PlantScale& scale);
+/// Every factor off by @p fraction (0 <= fraction < 1) with a sign drawn from @p seed:
+/// 1 + fraction or 1 - fraction each.
+PlantScale mismatchScale(double fraction, std::uint64_t seed);
 
 /// How the shortest passing duration is searched.
 struct ValidationOptions {
@@ -83,6 +115,8 @@ struct ValidationTrial {
   double duration_s;  ///< simulated duration [s]
   double rms_m;       ///< its RMS (a lower bound if it was aborted) [m]
   bool passed;
+  double max_error_m;             ///< largest tip error so far (whole run if not aborted) [m]
+  double max_target_deviation_m;  ///< from the target polyline (-1 without one) [m]
 };
 
 /// The outcome of a duration search.
@@ -91,6 +125,10 @@ struct ValidationResult {
   double duration_s = 0.0;  ///< the shortest passing duration found [s] (the cap if DSF)
   double scale = 0.0;       ///< duration_s / planned duration
   double rms_m = 0.0;       ///< RMS at duration_s [m] (lower bound at the cap if DSF)
+  double max_error_m = 0.0;  ///< largest tip error at duration_s, simulated vs planned [m]
+  /// Largest distance of the simulated tip from the target shape at duration_s [m] (-1 without
+  /// a target in the simulation options).
+  double max_target_deviation_m = -1.0;
   double planned_duration_s = 0.0;
   bool at_floor = false;  ///< even min_scale passed: duration_s is the floor, not a limit
   int simulations = 0;    ///< simulations run
@@ -105,5 +143,11 @@ struct ValidationResult {
 /// usually does; it need not be monotonic, and the answer always is a duration that passed).
 ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
                                     const ValidationOptions& options = {});
+/// The same against a plant apart from the controller's nominal arm (see simulateTrajectory).
+ValidationResult validateTrajectory(const ArmModel& nominal, const ArmModel& plant,
+                                    const TimedPath& path, const ValidationOptions& options = {});
+
+/// Distance [m] from @p point to the polyline @p polyline (a single point if it has one vertex).
+double distanceToPolyline(const Vector3& point, const std::vector<Vector3>& polyline);
 
 }  // namespace continuum
