@@ -85,13 +85,15 @@ TEST(ArmModel, JsonRoundTripAndPartialFiles) {
 TEST(ArmModel, JsonCarriesTheDynamicsCalibrationFields) {
   ArmParameters p;
   p.dynamics.barrier_margin_m = 0.001;
-  p.actuation.holding_feedforward = false;
-  p.actuation.damping_feedforward = false;
+  ASSERT_FALSE(p.actuation.holding_feedforward);  // off by default: the PI does the work
+  ASSERT_FALSE(p.actuation.damping_feedforward);
+  p.actuation.holding_feedforward = true;
+  p.actuation.damping_feedforward = true;
   const std::string path = writeTemp(armParametersToJson(p));
   const ArmParameters back = loadArmParameters(path);
   EXPECT_EQ(back.dynamics.barrier_margin_m, 0.001);
-  EXPECT_FALSE(back.actuation.holding_feedforward);
-  EXPECT_FALSE(back.actuation.damping_feedforward);
+  EXPECT_TRUE(back.actuation.holding_feedforward);
+  EXPECT_TRUE(back.actuation.damping_feedforward);
   std::remove(path.c_str());
   for (const char* text : {R"({"actuation": {"holding_feedforward": 1}})",
                            R"({"dynamics": {"barrier_margin_m": -0.001}})"}) {

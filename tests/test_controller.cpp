@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
+#include "continuum/loop_analysis.hpp"
 
 namespace {
 
@@ -32,6 +34,15 @@ std::vector<Configuration> workspacePoses(std::uint64_t seed, int random_count) 
   Rng rng(seed);
   for (int k = 0; k < random_count; ++k) poses.push_back(sampleFeasible(a, rng));
   return poses;
+}
+
+// A release offset of at most 0.3 mm per coordinate with random signs and sizes, so that every
+// mode of the loop is excited (an alternating pattern can miss one).
+Configuration releaseOffset(std::uint64_t seed) {
+  Rng rng(seed);
+  Configuration d;
+  for (int j = 0; j < kConfigurationSize; ++j) d[j] = rng.uniform(-3e-4, 3e-4);
+  return d;
 }
 
 struct LoopRun {
@@ -108,7 +119,7 @@ TEST(Controller, IntegratorDoesNotWindUpWhileLimited) {
   const Configuration up = Configuration::Constant(0.01);
   for (int n = 0; n < 10000; ++n) controller.update(up, Vector6::Zero(), Configuration::Zero());
   ASSERT_EQ(controller.output().pressure_bar[0], 6.0);
-  // The error reverses: with a wound-up integrator (10 s x 10 mm x 30 bar/(m s) = 3 bar) the
+  // The error reverses: with a wound-up integrator (10 s x 10 mm x 1120 bar/(m s) = 112 bar) the
   // command would stay at 6 bar for seconds; without wind-up it leaves at once at the slew rate.
   const Configuration down = Configuration::Constant(-0.01);
   for (int n = 0; n < 100; ++n) controller.update(down, Vector6::Zero(), Configuration::Zero());
@@ -175,9 +186,9 @@ TEST(Calibration, HoldingAnInfeasiblyHeavyPoseIsReported) {
 // loop with the delay returns to it at poses across the workspace.
 TEST(Calibration, ClosedLoopIsStableAcrossTheWorkspace) {
   const ArmDynamics dyn{ArmModel()};
+  std::uint64_t seed = 100;
   for (const auto& q : workspacePoses(4, 12)) {
-    Configuration start = q;
-    for (int j = 0; j < kConfigurationSize; ++j) start[j] += (j % 2 == 0 ? 3e-4 : -3e-4);
+    const Configuration start = q + releaseOffset(++seed);
     const LoopRun run = closedLoop(dyn, q, start, q, 3.0);
     const double initial = (start - q).cwiseAbs().maxCoeff();
     double late = 0.0;
@@ -197,9 +208,9 @@ TEST(Calibration, StableWithDoubleTheDelay) {
   ArmParameters p;
   p.actuation.feedback_delay_s *= 2.0;
   const ArmDynamics dyn{ArmModel(p)};
+  std::uint64_t seed = 200;
   for (const auto& q : workspacePoses(5, 4)) {
-    Configuration start = q;
-    for (int j = 0; j < kConfigurationSize; ++j) start[j] += (j % 2 == 0 ? 3e-4 : -3e-4);
+    const Configuration start = q + releaseOffset(++seed);
     const LoopRun run = closedLoop(dyn, q, start, q, 3.0);
     EXPECT_LT((run.q.back() - q).cwiseAbs().maxCoeff(), 0.01 * 3e-4) << q.transpose();
   }
@@ -231,9 +242,64 @@ TEST(Calibration, SmallStepSettlesInAboutPointThreeSeconds) {
     worst_settle = std::max(worst_settle, settle);
     worst_overshoot = std::max(worst_overshoot, overshoot);
   }
+  std::printf("0.5 mm step: worst settling %.3f s, overshoot %.1f %%\n", worst_settle,
+              100.0 * worst_overshoot);
   EXPECT_LT(worst_settle, 0.4);
   EXPECT_GT(worst_settle, 0.1);  // the slew limit alone takes 75 ms for this step
   EXPECT_LT(worst_overshoot, 0.05);
+}
+
+// (b') The linearised loop with a 3rd-order Pade delay: every pole in the left half-plane at
+// straight, vertex and 60 random poses, with the slowest no slower than -4 1/s; and margins:
+// the loop stays stable with the PI gains x2 and the delay x3 at a sample of poses.
+TEST(Calibration, LinearisedLoopWithTheDelayIsStableWithMargins) {
+  const ArmDynamics dyn{ArmModel()};
+  const ActuationParameters& act = dyn.arm().parameters().actuation;
+  const std::vector<Configuration> poses = workspacePoses(8, 60);
+  double slowest = -1e9;
+  for (const auto& q : poses) slowest = std::max(slowest, analyseLoop(dyn, act, q).slowest_real);
+  double gain = 1e9, delay = 1e9;
+  for (std::size_t i = 0; i < poses.size(); i += 6) {
+    gain = std::min(gain, gainMargin(dyn, act, poses[i]));
+    delay = std::min(delay, delayMargin(dyn, act, poses[i]));
+  }
+  std::printf("slowest pole %.2f 1/s over %zu poses; gain margin %.2f, delay margin %.2f\n",
+              slowest, poses.size(), gain, delay);
+  EXPECT_LT(slowest, -4.0);
+  EXPECT_GT(gain, 2.0);
+  EXPECT_GT(delay, 3.0);
+}
+
+// The analysis can fail: the reference sheet's first numbers (k = 2200, d = 100, c = 14.67,
+// P = 7, I = 420) give an unstable loop at most poses, as the sheet reports; and the calibrated
+// plant with 5x the gains is unstable too.
+TEST(Calibration, LinearAnalysisDetectsUnstableLoops) {
+  ArmParameters sheet;
+  sheet.dynamics.stiffness_Npm = 2200.0;
+  sheet.dynamics.damping_Nspm = 100.0;
+  sheet.actuation.force_per_bar_N = 14.67;
+  sheet.actuation.gain_p_bar_per_m = 7.0;
+  sheet.actuation.gain_i_bar_per_m_s = 420.0;
+  const ArmDynamics dyn{ArmModel(sheet)};
+  int unstable = 0, count = 0;
+  for (const auto& q : workspacePoses(9, 7)) {
+    ++count;
+    unstable += analyseLoop(dyn, sheet.actuation, q).slowest_real > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(2 * unstable, count);
+  ArmParameters hot;
+  hot.actuation.gain_p_bar_per_m *= 5.0;
+  hot.actuation.gain_i_bar_per_m_s *= 5.0;
+  const ArmDynamics calibrated{ArmModel(hot)};
+  EXPECT_GT(analyseLoop(calibrated, hot.actuation, Configuration::Zero()).slowest_real, 0.0);
+  // And the nonlinear loop agrees: released near the straight pose it does not settle.
+  const Configuration start = releaseOffset(7);
+  const LoopRun run = closedLoop(calibrated, Configuration::Zero(), start, Configuration::Zero(), 3.0);
+  double late = 0.0;
+  for (std::size_t n = run.q.size() - 500; n < run.q.size(); ++n) {
+    late = std::max(late, run.q[n].cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(late, 0.1 * 3e-4);
 }
 
 }  // namespace
