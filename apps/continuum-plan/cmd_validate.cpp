@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "continuum/error.hpp"
 #include "continuum/file_io.hpp"
+#include "continuum/target_files.hpp"
 #include "continuum/timed_path.hpp"
 #include "continuum/validation.hpp"
 
@@ -45,6 +46,10 @@ void registerValidate(CLI::App& app, Context& context) {
     std::string rms_limit = "0.01";
     std::string at_duration;
     std::string sim_out;
+    std::string plant;
+    std::string plant_mismatch;
+    std::string plant_seed = "1";
+    std::string target;
     bool json = false;
   };
   auto options = std::make_shared<Options>();
@@ -59,6 +64,16 @@ void registerValidate(CLI::App& app, Context& context) {
   cmd->add_option("--sim-out", options->sim_out,
                   "write the simulated time series (t, q, tip, planned tip, pressures) as CSV; "
                   "after a search, of the shortest passing duration (the cap if DSF)");
+  cmd->add_option("--plant", options->plant,
+                  "simulate this arm (JSON, keys of ArmParameters over the defaults) as the plant; "
+                  "the controller keeps the --arm model");
+  cmd->add_option("--plant-mismatch", options->plant_mismatch,
+                  "plant = the --arm model with stiffness, damping, mass, gravity and actuator "
+                  "gain each off by this fraction (0 <= F < 1), signs drawn from --plant-seed");
+  cmd->add_option("--plant-seed", options->plant_seed, "seed of the mismatch signs (default 1)");
+  cmd->add_option("--target", options->target,
+                  "target shape, waypoints CSV x,y,z: also report the largest distance of the "
+                  "simulated tip from it (max_target_deviation_m)");
   cmd->add_flag("--json", options->json,
                 "print JSON: {\"verdict\":\"pass\"|\"DSF\",\"duration_s\",\"rms_m\","
                 "\"simulations\",...}");
@@ -78,7 +93,28 @@ void registerValidate(CLI::App& app, Context& context) {
                                       options->at_duration + ")");
         }
       }
+      if (!options->plant.empty() && !options->plant_mismatch.empty()) {
+        throw continuum::InputError("--plant and --plant-mismatch exclude each other");
+      }
+      continuum::ArmModel plant = arm;
+      if (!options->plant.empty()) {
+        plant = continuum::ArmModel(continuum::loadArmParameters(options->plant));
+      } else if (!options->plant_mismatch.empty()) {
+        const double f = parseNumber(options->plant_mismatch, "--plant-mismatch");
+        const double seed = parseNumber(options->plant_seed, "--plant-seed");
+        if (seed < 0.0 || seed != std::floor(seed)) {
+          throw continuum::InputError("--plant-seed must be a non-negative integer");
+        }
+        plant = continuum::ArmModel(continuum::scaledPlant(
+            arm.parameters(), continuum::mismatchScale(f, static_cast<std::uint64_t>(seed))));
+      }
+      const bool separate_plant = !options->plant.empty() || !options->plant_mismatch.empty();
+      std::vector<continuum::Vector3> target;
+      if (!options->target.empty()) target = continuum::readWaypointsCsv(options->target);
       const continuum::TimedPath path = continuum::readTimedPathCsv(options->file, arm);
+      const continuum::ArmDynamics nominal_dynamics(arm);
+      const continuum::ArmDynamics plant_dynamics(plant);
+      const continuum::ArmDynamics& plant_ref = separate_plant ? plant_dynamics : nominal_dynamics;
 
       nlohmann::json j;
       bool passed = false;
@@ -86,14 +122,16 @@ void registerValidate(CLI::App& app, Context& context) {
       if (at_duration > 0.0) {
         continuum::SimulationOptions sim;
         sim.record = !options->sim_out.empty();
+        sim.target = target;
         const continuum::SimulationResult r =
-            continuum::simulateTrajectory(arm, path, at_duration, sim);
+            continuum::simulateTrajectory(nominal_dynamics, plant_ref, path, at_duration, sim);
         passed = !r.diverged && r.rms_m < limit;
         duration = at_duration;
         j["verdict"] = passed ? "pass" : "DSF";
         j["duration_s"] = at_duration;
         j["rms_m"] = r.diverged ? nlohmann::json(nullptr) : nlohmann::json(r.rms_m);
         j["max_error_m"] = r.max_error_m;
+        if (!target.empty()) j["max_target_deviation_m"] = r.max_target_deviation_m;
         j["diverged"] = r.diverged;
         j["simulations"] = 1;
         j["planned_duration_s"] = path.duration();
@@ -103,7 +141,10 @@ void registerValidate(CLI::App& app, Context& context) {
       } else {
         continuum::ValidationOptions validation;
         validation.rms_limit_m = limit;
-        const continuum::ValidationResult r = continuum::validateTrajectory(arm, path, validation);
+        validation.simulation.target = target;
+        const continuum::ValidationResult r =
+            separate_plant ? continuum::validateTrajectory(arm, plant, path, validation)
+                           : continuum::validateTrajectory(arm, path, validation);
         passed = r.passed;
         duration = r.duration_s;
         j["verdict"] = passed ? "pass" : "DSF";
@@ -112,6 +153,8 @@ void registerValidate(CLI::App& app, Context& context) {
         j["simulations"] = r.simulations;
         j["planned_duration_s"] = r.planned_duration_s;
         j["scale"] = r.scale;
+        j["max_error_m"] = r.max_error_m;
+        if (!target.empty()) j["max_target_deviation_m"] = r.max_target_deviation_m;
         j["at_floor"] = r.at_floor;
         nlohmann::json trials = nlohmann::json::array();
         for (const auto& t : r.trials) {
@@ -126,7 +169,8 @@ void registerValidate(CLI::App& app, Context& context) {
           sim.record = true;
           continuum::writeFileAtomically(
               options->sim_out,
-              simulationCsv(continuum::simulateTrajectory(arm, path, r.duration_s, sim)));
+              simulationCsv(continuum::simulateTrajectory(nominal_dynamics, plant_ref, path,
+                                                          r.duration_s, sim)));
         }
       }
 
@@ -141,6 +185,10 @@ void registerValidate(CLI::App& app, Context& context) {
             << '\n'
             << "simulations " << j["simulations"].get<int>() << '\n'
             << "planned_duration_s " << formatNumber(path.duration()) << '\n';
+        if (!target.empty()) {
+          out << "max_target_deviation_m "
+              << formatNumber(j["max_target_deviation_m"].get<double>()) << '\n';
+        }
       }
       std::cout << out.str();
       return passed ? kExitOk : kExitDsf;
