@@ -13,6 +13,8 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <optional>
+#include <exception>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -21,6 +23,7 @@
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/file_io.hpp"
+#include "continuum/inverse_kinematics.hpp"
 #include "continuum/kinematics.hpp"
 #include "continuum/lookup_table.hpp"
 #include "continuum/population.hpp"
@@ -59,6 +62,9 @@ struct ReproduceOptions {
   std::string only;
   bool no_plots = false;
   bool json = false;
+  int seeds = 1;                 // IK planners: runs with seeds seed, seed + 1, ...
+  double plant_mismatch = 0.1;   // robustness column: every plant factor off by this; 0 = none
+  bool common_start = true;      // one start configuration for the three planners of a scenario
 };
 
 /// Settings of one run after the mode's defaults are applied.
@@ -73,12 +79,72 @@ struct Settings {
 struct Cell {
   const continuum::Scenario* scenario = nullptr;
   int planner = 0;  // index into kPlanners
+  int run = 0;      // seed index (0 .. seeds - 1); BF is deterministic and runs once
+  std::uint64_t seed = 1;
+  bool used = false;  // false: a BF slot for run > 0 (BF draws nothing at random)
   continuum::TraceResult trace;
   continuum::ValidationResult validation;
   std::vector<Vector3> simulated_tip_m;  // for the plot (at the validated duration)
   std::string status;                    // "pass" | "DSF" | "Failure"
   std::string trajectory_file;           // relative to the out dir, empty if no path
+  bool robust_done = false;              // robustness validated (run 0 with a mismatch)
+  continuum::ValidationResult robust;    // against the mismatched plant
 };
+
+/// Mean and sample standard deviation of the passing runs of one scenario x planner.
+struct Summary {
+  int runs = 0, passed = 0, failures = 0, dsf = 0;
+  double mean_s = 0.0, sd_s = 0.0, min_s = 0.0, max_s = 0.0;
+  double ratio_mean = 0.0;  // validated / planned, passing runs
+  double planned_mean_s = 0.0;
+  double cubes = 0.0;       // mean cube count (planned runs)
+  double deviation_mean_m = 0.0;  // max deviation from the target, passing runs
+  double planning_mean_s = 0.0;
+};
+
+Summary summarise(const std::vector<const Cell*>& runs) {
+  Summary m;
+  std::vector<double> d;
+  double ratio = 0.0, planned = 0.0, cubes = 0.0, dev = 0.0, plan_t = 0.0;
+  int planned_n = 0;
+  for (const Cell* c : runs) {
+    ++m.runs;
+    plan_t += c->trace.total_time_s;
+    if (c->status == "Failure") {
+      ++m.failures;
+      continue;
+    }
+    ++planned_n;
+    planned += c->trace.plan.cost_s;
+    cubes += static_cast<double>(c->trace.cube_path.size());
+    if (c->status == "DSF") {
+      ++m.dsf;
+      continue;
+    }
+    ++m.passed;
+    d.push_back(c->validation.duration_s);
+    ratio += c->validation.duration_s / c->trace.plan.cost_s;
+    dev += c->validation.max_target_deviation_m;
+  }
+  m.planning_mean_s = m.runs ? plan_t / m.runs : 0.0;
+  if (planned_n > 0) {
+    m.planned_mean_s = planned / planned_n;
+    m.cubes = cubes / planned_n;
+  }
+  if (!d.empty()) {
+    double sum = 0.0;
+    for (double x : d) sum += x;
+    m.mean_s = sum / static_cast<double>(d.size());
+    double sq = 0.0;
+    for (double x : d) sq += (x - m.mean_s) * (x - m.mean_s);
+    m.sd_s = d.size() > 1 ? std::sqrt(sq / static_cast<double>(d.size() - 1)) : 0.0;
+    m.min_s = *std::min_element(d.begin(), d.end());
+    m.max_s = *std::max_element(d.begin(), d.end());
+    m.ratio_mean = ratio / static_cast<double>(d.size());
+    m.deviation_mean_m = dev / static_cast<double>(d.size());
+  }
+  return m;
+}
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -138,6 +204,31 @@ std::string cellText(const Cell& c) {
   return fixed(c.validation.duration_s, 2);
 }
 
+/// The used runs of scenario @p s, planner @p p (cells are ordered scenario, planner, run).
+std::vector<const Cell*> runsOf(const std::vector<Cell>& cells, std::size_t s, int p, int seeds) {
+  std::vector<const Cell*> out;
+  for (int k = 0; k < seeds; ++k) {
+    const Cell& c = cells[(s * 3 + static_cast<std::size_t>(p)) * static_cast<std::size_t>(seeds) +
+                          static_cast<std::size_t>(k)];
+    if (c.used) out.push_back(&c);
+  }
+  return out;
+}
+
+/// "mean +- sd" over the passing runs, with the count when not every run passed.
+std::string summaryText(const Summary& m) {
+  if (m.passed == 0) return m.dsf > 0 ? "DSF" : "Failure";
+  std::string t = fixed(m.mean_s, 2);
+  if (m.runs > 1) t += " ± " + fixed(m.sd_s, 2);
+  if (m.passed < m.runs) {
+    t += " (" + std::to_string(m.passed) + "/" + std::to_string(m.runs) + " pass";
+    if (m.dsf) t += ", " + std::to_string(m.dsf) + " DSF";
+    if (m.failures) t += ", " + std::to_string(m.failures) + " Failure";
+    t += ")";
+  }
+  return t;
+}
+
 std::string layerMin(const Cell& c) {
   const auto& v = c.trace.plan.layer_counts;
   return v.empty() ? std::string() : std::to_string(*std::min_element(v.begin(), v.end()));
@@ -156,38 +247,95 @@ std::string groupTitle(const std::string& group) {
   return "Table II, obstacle trials";
 }
 
-/// The markdown tables: validated times in the seed's layout, then planning times and planned
-/// (time-metric) durations.
+/// The markdown tables: validated times in the seed's layout (mean +- sd over the seeds), then
+/// validated / planned, the robustness column, per-cube times and target deviations, planning
+/// times and planned durations.
 std::string markdownTables(const std::vector<continuum::Scenario>& scenarios,
-                           const std::vector<Cell>& cells, const std::string& header) {
+                           const std::vector<Cell>& cells, int seeds, bool robust,
+                           const std::string& header) {
   std::ostringstream out;
+  auto rowName = [&](std::size_t s) {
+    return "| " + scenarios[s].display_name + " (" + scenarios[s].id + ")";
+  };
+  auto groupRow = [&](std::size_t s, std::string& group, int columns) {
+    if (scenarios[s].group == group) return;
+    group = scenarios[s].group;
+    out << "| *" << groupTitle(group) << "*";
+    for (int k = 0; k < columns; ++k) out << " |";
+    out << "\n";
+  };
   out << header << "\n"
       << "Validated traversal time: the shortest duration whose RMS tip error in the dynamic "
-         "simulation is below the limit (DSF: none up to the cap; Failure: no path).\n\n"
+         "simulation is below the limit (DSF: none up to the cap; Failure: no path); IK columns: "
+         "mean ± sample standard deviation over the passing seeds (BF draws nothing at random: "
+         "one run).\n\n"
       << "| Scenario | BF Time(s) | IK-Global Time(s) | IK-Seq Time(s) |\n"
       << "| --- | ---: | ---: | ---: |\n";
   std::string group;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    if (scenarios[s].group != group) {
-      group = scenarios[s].group;
-      out << "| *" << groupTitle(group) << "* | | | |\n";
-    }
-    out << "| " << scenarios[s].display_name << " (" << scenarios[s].id << ")";
-    for (int p = 0; p < 3; ++p) out << " | " << cellText(cells[s * 3 + p]);
+    groupRow(s, group, 3);
+    out << rowName(s);
+    for (int p = 0; p < 3; ++p) out << " | " << summaryText(summarise(runsOf(cells, s, p, seeds)));
     out << " |\n";
   }
-  out << "\nPlanning time (s) and planned duration by the time metric (s), per planner "
-         "(planning times are wall times and vary between runs; everything else is "
-         "deterministic for the seed).\n\n"
-      << "| Scenario | BF plan | BF planned | IK-Global plan | IK-Global planned | IK-Seq plan "
-         "| IK-Seq planned |\n"
+  out << "\nValidated / planned duration (mean over the passing runs) and the planned "
+         "time-metric duration (s, mean over the runs).\n\n"
+      << "| Scenario | BF val/plan | BF planned | IK-Global val/plan | IK-Global planned | IK-Seq "
+         "val/plan | IK-Seq planned |\n"
       << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    out << "| " << scenarios[s].display_name << " (" << scenarios[s].id << ")";
+    out << rowName(s);
     for (int p = 0; p < 3; ++p) {
-      const Cell& c = cells[s * 3 + p];
-      out << " | " << fixed(c.trace.total_time_s, 2) << " | "
-          << (c.trace.planned() ? fixed(c.trace.plan.cost_s, 2) : std::string("Failure"));
+      const Summary m = summarise(runsOf(cells, s, p, seeds));
+      out << " | " << (m.passed ? fixed(m.ratio_mean, 2) : std::string("-")) << " | "
+          << (m.failures < m.runs ? fixed(m.planned_mean_s, 2) : std::string("Failure"));
+    }
+    out << " |\n";
+  }
+  if (robust) {
+    out << "\nRobustness: validated duration (s) of the first seed's trajectory against the "
+           "mismatched plant, beside the nominal plant's.\n\n"
+        << "| Scenario | BF mismatched | BF nominal | IK-Global mismatched | IK-Global nominal | "
+           "IK-Seq mismatched | IK-Seq nominal |\n"
+        << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    for (std::size_t s = 0; s < scenarios.size(); ++s) {
+      out << rowName(s);
+      for (int p = 0; p < 3; ++p) {
+        const Cell& c = cells[(s * 3 + static_cast<std::size_t>(p)) * static_cast<std::size_t>(seeds)];
+        std::string r = "Failure";
+        if (c.robust_done) r = c.robust.passed ? fixed(c.robust.duration_s, 2) : "DSF";
+        out << " | " << r << " | " << cellText(c);
+      }
+      out << " |\n";
+    }
+  }
+  out << "\nPer cube: mean validated time / mean cube count (s per cube), and the largest "
+         "distance of the simulated tip from the target shape (mm, mean over the passing "
+         "runs).\n\n"
+      << "| Scenario | cubes (BF/IK) | BF s/cube | BF dev mm | IK-Global s/cube | IK-Global dev mm "
+         "| IK-Seq s/cube | IK-Seq dev mm |\n"
+      << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    Summary m[3];
+    for (int p = 0; p < 3; ++p) m[p] = summarise(runsOf(cells, s, p, seeds));
+    out << rowName(s) << " | " << fixed(m[0].cubes, 0) << "/" << fixed(m[2].cubes, 0);
+    for (int p = 0; p < 3; ++p) {
+      if (m[p].passed) {
+        out << " | " << fixed(m[p].mean_s / m[p].cubes, 3) << " | "
+            << fixed(m[p].deviation_mean_m * 1000.0, 1);
+      } else {
+        out << " | - | -";
+      }
+    }
+    out << " |\n";
+  }
+  out << "\nPlanning time (s, wall, mean over the runs; varies between runs).\n\n"
+      << "| Scenario | BF plan | IK-Global plan | IK-Seq plan |\n"
+      << "| --- | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    out << rowName(s);
+    for (int p = 0; p < 3; ++p) {
+      out << " | " << fixed(summarise(runsOf(cells, s, p, seeds)).planning_mean_s, 2);
     }
     out << " |\n";
   }
@@ -207,18 +355,25 @@ std::string numberOrEmpty(bool present, double value) {
 
 std::string tableCsv(const std::vector<Cell>& cells) {
   std::ostringstream out;
-  out << "scenario,display_name,table,group,planner,status,planned_cost_s,validated_duration_s,"
-         "rms_m,simulations,planning_time_s,cubes,layer_min,layer_median,bf_neighbourhood,trajectory,"
-         "reason\n";
+  out << "scenario,display_name,table,group,planner,seed,status,planned_cost_s,"
+         "validated_duration_s,validated_over_planned,rms_m,max_error_m,max_target_deviation_m,"
+         "simulations,robust_status,robust_duration_s,planning_time_s,cubes,layer_min,"
+         "layer_median,bf_neighbourhood,trajectory,reason\n";
   for (const Cell& c : cells) {
+    if (!c.used) continue;
     const bool planned = c.trace.planned();
     const bool rms_finite = planned && std::isfinite(c.validation.rms_m);
     out << c.scenario->id << ',' << csvField(c.scenario->display_name) << ','
         << c.scenario->table << ',' << c.scenario->group << ',' << plannerFileName(c.planner)
-        << ',' << c.status << ',' << numberOrEmpty(planned, c.trace.plan.cost_s) << ','
-        << numberOrEmpty(c.status == "pass", c.validation.duration_s) << ','
+        << ',' << c.seed << ',' << c.status << ',' << numberOrEmpty(planned, c.trace.plan.cost_s)
+        << ',' << numberOrEmpty(c.status == "pass", c.validation.duration_s) << ','
+        << numberOrEmpty(c.status == "pass", c.validation.duration_s / c.trace.plan.cost_s) << ','
         << numberOrEmpty(rms_finite, c.validation.rms_m) << ','
+        << numberOrEmpty(planned, c.validation.max_error_m) << ','
+        << numberOrEmpty(planned, c.validation.max_target_deviation_m) << ','
         << (planned ? std::to_string(c.validation.simulations) : std::string()) << ','
+        << (c.robust_done ? std::string(c.robust.passed ? "pass" : "DSF") : std::string()) << ','
+        << numberOrEmpty(c.robust_done && c.robust.passed, c.robust.duration_s) << ','
         << formatNumber(c.trace.total_time_s) << ',' << c.trace.cube_path.size() << ','
         << layerMin(c) << ',' << layerMedian(c) << ','
         << (c.trace.plan.bf_neighbourhood > 0 ? std::to_string(c.trace.plan.bf_neighbourhood)
@@ -246,8 +401,31 @@ nlohmann::json cellJson(const Cell& c) {
   j["rms_m"] = std::isfinite(c.validation.rms_m) ? nlohmann::json(c.validation.rms_m)
                                                  : nlohmann::json(nullptr);
   j["simulations"] = c.validation.simulations;
+  j["validated_over_planned"] = c.status == "pass"
+                                    ? nlohmann::json(c.validation.duration_s / c.trace.plan.cost_s)
+                                    : nlohmann::json(nullptr);
+  j["max_error_m"] = c.validation.max_error_m;
+  j["max_target_deviation_m"] = c.validation.max_target_deviation_m;
+  if (c.robust_done) {
+    j["robust_status"] = c.robust.passed ? "pass" : "DSF";
+    j["robust_duration_s"] =
+        c.robust.passed ? nlohmann::json(c.robust.duration_s) : nlohmann::json(nullptr);
+  }
   j["trajectory"] = c.trajectory_file;
   return j;
+}
+
+nlohmann::json summaryJson(const Summary& m) {
+  return {{"runs", m.runs},         {"passed", m.passed},
+          {"dsf", m.dsf},           {"failures", m.failures},
+          {"mean_s", m.passed ? nlohmann::json(m.mean_s) : nlohmann::json(nullptr)},
+          {"sd_s", m.passed ? nlohmann::json(m.sd_s) : nlohmann::json(nullptr)},
+          {"min_s", m.passed ? nlohmann::json(m.min_s) : nlohmann::json(nullptr)},
+          {"max_s", m.passed ? nlohmann::json(m.max_s) : nlohmann::json(nullptr)},
+          {"validated_over_planned",
+           m.passed ? nlohmann::json(m.ratio_mean) : nlohmann::json(nullptr)},
+          {"planned_mean_s", m.planned_mean_s},
+          {"cubes_mean", m.cubes}};
 }
 
 // ---- plots -------------------------------------------------------------------------------
@@ -276,7 +454,7 @@ std::vector<PlotLine> sphereLines(const continuum::Sphere& s, bool titled) {
 }
 
 std::string scenarioPlot(const continuum::ArmModel& arm, const std::string& png,
-                         const continuum::Scenario& scenario, const Cell* cells) {
+                         const continuum::Scenario& scenario, const Cell* const* cells) {
   std::vector<PlotLine> lines;
   PlotLine target{scenario.waypoints(), "target", "lines lw 3 lc rgb '#000000'"};
   lines.push_back(target);
@@ -285,7 +463,7 @@ std::string scenarioPlot(const continuum::ArmModel& arm, const std::string& png,
   }
   // A few arm shapes along the first planned trajectory in the order IK-Seq, IK-Global, BF.
   for (int p : {2, 1, 0}) {
-    const Cell& c = cells[p];
+    const Cell& c = *cells[p];
     if (!c.trace.planned()) continue;
     const auto& q = c.trace.plan.path.q;
     const int shapes = 5;
@@ -299,7 +477,7 @@ std::string scenarioPlot(const continuum::ArmModel& arm, const std::string& png,
     break;
   }
   for (int p = 0; p < 3; ++p) {
-    const Cell& c = cells[p];
+    const Cell& c = *cells[p];
     if (!c.trace.planned()) continue;
     lines.push_back(PlotLine{c.trace.plan.path.tip_m, std::string(kPlannerColumns[p]) + " planned",
                              std::string("lines lw 2 dt 2 lc rgb '") + kPlannerColours[p] + "'"});
@@ -471,93 +649,172 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
 
   const auto planning_start = std::chrono::steady_clock::now();
   // Planning: one cell at a time, each planner on all threads (results independent of them).
-  const std::size_t total = scenarios.size() * 3;
+  // IK planners once per seed (seed, seed + 1, ...); BF, which draws nothing at random, once.
+  const int seeds = o.seeds;
+  const std::size_t total = scenarios.size() * 3 * static_cast<std::size_t>(seeds);
   std::vector<Cell> cells(total);
+  auto cellAt = [&](std::size_t s, int p, int k) -> Cell& {
+    return cells[(s * 3 + static_cast<std::size_t>(p)) * static_cast<std::size_t>(seeds) +
+                 static_cast<std::size_t>(k)];
+  };
+  std::size_t planned_cells = 0;
+  const std::size_t cells_to_plan =
+      scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds));
+  std::vector<std::string> start_notes(scenarios.size());
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     const continuum::Scenario& scenario = scenarios[s];
     continuum::TraceRequest request;
     request.waypoints_m = scenario.waypoints();
     request.obstacles = scenario.obstacles;
     request.point_to_point = scenario.group == "obstacles";
-    for (int p = 0; p < 3; ++p) {
-      Cell& cell = cells[s * 3 + p];
-      cell.scenario = &scenario;
-      cell.planner = p;
-      continuum::TraceOptions options;
-      options.cube_size_m = kCubeSize_m;
-      options.safety_margin_m = scenario.safety_margin_m;
-      options.planner.kind = kPlanners[p];
-      options.planner.per_cube = settings.per_cube;
-      options.planner.min_per_cube = std::min(options.planner.min_per_cube, settings.per_cube);
-      options.planner.seed = o.seed;
-      options.planner.threads = settings.threads;
-      options.planner.bf_neighbourhood = o.bf_neighbourhood;
-      cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
-      if (cell.trace.planned()) {
-        cell.trajectory_file =
-            (fs::path("trajectories") / (scenario.id + "_" + plannerFileName(p) + ".csv"))
-                .string();
-        continuum::writeTimedPathCsv((out / cell.trajectory_file).string(), cell.trace.plan.path);
+    // One common start configuration for the three planners (and every seed): IK from the
+    // straight arm to the first waypoint (deterministic). Without it each planner would start
+    // from its own first-layer configuration and the trajectories would begin at different
+    // arm shapes.
+    std::optional<continuum::Configuration> start;
+    if (o.common_start) {
+      const continuum::IkResult ik = continuum::solveIk(arm, continuum::Configuration::Zero(),
+                                                        request.waypoints_m.front());
+      if (ik.status == continuum::IkStatus::Converged) {
+        start = ik.q;
       } else {
-        cell.status = "Failure";
+        start_notes[s] = "no common start (IK from the straight arm did not converge)";
       }
-      setBar("planning  ", s * 3 + p + 1, scenarios.size() * 3);
-      log("planned  " + scenario.id + " " + kPlannerColumns[p] + ": " +
-          (cell.trace.planned() ? "cost " + fixed(cell.trace.plan.cost_s, 2) + " s over " +
-                                      std::to_string(cell.trace.cube_path.size()) + " cubes"
-                                : "Failure (" + cell.trace.reason + ")") +
-          (cell.trace.plan.bf_neighbourhood > 0
-               ? ", BF neighbourhood " + std::to_string(cell.trace.plan.bf_neighbourhood)
-               : std::string()) +
-          ", planning " + fixed(cell.trace.total_time_s, 2) + " s");
+    }
+    for (int p = 0; p < 3; ++p) {
+      for (int k = 0; k < seeds; ++k) {
+        Cell& cell = cellAt(s, p, k);
+        cell.scenario = &scenario;
+        cell.planner = p;
+        cell.run = k;
+        cell.seed = o.seed + static_cast<std::uint64_t>(k);
+        if (p == 0 && k > 0) continue;  // BF: one run
+        cell.used = true;
+        continuum::TraceOptions options;
+        options.cube_size_m = kCubeSize_m;
+        options.safety_margin_m = scenario.safety_margin_m;
+        options.planner.kind = kPlanners[p];
+        options.planner.per_cube = settings.per_cube;
+        options.planner.min_per_cube = std::min(options.planner.min_per_cube, settings.per_cube);
+        options.planner.seed = cell.seed;
+        options.planner.threads = settings.threads;
+        options.planner.bf_neighbourhood = o.bf_neighbourhood;
+        options.planner.start = start;
+        cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
+        if (!cell.trace.planned() && start &&
+            cell.trace.reason.find("start configuration collides") != std::string::npos) {
+          // The common start collides with an obstacle: plan this scenario without it.
+          start.reset();
+          start_notes[s] = "no common start (it collides with an obstacle)";
+          options.planner.start = start;
+          cell.trace = continuum::planTrace(arm, request, options, reach.get(), table.get());
+        }
+        if (cell.trace.planned()) {
+          cell.trajectory_file =
+              (fs::path("trajectories") /
+               (scenario.id + "_" + plannerFileName(p) +
+                (p == 0 ? std::string() : "_seed" + std::to_string(cell.seed)) + ".csv"))
+                  .string();
+          continuum::writeTimedPathCsv((out / cell.trajectory_file).string(),
+                                       cell.trace.plan.path);
+        } else {
+          cell.status = "Failure";
+        }
+        setBar("planning  ", ++planned_cells, cells_to_plan);
+        log("planned  " + scenario.id + " " + kPlannerColumns[p] +
+            (p == 0 ? std::string() : " seed " + std::to_string(cell.seed)) + ": " +
+            (cell.trace.planned() ? "cost " + fixed(cell.trace.plan.cost_s, 2) + " s over " +
+                                        std::to_string(cell.trace.cube_path.size()) + " cubes"
+                                  : "Failure (" + cell.trace.reason + ")") +
+            (cell.trace.plan.bf_neighbourhood > 0
+                 ? ", BF neighbourhood " + std::to_string(cell.trace.plan.bf_neighbourhood)
+                 : std::string()) +
+            ", planning " + fixed(cell.trace.total_time_s, 2) + " s");
+      }
     }
   }
   const double planning_phase_s = secondsSince(planning_start);
   const auto validation_start = std::chrono::steady_clock::now();
 
+  // The mismatched plant of the robustness column: every factor off by F, signs from the seed.
+  const continuum::PlantScale mismatch =
+      continuum::mismatchScale(o.plant_mismatch, continuum::childSeed(o.seed, 0x9A47));
+  const continuum::ArmModel plant_arm(continuum::scaledPlant(arm.parameters(), mismatch));
+  const bool robust = o.plant_mismatch > 0.0;
+
   // Validation: independent simulations, spread over the threads; each result has its slot.
+  // Work items: every used cell; plus, for run 0, the mismatched plant.
+  std::vector<std::pair<std::size_t, bool>> items;  // (cell, robustness)
+  for (std::size_t k = 0; k < total; ++k) {
+    if (!cells[k].used) continue;
+    items.push_back({k, false});
+    if (robust && cells[k].run == 0 && cells[k].trace.planned()) items.push_back({k, true});
+  }
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
   const bool record = !o.no_plots;
+  auto work = [&](std::size_t item) {
+    Cell& cell = cells[items[item].first];
+    const bool robustness = items[item].second;
+    continuum::ValidationOptions validation = settings.validation;
+    validation.simulation.target = cell.scenario->waypoints();
+    if (cell.trace.planned() && robustness) {
+      cell.robust = continuum::validateTrajectory(arm, plant_arm, cell.trace.plan.path, validation);
+      cell.robust_done = true;
+    } else if (cell.trace.planned()) {
+      cell.validation = continuum::validateTrajectory(arm, cell.trace.plan.path, validation);
+      cell.status = cell.validation.passed ? "pass" : "DSF";
+      if (record && cell.run == 0) {
+        continuum::SimulationOptions sim = settings.validation.simulation;
+        sim.record = true;
+        const double duration = cell.validation.passed ? cell.validation.duration_s
+                                                       : cell.trace.plan.path.duration();
+        const auto r = continuum::simulateTrajectory(arm, cell.trace.plan.path, duration, sim);
+        for (const auto& sample : r.samples) cell.simulated_tip_m.push_back(sample.tip_m);
+      }
+    }
+    const int finished = ++done;
+    setBar("validating", static_cast<std::size_t>(finished), items.size());
+    std::string line = "[" + std::to_string(finished) + "/" + std::to_string(items.size()) + "] " +
+                       cell.scenario->id + " " + kPlannerColumns[cell.planner] +
+                       (cell.planner == 0 ? std::string() : " seed " + std::to_string(cell.seed)) +
+                       (robustness ? " mismatched plant" : "") + ": ";
+    const continuum::ValidationResult& v = robustness ? cell.robust : cell.validation;
+    if (!cell.trace.planned()) {
+      line += "Failure (no path)";
+    } else {
+      line += (v.passed ? fixed(v.duration_s, 2) + " s" : std::string("DSF")) + " (planned " +
+              fixed(cell.trace.plan.cost_s, 2) + " s, rms " + fixed(v.rms_m * 1000.0, 2) +
+              " mm, max deviation from the target " +
+              fixed(v.max_target_deviation_m * 1000.0, 1) + " mm, " +
+              std::to_string(v.simulations) + " simulations)";
+    }
+    log(line);
+  };
+  // A worker's exception (bad input found late, or any other) is caught, stops the others and
+  // is rethrown on the main thread after the join, so that the CLI reports it (exit 2 for
+  // InputError) instead of std::terminate.
   auto worker = [&]() {
-    for (std::size_t k = next++; k < total; k = next++) {
-      Cell& cell = cells[k];
-      if (cell.trace.planned()) {
-        cell.validation = continuum::validateTrajectory(arm, cell.trace.plan.path,
-                                                        settings.validation);
-        cell.status = cell.validation.passed ? "pass" : "DSF";
-        if (record) {
-          continuum::SimulationOptions sim = settings.validation.simulation;
-          sim.record = true;
-          const double duration = cell.validation.passed ? cell.validation.duration_s
-                                                         : cell.trace.plan.path.duration();
-          const auto r = continuum::simulateTrajectory(arm, cell.trace.plan.path, duration, sim);
-          for (const auto& sample : r.samples) cell.simulated_tip_m.push_back(sample.tip_m);
-        }
-      }
-      const int finished = ++done;
-      setBar("validating", static_cast<std::size_t>(finished), total);
-      std::string line = "[" + std::to_string(finished) + "/" + std::to_string(total) + "] " +
-                         cell.scenario->id + " " + kPlannerColumns[cell.planner] + ": ";
-      if (cell.status == "Failure") {
-        line += "Failure (no path)";
-      } else {
-        line += (cell.status == "pass" ? fixed(cell.validation.duration_s, 2) + " s"
-                                       : std::string("DSF")) +
-                " (planned " + fixed(cell.trace.plan.cost_s, 2) + " s, rms " +
-                fixed(cell.validation.rms_m * 1000.0, 2) + " mm, " +
-                std::to_string(cell.validation.simulations) + " simulations, planning " +
-                fixed(cell.trace.total_time_s, 2) + " s)";
-      }
-      log(line);
+    try {
+      for (std::size_t k = next++; k < items.size() && !failed; k = next++) work(k);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      failed = true;
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(settings.threads, static_cast<int>(total)); ++t) {
-    pool.emplace_back(worker);
+  {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min<int>(settings.threads, static_cast<int>(items.size())); ++t) {
+      pool.emplace_back(worker);
+    }
+    worker();
+    for (auto& t : pool) t.join();
   }
-  worker();
-  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   const double validation_phase_s = secondsSince(validation_start);
 
   setBar("", 0, 0);  // no bar from here on
@@ -576,7 +833,8 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     };
     for (std::size_t s = 0; s < scenarios.size(); ++s) {
       const std::string relative = (fs::path("plots") / (scenarios[s].id + ".png")).string();
-      plot(relative, scenarioPlot(arm, (out / relative).string(), scenarios[s], &cells[s * 3]));
+      const Cell* first[3] = {&cellAt(s, 0, 0), &cellAt(s, 1, 0), &cellAt(s, 2, 0)};
+      plot(relative, scenarioPlot(arm, (out / relative).string(), scenarios[s], first));
     }
     const std::string relative = "plots/fig2_cube_configurations.png";
     const Vector3 point = continuum::findScenario("small-circle-1").waypoints().front();
@@ -598,13 +856,32 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
          << ", cube 0.01 m, time metric, RMS limit "
          << formatNumber(settings.validation.rms_limit_m) << " m, validation resolution "
          << formatNumber(settings.validation.resolution) << ", step "
-         << formatNumber(settings.validation.simulation.step_s) << " s.\n"
+         << formatNumber(settings.validation.simulation.step_s) << " s, tail "
+         << formatNumber(settings.validation.simulation.settle_fraction * 100.0)
+         << " % of the duration, cap " << formatNumber(settings.validation.max_scale)
+         << "x planned.\n"
+         << "Seeds: " << seeds << " (IK planners: seeds " << o.seed << ".."
+         << o.seed + static_cast<std::uint64_t>(seeds) - 1 << "; BF: one run). Start: "
+         << (o.common_start ? "one common start configuration per scenario (IK from the "
+                              "straight arm to the first waypoint)"
+                            : std::string("each planner's own")) << ".\n";
+  if (robust) {
+    header << "Robustness plant: stiffness x" << formatNumber(mismatch.stiffness) << ", damping x"
+           << formatNumber(mismatch.damping) << ", mass x" << formatNumber(mismatch.mass)
+           << ", gravity x" << formatNumber(mismatch.gravity) << ", actuator gain x"
+           << formatNumber(mismatch.actuator_gain) << " (--plant-mismatch "
+           << formatNumber(o.plant_mismatch) << ").\n";
+  }
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    if (!start_notes[s].empty()) header << scenarios[s].id << ": " << start_notes[s] << ".\n";
+  }
+  header
          << "Wall time " << fixed(total_s, 1) << " s on " << settings.threads
          << " threads (reachability map " << fixed(reach_time_s, 1) << " s, BF table "
          << (built ? "build " : "load ") << fixed(lut_time_s, 1) << " s, planning phase "
          << fixed(planning_phase_s, 1) << " s, validation phase " << fixed(validation_phase_s, 1)
          << " s, plots " << fixed(plot_phase_s, 1) << " s).\n";
-  const std::string markdown = markdownTables(scenarios, cells, header.str());
+  const std::string markdown = markdownTables(scenarios, cells, seeds, robust, header.str());
   continuum::writeFileAtomically((out / "table.md").string(), markdown);
   continuum::writeFileAtomically((out / "table.csv").string(), tableCsv(cells));
 
@@ -613,6 +890,12 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     nlohmann::json j;
     j["quick"] = o.quick;
     j["seed"] = o.seed;
+    j["seeds"] = seeds;
+    j["plant_mismatch"] = o.plant_mismatch;
+    j["mismatch_factors"] = {{"stiffness", mismatch.stiffness}, {"damping", mismatch.damping},
+                             {"mass", mismatch.mass}, {"gravity", mismatch.gravity},
+                             {"actuator_gain", mismatch.actuator_gain}};
+    j["common_start"] = o.common_start;
     j["threads"] = settings.threads;
     j["lut_samples"] = table->samplesPerCoordinate();
     j["lut_configurations"] = table->configurationCount();
@@ -633,7 +916,19 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
                          {"table", scenarios[s].table},
                          {"group", scenarios[s].group}};
       nlohmann::json row_cells = nlohmann::json::array();
-      for (int p = 0; p < 3; ++p) row_cells.push_back(cellJson(cells[s * 3 + p]));
+      for (int p = 0; p < 3; ++p) {
+        // The first seed's cell, with the runs of every seed and their summary.
+        nlohmann::json c = cellJson(cellAt(s, p, 0));
+        nlohmann::json runs = nlohmann::json::array();
+        for (const Cell* r : runsOf(cells, s, p, seeds)) {
+          nlohmann::json rj = cellJson(*r);
+          rj["seed"] = r->seed;
+          runs.push_back(rj);
+        }
+        c["runs"] = runs;
+        c["summary"] = summaryJson(summarise(runsOf(cells, s, p, seeds)));
+        row_cells.push_back(c);
+      }
       row["cells"] = row_cells;
       rows.push_back(row);
     }
@@ -689,6 +984,19 @@ void registerReproduce(CLI::App& app, Context& context) {
                   "comma-separated scenario ids to run (default all; see `continuum-plan "
                   "scenarios`)");
   cmd->add_flag("--no-plots", options->no_plots, "do not render the PNG plots");
+  cmd->add_option("--seeds", options->seeds,
+                  "IK planners: plan and validate with seeds S, S+1, ..., S+N-1 and report mean "
+                  "and sample standard deviation (default 1; BF runs once, it draws nothing at "
+                  "random)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--plant-mismatch", options->plant_mismatch,
+                  "robustness column: validate the first seed's trajectories also against a "
+                  "plant whose stiffness, damping, mass, gravity and actuator gain are each off "
+                  "by this fraction, signs drawn from --seed (default 0.1; 0 = no column)")
+      ->check(CLI::Range(0.0, 0.9));
+  cmd->add_flag("!--no-common-start", options->common_start,
+                "let each planner pick its own start (default: one common start configuration "
+                "per scenario, IK from the straight arm to the first waypoint)");
   cmd->add_flag("--json", options->json,
                 "print the results as one JSON object instead of the markdown table");
   cmd->callback([&context, options] {
