@@ -65,7 +65,8 @@ TEST_F(CliValidate, SearchPrintsTheMinimalDuration) {
   EXPECT_EQ(j["verdict"], "pass");
   EXPECT_LT(j["rms_m"].get<double>(), 0.01);
   EXPECT_GT(j["duration_s"].get<double>(), 0.5);
-  EXPECT_LT(j["duration_s"].get<double>(), 9.0);  // faster than planned (9 s at 2 mm/s)
+  // Planned 9 s at 2 mm/s on the fastest coordinate; the PI's lag needs somewhat longer.
+  EXPECT_LT(j["duration_s"].get<double>(), 3 * 9.0);
   EXPECT_GE(j["simulations"].get<int>(), 3);
   EXPECT_EQ(j["trials"].size(), j["simulations"].get<std::size_t>());
   EXPECT_DOUBLE_EQ(j["planned_duration_s"].get<double>(), 9.0);
@@ -95,12 +96,12 @@ TEST_F(CliValidate, UnreachableLimitIsDsfExitFour) {
 
 TEST_F(CliValidate, SimOutWritesTheTimeSeries) {
   const std::string out = dir_ + "/sim.csv";
-  const auto r = runCli("validate " + good_ + " --at-duration 9 --sim-out " + out);
+  const auto r = runCli("validate " + good_ + " --at-duration 20 --sim-out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = readAll(out);
   EXPECT_EQ(csv.rfind("t_s,l12,l13,l22,l23,l32,l33,x,y,z,x_ref,y_ref,z_ref,p12_bar,", 0), 0u);
-  // 9 s + 0.5 s settling tail at 100 Hz: 951 samples + header.
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 952);
+  // 20 s + 2 s settling tail (10 %) at 100 Hz: 2201 samples + header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2202);
   // After a search: the series of the minimal duration.
   const std::string out2 = dir_ + "/sim2.csv";
   ASSERT_EQ(runCli("validate " + good_ + " --sim-out " + out2).exit_code, 0);
@@ -127,6 +128,52 @@ TEST_F(CliValidate, BadInputExitsTwo) {
   expectBadInput("validate " + good_ + " --rms-limit abc", "--rms-limit");
   expectBadInput("validate " + good_ + " --at-duration 0", "--at-duration");
   expectBadInput("validate", "");
+}
+
+// The feedback does the work: with the PI gains ~0 (through --arm) the trajectory that passes
+// with the default gains is a DSF (exit 4).
+TEST_F(CliValidate, NearZeroFeedbackGainsAreADsf) {
+  const auto with_pi = runCli("validate " + good_ + " --json");
+  ASSERT_EQ(with_pi.exit_code, 0) << with_pi.err;
+  const std::string arm =
+      write("zero.json", R"({"actuation": {"gain_p_bar_per_m": 1e-9, "gain_i_bar_per_m_s": 1e-9}})");
+  const auto without = runCli("--arm " + arm + " validate " + good_ + " --json");
+  EXPECT_EQ(without.exit_code, 4) << without.err;
+  EXPECT_EQ(nlohmann::json::parse(without.out)["verdict"], "DSF");
+}
+
+TEST_F(CliValidate, PlantOptions) {
+  const auto nominal = nlohmann::json::parse(runCli("validate " + good_ + " --json").out);
+  // A plant file equal to the defaults, and a zero mismatch: the nominal result.
+  const std::string same = write("same.json", "{}");
+  const auto a = nlohmann::json::parse(runCli("validate " + good_ + " --plant " + same + " --json").out);
+  EXPECT_DOUBLE_EQ(a["duration_s"].get<double>(), nominal["duration_s"].get<double>());
+  const auto b =
+      nlohmann::json::parse(runCli("validate " + good_ + " --plant-mismatch 0 --json").out);
+  EXPECT_DOUBLE_EQ(b["duration_s"].get<double>(), nominal["duration_s"].get<double>());
+  // A plant with 60 % of the actuator gain validates differently (here: longer).
+  const std::string weak = write("weak.json", R"({"actuation": {"force_per_bar_N": 600}})");
+  const auto c = runCli("validate " + good_ + " --plant " + weak + " --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_GT(nlohmann::json::parse(c.out)["duration_s"].get<double>(),
+            1.05 * nominal["duration_s"].get<double>());
+  const auto d = runCli("validate " + good_ + " --plant-mismatch 0.2 --plant-seed 3 --json");
+  EXPECT_TRUE(d.exit_code == 0 || d.exit_code == 4) << d.err;
+  expectBadInput("validate " + good_ + " --plant " + dir_ + "/nope.json", "nope.json");
+  expectBadInput("validate " + good_ + " --plant-mismatch 1.5", "mismatch");
+  expectBadInput("validate " + good_ + " --plant " + same + " --plant-mismatch 0.1", "exclude");
+  expectBadInput("validate " + good_ + " --plant-mismatch 0.1 --plant-seed -1", "--plant-seed");
+}
+
+TEST_F(CliValidate, TargetGivesTheDeviationFromTheShape) {
+  const std::string target = write("target.csv", "x,y,z\n0,0,0.834\n0,0,0.5\n");
+  const auto r = runCli("validate " + good_ + " --target " + target + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The planned tip path is far from this line: the deviation is several cm.
+  EXPECT_GT(nlohmann::json::parse(r.out)["max_target_deviation_m"].get<double>(), 0.02);
+  const auto text = runCli("validate " + good_ + " --target " + target);
+  EXPECT_NE(text.out.find("max_target_deviation_m "), std::string::npos);
+  expectBadInput("validate " + good_ + " --target " + dir_ + "/none.csv", "none.csv");
 }
 
 TEST_F(CliValidate, Help) {
