@@ -113,6 +113,46 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   }
   // Every IK cell planned (no Failure) in the quick run.
   EXPECT_EQ(ik_cells, 2 * static_cast<int>(scenarios.size()));
+
+  // The qualitative ordering docs/results.md reports, with a 10 % tolerance: IK-Seq is the
+  // fastest validated planner on every scenario; IK-Global is faster than BF on every Table I
+  // shape BF plans; BF fails (Failure or DSF) on at least one large shape and on no small one.
+  // Validated / planned is reported per cell and is not ~1 everywhere (the validation acts).
+  int bf_large_lost = 0;
+  double ratio_min = 1e9, ratio_max = 0.0;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    const auto& cells = j["rows"][s]["cells"];
+    auto mean = [&](int p) {
+      const auto& m = cells[p]["summary"];
+      return m["passed"].get<int>() > 0 ? m["mean_s"].get<double>() : -1.0;
+    };
+    const double bf = mean(0), global = mean(1), seq = mean(2);
+    ASSERT_GT(seq, 0.0) << scenarios[s].id;
+    ASSERT_GT(global, 0.0) << scenarios[s].id;
+    EXPECT_LE(seq, 1.1 * global) << scenarios[s].id;
+    if (bf > 0.0) {
+      EXPECT_LE(seq, 1.1 * bf) << scenarios[s].id;
+    }
+    if (bf > 0.0 && scenarios[s].table == "I") {
+      EXPECT_LE(global, 1.1 * bf) << scenarios[s].id;
+    }
+    if (scenarios[s].group == "large" && bf < 0.0) ++bf_large_lost;
+    if (scenarios[s].group == "small") {
+      EXPECT_GT(bf, 0.0) << scenarios[s].id;
+    }
+    for (int p = 0; p < 3; ++p) {
+      if (cells[p]["status"] != "pass") continue;
+      const double r = cells[p]["validated_over_planned"].get<double>();
+      EXPECT_NEAR(r, cells[p]["validated_duration_s"].get<double>() /
+                         cells[p]["planned_cost_s"].get<double>(), 1e-9);
+      ratio_min = std::min(ratio_min, r);
+      ratio_max = std::max(ratio_max, r);
+      EXPECT_GE(cells[p]["max_target_deviation_m"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_GE(bf_large_lost, 1);
+  EXPECT_GT(ratio_max, 1.5);  // some cells need clearly more than their planned time
+  EXPECT_LT(ratio_min, 1.2);
   // The BF column is exercised end to end: the quick table plans some of the scenarios.
   EXPECT_GT(bf_planned, 0);
 
@@ -194,6 +234,71 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   fs::remove_all(out);
 }
 
+// Seeds and the robustness column: IK planners run once per seed with mean and spread, BF once;
+// the first seed's trajectories are also validated against the mismatched plant.
+TEST(Reproduce, SeedsAndRobustnessColumn) {
+  const std::string out = tempDir("seeds");
+  const auto r = runCli("reproduce --quick --threads 2 --json --no-plots --seeds 2 "
+                        "--plant-mismatch 0.1 --only small-circle-2 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["seeds"], 2);
+  EXPECT_DOUBLE_EQ(j["plant_mismatch"].get<double>(), 0.1);
+  for (const char* f : {"stiffness", "damping", "mass", "gravity", "actuator_gain"}) {
+    const double x = j["mismatch_factors"][f];
+    EXPECT_TRUE(std::abs(x - 0.9) < 1e-12 || std::abs(x - 1.1) < 1e-12) << f;
+  }
+  const auto& cells = j["rows"][0]["cells"];
+  EXPECT_EQ(cells[0]["runs"].size(), 1u);  // BF: one run
+  for (int p = 1; p < 3; ++p) {
+    ASSERT_EQ(cells[p]["runs"].size(), 2u);
+    EXPECT_EQ(cells[p]["runs"][0]["seed"], 1);
+    EXPECT_EQ(cells[p]["runs"][1]["seed"], 2);
+    const auto& m = cells[p]["summary"];
+    EXPECT_EQ(m["runs"], 2);
+    if (m["passed"] == 2) {
+      const double a = cells[p]["runs"][0]["validated_duration_s"];
+      const double b = cells[p]["runs"][1]["validated_duration_s"];
+      EXPECT_NEAR(m["mean_s"].get<double>(), (a + b) / 2, 1e-9);
+      EXPECT_NEAR(m["sd_s"].get<double>(), std::abs(a - b) / std::sqrt(2.0), 1e-9);
+    }
+  }
+  for (int p = 0; p < 3; ++p) {
+    if (cells[p]["status"] == "Failure") continue;
+    ASSERT_TRUE(cells[p].contains("robust_status"));
+    if (cells[p]["robust_status"] == "pass") {
+      EXPECT_GT(cells[p]["robust_duration_s"].get<double>(), 0.0);
+    }
+  }
+  std::ifstream md(out + "/table.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_NE(text.str().find("Robustness"), std::string::npos);
+  EXPECT_NE(text.str().find(" ± "), std::string::npos);
+  // table.csv: one row per run (BF 1 + 2 x 2 IK).
+  std::ifstream csv(out + "/table.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 5);
+  fs::remove_all(out);
+}
+
+// Bad input found inside a validation worker (here: an arm whose actuators cannot hold the
+// start) ends the run with exit 2 and a one-line message, not with std::terminate.
+TEST(Reproduce, BadInputInAWorkerThreadIsExitTwo) {
+  const std::string out = tempDir("worker");
+  fs::create_directories(out);
+  const std::string arm = out + "/weak.json";
+  { std::ofstream(arm) << R"({"actuation": {"force_per_bar_N": 100}})"; }
+  const auto r = runCli("--arm " + arm + " reproduce --quick --threads 2 --no-plots --only "
+                        "small-circle-2 --out " + out + "/run");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("cannot be held"), std::string::npos) << r.err;
+  fs::remove_all(out);
+}
+
 TEST(Reproduce, UnknownScenarioIsBadInputAndWritesNothing) {
   const std::string out = tempDir("unknown");
   const auto r = runCli("reproduce --quick --only small-circle-1,no-such-shape --out " + out);
@@ -237,7 +342,8 @@ TEST(Reproduce, HelpListsTheOptions) {
   const auto r = runCli("reproduce --help");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* option : {"--out", "--quick", "--seed", "--threads", "--lut", "--lut-samples",
-                             "--per-cube", "--only", "--no-plots", "--json"}) {
+                             "--per-cube", "--only", "--no-plots", "--json", "--seeds",
+                             "--plant-mismatch", "--no-common-start"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
   }
 }

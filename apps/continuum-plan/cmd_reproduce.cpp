@@ -63,7 +63,8 @@ struct ReproduceOptions {
   bool no_plots = false;
   bool json = false;
   int seeds = 1;                 // IK planners: runs with seeds seed, seed + 1, ...
-  double plant_mismatch = 0.1;   // robustness column: every plant factor off by this; 0 = none
+  double plant_mismatch = -1.0;  // robustness column: every plant factor off by this; 0 = none;
+                                 // < 0: the mode's default (0.1; --quick: 0)
   bool common_start = true;      // one start configuration for the three planners of a scenario
 };
 
@@ -580,7 +581,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
                          ? o.threads
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (o.quick) {
-    settings.validation.resolution = 0.05;
+    settings.validation.resolution = 0.1;
     settings.validation.simulation.step_s = 2.0e-3;
   }
   if (!o.lut_file.empty() && !fs::exists(o.lut_file)) {
@@ -737,10 +738,11 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   const auto validation_start = std::chrono::steady_clock::now();
 
   // The mismatched plant of the robustness column: every factor off by F, signs from the seed.
+  const double plant_mismatch = o.plant_mismatch >= 0.0 ? o.plant_mismatch : (o.quick ? 0.0 : 0.1);
   const continuum::PlantScale mismatch =
-      continuum::mismatchScale(o.plant_mismatch, continuum::childSeed(o.seed, 0x9A47));
+      continuum::mismatchScale(plant_mismatch, continuum::childSeed(o.seed, 0x9A47));
   const continuum::ArmModel plant_arm(continuum::scaledPlant(arm.parameters(), mismatch));
-  const bool robust = o.plant_mismatch > 0.0;
+  const bool robust = plant_mismatch > 0.0;
 
   // Validation: independent simulations, spread over the threads; each result has its slot.
   // Work items: every used cell; plus, for run 0, the mismatched plant.
@@ -870,7 +872,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
            << formatNumber(mismatch.damping) << ", mass x" << formatNumber(mismatch.mass)
            << ", gravity x" << formatNumber(mismatch.gravity) << ", actuator gain x"
            << formatNumber(mismatch.actuator_gain) << " (--plant-mismatch "
-           << formatNumber(o.plant_mismatch) << ").\n";
+           << formatNumber(plant_mismatch) << ").\n";
   }
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     if (!start_notes[s].empty()) header << scenarios[s].id << ": " << start_notes[s] << ".\n";
@@ -891,7 +893,7 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     j["quick"] = o.quick;
     j["seed"] = o.seed;
     j["seeds"] = seeds;
-    j["plant_mismatch"] = o.plant_mismatch;
+    j["plant_mismatch"] = plant_mismatch;
     j["mismatch_factors"] = {{"stiffness", mismatch.stiffness}, {"damping", mismatch.damping},
                              {"mass", mismatch.mass}, {"gravity", mismatch.gravity},
                              {"actuator_gain", mismatch.actuator_gain}};
@@ -960,8 +962,8 @@ void registerReproduce(CLI::App& app, Context& context) {
       "to stdout. Exit 0 when the table was produced (DSF and Failure cells are results)");
   cmd->add_option("--out", options->out, "output directory (created; default results)");
   cmd->add_flag("--quick", options->quick,
-                "reduced run for tests: BF table m = 21, n = 20, coarser "
-                "validation (~30 s)");
+                "reduced run for tests: BF table m = 21, n = 20, coarser validation (2 ms step, "
+                "10 % resolution), no robustness column unless --plant-mismatch is given");
   cmd->add_option("--seed", options->seed, "seed of every random draw (default 1)");
   cmd->add_option("--threads", options->threads, "worker threads, 0 = all cores (default 0)")
       ->check(CLI::Range(0, 1024));
@@ -992,7 +994,7 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_option("--plant-mismatch", options->plant_mismatch,
                   "robustness column: validate the first seed's trajectories also against a "
                   "plant whose stiffness, damping, mass, gravity and actuator gain are each off "
-                  "by this fraction, signs drawn from --seed (default 0.1; 0 = no column)")
+                  "by this fraction, signs drawn from --seed (default 0.1; --quick: 0 = no column)")
       ->check(CLI::Range(0.0, 0.9));
   cmd->add_flag("!--no-common-start", options->common_start,
                 "let each planner pick its own start (default: one common start configuration "
