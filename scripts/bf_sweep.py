@@ -69,8 +69,10 @@ def grid_step_tip_motion(cli, m, lmax=0.02, count=40, seed=1):
 def plan_and_validate(cli, out, scenario, planner, cube, extra):
     traj = os.path.join(out, "traj_%s_%s_c%s_%s.csv" % (scenario, planner, cube,
                                                         "_".join(extra).replace("-", "")))
+    reach = os.path.join(out, "reach_c%s.bin" % cube)
     rc, so, se, dt = run([cli, "trace", "--scenario", scenario, "--planner", planner,
-                          "--cube-size", str(cube), "--out", traj, "--json", *extra])
+                          "--cube-size", str(cube), "--reach-cache", reach, "--out", traj,
+                          "--json", *extra])
     if rc == 3:
         return {"status": "Failure", "reason": se.strip()[:120], "plan_s": dt}
     if rc != 0:
@@ -81,7 +83,8 @@ def plan_and_validate(cli, out, scenario, planner, cube, extra):
         raise RuntimeError("validate failed (%d): %s" % (rc, ve.strip()))
     v = json.loads(vo)
     return {"status": v["verdict"], "cubes": t.get("cubes"), "planned_s": t.get("cost_s"),
-            "validated_s": v["duration_s"] if v["verdict"] == "pass" else None, "plan_s": dt}
+            "validated_s": v["duration_s"] if v["verdict"] == "pass" else None,
+            "plan_s": t.get("planning_time_s", dt)}
 
 
 def main():
