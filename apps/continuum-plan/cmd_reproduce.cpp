@@ -747,8 +747,28 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   // Validation: independent simulations, spread over the threads; each result has its slot.
   // Work items: every used cell; plus, for run 0, the mismatched plant.
   std::vector<std::pair<std::size_t, bool>> items;  // (cell, robustness)
+  // A run whose trajectory is identical to an earlier seed's (Sequential-IK from the common
+  // start often is) takes that run's validation instead of repeating the same simulations.
+  std::vector<std::size_t> twin(total, total);
+  auto samePath = [](const continuum::TimedPath& a, const continuum::TimedPath& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a.time_s[i] != b.time_s[i] || a.q[i] != b.q[i]) return false;
+    }
+    return true;
+  };
   for (std::size_t k = 0; k < total; ++k) {
-    if (!cells[k].used) continue;
+    if (!cells[k].used || !cells[k].trace.planned() || cells[k].run == 0) continue;
+    for (std::size_t e = k - static_cast<std::size_t>(cells[k].run); e < k; ++e) {
+      if (cells[e].used && cells[e].trace.planned() &&
+          samePath(cells[e].trace.plan.path, cells[k].trace.plan.path)) {
+        twin[k] = e;
+        break;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < total; ++k) {
+    if (!cells[k].used || twin[k] != total) continue;
     items.push_back({k, false});
     if (robust && cells[k].run == 0 && cells[k].trace.planned()) items.push_back({k, true});
   }
@@ -817,6 +837,17 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     for (auto& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+  std::size_t twins = 0;
+  for (std::size_t k = 0; k < total; ++k) {
+    if (twin[k] == total) continue;
+    cells[k].validation = cells[twin[k]].validation;
+    cells[k].status = cells[twin[k]].status;
+    ++twins;
+  }
+  if (twins > 0) {
+    log(std::to_string(twins) + " run(s) had the same trajectory as an earlier seed of their "
+        "cell and share its validation");
+  }
   const double validation_phase_s = secondsSince(validation_start);
 
   setBar("", 0, 0);  // no bar from here on
