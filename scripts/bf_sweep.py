@@ -66,9 +66,8 @@ def grid_step_tip_motion(cli, m, lmax=0.02, count=40, seed=1):
     return moves[len(moves) // 2], moves[int(0.9 * (len(moves) - 1))]
 
 
-def plan_and_validate(cli, out, scenario, planner, cube, extra):
-    traj = os.path.join(out, "traj_%s_%s_c%s_%s.csv" % (scenario, planner, cube,
-                                                        "_".join(extra).replace("-", "")))
+def plan_and_validate(cli, out, scenario, planner, cube, extra, tag=""):
+    traj = os.path.join(out, "traj_%s_%s_c%s%s.csv" % (scenario, planner, cube, tag))
     reach = os.path.join(out, "reach_c%s.bin" % cube)
     rc, so, se, dt = run([cli, "trace", "--scenario", scenario, "--planner", planner,
                           "--cube-size", str(cube), "--reach-cache", reach, "--out", traj,
@@ -127,7 +126,8 @@ def main():
                 for s in scenarios:
                     r = plan_and_validate(cli, a.out, s, "bf", cube,
                                           ["--lut", lut, "--lut-samples", str(m),
-                                           "--bf-neighbourhood", str(w)])
+                                           "--bf-neighbourhood", str(w)],
+                                          "_m%d_W%d" % (m, w))
                     ref = ik[(s, cube)]
                     row = {"scenario": s, "m": m, "cube_m": cube, "W": w,
                            "step_tip_median_m": med, "step_tip_p90_m": p90,
