@@ -1,6 +1,7 @@
 /// @file controller.hpp
 /// The joint-space pressure controller of the seed's Sec. II-B (docs/dynamics.md): per
-/// coordinate a PI on the length error with an optional model-based feed-forward of the static
+/// coordinate a PI on the length error (by default nothing else: the feedback does the work),
+/// with an optional model-based feed-forward (off by default) of the static
 /// holding pressure, the command saturated to [p_min, p_max] bar and slew-limited, the
 /// integrator frozen while the command is limited (anti-windup), and the length feedback
 /// delayed by a transport delay. The plant input is tau = c (u - u_0).
