@@ -255,10 +255,12 @@ ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_a
     throw InputError("trajectory needs at least 2 configurations and a positive duration");
   }
   if (!(options.rms_limit_m > 0.0) || !(options.max_scale >= 1.0) ||
-      !(options.min_scale > 0.0 && options.min_scale <= 1.0) || !(options.resolution > 0.0)) {
+      !(options.min_scale > 0.0 && options.min_scale <= 1.0) || !(options.resolution > 0.0) ||
+      !(options.bracket_factor > 1.0 && std::isfinite(options.bracket_factor)) ||
+      !(options.initial_scale >= options.min_scale && options.initial_scale <= options.max_scale)) {
     throw InputError(
         "validation options: rms limit and resolution must be positive, max_scale >= 1, "
-        "0 < min_scale <= 1");
+        "0 < min_scale <= 1, bracket factor > 1, min_scale <= initial scale <= max_scale");
   }
   const ArmDynamics dynamics(arm);
   const bool same_plant = (&arm == &plant_arm);
@@ -281,11 +283,14 @@ ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_a
   };
 
   double pass_scale = 0.0, pass_rms = 0.0, fail_scale = 0.0, fail_rms = 0.0;
-  auto first = run(1.0);
+  const double s0 = options.initial_scale;
+  const double f = options.bracket_factor;
+  auto first = run(s0);
   if (first.first) {
-    pass_scale = 1.0;
+    pass_scale = s0;
     pass_rms = first.second;
-    double s = 0.5;
+    double s = std::max(s0 / f, options.min_scale);
+    if (s0 <= options.min_scale) s = 0.0;  // the first trial is the floor
     while (true) {
       if (s < options.min_scale * (1.0 - 1e-12)) {
         result.at_floor = true;
@@ -303,12 +308,12 @@ ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_a
         result.at_floor = true;
         break;
       }
-      s = std::max(0.5 * s, options.min_scale);
+      s = std::max(s / f, options.min_scale);
     }
   } else {
-    fail_scale = 1.0;
+    fail_scale = s0;
     fail_rms = first.second;
-    double s = 2.0;
+    double s = s0 * f;
     while (true) {
       s = std::min(s, options.max_scale);
       const auto r = run(s);
@@ -320,7 +325,7 @@ ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_a
       fail_scale = s;
       fail_rms = r.second;
       if (s >= options.max_scale) break;
-      s *= 2.0;
+      s *= f;
     }
   }
   (void)fail_rms;

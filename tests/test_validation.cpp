@@ -199,6 +199,28 @@ TEST(Validation, NoPassingDurationUpToTheCapIsDsf) {
   EXPECT_EQ(r.simulations, 3);  // scales 1, 2, 4
 }
 
+// A search started at a known near answer with a fine bracket finds the same duration (to the
+// resolution) with fewer simulations.
+TEST(Validation, SearchFromAKnownScaleAgreesAndSavesSimulations) {
+  const ArmModel arm;
+  const TimedPath path = walkPath(arm, 5, 30, 0.02 / 3);
+  const ValidationResult plain = validateTrajectory(arm, path);
+  ASSERT_TRUE(plain.passed);
+  ValidationOptions near;
+  near.initial_scale = plain.scale;
+  near.bracket_factor = 1.1;
+  const ValidationResult warm = validateTrajectory(arm, path, near);
+  ASSERT_TRUE(warm.passed);
+  EXPECT_NEAR(warm.duration_s / plain.duration_s, 1.0, 0.021);
+  EXPECT_LT(warm.simulations, plain.simulations);
+  ValidationOptions bad;
+  bad.bracket_factor = 1.0;
+  EXPECT_THROW(validateTrajectory(arm, path, bad), InputError);
+  bad = ValidationOptions{};
+  bad.initial_scale = 100.0;  // above max_scale
+  EXPECT_THROW(validateTrajectory(arm, path, bad), InputError);
+}
+
 TEST(Validation, RejectsBadInput) {
   const ArmModel arm;
   TimedPath empty;

@@ -770,7 +770,14 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   for (std::size_t k = 0; k < total; ++k) {
     if (!cells[k].used || twin[k] != total) continue;
     items.push_back({k, false});
-    if (robust && cells[k].run == 0 && cells[k].trace.planned()) items.push_back({k, true});
+  }
+  // The robustness validations run after all nominal ones: each starts its search at its
+  // nominal result (initial scale, bracket factor 1.1), which saves simulations.
+  const std::size_t nominal_items = items.size();
+  for (std::size_t k = 0; k < total; ++k) {
+    if (robust && cells[k].used && cells[k].run == 0 && cells[k].trace.planned()) {
+      items.push_back({k, true});
+    }
   }
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
@@ -784,6 +791,11 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     continuum::ValidationOptions validation = settings.validation;
     validation.simulation.target = cell.scenario->waypoints();
     if (cell.trace.planned() && robustness) {
+      if (cell.validation.passed && !cell.validation.at_floor) {
+        validation.initial_scale = std::clamp(cell.validation.scale, validation.min_scale,
+                                              validation.max_scale);
+        validation.bracket_factor = 1.1;
+      }
       cell.robust = continuum::validateTrajectory(arm, plant_arm, cell.trace.plan.path, validation);
       cell.robust_done = true;
     } else if (cell.trace.planned()) {
@@ -819,18 +831,23 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
   // A worker's exception (bad input found late, or any other) is caught, stops the others and
   // is rethrown on the main thread after the join, so that the CLI reports it (exit 2 for
   // InputError) instead of std::terminate.
+  std::size_t phase_end = 0;
   auto worker = [&]() {
     try {
-      for (std::size_t k = next++; k < items.size() && !failed; k = next++) work(k);
+      for (std::size_t k = next++; k < phase_end && !failed; k = next++) work(k);
     } catch (...) {
       std::lock_guard<std::mutex> lock(failure_mutex);
       if (!failure) failure = std::current_exception();
       failed = true;
     }
   };
-  {
+  for (const auto& [begin, end] :
+       {std::make_pair(std::size_t{0}, nominal_items), std::make_pair(nominal_items, items.size())}) {
+    if (begin == end || failed) continue;
+    next = begin;
+    phase_end = end;
     std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(settings.threads, static_cast<int>(items.size())); ++t) {
+    for (int t = 1; t < std::min<int>(settings.threads, static_cast<int>(end - begin)); ++t) {
       pool.emplace_back(worker);
     }
     worker();

@@ -107,6 +107,11 @@ struct ValidationOptions {
   double max_scale = 8.0;         ///< cap: durations up to max_scale x planned duration
   double min_scale = 1.0 / 64.0;  ///< floor: durations down to min_scale x planned duration
   double resolution = 0.01;       ///< bisection stops when hi / lo - 1 <= resolution
+  /// The first trial's time scale (in [min_scale, max_scale]); 1 = the planned duration. A
+  /// known near answer (e.g. the nominal plant's, for a mismatched one) saves simulations.
+  double initial_scale = 1.0;
+  /// The bracket grows by this factor per trial (> 1; 2 = halving / doubling).
+  double bracket_factor = 2.0;
   SimulationOptions simulation;   ///< per simulation (abort_above_rms_m is set to the limit)
 };
 
