@@ -154,7 +154,9 @@ def main():
         lines.append("| %s | %d | %.2f | %d | %.1f / %.1f | %.2f | %s | %s | %s | %s |" % (
             r["scenario"], r["m"], r["cube_m"], r["W"], 1000 * r["step_tip_median_m"],
             1000 * r["step_tip_p90_m"], r["step_over_cube"], r["bf_status"],
-            fmt(r["bf_validated_s"]), fmt(r["ik_seq_validated_s"]), fmt(r["bf_over_ik_seq"])))
+            fmt(r["bf_validated_s"]),
+            fmt(r["ik_seq_validated_s"]) if r["ik_seq_validated_s"] else r["ik_seq_status"],
+            fmt(r["bf_over_ik_seq"])))
     text = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "sweep.md"), "w") as f:
         f.write(text)
