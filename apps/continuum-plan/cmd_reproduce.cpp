@@ -771,8 +771,8 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     if (!cells[k].used || twin[k] != total) continue;
     items.push_back({k, false});
   }
-  // The robustness validations run after all nominal ones: each starts its search at its
-  // nominal result (initial scale, bracket factor 1.1), which saves simulations.
+  // The robustness validations run after all nominal ones (the same full search; the order
+  // does not change any result).
   const std::size_t nominal_items = items.size();
   for (std::size_t k = 0; k < total; ++k) {
     if (robust && cells[k].used && cells[k].run == 0 && cells[k].trace.planned()) {
@@ -791,11 +791,6 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     continuum::ValidationOptions validation = settings.validation;
     validation.simulation.target = cell.scenario->waypoints();
     if (cell.trace.planned() && robustness) {
-      if (cell.validation.passed && !cell.validation.at_floor) {
-        validation.initial_scale = std::clamp(cell.validation.scale, validation.min_scale,
-                                              validation.max_scale);
-        validation.bracket_factor = 1.1;
-      }
       cell.robust = continuum::validateTrajectory(arm, plant_arm, cell.trace.plan.path, validation);
       cell.robust_done = true;
     } else if (cell.trace.planned()) {
