@@ -78,6 +78,7 @@ struct Settings {
   double motion_resolution_m = 0.01;
   std::string csv;
   std::string reachability_file;
+  double max_seconds = 0.0;  // stop starting new cases after this wall time (0 = no cap)
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -90,35 +91,69 @@ double duration(const std::vector<Configuration>& q, const continuum::TimeMetric
   return s;
 }
 
-// Densely checked straight motion (every 0.1 mm of the largest actuator change).
-bool motionValid(const continuum::CollisionChecker& checker, const Configuration& a,
-                 const Configuration& b) {
-  const int n = 1 + static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / 1e-4));
-  for (int s = 0; s <= n; ++s) {
-    if (!checker.isValid(a + (b - a) * (static_cast<double>(s) / n))) return false;
+// Walks the straight motion a -> b (a excluded, b included) in steps chosen so that no backbone
+// point (20 per section) moves more than max_displacement_m [m] between consecutive samples
+// (the step is halved until it does, and grown again when the motion is slow); calls
+// visit(q, backbone points of q) at every sample and stops early when it returns false.
+template <class Visit>
+bool walkMotion(const continuum::ArmModel& arm, const Configuration& a, const Configuration& b,
+                double max_displacement_m, Visit visit) {
+  const double length = (b - a).cwiseAbs().maxCoeff();
+  if (length == 0.0) return true;
+  std::vector<Vector3> here = continuum::backbonePoints(arm, a, 20);
+  double s = 0.0;
+  double ds = std::min(1.0, 1e-4 / length);
+  while (s < 1.0) {
+    double next = std::min(1.0, s + ds);
+    Configuration q = a + (b - a) * next;
+    std::vector<Vector3> there = continuum::backbonePoints(arm, q, 20);
+    double moved = 0.0;
+    for (std::size_t k = 0; k < here.size(); ++k) moved = std::max(moved, (there[k] - here[k]).norm());
+    if (moved > max_displacement_m && ds * length > 1e-7) {
+      ds *= 0.5;
+      continue;
+    }
+    if (!visit(q, there)) return false;
+    s = next;
+    here.swap(there);
+    if (moved < 0.5 * max_displacement_m) ds *= 1.5;
   }
   return true;
 }
 
+// Motion check of the scene rule and of the +sc variants: the margin-grown checker at samples
+// at most 5 mm of body motion apart (the 10 mm margin covers the motion in between).
+bool motionValid(const continuum::CollisionChecker& checker, const Configuration& a,
+                 const Configuration& b) {
+  if (!checker.isValid(a)) return false;
+  return walkMotion(checker.arm(), a, b, 0.005,
+                    [&checker](const Configuration& q, const std::vector<Vector3>&) {
+                      return checker.isValid(q);
+                    });
+}
+
 // The independent check: backbone points (20 per section) against the bare spheres (body radius
-// added, no margin), every 0.1 mm of the largest actuator change between consecutive rows.
-// Returns the deepest penetration [m] (<= 0: none).
+// added, no margin), at every row and between rows at samples at most 2 mm of body motion
+// apart. Returns the deepest penetration [m] (<= 0: none).
 double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Configuration>& q,
                           const std::vector<Sphere>& spheres) {
   double deepest = -std::numeric_limits<double>::infinity();
   const double body = arm.parameters().body_radius_m;
-  auto check = [&](const Configuration& c) {
-    for (const Vector3& p : continuum::backbonePoints(arm, c, 20)) {
+  auto check = [&](const std::vector<Vector3>& points) {
+    for (const Vector3& p : points) {
       for (const Sphere& s : spheres) {
         deepest = std::max(deepest, s.radius_m + body - (p - s.centre_m).norm());
       }
     }
+    return true;
   };
   if (spheres.empty() || q.empty()) return deepest;
-  check(q.front());
+  check(continuum::backbonePoints(arm, q.front(), 20));
   for (std::size_t k = 1; k < q.size(); ++k) {
-    const int n = 1 + static_cast<int>(std::ceil((q[k] - q[k - 1]).cwiseAbs().maxCoeff() / 1e-4));
-    for (int s = 1; s <= n; ++s) check(q[k - 1] + (q[k] - q[k - 1]) * (static_cast<double>(s) / n));
+    walkMotion(arm, q[k - 1], q[k], 0.002,
+               [&check](const Configuration&, const std::vector<Vector3>& points) {
+                 return check(points);
+               });
   }
   return deepest;
 }
@@ -335,6 +370,7 @@ int run(const Settings& s) {
   int redraws_total = 0, straight_blocked = 0, scenes = 0;
   double scene_s = 0.0, check_s = 0.0;
   const auto bench_started = std::chrono::steady_clock::now();
+  int cases_done = 0;
   for (int n = 0; n < s.cases; ++n) {
     continuum::Rng rng(continuum::childSeed(s.seed, static_cast<std::uint64_t>(n)));
     Case base;
@@ -467,8 +503,13 @@ int run(const Settings& s) {
         rows.push_back(row);
       }
     }
+    cases_done = n + 1;
     if ((n + 1) % 50 == 0 || n + 1 == s.cases) {
       std::fprintf(stderr, "%d / %d cases, %.0f s\n", n + 1, s.cases, seconds(bench_started));
+    }
+    if (s.max_seconds > 0.0 && seconds(bench_started) > s.max_seconds) {
+      std::fprintf(stderr, "--max-seconds reached after %d cases\n", n + 1);
+      break;
     }
   }
 
@@ -487,7 +528,7 @@ int run(const Settings& s) {
 
   std::printf("Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s, goal "
               "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
-              s.cases, static_cast<unsigned long long>(s.seed), s.time_limit_s,
+              cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s,
               s.goal_tolerance_m, s.safety_margin_m, s.threads);
   std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms\n",
               percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0));
@@ -577,6 +618,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", s.threads, "planner threads")->capture_default_str();
   app.add_option("--reachability-file", s.reachability_file, "reachability map cache file");
   app.add_option("--csv", s.csv, "write every case to this CSV file");
+  app.add_option("--max-seconds", s.max_seconds,
+                 "start no new case after this wall time [s] (0 = run all cases)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
