@@ -14,8 +14,8 @@
 // at least body radius + margin + half the 3 cm cube diagonal from every sphere (so that the
 // end cubes of the cube planners are usable), and (c) a witness path is known: the straight
 // motion start -> goal configuration, or a two-leg motion through one of 40 random feasible
-// configurations, collision-free with the margin when checked densely. Otherwise the spheres are
-// redrawn (up to 200 times, then a new start and goal are drawn).
+// configurations, collision-free with the margin by CollisionChecker::checkMotion. Otherwise the
+// spheres are redrawn (up to 200 times, then a new start and goal are drawn).
 //
 // Exit codes: 0 ok, 1 internal error, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -121,15 +121,12 @@ bool walkMotion(const continuum::ArmModel& arm, const Configuration& a, const Co
   return true;
 }
 
-// Motion check of the scene rule and of the +sc variants: the margin-grown checker at samples
-// at most 5 mm of body motion apart (the 10 mm margin covers the motion in between).
+// Motion check of the scene rule and of the +sc variants: the margin-grown checker's
+// conservative-advancement check (CollisionChecker::checkMotion, 0.1 mm tolerance), the one the
+// planners use.
 bool motionValid(const continuum::CollisionChecker& checker, const Configuration& a,
                  const Configuration& b) {
-  if (!checker.isValid(a)) return false;
-  return walkMotion(checker.arm(), a, b, 0.005,
-                    [&checker](const Configuration& q, const std::vector<Vector3>&) {
-                      return checker.isValid(q);
-                    });
+  return checker.isValid(a) && checker.motionValid(a, b);
 }
 
 // The independent check: backbone points (20 per section) against the bare spheres (body radius
@@ -415,8 +412,12 @@ int run(const Settings& s) {
         row.lb_s = lb.found ? lb.lower_bound_s : NAN;
         std::vector<Configuration> path;
         if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
-          continuum::TraceRequest request{{continuum::tipPosition(arm, c.start), c.goal}, true,
-                                          c.spheres};
+          continuum::TraceRequest request;
+          request.waypoints_m = {continuum::tipPosition(arm, c.start), c.goal};
+          request.point_to_point = true;
+          request.obstacles = c.spheres;
+          request.end_on_target = true;  // the final step onto the goal
+          request.goal_tolerance_m = s.goal_tolerance_m;
           continuum::TraceOptions options;
           options.safety_margin_m = s.safety_margin_m;
           options.planner.kind = continuum::parsePlannerKind(planner);
