@@ -79,6 +79,8 @@ struct Settings {
   std::string csv;
   std::string reachability_file;
   double max_seconds = 0.0;  // stop starting new cases after this wall time (0 = no cap)
+  int shortcut_checks = 300;   // +sc: motion-check budget per shortcut call
+  int shortcut_partial = 200;  // +sc: partial-shortcut attempts per call
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -163,7 +165,8 @@ double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Conf
 std::vector<Configuration> polish(const continuum::ArmModel& arm, const std::vector<Configuration>& p,
                                   const Vector3& goal, const continuum::CollisionChecker& checker,
                                   const continuum::TimeMetric& metric,
-                                  const continuum::GoalConfigurationOptions& goal_options) {
+                                  const continuum::GoalConfigurationOptions& goal_options,
+                                  const Settings& settings) {
   const bool free_space = checker.obstacles().empty();
   continuum::MotionPredicate motion;
   if (!free_space) {
@@ -180,7 +183,8 @@ std::vector<Configuration> polish(const continuum::ArmModel& arm, const std::vec
   };
   continuum::ShortcutOptions options;
   options.time = metric;
-  options.max_checks = 300;
+  options.max_checks = settings.shortcut_checks;
+  options.partial_pairs = settings.shortcut_partial;
   std::vector<Configuration> best;
   double best_cost = std::numeric_limits<double>::infinity();
   auto consider = [&](const std::vector<Configuration>& candidate) {
@@ -230,6 +234,7 @@ struct Case {
   std::vector<Sphere> spheres;
   int redraws = 0;            // sphere sets rejected before this one
   bool straight_blocked = false;  // the witness needed two legs
+  std::vector<Configuration> witness;  // the known collision-free path (obstacle scenes)
 };
 
 // The scene rule of the file comment. Returns false when no scene was found for this start/goal.
@@ -274,10 +279,12 @@ bool placeSpheres(const continuum::ArmModel& arm, Case& c, const Settings& s,
     }
     bool witness = motionValid(checker, c.start, c.goal_configuration);
     c.straight_blocked = !witness;
+    c.witness = {c.start, c.goal_configuration};
     for (int m = 0; m < 40 && !witness; ++m) {
       const Configuration via = continuum::sampleFeasible(arm.lengthLimit(), rng);
       witness = checker.isValid(via) && motionValid(checker, c.start, via) &&
                 motionValid(checker, via, c.goal_configuration);
+      if (witness) c.witness = {c.start, via, c.goal_configuration};
     }
     if (!witness) {
       ++c.redraws;
@@ -331,9 +338,10 @@ int run(const Settings& s) {
   for (const std::string& name : s.planners) {
     const std::string p =
         name.size() > 3 && name.compare(name.size() - 3, 3, "+sc") == 0 ? name.substr(0, name.size() - 3) : name;
-    if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM") {
+    if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
+        p != "witness") {
       throw continuum::InputError("unknown planner \"" + name +
-                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM, each also with +sc)");
+                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM, witness, each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
@@ -411,7 +419,13 @@ int run(const Settings& s) {
         row.planner = planner;
         row.lb_s = lb.found ? lb.lower_bound_s : NAN;
         std::vector<Configuration> path;
-        if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
+        if (planner == "witness") {
+          // Not a planner: the scene's witness path (free space: the straight motion to the
+          // goal configuration), as a reference for cost / LB.
+          path = c.witness.empty() ? std::vector<Configuration>{c.start, c.goal_configuration}
+                                   : c.witness;
+          row.planned = true;
+        } else if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
           continuum::TraceRequest request;
           request.waypoints_m = {continuum::tipPosition(arm, c.start), c.goal};
           request.point_to_point = true;
@@ -488,7 +502,7 @@ int run(const Settings& s) {
         row.planner = name;
         if (polished && row.planned) {
           const auto started = std::chrono::steady_clock::now();
-          path = polish(arm, path, c.goal, checker, metric, goal_options);
+          path = polish(arm, path, c.goal, checker, metric, goal_options, s);
           row.time_s += seconds(started);
         }
         if (row.planned) {
@@ -600,8 +614,9 @@ int main(int argc, char** argv) {
   app.add_flag("--free", free_only, "free space only");
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
-  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; NAME+sc: NAME's path with the "
-                 "time-optimal goal configuration appended, then shortcut")
+  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
+                 "not a planner); NAME+sc: NAME's path with the time-optimal goal configuration "
+                 "appended, then shortcut")
       ->capture_default_str();
   app.add_option("--time-limit", s.time_limit_s, "time limit per planner and case [s]")
       ->capture_default_str();
@@ -619,6 +634,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", s.threads, "planner threads")->capture_default_str();
   app.add_option("--reachability-file", s.reachability_file, "reachability map cache file");
   app.add_option("--csv", s.csv, "write every case to this CSV file");
+  app.add_option("--sc-checks", s.shortcut_checks, "+sc: motion checks per shortcut call")
+      ->capture_default_str();
+  app.add_option("--sc-partial", s.shortcut_partial, "+sc: partial-shortcut attempts per call")
+      ->capture_default_str();
   app.add_option("--max-seconds", s.max_seconds,
                  "start no new case after this wall time [s] (0 = run all cases)")
       ->capture_default_str();
