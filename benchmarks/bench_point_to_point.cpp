@@ -336,12 +336,17 @@ int run(const Settings& s) {
     throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
   }
   for (const std::string& name : s.planners) {
-    const std::string p =
-        name.size() > 3 && name.compare(name.size() - 3, 3, "+sc") == 0 ? name.substr(0, name.size() - 3) : name;
+    auto strip = [](const std::string& x, const char* suffix) {
+      return x.size() > 3 && x.compare(x.size() - 3, 3, suffix) == 0 ? x.substr(0, x.size() - 3)
+                                                                       : x;
+    };
+    std::string p = strip(name, "+sc");
+    if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
         p != "witness") {
       throw continuum::InputError("unknown planner \"" + name +
-                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM, witness, each also with +sc)");
+                                  "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, witness, "
+                                  "each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
@@ -408,7 +413,8 @@ int run(const Settings& s) {
       if (!c.spheres.empty()) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
       const continuum::GoalConfiguration lb =
           continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, goal_options, valid);
-      lb_ms.push_back(1000.0 * seconds(lb_started));
+      const double lb_seconds = seconds(lb_started);
+      lb_ms.push_back(1000.0 * lb_seconds);
 
       // Each base planner runs once per case; "<planner>+sc" post-processes its path.
       std::map<std::string, std::pair<Row, std::vector<Configuration>>> base_results;
@@ -425,16 +431,24 @@ int run(const Settings& s) {
           path = c.witness.empty() ? std::vector<Configuration>{c.start, c.goal_configuration}
                                    : c.witness;
           row.planned = true;
-        } else if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
+        } else if (planner.rfind("ik-seq", 0) == 0 || planner.rfind("ik-global", 0) == 0 ||
+                   planner.rfind("bf", 0) == 0) {
+          // "<planner>+gc": the path must end on the time-optimal goal configuration (the LB's
+          // q', computed above; its time is added) instead of the final IK step.
+          const bool goal_configuration = planner.size() > 3 &&
+                                          planner.compare(planner.size() - 3, 3, "+gc") == 0;
+          const std::string kind =
+              goal_configuration ? planner.substr(0, planner.size() - 3) : planner;
           continuum::TraceRequest request;
           request.waypoints_m = {continuum::tipPosition(arm, c.start), c.goal};
           request.point_to_point = true;
           request.obstacles = c.spheres;
           request.end_on_target = true;  // the final step onto the goal
           request.goal_tolerance_m = s.goal_tolerance_m;
+          if (goal_configuration && lb.found) request.goal_configurations = {lb.q};
           continuum::TraceOptions options;
           options.safety_margin_m = s.safety_margin_m;
-          options.planner.kind = continuum::parsePlannerKind(planner);
+          options.planner.kind = continuum::parsePlannerKind(kind);
           options.planner.start = c.start;
           options.planner.per_cube = s.per_cube;
           options.planner.threads = s.threads;
@@ -446,12 +460,12 @@ int run(const Settings& s) {
           options.planner.should_stop = [deadline] {
             return std::chrono::steady_clock::now() >= deadline;
           };
-          const bool bf = planner == "bf";
+          const bool bf = kind == "bf";
           options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
           const continuum::TraceResult r =
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
-          row.time_s = seconds(started);
+          row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
           row.planned = r.planned();
           if (row.planned) path = r.plan.path.q;
           else row.reason = r.reason;
@@ -615,7 +629,8 @@ int main(int argc, char** argv) {
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
   app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
-                 "not a planner); NAME+sc: NAME's path with the time-optimal goal configuration "
+                 "not a planner); ik-seq+gc ik-global+gc bf+gc: ending on the time-optimal goal "
+                 "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
                  "appended, then shortcut")
       ->capture_default_str();
   app.add_option("--time-limit", s.time_limit_s, "time limit per planner and case [s]")
