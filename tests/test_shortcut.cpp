@@ -3,6 +3,7 @@
 // budget and the stop hook, determinism and input errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -186,6 +187,37 @@ TEST(Shortcut, AmongWorkspaceSpheresEveryOutputMotionIsCollisionFreeWhenCheckedD
   ASSERT_GE(cases, 3);
   std::printf("%d cases: output / input duration %.3f (mean), %.0f checks per case\n", cases,
               ratio_sum / cases, static_cast<double>(checks) / cases);
+}
+
+TEST(Shortcut, ALongPathIsCheapAndBoundedByTheCheckBudget) {
+  Rng rng(6);
+  std::vector<Configuration> path{sampleFeasible(kLmax, rng)};
+  for (int k = 0; k < 2000; ++k) {
+    Configuration step;
+    for (int m = 0; m < kConfigurationSize; ++m) step[m] = rng.uniform(-0.001, 0.001);
+    path.push_back(projectToFeasible(path.back() + step, kLmax));
+  }
+  // Free space: the straight motion at once.
+  const ShortcutResult free = shortcutPath(path, {});
+  ASSERT_EQ(free.path.size(), 2u);
+  // A predicate that only accepts short motions: many local shortcuts, at most the budget.
+  int calls = 0;
+  const MotionPredicate short_only = [&calls](const Configuration& a, const Configuration& b) {
+    ++calls;
+    return (b - a).cwiseAbs().maxCoeff() < 0.002;
+  };
+  ShortcutOptions o;
+  o.max_checks = 500;
+  const ShortcutResult r = shortcutPath(path, short_only, o);
+  EXPECT_EQ(calls, r.checks);
+  EXPECT_LE(r.checks, 500);
+  EXPECT_LT(r.cost_after_s, r.cost_before_s);
+  // Every output motion is an input motion (consecutive input vertices) or an accepted one.
+  for (std::size_t k = 1; k < r.path.size(); ++k) {
+    const auto at = std::find(path.begin(), path.end(), r.path[k - 1]);
+    const bool original = at != path.end() && at + 1 != path.end() && *(at + 1) == r.path[k];
+    EXPECT_TRUE(original || (r.path[k] - r.path[k - 1]).cwiseAbs().maxCoeff() < 0.002) << k;
+  }
 }
 
 TEST(Shortcut, BudgetAndStopHookBoundTheWork) {
