@@ -42,7 +42,7 @@
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/goal_configuration.hpp"
-#include "continuum/inverse_kinematics.hpp"
+#include "continuum/goal_shortcut.hpp"
 #include "continuum/kinematics.hpp"
 #include "continuum/layered_graph.hpp"
 #include "continuum/lookup_table.hpp"
@@ -81,6 +81,7 @@ struct Settings {
   double max_seconds = 0.0;  // stop starting new cases after this wall time (0 = no cap)
   int shortcut_checks = 300;   // +sc: motion-check budget per shortcut call
   int shortcut_partial = 200;  // +sc: partial-shortcut attempts per call
+  bool goal_jumps = true;      // +sc: the goal-aware pass
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -157,66 +158,30 @@ double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Conf
   return deepest;
 }
 
-// "<planner>+sc" (any planner): its path shortcut under the time rule with the densely checked
-// motion (margin-grown spheres), two ways, keeping the faster one that ends at the goal:
-// (a) with the time-optimal collision-free goal configuration appended (when the motion to it is
-// valid), (b) as it is if it already ends within the goal tolerance, else with an IK snap of its
-// last configuration onto the goal appended. A preview of goal_configuration.hpp + shortcut.hpp.
+// "<planner>+sc" (any planner): its path finished by continuum::shortcutToGoal
+// (goal_shortcut.hpp: the time-optimal goal configuration appended or the end snapped onto the
+// goal, shortcut under the time rule, then jumps from each vertex to its own time-optimal goal
+// configuration) with the margin's motion check.
 std::vector<Configuration> polish(const continuum::ArmModel& arm, const std::vector<Configuration>& p,
                                   const Vector3& goal, const continuum::CollisionChecker& checker,
                                   const continuum::TimeMetric& metric,
                                   const continuum::GoalConfigurationOptions& goal_options,
                                   const Settings& settings) {
-  const bool free_space = checker.obstacles().empty();
   continuum::MotionPredicate motion;
-  if (!free_space) {
+  continuum::ConfigurationPredicate valid;
+  if (!checker.obstacles().empty()) {
     motion = [&checker](const Configuration& a, const Configuration& b) {
       return motionValid(checker, a, b);
     };
+    valid = [&checker](const Configuration& q) { return checker.isValid(q); };
   }
-  auto motionOk = [&](const Configuration& a, const Configuration& b) {
-    return !motion || motion(a, b);
-  };
-  const double tol = goal_options.tolerance_m;
-  auto reaches = [&](const Configuration& q) {
-    return (continuum::tipPosition(arm, q) - goal).norm() <= tol + 1e-12;
-  };
-  continuum::ShortcutOptions options;
-  options.time = metric;
-  options.max_checks = settings.shortcut_checks;
-  options.partial_pairs = settings.shortcut_partial;
-  std::vector<Configuration> best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  auto consider = [&](const std::vector<Configuration>& candidate) {
-    const continuum::ShortcutResult r = continuum::shortcutPath(candidate, motion, options);
-    if (r.cost_after_s < best_cost) {
-      best_cost = r.cost_after_s;
-      best = r.path;
-    }
-  };
-  continuum::ConfigurationPredicate valid;
-  if (!free_space) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
-  const continuum::GoalConfiguration g =
-      continuum::timeOptimalGoalConfiguration(arm, p.front(), goal, goal_options, valid);
-  if (g.found && motionOk(p.back(), g.q)) {
-    std::vector<Configuration> a = p;
-    a.push_back(g.q);
-    consider(a);
-  }
-  if (reaches(p.back())) {
-    consider(p);
-  } else {
-    continuum::IkOptions ik;
-    ik.tolerance_m = 0.5 * tol;
-    const continuum::IkResult r = continuum::solveIk(arm, p.back(), goal, ik);
-    if (r.converged() && checker.isValid(r.q) && motionOk(p.back(), r.q)) {
-      std::vector<Configuration> b = p;
-      b.push_back(r.q);
-      consider(b);
-    }
-  }
-  if (best.empty()) consider(p);  // cannot reach the goal: shortcut what there is
-  return best;
+  continuum::GoalShortcutOptions options;
+  options.shortcut.time = metric;
+  options.shortcut.max_checks = settings.shortcut_checks;
+  options.shortcut.partial_pairs = settings.shortcut_partial;
+  options.goal = goal_options;
+  options.goal_jumps = settings.goal_jumps;
+  return continuum::shortcutToGoal(arm, p, goal, valid, motion, options).path;
 }
 
 Vector3 randomUnit(continuum::Rng& rng) {
@@ -602,7 +567,7 @@ int run(const Settings& s) {
   for (const Row& r : rows) {
     if (!r.planned || !r.reached || !std::isfinite(r.lb_s)) continue;
     ++lb_checked;
-    if (r.cost_s < r.lb_s - 1e-9) {
+    if (r.cost_s < r.lb_s - 1e-9) {  // reported with the worst amount (accuracy ~1e-4 m / V_th)
       ++lb_violations;
       worst = std::max(worst, r.lb_s - r.cost_s);
     }
@@ -653,6 +618,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--sc-partial", s.shortcut_partial, "+sc: partial-shortcut attempts per call")
       ->capture_default_str();
+  app.add_flag("!--no-goal-jumps", s.goal_jumps,
+               "+sc: leave out the jumps from each vertex to its own time-optimal goal "
+               "configuration");
   app.add_option("--max-seconds", s.max_seconds,
                  "start no new case after this wall time [s] (0 = run all cases)")
       ->capture_default_str();
