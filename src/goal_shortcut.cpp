@@ -1,5 +1,6 @@
 #include "continuum/goal_shortcut.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -37,6 +38,7 @@ GoalShortcutResult shortcutToGoal(const ArmModel& arm, const std::vector<Configu
   if (!(tol > 0.0) || !std::isfinite(tol)) {
     throw InputError("goal shortcut: the goal tolerance must be positive and finite");
   }
+  if (options.max_goal_jumps < 1) throw InputError("goal shortcut: max_goal_jumps must be >= 1");
   const TimeMetric& metric = options.shortcut.time;
 
   GoalShortcutResult result;
@@ -102,7 +104,10 @@ GoalShortcutResult shortcutToGoal(const ArmModel& arm, const std::vector<Configu
   // 2: goal jumps from every vertex.
   if (options.goal_jumps) {
     const std::vector<Configuration> before = best;
-    for (std::size_t i = 0; i + 1 < before.size() && !stop(); ++i) {
+    const std::size_t vertices = before.size() - 1;  // the last one is the goal already
+    const std::size_t tries = std::min(vertices, static_cast<std::size_t>(options.max_goal_jumps));
+    for (std::size_t k = 0; k < tries && !stop(); ++k) {
+      const std::size_t i = k * vertices / tries;
       const GoalConfiguration gi =
           timeOptimalGoalConfiguration(arm, before[i], goal_m, options.goal, valid);
       ++result.goal_searches;

@@ -120,6 +120,25 @@ TEST(GoalShortcut, AGoalWithNoValidConfigurationIsNotReached) {
   EXPECT_LE(r.cost_after_s, r.cost_before_s);
 }
 
+TEST(GoalShortcut, TheStopHookKeepsTheInput) {
+  Rng rng(4);
+  const Configuration a = sampleFeasible(kLmax, rng);
+  const Configuration b = sampleFeasible(kLmax, rng);
+  std::vector<Configuration> path;
+  ASSERT_TRUE(wander(a, b, {}, rng, path));
+  int calls = 0;
+  const MotionPredicate counted = [&calls](const Configuration&, const Configuration&) {
+    ++calls;
+    return true;
+  };
+  GoalShortcutOptions o;
+  o.shortcut.should_stop = [] { return true; };
+  const GoalShortcutResult r = shortcutToGoal(kArm, path, tipPosition(kArm, b), {}, counted, o);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(r.path, path);
+}
+
 TEST(GoalShortcut, BadInputThrows) {
   const Vector3 goal(0.1, 0.1, 0.75);
   EXPECT_THROW(shortcutToGoal(kArm, {}, goal, {}, {}), InputError);
@@ -130,6 +149,9 @@ TEST(GoalShortcut, BadInputThrows) {
                InputError);
   GoalShortcutOptions o;
   o.goal.tolerance_m = -1.0;
+  EXPECT_THROW(shortcutToGoal(kArm, {Configuration::Zero()}, goal, {}, {}, o), InputError);
+  o = {};
+  o.max_goal_jumps = 0;
   EXPECT_THROW(shortcutToGoal(kArm, {Configuration::Zero()}, goal, {}, {}, o), InputError);
 }
 

@@ -34,6 +34,9 @@ struct GoalShortcutOptions {
   ShortcutOptions shortcut;        ///< each shortcutPath call (its budget applies per call)
   GoalConfigurationOptions goal;   ///< goal tolerance and the goal-configuration searches
   bool goal_jumps = true;          ///< step 2 (one goal-configuration search per vertex)
+  /// Step 2 tries at most this many vertices (evenly spread over the path when it has more),
+  /// >= 1; bounds the work at about 1.5 ms per vertex.
+  int max_goal_jumps = 32;
 };
 
 /// Outcome of shortcutToGoal.
