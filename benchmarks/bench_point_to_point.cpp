@@ -341,7 +341,8 @@ int run(const Settings& s) {
   if (s.mode != "free") modes.push_back("obstacles");
 
   std::vector<Row> rows;
-  std::vector<double> lb_ms;
+  std::vector<double> lb_ms, lb_values;
+  int lb_missing = 0;
   int redraws_total = 0, straight_blocked = 0, scenes = 0;
   double scene_s = 0.0, check_s = 0.0;
   const auto bench_started = std::chrono::steady_clock::now();
@@ -380,6 +381,8 @@ int run(const Settings& s) {
           continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, goal_options, valid);
       const double lb_seconds = seconds(lb_started);
       lb_ms.push_back(1000.0 * lb_seconds);
+      if (lb.found) lb_values.push_back(lb.lower_bound_s);
+      else ++lb_missing;
 
       // Each base planner runs once per case; "<planner>+sc" post-processes its path.
       std::map<std::string, std::pair<Row, std::vector<Configuration>>> base_results;
@@ -524,8 +527,10 @@ int run(const Settings& s) {
               "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
               cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s,
               s.goal_tolerance_m, s.safety_margin_m, s.threads);
-  std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms\n",
-              percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0));
+  std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms; LB "
+              "median %.2f s, p90 %.2f s; %d cases without a goal configuration\n",
+              percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0),
+              percentile(lb_values, 0.5), percentile(lb_values, 0.9), lb_missing);
   if (scenes > 0) {
     std::printf("obstacle scenes: %d, %.1f sphere redraws per scene, straight C-space motion to "
                 "the witness goal configuration blocked in %d; scene generation %.1f s, "
