@@ -7,6 +7,10 @@
 // lower bound (goal_configuration.hpp), and the paths that penetrate a sphere by an independent
 // dense check. --csv FILE writes one row per case and planner. See README "Performance".
 //
+// Extra rows: "witness" (the scene's known path, not a planner), "NAME+sc" (NAME's path finished
+// by continuum::shortcutToGoal), "ik-seq+gc" etc. (our planners ending on the time-optimal goal
+// configuration through TraceRequest::goal_configurations).
+//
 // Scenes (--obstacles): sphere 1 is centred near the body of the straight C-space motion's
 // midpoint (start + goal configuration) / 2, spheres 2 and 3 near the straight tip segment from
 // the start tip to the goal; radii uniform in [0.03, 0.15] m. A scene is kept only when (a) the
