@@ -54,7 +54,7 @@ struct GoalConfigurationOptions {
   /// and q0, >= 0.
   int box_starts = 16;
   /// Best distinct solutions so far whose projections into the box are tried first, >= 1.
-  int keep_best = 3;
+  int keep_best = 8;
   /// The bisection stops when its bracket is narrower than this [m], > 0.
   double distance_tolerance_m = 2e-6;
   int max_iterations = 60;    ///< Jacobian evaluations per IK solve, >= 1
