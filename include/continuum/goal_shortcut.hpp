@@ -16,8 +16,9 @@
 ///    is shortcut once more).
 /// Every motion of the output is a motion of the input or one that the motion predicate
 /// accepted; its configurations other than the input's are accepted by the configuration
-/// predicate. Among three spheres (continuum-bench-p2p) this brings RRTConnect's simplified
-/// paths from a median 2.2 to about 1.4 times LB and the seed planner's from 3.3 to about 1.9.
+/// predicate. Among three spheres (continuum-bench-p2p, 561 cases) it brings RRTConnect's
+/// simplified paths from a median 2.22 to 1.47 times LB and the refined ik-seq road's from 1.85
+/// to 1.72 (the seed-only road's from 3.34 to 1.95 on 208 cases).
 #pragma once
 
 #include <vector>
