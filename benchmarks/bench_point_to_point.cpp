@@ -7,6 +7,10 @@
 // lower bound (goal_configuration.hpp), and the paths that penetrate a sphere by an independent
 // dense check. --csv FILE writes one row per case and planner. See README "Performance".
 //
+// Extra rows: "witness" (the scene's known path, not a planner), "NAME+sc" (NAME's path finished
+// by continuum::shortcutToGoal), "ik-seq+gc" etc. (our planners ending on the time-optimal goal
+// configuration through TraceRequest::goal_configurations).
+//
 // Scenes (--obstacles): sphere 1 is centred near the body of the straight C-space motion's
 // midpoint (start + goal configuration) / 2, spheres 2 and 3 near the straight tip segment from
 // the start tip to the goal; radii uniform in [0.03, 0.15] m. A scene is kept only when (a) the
@@ -14,8 +18,8 @@
 // at least body radius + margin + half the 3 cm cube diagonal from every sphere (so that the
 // end cubes of the cube planners are usable), and (c) a witness path is known: the straight
 // motion start -> goal configuration, or a two-leg motion through one of 40 random feasible
-// configurations, collision-free with the margin when checked densely. Otherwise the spheres are
-// redrawn (up to 200 times, then a new start and goal are drawn).
+// configurations, collision-free with the margin by CollisionChecker::checkMotion. Otherwise the
+// spheres are redrawn (up to 200 times, then a new start and goal are drawn).
 //
 // Exit codes: 0 ok, 1 internal error, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -42,7 +46,7 @@
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/goal_configuration.hpp"
-#include "continuum/inverse_kinematics.hpp"
+#include "continuum/goal_shortcut.hpp"
 #include "continuum/kinematics.hpp"
 #include "continuum/layered_graph.hpp"
 #include "continuum/lookup_table.hpp"
@@ -78,6 +82,10 @@ struct Settings {
   double motion_resolution_m = 0.01;
   std::string csv;
   std::string reachability_file;
+  double max_seconds = 0.0;  // stop starting new cases after this wall time (0 = no cap)
+  int shortcut_checks = 300;   // +sc: motion-check budget per shortcut call
+  int shortcut_partial = 200;  // +sc: partial-shortcut attempts per call
+  bool goal_jumps = true;      // +sc: the goal-aware pass
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -90,97 +98,94 @@ double duration(const std::vector<Configuration>& q, const continuum::TimeMetric
   return s;
 }
 
-// Densely checked straight motion (every 0.1 mm of the largest actuator change).
-bool motionValid(const continuum::CollisionChecker& checker, const Configuration& a,
-                 const Configuration& b) {
-  const int n = 1 + static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / 1e-4));
-  for (int s = 0; s <= n; ++s) {
-    if (!checker.isValid(a + (b - a) * (static_cast<double>(s) / n))) return false;
+// Walks the straight motion a -> b (a excluded, b included) in steps chosen so that no backbone
+// point (20 per section) moves more than max_displacement_m [m] between consecutive samples
+// (the step is halved until it does, and grown again when the motion is slow); calls
+// visit(q, backbone points of q) at every sample and stops early when it returns false.
+template <class Visit>
+bool walkMotion(const continuum::ArmModel& arm, const Configuration& a, const Configuration& b,
+                double max_displacement_m, Visit visit) {
+  const double length = (b - a).cwiseAbs().maxCoeff();
+  if (length == 0.0) return true;
+  std::vector<Vector3> here = continuum::backbonePoints(arm, a, 20);
+  double s = 0.0;
+  double ds = std::min(1.0, 1e-4 / length);
+  while (s < 1.0) {
+    double next = std::min(1.0, s + ds);
+    Configuration q = a + (b - a) * next;
+    std::vector<Vector3> there = continuum::backbonePoints(arm, q, 20);
+    double moved = 0.0;
+    for (std::size_t k = 0; k < here.size(); ++k) moved = std::max(moved, (there[k] - here[k]).norm());
+    if (moved > max_displacement_m && ds * length > 1e-7) {
+      ds *= 0.5;
+      continue;
+    }
+    if (!visit(q, there)) return false;
+    s = next;
+    here.swap(there);
+    if (moved < 0.5 * max_displacement_m) ds *= 1.5;
   }
   return true;
 }
 
+// Motion check of the scene rule and of the +sc variants: the margin-grown checker's
+// conservative-advancement check (CollisionChecker::checkMotion, 0.1 mm tolerance), the one the
+// planners use.
+bool motionValid(const continuum::CollisionChecker& checker, const Configuration& a,
+                 const Configuration& b) {
+  return checker.isValid(a) && checker.motionValid(a, b);
+}
+
 // The independent check: backbone points (20 per section) against the bare spheres (body radius
-// added, no margin), every 0.1 mm of the largest actuator change between consecutive rows.
-// Returns the deepest penetration [m] (<= 0: none).
+// added, no margin), at every row and between rows at samples at most 2 mm of body motion
+// apart. Returns the deepest penetration [m] (<= 0: none).
 double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Configuration>& q,
                           const std::vector<Sphere>& spheres) {
   double deepest = -std::numeric_limits<double>::infinity();
   const double body = arm.parameters().body_radius_m;
-  auto check = [&](const Configuration& c) {
-    for (const Vector3& p : continuum::backbonePoints(arm, c, 20)) {
+  auto check = [&](const std::vector<Vector3>& points) {
+    for (const Vector3& p : points) {
       for (const Sphere& s : spheres) {
         deepest = std::max(deepest, s.radius_m + body - (p - s.centre_m).norm());
       }
     }
+    return true;
   };
   if (spheres.empty() || q.empty()) return deepest;
-  check(q.front());
+  check(continuum::backbonePoints(arm, q.front(), 20));
   for (std::size_t k = 1; k < q.size(); ++k) {
-    const int n = 1 + static_cast<int>(std::ceil((q[k] - q[k - 1]).cwiseAbs().maxCoeff() / 1e-4));
-    for (int s = 1; s <= n; ++s) check(q[k - 1] + (q[k] - q[k - 1]) * (static_cast<double>(s) / n));
+    walkMotion(arm, q[k - 1], q[k], 0.002,
+               [&check](const Configuration&, const std::vector<Vector3>& points) {
+                 return check(points);
+               });
   }
   return deepest;
 }
 
-// "<planner>+sc" (any planner): its path shortcut under the time rule with the densely checked
-// motion (margin-grown spheres), two ways, keeping the faster one that ends at the goal:
-// (a) with the time-optimal collision-free goal configuration appended (when the motion to it is
-// valid), (b) as it is if it already ends within the goal tolerance, else with an IK snap of its
-// last configuration onto the goal appended. A preview of goal_configuration.hpp + shortcut.hpp.
+// "<planner>+sc" (any planner): its path finished by continuum::shortcutToGoal
+// (goal_shortcut.hpp: the time-optimal goal configuration appended or the end snapped onto the
+// goal, shortcut under the time rule, then jumps from each vertex to its own time-optimal goal
+// configuration) with the margin's motion check.
 std::vector<Configuration> polish(const continuum::ArmModel& arm, const std::vector<Configuration>& p,
                                   const Vector3& goal, const continuum::CollisionChecker& checker,
                                   const continuum::TimeMetric& metric,
-                                  const continuum::GoalConfigurationOptions& goal_options) {
-  const bool free_space = checker.obstacles().empty();
+                                  const continuum::GoalConfigurationOptions& goal_options,
+                                  const Settings& settings) {
   continuum::MotionPredicate motion;
-  if (!free_space) {
+  continuum::ConfigurationPredicate valid;
+  if (!checker.obstacles().empty()) {
     motion = [&checker](const Configuration& a, const Configuration& b) {
       return motionValid(checker, a, b);
     };
+    valid = [&checker](const Configuration& q) { return checker.isValid(q); };
   }
-  auto motionOk = [&](const Configuration& a, const Configuration& b) {
-    return !motion || motion(a, b);
-  };
-  const double tol = goal_options.tolerance_m;
-  auto reaches = [&](const Configuration& q) {
-    return (continuum::tipPosition(arm, q) - goal).norm() <= tol + 1e-12;
-  };
-  continuum::ShortcutOptions options;
-  options.time = metric;
-  options.max_checks = 300;
-  std::vector<Configuration> best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  auto consider = [&](const std::vector<Configuration>& candidate) {
-    const continuum::ShortcutResult r = continuum::shortcutPath(candidate, motion, options);
-    if (r.cost_after_s < best_cost) {
-      best_cost = r.cost_after_s;
-      best = r.path;
-    }
-  };
-  continuum::ConfigurationPredicate valid;
-  if (!free_space) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
-  const continuum::GoalConfiguration g =
-      continuum::timeOptimalGoalConfiguration(arm, p.front(), goal, goal_options, valid);
-  if (g.found && motionOk(p.back(), g.q)) {
-    std::vector<Configuration> a = p;
-    a.push_back(g.q);
-    consider(a);
-  }
-  if (reaches(p.back())) {
-    consider(p);
-  } else {
-    continuum::IkOptions ik;
-    ik.tolerance_m = 0.5 * tol;
-    const continuum::IkResult r = continuum::solveIk(arm, p.back(), goal, ik);
-    if (r.converged() && checker.isValid(r.q) && motionOk(p.back(), r.q)) {
-      std::vector<Configuration> b = p;
-      b.push_back(r.q);
-      consider(b);
-    }
-  }
-  if (best.empty()) consider(p);  // cannot reach the goal: shortcut what there is
-  return best;
+  continuum::GoalShortcutOptions options;
+  options.shortcut.time = metric;
+  options.shortcut.max_checks = settings.shortcut_checks;
+  options.shortcut.partial_pairs = settings.shortcut_partial;
+  options.goal = goal_options;
+  options.goal_jumps = settings.goal_jumps;
+  return continuum::shortcutToGoal(arm, p, goal, valid, motion, options).path;
 }
 
 Vector3 randomUnit(continuum::Rng& rng) {
@@ -198,6 +203,7 @@ struct Case {
   std::vector<Sphere> spheres;
   int redraws = 0;            // sphere sets rejected before this one
   bool straight_blocked = false;  // the witness needed two legs
+  std::vector<Configuration> witness;  // the known collision-free path (obstacle scenes)
 };
 
 // The scene rule of the file comment. Returns false when no scene was found for this start/goal.
@@ -242,10 +248,12 @@ bool placeSpheres(const continuum::ArmModel& arm, Case& c, const Settings& s,
     }
     bool witness = motionValid(checker, c.start, c.goal_configuration);
     c.straight_blocked = !witness;
+    c.witness = {c.start, c.goal_configuration};
     for (int m = 0; m < 40 && !witness; ++m) {
       const Configuration via = continuum::sampleFeasible(arm.lengthLimit(), rng);
       witness = checker.isValid(via) && motionValid(checker, c.start, via) &&
                 motionValid(checker, via, c.goal_configuration);
+      if (witness) c.witness = {c.start, via, c.goal_configuration};
     }
     if (!witness) {
       ++c.redraws;
@@ -299,11 +307,17 @@ int run(const Settings& s) {
     throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
   }
   for (const std::string& name : s.planners) {
-    const std::string p =
-        name.size() > 3 && name.compare(name.size() - 3, 3, "+sc") == 0 ? name.substr(0, name.size() - 3) : name;
-    if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM") {
+    auto strip = [](const std::string& x, const char* suffix) {
+      return x.size() > 3 && x.compare(x.size() - 3, 3, suffix) == 0 ? x.substr(0, x.size() - 3)
+                                                                       : x;
+    };
+    std::string p = strip(name, "+sc");
+    if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
+    if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
+        p != "witness") {
       throw continuum::InputError("unknown planner \"" + name +
-                                  "\" (ik-seq, ik-global, bf, RRTConnect, PRM, each also with +sc)");
+                                  "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, witness, "
+                                  "each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
@@ -333,10 +347,12 @@ int run(const Settings& s) {
   if (s.mode != "free") modes.push_back("obstacles");
 
   std::vector<Row> rows;
-  std::vector<double> lb_ms;
+  std::vector<double> lb_ms, lb_values;
+  int lb_missing = 0;
   int redraws_total = 0, straight_blocked = 0, scenes = 0;
   double scene_s = 0.0, check_s = 0.0;
   const auto bench_started = std::chrono::steady_clock::now();
+  int cases_done = 0;
   for (int n = 0; n < s.cases; ++n) {
     continuum::Rng rng(continuum::childSeed(s.seed, static_cast<std::uint64_t>(n)));
     Case base;
@@ -369,7 +385,10 @@ int run(const Settings& s) {
       if (!c.spheres.empty()) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
       const continuum::GoalConfiguration lb =
           continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, goal_options, valid);
-      lb_ms.push_back(1000.0 * seconds(lb_started));
+      const double lb_seconds = seconds(lb_started);
+      lb_ms.push_back(1000.0 * lb_seconds);
+      if (lb.found) lb_values.push_back(lb.lower_bound_s);
+      else ++lb_missing;
 
       // Each base planner runs once per case; "<planner>+sc" post-processes its path.
       std::map<std::string, std::pair<Row, std::vector<Configuration>>> base_results;
@@ -380,16 +399,30 @@ int run(const Settings& s) {
         row.planner = planner;
         row.lb_s = lb.found ? lb.lower_bound_s : NAN;
         std::vector<Configuration> path;
-        if (planner == "ik-seq" || planner == "ik-global" || planner == "bf") {
+        if (planner == "witness") {
+          // Not a planner: the scene's witness path (free space: the straight motion to the
+          // goal configuration), as a reference for cost / LB.
+          path = c.witness.empty() ? std::vector<Configuration>{c.start, c.goal_configuration}
+                                   : c.witness;
+          row.planned = true;
+        } else if (planner.rfind("ik-seq", 0) == 0 || planner.rfind("ik-global", 0) == 0 ||
+                   planner.rfind("bf", 0) == 0) {
+          // "<planner>+gc": the path must end on the time-optimal goal configuration (the LB's
+          // q', computed above; its time is added) instead of the final IK step.
+          const bool goal_configuration = planner.size() > 3 &&
+                                          planner.compare(planner.size() - 3, 3, "+gc") == 0;
+          const std::string kind =
+              goal_configuration ? planner.substr(0, planner.size() - 3) : planner;
           continuum::TraceRequest request;
           request.waypoints_m = {continuum::tipPosition(arm, c.start), c.goal};
           request.point_to_point = true;
-          request.end_on_target = true;
-          request.goal_tolerance_m = s.goal_tolerance_m;
           request.obstacles = c.spheres;
+          request.end_on_target = true;  // the final step onto the goal
+          request.goal_tolerance_m = s.goal_tolerance_m;
+          if (goal_configuration && lb.found) request.goal_configurations = {lb.q};
           continuum::TraceOptions options;
           options.safety_margin_m = s.safety_margin_m;
-          options.planner.kind = continuum::parsePlannerKind(planner);
+          options.planner.kind = continuum::parsePlannerKind(kind);
           options.planner.start = c.start;
           options.planner.per_cube = s.per_cube;
           options.planner.threads = s.threads;
@@ -401,12 +434,12 @@ int run(const Settings& s) {
           options.planner.should_stop = [deadline] {
             return std::chrono::steady_clock::now() >= deadline;
           };
-          const bool bf = planner == "bf";
+          const bool bf = kind == "bf";
           options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
           const continuum::TraceResult r =
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
-          row.time_s = seconds(started);
+          row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
           row.planned = r.planned();
           if (row.planned) path = r.plan.path.q;
           else row.reason = r.reason;
@@ -459,7 +492,7 @@ int run(const Settings& s) {
         row.planner = name;
         if (polished && row.planned) {
           const auto started = std::chrono::steady_clock::now();
-          path = polish(arm, path, c.goal, checker, metric, goal_options);
+          path = polish(arm, path, c.goal, checker, metric, goal_options, s);
           row.time_s += seconds(started);
         }
         if (row.planned) {
@@ -475,8 +508,13 @@ int run(const Settings& s) {
         rows.push_back(row);
       }
     }
+    cases_done = n + 1;
     if ((n + 1) % 50 == 0 || n + 1 == s.cases) {
       std::fprintf(stderr, "%d / %d cases, %.0f s\n", n + 1, s.cases, seconds(bench_started));
+    }
+    if (s.max_seconds > 0.0 && seconds(bench_started) > s.max_seconds) {
+      std::fprintf(stderr, "--max-seconds reached after %d cases\n", n + 1);
+      break;
     }
   }
 
@@ -497,10 +535,12 @@ int run(const Settings& s) {
 
   std::printf("Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s, goal "
               "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
-              s.cases, static_cast<unsigned long long>(s.seed), s.time_limit_s,
+              cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s,
               s.goal_tolerance_m, s.safety_margin_m, s.threads);
-  std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms\n",
-              percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0));
+  std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms; LB "
+              "median %.2f s, p90 %.2f s; %d cases without a goal configuration\n",
+              percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0),
+              percentile(lb_values, 0.5), percentile(lb_values, 0.9), lb_missing);
   if (scenes > 0) {
     std::printf("obstacle scenes: %d, %.1f sphere redraws per scene, straight C-space motion to "
                 "the witness goal configuration blocked in %d; scene generation %.1f s, "
@@ -542,7 +582,7 @@ int run(const Settings& s) {
   for (const Row& r : rows) {
     if (!r.planned || !r.reached || !std::isfinite(r.lb_s)) continue;
     ++lb_checked;
-    if (r.cost_s < r.lb_s - 1e-9) {
+    if (r.cost_s < r.lb_s - 1e-9) {  // reported with the worst amount (accuracy ~1e-4 m / V_th)
       ++lb_violations;
       worst = std::max(worst, r.lb_s - r.cost_s);
     }
@@ -568,8 +608,10 @@ int main(int argc, char** argv) {
   app.add_flag("--free", free_only, "free space only");
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
-  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; NAME+sc: NAME's path with the "
-                 "time-optimal goal configuration appended, then shortcut")
+  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
+                 "not a planner); ik-seq+gc ik-global+gc bf+gc: ending on the time-optimal goal "
+                 "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
+                 "appended, then shortcut")
       ->capture_default_str();
   app.add_option("--time-limit", s.time_limit_s, "time limit per planner and case [s]")
       ->capture_default_str();
@@ -587,6 +629,16 @@ int main(int argc, char** argv) {
   app.add_option("--threads", s.threads, "planner threads")->capture_default_str();
   app.add_option("--reachability-file", s.reachability_file, "reachability map cache file");
   app.add_option("--csv", s.csv, "write every case to this CSV file");
+  app.add_option("--sc-checks", s.shortcut_checks, "+sc: motion checks per shortcut call")
+      ->capture_default_str();
+  app.add_option("--sc-partial", s.shortcut_partial, "+sc: partial-shortcut attempts per call")
+      ->capture_default_str();
+  app.add_flag("!--no-goal-jumps", s.goal_jumps,
+               "+sc: leave out the jumps from each vertex to its own time-optimal goal "
+               "configuration");
+  app.add_option("--max-seconds", s.max_seconds,
+                 "start no new case after this wall time [s] (0 = run all cases)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
