@@ -34,6 +34,9 @@ install(FILES ${PROJECT_BINARY_DIR}/continuum_plannerConfig.cmake
 if(CONTINUUM_BUILD_TESTS)
   add_test(NAME install_consumer
     COMMAND ${PROJECT_SOURCE_DIR}/tests/install_consumer/run.sh ${PROJECT_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR}/tests/install_consumer ${CMAKE_COMMAND})
+            ${PROJECT_SOURCE_DIR}/tests/install_consumer ${CMAKE_COMMAND}
+            # the consumer is built with this build's compiler flags (e.g. a sanitizer's)
+            "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}" "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+            "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 endif()

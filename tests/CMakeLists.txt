@@ -1,4 +1,9 @@
 find_package(GTest REQUIRED)
+
+# Scenario ids (comma-separated) that Reproduce.QuickRunProducesTheWholeTable runs; empty = all.
+# scripts/sanitize.sh sets one scenario (the whole quick run takes ~13 min under ASan).
+set(CONTINUUM_REPRODUCE_TEST_ONLY "" CACHE STRING
+    "Scenario ids of the quick reproduce test (comma-separated; empty: every scenario)")
 include(GoogleTest)
 
 # One executable per test file: tests/test_<module>.cpp tests module <module>.
@@ -14,7 +19,8 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   endif()
   target_compile_definitions(${name} PRIVATE
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
-    CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CONTINUUM_REPRODUCE_TEST_ONLY="${CONTINUUM_REPRODUCE_TEST_ONLY}")
   add_dependencies(${name} continuum-plan)
   if(name STREQUAL "test_ompl_planners")
     # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these

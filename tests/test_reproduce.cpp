@@ -58,12 +58,29 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+// The scenarios of the quick run: all of them, or the comma-separated ids of the CMake option
+// CONTINUUM_REPRODUCE_TEST_ONLY (the sanitizer build runs one scenario: the whole quick run
+// takes about 13 minutes under ASan).
+std::vector<continuum::Scenario> quickRunScenarios(std::string* only_option) {
+  const std::string only = CONTINUUM_REPRODUCE_TEST_ONLY;
+  *only_option = only.empty() ? "" : " --only " + only;
+  const auto all = continuum::builtinScenarios();
+  if (only.empty()) return all;
+  std::vector<continuum::Scenario> out;
+  for (const auto& s : all) {
+    if (("," + only + ",").find("," + s.id + ",") != std::string::npos) out.push_back(s);
+  }
+  return out;
+}
+
 TEST(Reproduce, QuickRunProducesTheWholeTable) {
   const std::string out = tempDir("quick");
-  const auto r = runCli("reproduce --quick --threads 2 --json --out " + out);
+  std::string only;
+  const auto scenarios = quickRunScenarios(&only);
+  ASSERT_FALSE(scenarios.empty()) << "CONTINUUM_REPRODUCE_TEST_ONLY names no scenario";
+  const auto r = runCli("reproduce --quick --threads 2 --json --out " + out + only);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  const auto scenarios = continuum::builtinScenarios();
 
   // Every scenario is a row, in the seed's order, with the three planner columns.
   ASSERT_EQ(j["rows"].size(), scenarios.size());
@@ -170,13 +187,15 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
 
   // A second run loads the cached BF table, and the table is the same for another thread
   // count (only wall times may differ).
+  const std::string again_only =
+      only.empty() ? "small-circle-1,obstacle-trial-1" : scenarios.front().id;
   const auto again =
-      runCli("reproduce --quick --threads 1 --json --no-plots --only small-circle-1,obstacle-trial-1"
-             " --out " + out);
+      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --out " +
+             out);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const auto k = nlohmann::json::parse(again.out);
   EXPECT_FALSE(k["lut_built"].get<bool>());
-  ASSERT_EQ(k["rows"].size(), 2u);
+  ASSERT_EQ(k["rows"].size(), only.empty() ? 2u : 1u);
   for (const auto& row : k["rows"]) {
     std::size_t s = 0;
     while (j["rows"][s]["scenario"] != row["scenario"]) ++s;
