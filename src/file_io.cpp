@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cache_file.hpp"
 #include "continuum/error.hpp"
 
 namespace continuum {
@@ -27,21 +28,23 @@ void writeFileAtomically(const std::string& file, const std::string& content) {
   ::fchmod(fd, 0644);  // mkstemp creates 0600; results are meant to be shared like any file
   const char* data = content.data();
   std::size_t left = content.size();
-  bool ok = true;
-  while (left > 0 && ok) {
+  int error = 0;
+  while (left > 0 && error == 0) {
     const ssize_t written = ::write(fd, data, left);
     if (written < 0) {
-      ok = (errno == EINTR);
+      if (errno != EINTR) error = errno;
       continue;
     }
     data += written;
     left -= static_cast<std::size_t>(written);
   }
-  ok = (::close(fd) == 0) && ok;
-  if (!ok || std::rename(temp.c_str(), file.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
+  // A full disk may only show at fsync (delayed allocation).
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && std::rename(temp.c_str(), file.c_str()) != 0) error = errno;
+  if (error != 0) {
     std::remove(temp.c_str());
-    throw InputError("cannot write '" + file + "': " + reason);
+    throw InputError("cannot write '" + file + "': " + std::strerror(error));
   }
 }
 
@@ -60,8 +63,9 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
                                                 const std::string& expected_header,
                                                 std::vector<int>* line_numbers) {
   if (line_numbers != nullptr) line_numbers->clear();
+  detail::checkReadableFile(file, "");
   std::ifstream in(file);
-  if (!in) throw InputError("cannot open '" + file + "'");
+  if (!in) throw InputError("cannot open '" + file + "': " + std::strerror(errno));
   std::string line;
   if (!std::getline(in, line)) throw InputError("'" + file + "' is empty (expected header '" +
                                                 expected_header + "')");

@@ -7,6 +7,9 @@
 #include <fstream>
 #include <limits>
 
+#include <sys/stat.h>
+
+#include "cache_file.hpp"
 #include "continuum/error.hpp"
 #include "continuum/kinematics.hpp"
 #include "parallel.hpp"
@@ -16,7 +19,8 @@ namespace continuum {
 namespace {
 
 constexpr char kMagic[8] = {'C', 'N', 'T', 'L', 'U', 'T', '\0', '\0'};
-constexpr std::uint32_t kVersion = 1;
+// Version 1 was the unchecked layout of before; 2 is cache_file.hpp's (checksummed).
+constexpr std::uint32_t kVersion = 2;
 
 void fnv(std::uint64_t& h, const void* data, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(data);
@@ -24,44 +28,6 @@ void fnv(std::uint64_t& h, const void* data, std::size_t n) {
     h ^= p[i];
     h *= 0x100000001B3ull;
   }
-}
-
-template <class T>
-void put(std::ofstream& out, const T& value) {
-  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-template <class T>
-void putArray(std::ofstream& out, const std::vector<T>& v) {
-  const char* p = reinterpret_cast<const char*>(v.data());
-  std::size_t left = v.size() * sizeof(T);
-  constexpr std::size_t kBlock = std::size_t{1} << 26;
-  while (left > 0 && out) {
-    const std::size_t n = std::min(left, kBlock);
-    out.write(p, static_cast<std::streamsize>(n));
-    p += n;
-    left -= n;
-  }
-}
-
-template <class T>
-bool get(std::ifstream& in, T& value) {
-  return static_cast<bool>(in.read(reinterpret_cast<char*>(&value), sizeof(T)));
-}
-
-template <class T>
-bool getArray(std::ifstream& in, std::vector<T>& v, std::size_t n) {
-  v.resize(n);
-  char* p = reinterpret_cast<char*>(v.data());
-  std::size_t left = n * sizeof(T);
-  constexpr std::size_t kBlock = std::size_t{1} << 26;
-  while (left > 0) {
-    const std::size_t m = std::min(left, kBlock);
-    if (!in.read(p, static_cast<std::streamsize>(m))) return false;
-    p += m;
-    left -= m;
-  }
-  return true;
 }
 
 }  // namespace
@@ -291,63 +257,44 @@ IndexSpan LookupTable::configurationsOfCube(std::size_t c) const {
 }
 
 void LookupTable::save(const std::string& file) const {
-  const std::string temporary = file + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError("cannot write look-up table '" + file + "'");
-    out.write(kMagic, sizeof kMagic);
-    put(out, kVersion);
-    put(out, arm_hash_);
-    put(out, static_cast<std::int32_t>(samples_));
-    put(out, cube_size_m_);
-    put(out, length_limit_m_);
-    for (int d = 0; d < 3; ++d) put(out, static_cast<std::int32_t>(box_lo_[static_cast<std::size_t>(d)]));
-    for (int d = 0; d < 3; ++d) put(out, static_cast<std::int32_t>(box_dims_[static_cast<std::size_t>(d)]));
-    put(out, configuration_count_);
-    put(out, static_cast<std::uint64_t>(cube_keys_.size()));
-    putArray(out, cube_keys_);
-    putArray(out, offsets_);
-    putArray(out, indices_);
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temporary.c_str());
-      throw InputError("cannot write look-up table '" + file + "' (disk full?)");
-    }
-  }
-  if (std::rename(temporary.c_str(), file.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError("cannot write look-up table '" + file + "'");
-  }
+  detail::ParamWriter params;
+  params.u64(arm_hash_);
+  params.i32(samples_);
+  params.f64(cube_size_m_);
+  params.f64(length_limit_m_);
+  for (int d = 0; d < 3; ++d) params.i32(box_lo_[static_cast<std::size_t>(d)]);
+  for (int d = 0; d < 3; ++d) params.i32(box_dims_[static_cast<std::size_t>(d)]);
+  params.u64(configuration_count_);
+  params.u64(cube_keys_.size());
+  detail::writeCacheFile(file, "look-up table", kMagic, kVersion, params.bytes(),
+                         {{cube_keys_.data(), sizeof(std::uint32_t), cube_keys_.size()},
+                          {offsets_.data(), sizeof(std::uint64_t), offsets_.size()},
+                          {indices_.data(), sizeof(std::uint32_t), indices_.size()}});
 }
 
 LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot read look-up table '" + file + "'");
-  const std::string where = "look-up table '" + file + "': ";
-  char magic[8];
-  if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
-    throw InputError(where + "not a look-up table file (bad magic)");
-  }
-  std::uint32_t version = 0;
-  std::uint64_t hash = 0, count = 0, cubes = 0;
-  std::int32_t samples = 0;
-  double size = 0.0, limit = 0.0;
+  detail::CacheFileReader in(file, "look-up table", kMagic, kVersion);
+  const std::string& where = in.where();
+  detail::ParamReader params(in.params(), where);
+  const std::uint64_t hash = params.u64();
+  const std::int32_t samples = params.i32();
+  const double size = params.f64();
+  const double limit = params.f64();
   std::int32_t lo[3], dims[3];
-  bool ok = get(in, version);
-  if (ok && version != kVersion) {
-    throw InputError(where + "version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
-  }
-  ok = ok && get(in, hash) && get(in, samples) && get(in, size) && get(in, limit);
-  for (int d = 0; d < 3; ++d) ok = ok && get(in, lo[d]);
-  for (int d = 0; d < 3; ++d) ok = ok && get(in, dims[d]);
-  ok = ok && get(in, count) && get(in, cubes);
-  if (!ok) throw InputError(where + "truncated header");
+  for (int d = 0; d < 3; ++d) lo[d] = params.i32();
+  for (int d = 0; d < 3; ++d) dims[d] = params.i32();
+  const std::uint64_t count = params.u64();
+  const std::uint64_t cubes = params.u64();
+  params.expectEnd();
   if (hash != armKinematicsHash(arm)) {
-    throw InputError(where + "built for other arm parameters (L, r, l_max hash mismatch); rebuild it");
+    throw InputError(where + "built for other arm parameters (L, r, l_max hash mismatch)");
   }
   LookupTable t;
-  t.initGrid(arm, samples, size);
+  try {
+    t.initGrid(arm, samples, size);
+  } catch (const InputError& e) {
+    throw InputError(where + e.what());
+  }
   for (int d = 0; d < 3; ++d) {
     if (lo[d] != t.box_lo_[static_cast<std::size_t>(d)] || dims[d] != t.box_dims_[static_cast<std::size_t>(d)]) {
       throw InputError(where + "inconsistent cube grid in the header");
@@ -358,11 +305,16 @@ LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
   }
   const std::uint64_t cells = static_cast<std::uint64_t>(dims[0]) * dims[1] * dims[2];
   if (cubes > cells || cubes > count) throw InputError(where + "inconsistent cube count in the header");
-  if (!getArray(in, t.cube_keys_, cubes) || !getArray(in, t.offsets_, cubes + 1) ||
-      !getArray(in, t.indices_, count)) {
-    throw InputError(where + "truncated file");
+  // The file's size was checked against the header: these arrays fit in what the file holds.
+  if (cubes * 4 + (cubes + 1) * 8 + count * 4 != in.payloadBytes()) {
+    throw InputError(where + "payload size disagrees with the header");
   }
-  if (in.peek() != std::char_traits<char>::eof()) throw InputError(where + "trailing bytes after the table");
+  t.cube_keys_.resize(cubes);
+  t.offsets_.resize(cubes + 1);
+  t.indices_.resize(count);
+  in.readPayload({{t.cube_keys_.data(), sizeof(std::uint32_t), t.cube_keys_.size()},
+                  {t.offsets_.data(), sizeof(std::uint64_t), t.offsets_.size()},
+                  {t.indices_.data(), sizeof(std::uint32_t), t.indices_.size()}});
   if (t.offsets_.front() != 0 || t.offsets_.back() != count) throw InputError(where + "corrupt cube offsets");
   for (std::size_t c = 0; c < cubes; ++c) {
     if (t.offsets_[c + 1] <= t.offsets_[c]) throw InputError(where + "corrupt cube offsets");
@@ -381,22 +333,32 @@ LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
 namespace continuum {
 
 LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm, int samples,
-                                   double cube_size_m, int threads, bool* built) {
+                                   double cube_size_m, int threads, bool* built,
+                                   std::string* warning) {
   if (built) *built = false;
-  if (std::ifstream(file, std::ios::binary).good()) {
-    LookupTable t = LookupTable::load(file, arm);
-    if (!(std::abs(t.cubeSize() - cube_size_m) <= 1e-12 * cube_size_m)) {
-      throw InputError("look-up table '" + file + "' has cube size " + std::to_string(t.cubeSize()) +
-                       " m, not the requested " + std::to_string(cube_size_m) + " m");
+  if (warning) warning->clear();
+  struct stat st {};
+  if (!file.empty() && ::stat(file.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw InputError("look-up table '" + file + "' is a directory, not a file");
+    std::string reason;
+    try {
+      LookupTable t = LookupTable::load(file, arm);
+      if (!(std::abs(t.cubeSize() - cube_size_m) <= 1e-12 * cube_size_m)) {
+        reason = "look-up table '" + file + "': cube size " + std::to_string(t.cubeSize()) +
+                 " m, not the requested " + std::to_string(cube_size_m) + " m";
+      } else if (samples > 0 && t.samplesPerCoordinate() != samples) {
+        reason = "look-up table '" + file + "': " + std::to_string(t.samplesPerCoordinate()) +
+                 " samples per coordinate, not the requested " + std::to_string(samples);
+      } else {
+        return t;
+      }
+    } catch (const InputError& e) {
+      reason = e.what();
     }
-    if (samples > 0 && t.samplesPerCoordinate() != samples) {
-      throw InputError("look-up table '" + file + "' has " + std::to_string(t.samplesPerCoordinate()) +
-                       " samples per coordinate, not the requested " + std::to_string(samples));
-    }
-    return t;
+    if (warning) *warning = reason + "; rebuilt and replaced";
   }
   LookupTable t = LookupTable::build(arm, samples > 0 ? samples : kPaperSamplesPerCoordinate, cube_size_m, threads);
-  t.save(file);
+  if (!file.empty()) t.save(file);
   if (built) *built = true;
   return t;
 }

@@ -10,6 +10,9 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/stat.h>
+
+#include "cache_file.hpp"
 #include "continuum/error.hpp"
 #include "continuum/feasible_set.hpp"
 #include "continuum/file_io.hpp"
@@ -22,7 +25,9 @@ namespace continuum {
 namespace {
 
 constexpr std::uint64_t kChunkSamples = 1 << 15;
-constexpr char kMagic[8] = {'C', 'R', 'M', 'A', 'P', '0', '0', '1'};
+constexpr char kMagic[8] = {'C', 'R', 'M', 'A', 'P', '\0', '\0', '\0'};
+// Version 1 was the unchecked layout of before (magic "CRMAP001"); 2 is cache_file.hpp's.
+constexpr std::uint32_t kFormatVersion = 2;
 
 int resolveThreads(int threads) {
   if (threads > 0) return threads;
@@ -41,18 +46,6 @@ void parallelFor(std::size_t count, int threads, const Body& body) {
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
   worker(0);
   for (auto& thread : pool) thread.join();
-}
-
-template <typename T>
-void put(std::string& out, const T& value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-template <typename T>
-void get(std::istream& in, T& value, const std::string& file) {
-  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) {
-    throw InputError("'" + file + "': truncated reachability map");
-  }
 }
 
 }  // namespace
@@ -220,81 +213,85 @@ double ReachabilityMap::relativeRedundancy(const CubeIndex& c) const {
 }
 
 void ReachabilityMap::save(const std::string& file) const {
-  std::string out;
-  out.append(kMagic, sizeof(kMagic));
-  put(out, grid_.cubeSize());
-  for (int a = 0; a < 3; ++a) put(out, grid_.origin()[a]);
-  for (double v : arm_key_) put(out, v);
-  put(out, options_.samples);
-  put(out, options_.seed);
-  const std::uint8_t flags = static_cast<std::uint8_t>((options_.use_symmetry ? 1 : 0) |
-                                                       (options_.confirm_border_by_ik ? 2 : 0));
-  put(out, flags);
-  put(out, options_.ik_attempts);
-  put(out, options_.ik_tolerance_fraction);
-  put(out, binned_tips_);
-  for (int v : {box_.lo.i, box_.lo.j, box_.lo.k, box_.hi.i, box_.hi.j, box_.hi.k}) put(out, v);
-  out.append(reinterpret_cast<const char*>(counts_.data()), counts_.size() * sizeof(std::uint32_t));
-  out.append(reinterpret_cast<const char*>(ik_flag_.data()), ik_flag_.size());
-  writeFileAtomically(file, out);
+  detail::ParamWriter params;
+  params.f64(grid_.cubeSize());
+  for (int a = 0; a < 3; ++a) params.f64(grid_.origin()[a]);
+  for (double v : arm_key_) params.f64(v);
+  params.u64(options_.samples);
+  params.u64(options_.seed);
+  params.u8(static_cast<std::uint8_t>((options_.use_symmetry ? 1 : 0) |
+                                      (options_.confirm_border_by_ik ? 2 : 0)));
+  params.i32(options_.ik_attempts);
+  params.f64(options_.ik_tolerance_fraction);
+  params.u64(binned_tips_);
+  for (int v : {box_.lo.i, box_.lo.j, box_.lo.k, box_.hi.i, box_.hi.j, box_.hi.k}) params.i32(v);
+  detail::writeCacheFile(file, "reachability map", kMagic, kFormatVersion, params.bytes(),
+                         {{counts_.data(), sizeof(std::uint32_t), counts_.size()},
+                          {ik_flag_.data(), 1, ik_flag_.size()}});
 }
 
 ReachabilityMap ReachabilityMap::load(const std::string& file, const ArmModel& arm,
                                       const WorkspaceGrid& grid) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot open reachability map '" + file + "'");
-  char magic[sizeof(kMagic)];
-  if (!in.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
-    throw InputError("'" + file + "' is not a reachability map");
-  }
+  detail::CacheFileReader in(file, "reachability map", kMagic, kFormatVersion);
+  const std::string& where = in.where();
+  detail::ParamReader params(in.params(), where);
   ReachabilityMap map(grid);
-  double size = 0.0;
+  const double size = params.f64();
   Vector3 origin;
-  get(in, size, file);
-  for (int a = 0; a < 3; ++a) get(in, origin[a], file);
-  for (double& v : map.arm_key_) get(in, v, file);
+  for (int a = 0; a < 3; ++a) origin[a] = params.f64();
+  for (double& v : map.arm_key_) v = params.f64();
   if (size != grid.cubeSize() || origin != grid.origin()) {
-    throw InputError("'" + file + "' was built for another grid (cube size " +
-                     std::to_string(size) + " m)");
+    throw InputError(where + "built for another grid (cube size " + std::to_string(size) + " m)");
   }
   if (map.arm_key_[0] != arm.sectionLength() || map.arm_key_[1] != arm.actuatorOffset() ||
       map.arm_key_[2] != arm.lengthLimit()) {
-    throw InputError("'" + file + "' was built for another arm");
+    throw InputError(where + "built for another arm");
   }
-  std::uint8_t flags = 0;
-  get(in, map.options_.samples, file);
-  get(in, map.options_.seed, file);
-  get(in, flags, file);
+  map.options_.samples = params.u64();
+  map.options_.seed = params.u64();
+  const std::uint8_t flags = params.u8();
   map.options_.use_symmetry = (flags & 1) != 0;
   map.options_.confirm_border_by_ik = (flags & 2) != 0;
-  get(in, map.options_.ik_attempts, file);
-  get(in, map.options_.ik_tolerance_fraction, file);
-  get(in, map.binned_tips_, file);
+  map.options_.ik_attempts = params.i32();
+  map.options_.ik_tolerance_fraction = params.f64();
+  map.binned_tips_ = params.u64();
   int b[6];
-  for (int& v : b) get(in, v, file);
+  for (int& v : b) v = params.i32();
+  params.expectEnd();
+  for (int a = 0; a < 3; ++a) {
+    if (b[a] > b[a + 3] + 1 || b[a] < -(1 << 24) || b[a + 3] > (1 << 24)) {
+      throw InputError(where + "implausible cube box");
+    }
+  }
   map.box_ = CubeBox{{b[0], b[1], b[2]}, {b[3], b[4], b[5]}};
-  const std::size_t cells = map.box_.size();
-  if (cells > (std::size_t{1} << 32)) throw InputError("'" + file + "': implausible map size");
+  const std::uint64_t cells = static_cast<std::uint64_t>(b[3] - b[0] + 1) *
+                              static_cast<std::uint64_t>(b[4] - b[1] + 1) *
+                              static_cast<std::uint64_t>(b[5] - b[2] + 1);
+  // The file size was checked against the header, so the arrays fit in what the file holds.
+  if (cells * (sizeof(std::uint32_t) + 1) != in.payloadBytes()) {
+    throw InputError(where + "payload size disagrees with the cube box");
+  }
   map.counts_.resize(cells);
   map.ik_flag_.resize(cells);
-  if (!in.read(reinterpret_cast<char*>(map.counts_.data()),
-               static_cast<std::streamsize>(cells * sizeof(std::uint32_t))) ||
-      !in.read(reinterpret_cast<char*>(map.ik_flag_.data()), static_cast<std::streamsize>(cells))) {
-    throw InputError("'" + file + "': truncated reachability map");
-  }
-  if (in.peek() != std::char_traits<char>::eof()) {
-    throw InputError("'" + file + "': trailing bytes after the reachability map");
-  }
+  in.readPayload({{map.counts_.data(), sizeof(std::uint32_t), map.counts_.size()},
+                  {map.ik_flag_.data(), 1, map.ik_flag_.size()}});
+  std::uint64_t total = 0;
+  for (std::uint32_t c : map.counts_) total += c;
+  if (total > map.binned_tips_) throw InputError(where + "sample counts disagree with the header");
   map.recount();
   return map;
 }
 
 ReachabilityMap ReachabilityMap::loadOrBuild(const std::string& file, const ArmModel& arm,
                                              const WorkspaceGrid& grid,
-                                             const ReachabilityOptions& options) {
+                                             const ReachabilityOptions& options,
+                                             std::string* warning) {
+  if (warning != nullptr) warning->clear();
   if (!file.empty()) {
-    std::ifstream probe(file, std::ios::binary);
-    if (probe) {
+    struct stat st {};
+    if (::stat(file.c_str(), &st) == 0) {
+      if (S_ISDIR(st.st_mode)) throw InputError("reachability map '" + file + "' is a directory, not a file");
+      std::string reason;
       try {
         ReachabilityMap map = load(file, arm, grid);
         const ReachabilityOptions& o = map.options();
@@ -305,9 +302,11 @@ ReachabilityMap ReachabilityMap::loadOrBuild(const std::string& file, const ArmM
             o.ik_tolerance_fraction == options.ik_tolerance_fraction) {
           return map;
         }
-      } catch (const InputError&) {
-        // stale or foreign file: rebuilt below
+        reason = "reachability map '" + file + "': built with other sampling options";
+      } catch (const InputError& e) {
+        reason = e.what();
       }
+      if (warning != nullptr) *warning = reason + "; rebuilt and replaced";
     }
   }
   ReachabilityMap map = build(arm, grid, options);

@@ -442,32 +442,23 @@ int runReproduce(const continuum::ArmModel& arm, const ReproduceOptions& o) {
     drawBar();
   };
 
-  // The reachability map (IK planners) and the BF table: built once, cached in the out dir.
+  // The reachability map (IK planners) and the BF table: kept in memory (the table is 1.5 GB
+  // at paper scale); the table is loaded from / saved to a file only with --lut FILE.
   auto phase = std::chrono::steady_clock::now();
-  const std::string reach_file = (out / "reachability_c0.01.bin").string();
-  const auto reach = reachabilityFor(arm, kCubeSize_m, reach_file);
+  const auto reach = reachabilityFor(arm, kCubeSize_m, "");
   const double reach_time_s = secondsSince(phase);
-  log("reachability map ready (" + fixed(reach_time_s, 1) + " s, cached in " + reach_file + ")");
+  log("reachability map ready (" + fixed(reach_time_s, 1) + " s)");
   phase = std::chrono::steady_clock::now();
-  const std::string lut_file =
-      !o.lut_file.empty()
-          ? o.lut_file
-          : (out / ("lut_m" + std::to_string(settings.lut_samples) + "_c0.01.bin")).string();
+  const std::string lut_file = o.lut_file;
   bool built = false;
-  const auto table = std::make_shared<const continuum::LookupTable>(
-      continuum::loadOrBuildLookupTable(lut_file, arm,
-                                        !o.lut_file.empty() && o.lut_samples == 0 &&
-                                                fs::exists(lut_file)
-                                            ? 0  // an existing --lut file: any m
-                                            : settings.lut_samples,
-                                        kCubeSize_m,
-                                        settings.threads, &built));
+  const auto table = lookupTableFor(arm, kCubeSize_m, settings.lut_samples, lut_file,
+                                    settings.threads, &built, o.lut_samples == 0);
   const double lut_time_s = secondsSince(phase);
   log(std::string("BF table ") + (built ? "built" : "loaded") + ": m = " +
       std::to_string(table->samplesPerCoordinate()) + ", " +
       std::to_string(table->configurationCount()) + " configurations in " +
-      std::to_string(table->cubeCount()) + " cubes (" + fixed(lut_time_s, 1) + " s, " + lut_file +
-      ")");
+      std::to_string(table->cubeCount()) + " cubes (" + fixed(lut_time_s, 1) + " s, " +
+      (lut_file.empty() ? std::string("in memory") : lut_file) + ")");
 
   const auto planning_start = std::chrono::steady_clock::now();
   // Planning: one cell at a time, each planner on all threads (results independent of them).
@@ -671,8 +662,8 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_option("--threads", options->threads, "worker threads, 0 = all cores (default 0)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--lut", options->lut_file,
-                  "BF table file: loaded if it exists, else built and saved there (default "
-                  "OUT/lut_m<M>_c0.01.bin)");
+                  "BF table file: loaded if it exists and fits, else built and saved there "
+                  "(default: none, the table is built in memory; 1.5 GB at m = 31)");
   cmd->add_option("--lut-samples", options->lut_samples,
                   "BF table samples per coordinate M (default 31 = 375 M configurations, the "
                   "paper's scale; --quick 21)")

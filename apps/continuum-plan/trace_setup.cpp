@@ -1,6 +1,10 @@
 #include "trace_setup.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -78,35 +82,51 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool fileExists(const std::string& file) { return std::ifstream(file).good(); }
-
 }  // namespace
 
 std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuum::ArmModel& arm,
                                                                   double cube_size_m,
                                                                   const std::string& cache_file) {
   const continuum::WorkspaceGrid grid(cube_size_m);
-  return std::make_shared<const continuum::ReachabilityMap>(
-      continuum::ReachabilityMap::loadOrBuild(cache_file, arm, grid));
+  std::string warning;
+  auto map = std::make_shared<const continuum::ReachabilityMap>(
+      continuum::ReachabilityMap::loadOrBuild(cache_file, arm, grid, {}, &warning));
+  if (!warning.empty()) std::cerr << "warning: " << warning << '\n';
+  return map;
 }
 
 std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::ArmModel& arm,
                                                              double cube_size_m, int samples,
                                                              const std::string& file,
-                                                             int threads) {
-  if (!file.empty() && fileExists(file)) {
-    auto table = std::make_shared<const continuum::LookupTable>(
-        continuum::LookupTable::load(file, arm));
-    if (std::abs(table->cubeSize() - cube_size_m) > 1e-12) {
-      throw InputError("look-up table '" + file + "' was binned with cube size " +
-                       formatNumber(table->cubeSize()) + " m, not " + formatNumber(cube_size_m) +
-                       " m");
+                                                             int threads, bool* built,
+                                                             bool any_samples) {
+  if (built != nullptr) *built = false;
+  struct stat st {};
+  if (!file.empty() && ::stat(file.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw InputError("--lut '" + file + "' is a directory, not a file");
+    std::string problem;
+    try {
+      auto table = std::make_shared<const continuum::LookupTable>(
+          continuum::LookupTable::load(file, arm));
+      if (std::abs(table->cubeSize() - cube_size_m) > 1e-12) {
+        problem = "look-up table '" + file + "' was binned with cube size " +
+                  formatNumber(table->cubeSize()) + " m, not " + formatNumber(cube_size_m) + " m";
+      } else if (!any_samples && table->samplesPerCoordinate() != samples) {
+        problem = "look-up table '" + file + "' has " +
+                  std::to_string(table->samplesPerCoordinate()) +
+                  " samples per coordinate, not the requested " + std::to_string(samples);
+      } else {
+        return table;
+      }
+    } catch (const InputError& e) {
+      problem = e.what();
     }
-    return table;
+    std::cerr << "warning: " << problem << "; rebuilt and replaced\n";
   }
   auto table = std::make_shared<const continuum::LookupTable>(
       continuum::LookupTable::build(arm, samples, cube_size_m, threads));
   if (!file.empty()) table->save(file);
+  if (built != nullptr) *built = true;
   return table;
 }
 

@@ -61,17 +61,23 @@ struct TraceSetup {
 TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& cli);
 
 /// The reachability map for cube size @p cube_size_m: loaded from @p cache_file when it exists
-/// and matches, else built (and saved there when @p cache_file is non-empty).
+/// and matches, else built (and saved there when @p cache_file is non-empty). A cache file that
+/// exists but cannot be used (zero-length, truncated, corrupt, other version or parameters) is
+/// rebuilt and replaced with a "warning: ..." line on stderr.
 std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuum::ArmModel& arm,
                                                                   double cube_size_m,
                                                                   const std::string& cache_file);
 
-/// The BF table: loaded from @p file when it exists, else built with @p samples per coordinate
-/// (and saved to @p file when non-empty).
+/// The BF table: loaded from @p file when it exists and fits (its cube size; with
+/// @p any_samples false also its m), else built with @p samples per coordinate (and saved to
+/// @p file when non-empty). An existing file that cannot be used is rebuilt and replaced with a
+/// "warning: ..." line on stderr (the same rule as the reachability map). @p built (optional)
+/// tells whether it was built.
 std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::ArmModel& arm,
                                                              double cube_size_m, int samples,
                                                              const std::string& file,
-                                                             int threads);
+                                                             int threads, bool* built = nullptr,
+                                                             bool any_samples = true);
 
 /// The summary of a trace as JSON: status, reason, cubes, layer counts (min / median / max),
 /// phase times, cost_s, planning_time_s.

@@ -67,16 +67,17 @@ class LookupTable {
   /// points of one section's hexagon; the table holds S^3 configurations.
   static std::size_t sectionStatesFor(int samples_per_coordinate);
 
-  /// Reads a table written by save. Throws InputError naming the problem for an unreadable or
-  /// truncated file, a wrong magic or version, a table built for other arm parameters (hash
-  /// mismatch), or inconsistent contents.
+  /// Reads a table written by save. Throws InputError naming the file and the problem for a
+  /// missing file, a directory, a zero-length, truncated or corrupt file (checksum), another
+  /// format version, a table built for other arm parameters (hash mismatch), or inconsistent
+  /// contents. Checks the file's size against its header before allocating.
   static LookupTable load(const std::string& file, const ArmModel& arm);
-
-  /// Writes the table (header: magic "CNTLUT\0\0", version, arm hash, grid; then the CSR
-  /// arrays, little-endian) to @p file via a temporary file renamed over it. Throws InputError
-  /// if it cannot be written.
+  /// Writes the table in the checked cache format (magic "CNTLUT", format version, byte-order
+  /// mark, parameters: arm hash, m, cube size, grid; payload size and checksum; then the CSR
+  /// arrays, all little-endian) to a unique temporary file renamed over @p file: concurrent
+  /// writers leave a valid file, and an error (unwritable folder, full disk) leaves no partial
+  /// file. Throws InputError if it cannot be written.
   void save(const std::string& file) const;
-
   int samplesPerCoordinate() const { return samples_; }
   /// S, the feasible section states per section.
   std::size_t sectionStateCount() const { return section_states_.size(); }
@@ -134,16 +135,17 @@ class LookupTable {
 /// configurations; the paper's 327,082,769 lies between m = 30 and m = 31).
 inline constexpr int kPaperSamplesPerCoordinate = 31;
 
-/// Loads the table in @p file if the file exists, else builds it (m = @p samples_per_coordinate,
-/// cubes of @p cube_size_m [m], @p threads threads) and saves it to @p file, so it is built once.
-/// @p samples_per_coordinate <= 0 accepts any m in an existing file and builds with
-/// kPaperSamplesPerCoordinate. Throws InputError when an existing file is invalid, was built for
-/// another arm, or its cube size (or a requested m > 0) differs. @p built (optional) tells
-/// whether it was built.
+/// Loads the table in @p file if the file exists and fits the request, else builds it
+/// (m = @p samples_per_coordinate, cubes of @p cube_size_m [m], @p threads threads) and saves it
+/// to @p file (when non-empty), so it is built once. @p samples_per_coordinate <= 0 accepts any m
+/// in an existing file and builds with kPaperSamplesPerCoordinate. The one rule for an existing
+/// file that cannot be used (zero-length, truncated, corrupt, other format version, other arm,
+/// cube size or requested m): it is rebuilt and replaced, and @p warning (if not null) receives
+/// the reason; it is empty when the file was used or did not exist. A directory at @p file is an
+/// InputError. @p built (optional) tells whether it was built.
 LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
                                    int samples_per_coordinate, double cube_size_m, int threads = 0,
-                                   bool* built = nullptr);
-
+                                   bool* built = nullptr, std::string* warning = nullptr);
 /// The BF layered graph of a cube path (reference [6]).
 struct BruteForceLayers {
   LayeredGraph graph;  ///< layers (valid configurations per cube) and C-grid adjacency

@@ -48,17 +48,25 @@ class ReachabilityMap {
   static ReachabilityMap build(const ArmModel& arm, const WorkspaceGrid& grid,
                                const ReachabilityOptions& options = {});
 
-  /// Writes the map to @p file (binary, atomically). Throws InputError if it cannot be written.
+  /// Writes the map to @p file atomically (a unique temporary file renamed over it; on error no
+  /// partial file is left) in the checked cache format: magic "CRMAP", format version, byte-order
+  /// mark, the parameters it was built for, payload size and checksum, little-endian. Throws
+  /// InputError if it cannot be written.
   void save(const std::string& file) const;
-  /// Reads a map written by save(). Throws InputError naming the file if it is unreadable,
-  /// malformed, or was built for another arm (length, offset, limit) or grid (size, origin).
+  /// Reads a map written by save(). Throws InputError naming the file and the problem if it is
+  /// missing, a directory, zero-length, truncated, corrupt (checksum), of another format version,
+  /// or was built for another arm (length, offset, limit) or grid (size, origin).
   static ReachabilityMap load(const std::string& file, const ArmModel& arm,
                               const WorkspaceGrid& grid);
-  /// load() if @p file exists and matches, else build() and save() to @p file (when non-empty).
+  /// load() if @p file exists, is valid and was built with @p options; otherwise build() and
+  /// save() to @p file (when non-empty). The one rule for a cache file that exists but cannot be
+  /// used (zero-length, truncated, corrupt, other version, other arm/grid/options): it is rebuilt
+  /// and replaced, and @p warning (if not null) receives the reason (empty when the file was
+  /// used or did not exist). A directory at @p file is an InputError.
   static ReachabilityMap loadOrBuild(const std::string& file, const ArmModel& arm,
                                      const WorkspaceGrid& grid,
-                                     const ReachabilityOptions& options = {});
-
+                                     const ReachabilityOptions& options = {},
+                                     std::string* warning = nullptr);
   const WorkspaceGrid& grid() const { return grid_; }
   /// The box of cubes that holds every reachable cube (plus a one-cube border).
   const CubeBox& bounds() const { return box_; }
