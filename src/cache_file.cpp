@@ -225,11 +225,11 @@ CacheFileReader::CacheFileReader(const std::string& file, const std::string& wha
     throw InputError(where_ + reason);
   };
   if (size == 0) fail("zero-length file");
-  unsigned char header[kCacheHeaderBytes];
-  if (size < kCacheHeaderBytes || !readAll(fd_, header, sizeof header)) {
-    fail("truncated header (" + std::to_string(size) + " bytes)");
-  }
-  if (std::memcmp(header, magic, 8) != 0) fail("not a " + what + " file (bad magic)");
+  unsigned char header[kCacheHeaderBytes] = {};
+  const std::size_t head = static_cast<std::size_t>(std::min<std::uint64_t>(size, sizeof header));
+  if (!readAll(fd_, header, head)) fail("cannot read: " + errnoText());
+  if (head < 8 || std::memcmp(header, magic, 8) != 0) fail("not a " + what + " file (bad magic)");
+  if (head < kCacheHeaderBytes) fail("truncated header (" + std::to_string(size) + " bytes)");
   const std::uint32_t file_version = loadLe32(header + 8);
   if (file_version != version) {
     fail("format version " + std::to_string(file_version) + ", expected " + std::to_string(version));

@@ -127,7 +127,7 @@ TEST(LookupTable, LoadErrorsAreClear) {
   ArmParameters other;
   other.section_length_m = 0.3;
   expectLoadError(file, ArmModel(other), "other arm parameters");
-  expectLoadError(tempFile("missing"), kArm, "cannot read");
+  expectLoadError(tempFile("missing"), kArm, "cannot open");
   // Truncated.
   std::string bytes;
   {
@@ -166,8 +166,19 @@ TEST(LookupTable, LoadOrBuildBuildsOnceThenLoads) {
   EXPECT_FALSE(built);
   EXPECT_EQ(a.cubeCount(), b.cubeCount());
   EXPECT_EQ(b.samplesPerCoordinate(), 5);
-  EXPECT_THROW(loadOrBuildLookupTable(file, kArm, 5, 0.04, 1), InputError);
-  EXPECT_THROW(loadOrBuildLookupTable(file, kArm, 6, 0.05, 1), InputError);
+  // A file that does not fit the request is rebuilt and replaced, with the reason.
+  std::string warning;
+  const LookupTable c = loadOrBuildLookupTable(file, kArm, 5, 0.04, 1, &built, &warning);
+  EXPECT_TRUE(built);
+  EXPECT_NE(warning.find("cube size"), std::string::npos) << warning;
+  EXPECT_EQ(LookupTable::load(file, kArm).cubeSize(), 0.04);
+  const LookupTable d = loadOrBuildLookupTable(file, kArm, 6, 0.04, 1, &built, &warning);
+  EXPECT_TRUE(built);
+  EXPECT_NE(warning.find("samples per coordinate"), std::string::npos) << warning;
+  EXPECT_EQ(LookupTable::load(file, kArm).samplesPerCoordinate(), 6);
+  loadOrBuildLookupTable(file, kArm, 6, 0.04, 1, &built, &warning);
+  EXPECT_FALSE(built);
+  EXPECT_TRUE(warning.empty()) << warning;
   std::remove(file.c_str());
 }
 

@@ -78,6 +78,8 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   std::string only;
   const auto scenarios = quickRunScenarios(&only);
   ASSERT_FALSE(scenarios.empty()) << "CONTINUUM_REPRODUCE_TEST_ONLY names no scenario";
+  const std::string lut = out + "_quick.lut";
+  std::remove(lut.c_str());
   const auto r = runCli("reproduce --quick --threads 2 --json --out " + out + only);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -185,15 +187,31 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
     EXPECT_GT(j["fig2"]["ccg_configurations"].get<int>(), 0);
   }
 
-  // A second run loads the cached BF table, and the table is the same for another thread
+  // By default the BF table and the reachability map stay in memory: no cache file in --out.
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    EXPECT_NE(entry.path().extension(), ".bin") << entry.path();
+    EXPECT_NE(entry.path().extension(), ".lut") << entry.path();
+    if (entry.is_regular_file()) {
+      EXPECT_LT(entry.file_size(), 2u << 20) << entry.path();
+    }
+  }
+  EXPECT_TRUE(j["lut_built"].get<bool>());
+
+  // With --lut FILE a run saves the table there and the next run loads it, and the table is the same for another thread
   // count (only wall times may differ).
   const std::string again_only =
       only.empty() ? "small-circle-1,obstacle-trial-1" : scenarios.front().id;
   const auto again =
-      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --out " +
-             out);
+      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --lut " +
+             lut + " --out " + out);
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  const auto k = nlohmann::json::parse(again.out);
+  EXPECT_TRUE(nlohmann::json::parse(again.out)["lut_built"].get<bool>());
+  EXPECT_TRUE(fs::exists(lut));
+  const auto third =
+      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --lut " +
+             lut + " --out " + out);
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  const auto k = nlohmann::json::parse(third.out);
   EXPECT_FALSE(k["lut_built"].get<bool>());
   ASSERT_EQ(k["rows"].size(), only.empty() ? 2u : 1u);
   for (const auto& row : k["rows"]) {
@@ -211,6 +229,7 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
     }
   }
   fs::remove_all(out);
+  fs::remove(lut);
 }
 
 TEST(Reproduce, UnknownScenarioIsBadInputAndWritesNothing) {
