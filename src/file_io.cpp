@@ -57,6 +57,23 @@ std::string trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+// @p s fit for a one-line message: control and non-ASCII bytes as \xNN, at most 60 bytes.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (std::size_t k = 0; k < s.size() && k < 60; ++k) {
+    const auto c = static_cast<unsigned char>(s[k]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
+  }
+  if (s.size() > 60) out += "...";
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::vector<double>> readNumericCsv(const std::string& file,
@@ -71,7 +88,7 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
                                                 expected_header + "')");
   if (trim(line) != expected_header) {
     throw InputError("'" + file + "' line 1: header must be '" + expected_header + "' (got '" +
-                     trim(line) + "')");
+                     printable(trim(line)) + "')");
   }
   std::size_t columns = 1;
   for (char c : expected_header) columns += (c == ',');
@@ -88,17 +105,21 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
       char* end = nullptr;
       errno = 0;
       const double value = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0') {
-        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" + text +
-                         "' is not a number");
+      // The whole field must be the number (an embedded NUL must not end it early).
+      if (text.empty() || end != text.c_str() + text.size()) {
+        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" +
+                         printable(text) + "' is not a number");
       }
       if (!std::isfinite(value) || errno == ERANGE) {
-        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" + text +
-                         "' is not finite");
+        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" +
+                         printable(text) + "' is not finite");
       }
       row.push_back(value);
     }
-    if (!line.empty() && line.back() == ',') row.push_back(NAN);  // trailing empty field
+    if (!trim(line).empty() && trim(line).back() == ',') {  // a trailing empty field
+      throw InputError("'" + file + "' line " + std::to_string(line_number) +
+                       ": empty field after the last comma");
+    }
     if (row.size() != columns) {
       throw InputError("'" + file + "' line " + std::to_string(line_number) + ": expected " +
                        std::to_string(columns) + " fields, got " + std::to_string(row.size()));

@@ -112,3 +112,25 @@ TEST(TargetFiles, BadObstacleFilesNameFileAndLine) {
                InputError);
   for (const auto& f : {zero, negative, inf, empty, header}) std::remove(f.c_str());
 }
+
+// Found by scripts/fuzz.sh (fuzz_waypoints_csv): a row ending in a comma was read with a NaN
+// coordinate, and a field with an embedded NUL byte was read up to the NUL.
+TEST(TargetFiles, FuzzFindingsTrailingCommaAndEmbeddedNulAreRefused) {
+  const std::string trailing = tempFile("wp_trailing.csv", "x,y,z\n0.1,0.2,0.6\n0.1,0.25,\n");
+  std::string e = errorOf([&] { readWaypointsCsv(trailing); });
+  EXPECT_NE(e.find("line 3"), std::string::npos) << e;
+  EXPECT_NE(e.find("empty field"), std::string::npos) << e;
+  const std::string spaced = tempFile("wp_trailing_space.csv", "x,y,z\n0.1,0.2, \r\n");
+  EXPECT_NE(errorOf([&] { readWaypointsCsv(spaced); }), "");
+  const std::string nul = tempFile("wp_nul.csv", std::string("x,y,z\n0.1,0.2,0.6\0junk\n", 23));
+  e = errorOf([&] { readWaypointsCsv(nul); });
+  EXPECT_NE(e.find("not a number"), std::string::npos) << e;
+  // The fuzzer's own input, kept in tests/fuzz/regressions/.
+  const std::string found = std::string(CONTINUUM_SOURCE_DIR) +
+                            "/tests/fuzz/regressions/waypoints_trailing_comma_nul.csv";
+  ASSERT_TRUE(std::ifstream(found).good());
+  EXPECT_NE(errorOf([&] { readWaypointsCsv(found); }), "");
+  const std::string obstacle = tempFile("ob_trailing.csv", "x,y,z,radius\n0,0,0.5,\n");
+  EXPECT_NE(errorOf([&] { readObstaclesCsv(obstacle); }).find("empty field"), std::string::npos);
+  for (const auto& f : {trailing, spaced, nul, obstacle}) std::remove(f.c_str());
+}
