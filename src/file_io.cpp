@@ -110,7 +110,8 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
         throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" +
                          printable(text) + "' is not a number");
       }
-      if (!std::isfinite(value) || errno == ERANGE) {
+      // Overflow gives +-inf; underflow (ERANGE with a tiny value) is read as that tiny value.
+      if (!std::isfinite(value)) {
         throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" +
                          printable(text) + "' is not finite");
       }

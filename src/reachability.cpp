@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -104,6 +105,17 @@ ReachabilityMap ReachabilityMap::build(const ArmModel& arm, const WorkspaceGrid&
 
   // Every tip lies within the arm's length of the base.
   const double reach = arm.totalLength();
+  // A count per cube of the arm's box on every thread: refuse grids too fine to hold in memory
+  // (checked in floating point, before any integer cube index could overflow).
+  const double per_axis = 2.0 * reach / grid.cubeSize() + 4.0;
+  if (!(per_axis * per_axis * per_axis <= static_cast<double>(std::size_t{1} << 27))) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "reachability: cube size %g m is too small: the arm's box would have %.3g cubes "
+                  "(at most 2^27, about 3.3 mm cubes)",
+                  grid.cubeSize(), per_axis * per_axis * per_axis);
+    throw InputError(text);
+  }
   const CubeBox full =
       grid.boxCovering(Vector3::Constant(-reach), Vector3::Constant(reach)).grown(1);
 

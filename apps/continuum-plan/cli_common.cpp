@@ -25,7 +25,8 @@ double parseNumber(const std::string& text, const std::string& what) {
   if (text.empty() || end == begin || *end != '\0') {
     throw InputError(what + " must be a number (got '" + text + "')");
   }
-  if (!std::isfinite(value) || errno == ERANGE) {
+  // Overflow gives +-inf (refused); an underflow (ERANGE, |value| tiny) is that tiny value.
+  if (!std::isfinite(value)) {
     throw InputError(what + " must be finite (got '" + text + "')");
   }
   return value;

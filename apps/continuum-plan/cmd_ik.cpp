@@ -36,7 +36,8 @@ void registerIk(CLI::App& app, Context& context) {
                  "iteration cap of each solve (default 100)")
       ->check(CLI::Range(1, 1000000));
   ik->add_flag("--json", options->json,
-               "print JSON: {\"status\",\"q\",\"tip\",\"error\",\"iterations\"}");
+               "print JSON: {\"status\",\"q\",\"tip\",\"error\",\"iterations\"}; status is "
+               "converged, not_converged or out_of_reach (|target| > 3 L; exit 3)");
   ik->callback([&context, options] {
     context.action = [&context, options]() -> int {
       const continuum::ArmModel arm = context.arm();
@@ -51,22 +52,39 @@ void registerIk(CLI::App& app, Context& context) {
       }
       ik_options.max_iterations = options->max_iterations;
 
+      // The arm is inextensible: no tip lies farther than its length 3 L from the base. Such a
+      // target is out of reach; the answer is then the IK solve toward the point of that sphere
+      // in the target's direction (a tip as close as the arm gets), its error measured to the
+      // target itself.
+      const double reach = arm.totalLength();
+      const double distance = target.stableNorm();  // no overflow for huge targets
+      const bool out_of_reach = distance > reach + ik_options.tolerance_m;
+      const continuum::Vector3 aim = out_of_reach ? continuum::Vector3(target / distance * reach)
+                                                  : target;
       continuum::IkResult result;
       int attempts = 1;
       if (!options->start.empty()) {
         const continuum::Configuration start = parseConfiguration(options->start, "--start");
         requireFeasible(arm, start, "--start");
-        result = continuum::solveIk(arm, start, target, ik_options);
+        result = continuum::solveIk(arm, start, aim, ik_options);
       } else {
         continuum::Rng rng(options->seed);
-        result = continuum::solveIkRandomRestarts(arm, target, rng, options->attempts, ik_options,
+        result = continuum::solveIkRandomRestarts(arm, aim, rng, options->attempts, ik_options,
                                                   &attempts);
+      }
+      std::string status = continuum::toString(result.status);
+      if (out_of_reach) {
+        result.error_m = (result.tip - target).stableNorm();
+        status = "out_of_reach";
+        std::cerr << "continuum-plan: target " << formatVector(target) << " is out of reach: "
+                  << formatNumber(distance) << " m from the base, the arm reaches at most "
+                  << formatNumber(reach) << " m\n";
       }
 
       std::ostringstream out;
       if (options->json) {
         nlohmann::json j;
-        j["status"] = continuum::toString(result.status);
+        j["status"] = status;
         j["q"] = std::vector<double>(result.q.data(), result.q.data() + result.q.size());
         j["tip"] = {result.tip.x(), result.tip.y(), result.tip.z()};
         j["error"] = result.error_m;
@@ -74,7 +92,7 @@ void registerIk(CLI::App& app, Context& context) {
         j["attempts"] = attempts;
         out << j.dump() << '\n';
       } else {
-        out << "status " << continuum::toString(result.status) << '\n'
+        out << "status " << status << '\n'
             << "q " << formatVector(result.q) << '\n'
             << "tip " << formatVector(result.tip) << '\n'
             << "error " << formatNumber(result.error_m) << '\n'
@@ -82,7 +100,7 @@ void registerIk(CLI::App& app, Context& context) {
             << "attempts " << attempts << '\n';
       }
       std::cout << out.str();
-      return result.converged() ? kExitOk : kExitNotConverged;
+      return result.converged() && !out_of_reach ? kExitOk : kExitNotConverged;
     };
   });
 }

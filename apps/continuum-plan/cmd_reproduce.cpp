@@ -670,7 +670,7 @@ void registerReproduce(CLI::App& app, Context& context) {
       ->check(CLI::Range(2, continuum::LookupTable::kMaxSamplesPerCoordinate));
   cmd->add_option("--per-cube", options->per_cube,
                   "configurations per cube n for the IK planners (default 100; --quick 20)")
-      ->check(CLI::Range(1, 100000));
+      ->check(CLI::Range(1, 5000));
   cmd->add_option("--bf-neighbourhood", options->bf_neighbourhood,
                   "BF: grid steps (per coordinate) joining configurations of consecutive cubes; "
                   "1 = reference [6]'s rule, which fails on every scenario at m = 31; 0 (default) = "

@@ -12,6 +12,10 @@
 #include "continuum/validation.hpp"
 
 namespace cli {
+
+namespace {
+constexpr double kMaxAtDuration_s = 3600.0;
+}  // namespace
 namespace {
 
 // t, q, simulated tip, planned tip, pressures: one row per sample.
@@ -55,7 +59,7 @@ void registerValidate(CLI::App& app, Context& context) {
   cmd->add_option("file", options->file, "trajectory CSV of `trace` (t,l12,...,l33,x,y,z)")->required();
   cmd->add_option("--rms-limit", options->rms_limit, "RMS tip error limit [m] (default 0.01)");
   cmd->add_option("--at-duration", options->at_duration,
-                  "simulate once at this total duration [s] instead of searching");
+                  "simulate once at this total duration [s] (at most 3600) instead of searching");
   cmd->add_option("--sim-out", options->sim_out,
                   "write the simulated time series (t, q, tip, planned tip, pressures) as CSV; "
                   "after a search, of the shortest passing duration (the cap if DSF)");
@@ -75,6 +79,11 @@ void registerValidate(CLI::App& app, Context& context) {
         at_duration = parseNumber(options->at_duration, "--at-duration");
         if (at_duration <= 0.0) {
           throw continuum::InputError("--at-duration must be positive (got " +
+                                      options->at_duration + ")");
+        }
+        // One simulated hour takes ~20 s here; a larger value would look like a hang.
+        if (at_duration > kMaxAtDuration_s) {
+          throw continuum::InputError("--at-duration must be at most 3600 s (got " +
                                       options->at_duration + ")");
         }
       }

@@ -39,8 +39,10 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
   c.add_option("--start", o.start, "start configuration L12 L13 L22 L23 L32 L33 [m]")->expected(6);
   c.add_option("--planner", o.planner, "ik-seq | ik-global | bf (default ik-seq)");
   c.add_option("--cube-size", o.cube_size, "cube edge [m] (default 0.01)");
-  c.add_option("--per-cube", o.per_cube, "configurations per cube n for the IK planners (100)")
-      ->check(CLI::Range(1, 100000));
+  c.add_option("--per-cube", o.per_cube,
+               "configurations per cube n for the IK planners (default 100, at most 5000: the "
+               "exact search costs n^2 per cube pair)")
+      ->check(CLI::Range(1, 5000));
   c.add_option("--metric", o.metric,
                "layered-graph edge weight: time | euclidean | time-first-order (default time)");
   c.add_option("--vth", o.vth, "velocity threshold V_th [m/s] (default l_max/3 per second)");
