@@ -1,5 +1,6 @@
 // continuum-plan: command-line front end of continuum-planner. One subcommand per verb; see
 // `continuum-plan --help` and README.md for the exit codes.
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -7,6 +8,9 @@
 #include "continuum/error.hpp"
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG like a full disk's ENOSPC, and
+  // the writers remove their temporary file, instead of the process dying of SIGXFSZ midway.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "continuum-plan: smooth path planning for 3-section continuum arms (SI units: metres, "
       "seconds)\n"
