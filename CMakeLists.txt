@@ -64,6 +64,11 @@ add_executable(continuum-plan ${CONTINUUM_CLI_SOURCES})
 target_link_libraries(continuum-plan PRIVATE continuum continuum_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
+# The soak program (benchmarks/soak.cpp; README "Hardening"): not in ctest, not built by default:
+# cmake --build build --target continuum-soak
+add_executable(continuum-soak EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/benchmarks/soak.cpp)
+target_link_libraries(continuum-soak PRIVATE continuum continuum_warnings)
+
 if(CONTINUUM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
