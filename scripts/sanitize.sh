@@ -6,20 +6,35 @@
 # the install-consumer test builds its consumer with the same flags. OMPL, FCL and Boost are
 # Debian's uninstrumented binaries: errors inside them are not seen.
 #
+# By default the build holds the core and CLI tests, the install-consumer test and the
+# continuum-soak program (run with a small count at the end), but not the OMPL adapter's tests
+# (test_ompl_*) nor the examples, to keep .ci/run within its time; SANITIZE_ALL=1 builds and
+# runs everything.
+#
 #   scripts/sanitize.sh [ctest arguments...]      e.g. scripts/sanitize.sh -R 'Lookup|Cli'
-#   ASAN_BUILD_DIR=build-asan JOBS=2 scripts/sanitize.sh
+#   SANITIZE_ALL=1 SOAK_PROBLEMS=300 ASAN_BUILD_DIR=build-asan JOBS=2 scripts/sanitize.sh
 set -eu
 cd "$(dirname "$0")/.."
 dir=${ASAN_BUILD_DIR:-build-asan}
 jobs=${JOBS:-2}
+soak_problems=${SOAK_PROBLEMS:-200}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+if [ "${SANITIZE_ALL:-0}" = 1 ]; then
+  exclude="" examples=ON
+else
+  exclude="^test_ompl" examples=OFF
+fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCONTINUUM_BUILD_BENCHMARKS=OFF -DCONTINUUM_BUILD_EXAMPLES=ON \
+  -DCONTINUUM_BUILD_BENCHMARKS=OFF -DCONTINUUM_BUILD_EXAMPLES="$examples" \
+  -DCONTINUUM_TEST_EXCLUDE="$exclude" \
   -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 > /dev/null
 cmake --build "$dir" -j"$jobs"
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+cmake --build "$dir" -j"$jobs" --target continuum-soak
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 900 "$@"
+# The soak program under the sanitizers: random problems, no report, no leak, no collision.
+"$dir/continuum-soak" --problems "$soak_problems" --threads "$jobs" --report-every 100

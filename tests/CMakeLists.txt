@@ -8,9 +8,15 @@ include(GoogleTest)
 
 # One executable per test file: tests/test_<module>.cpp tests module <module>.
 # Files named test_ompl_*.cpp also link the OMPL adapter.
+# CONTINUUM_TEST_EXCLUDE: a regex of test names (test_<module>) not to build, e.g. "^test_ompl"
+# for the sanitizer build of scripts/sanitize.sh; empty = build every test.
+set(CONTINUUM_TEST_EXCLUDE "" CACHE STRING "Regex of test executables not to build (empty: none)")
 file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CONTINUUM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  if(NOT CONTINUUM_TEST_EXCLUDE STREQUAL "" AND name MATCHES "${CONTINUUM_TEST_EXCLUDE}")
+    continue()
+  endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE continuum continuum_warnings GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json)
