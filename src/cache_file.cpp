@@ -143,9 +143,24 @@ void checkReadableFile(const std::string& file, const std::string& what) {
   if (S_ISDIR(st.st_mode)) throw InputError(prefix + "'" + file + "' is a directory, not a file");
 }
 
+void checkReplaceableFile(const std::string& file, const std::string& what) {
+  struct stat st {};
+  const std::string prefix = what.empty() ? "" : what + " ";
+  if (::lstat(file.c_str(), &st) != 0) return;  // missing (or unreachable: the write will say)
+  if (S_ISDIR(st.st_mode)) throw InputError("cannot write " + prefix + "'" + file + "': it is a directory");
+  if (S_ISLNK(st.st_mode)) {
+    if (::stat(file.c_str(), &st) != 0) return;  // a dangling link is replaced like a missing file
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw InputError("cannot write " + prefix + "'" + file +
+                     "': it exists and is not a regular file (a device or pipe is not replaced)");
+  }
+}
+
 void writeCacheFile(const std::string& file, const std::string& what, const char (&magic)[8],
                     std::uint32_t version, const std::string& params,
                     const std::vector<PayloadPiece>& payload) {
+  checkReplaceableFile(file, what);
   const std::string fail = "cannot write " + what + " '" + file + "': ";
   std::string temp = file + ".tmp.XXXXXX";
   std::vector<char> name(temp.begin(), temp.end());

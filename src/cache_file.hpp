@@ -133,6 +133,10 @@ class CacheFileReader {
   StreamChecksum checksum_;
 };
 
+/// Throws InputError unless @p file is missing or a regular file: a write renames a new file
+/// over it, which must not replace a directory, a device (/dev/null) or a pipe.
+void checkReplaceableFile(const std::string& file, const std::string& what);
+
 /// Throws InputError "'<file>' is a directory" / "cannot open '<file>': <reason>" unless
 /// @p file names something that is not a directory and can be opened for reading.
 void checkReadableFile(const std::string& file, const std::string& what);

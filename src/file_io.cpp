@@ -17,6 +17,7 @@
 namespace continuum {
 
 void writeFileAtomically(const std::string& file, const std::string& content) {
+  detail::checkReplaceableFile(file, "");
   std::string temp = file + ".tmp.XXXXXX";
   std::vector<char> name(temp.begin(), temp.end());
   name.push_back('\0');

@@ -340,6 +340,7 @@ LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
   struct stat st {};
   if (!file.empty() && ::stat(file.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw InputError("look-up table '" + file + "' is a directory, not a file");
+    detail::checkReplaceableFile(file, "look-up table");
     std::string reason;
     try {
       LookupTable t = LookupTable::load(file, arm);

@@ -303,6 +303,7 @@ ReachabilityMap ReachabilityMap::loadOrBuild(const std::string& file, const ArmM
     struct stat st {};
     if (::stat(file.c_str(), &st) == 0) {
       if (S_ISDIR(st.st_mode)) throw InputError("reachability map '" + file + "' is a directory, not a file");
+      detail::checkReplaceableFile(file, "reachability map");
       std::string reason;
       try {
         ReachabilityMap map = load(file, arm, grid);

@@ -176,6 +176,33 @@ TEST_F(HardeningCli, UnwritableCacheOrFullDiskIsBadInputAndLeavesNoPartialFile) 
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A write renames a new file over its target: it must never replace a device such as /dev/null
+// (as root that would succeed) or a directory.
+TEST_F(HardeningCli, OutputOrCacheOnADeviceIsRefusedAndTheDeviceKept) {
+  struct stat before {};
+  ASSERT_EQ(::stat("/dev/null", &before), 0);
+  ASSERT_TRUE(S_ISCHR(before.st_mode));
+  for (const std::string& args :
+       {std::string(kLine) + "--out /dev/null", std::string(kLine) + "--reach-cache /dev/null --out " +
+                                                    dir() + "/x.csv",
+        std::string(kLine) + "--planner bf --lut-samples 5 --lut /dev/null --out " + dir() + "/x.csv",
+        "scenarios --write-waypoints small-circle-1 /dev/null"}) {
+    const auto r = runCli(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << args << ": " << r.err;
+    struct stat after {};
+    ASSERT_EQ(::stat("/dev/null", &after), 0);
+    EXPECT_TRUE(S_ISCHR(after.st_mode)) << args;
+    EXPECT_EQ(after.st_rdev, before.st_rdev) << args;
+  }
+  const std::string folder = dir() + "/out-folder";
+  fs::create_directories(folder);
+  const auto r = runCli(std::string(kLine) + "--out " + folder);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_directory(folder));
+}
+
 TEST_F(HardeningCli, AbsurdSizesAndCountsAreBadInputNotHangs) {
   const std::string out = dir() + "/absurd.csv";
   const std::vector<std::pair<std::string, std::string>> cases{

@@ -106,6 +106,10 @@ std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::Ar
   struct stat st {};
   if (!file.empty() && ::stat(file.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw InputError("--lut '" + file + "' is a directory, not a file");
+    if (!S_ISREG(st.st_mode)) {
+      throw InputError("--lut '" + file + "' exists and is not a regular file (a device or pipe "
+                       "is not replaced)");
+    }
     std::string problem;
     try {
       auto table = std::make_shared<const continuum::LookupTable>(
