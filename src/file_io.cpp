@@ -16,6 +16,8 @@
 
 namespace continuum {
 
+void requireReplaceableFile(const std::string& file) { detail::checkReplaceableFile(file, ""); }
+
 void writeFileAtomically(const std::string& file, const std::string& content) {
   detail::checkReplaceableFile(file, "");
   std::string temp = file + ".tmp.XXXXXX";

@@ -143,8 +143,8 @@ TEST_F(HardeningCli, TwoProcessesWritingOneCacheLeaveAValidFile) {
   const std::string cache = dir() + "/shared.bin";
   const std::string a = dir() + "/a.csv", b = dir() + "/b.csv";
   const std::string cmd = std::string(CONTINUUM_CLI_PATH) + " " + kLine + "--reach-cache " + cache;
-  const std::string both = "(" + cmd + " --out " + a + " 2>/dev/null & " + cmd + " --out " + b +
-                           " 2>/dev/null & wait)";
+  const std::string both = "(" + cmd + " --out " + a + " >/dev/null 2>&1 & " + cmd + " --out " +
+                           b + " >/dev/null 2>&1 & wait)";
   ASSERT_EQ(std::system(both.c_str()), 0);
   EXPECT_FALSE(readAll(a).empty());
   EXPECT_EQ(readAll(a), readAll(b));
@@ -186,7 +186,7 @@ TEST_F(HardeningCli, OutputOrCacheOnADeviceIsRefusedAndTheDeviceKept) {
        {std::string(kLine) + "--out /dev/null", std::string(kLine) + "--reach-cache /dev/null --out " +
                                                     dir() + "/x.csv",
         std::string(kLine) + "--planner bf --lut-samples 5 --lut /dev/null --out " + dir() + "/x.csv",
-        "scenarios --write-waypoints small-circle-1 /dev/null"}) {
+        std::string("scenarios --write-waypoints small-circle-1 /dev/null")}) {
     const auto r = runCli(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << args << ": " << r.err;

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "continuum/error.hpp"
+#include "continuum/file_io.hpp"
 #include "continuum/shapes.hpp"
 #include "continuum/timed_path.hpp"
 #include "continuum/trace.hpp"
@@ -28,6 +29,7 @@ void registerTrace(CLI::App& app, Context& context) {
   trace->callback([&context, options] {
     context.action = [&context, options]() -> int {
       const continuum::ArmModel arm = context.arm();
+      continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
       TraceSetup setup = makeTraceSetup(arm, *options);
       const continuum::TraceResult result =
           continuum::planTrace(arm, setup.request, setup.options, setup.reach.get(),

@@ -11,6 +11,11 @@ namespace continuum {
 /// Throws InputError naming the file if it cannot be written.
 void writeFileAtomically(const std::string& file, const std::string& content);
 
+/// Throws InputError unless @p file is missing or a regular file, i.e. unless a write may
+/// rename a new file over it (never over a directory, a device such as /dev/null, or a pipe).
+/// Lets a command refuse an output location before doing any work.
+void requireReplaceableFile(const std::string& file);
+
 /// Reads a CSV file with the given header. Returns the rows as numbers (every field parsed as
 /// a finite double). Blank lines are skipped. Throws InputError naming the file and line for a
 /// missing file, a wrong header, a wrong field count, or a non-numeric / non-finite field.
