@@ -52,9 +52,14 @@ TEST(Cli, IkConvergesAndReportsJson) {
 }
 
 TEST(Cli, IkUnreachableTargetExitsThree) {
+  // Beyond the arm's length: out of reach (tests/test_cli_hardening.cpp has the details).
   const auto r = runCli("ik 1 1 1 --attempts 5 --json");
   EXPECT_EQ(r.exit_code, 3);
-  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "not_converged");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "out_of_reach");
+  // Within 3 L of the base but not on the workspace (the base itself): not converged.
+  const auto base = runCli("ik 0 0 0 --attempts 5 --json");
+  EXPECT_EQ(base.exit_code, 3);
+  EXPECT_EQ(nlohmann::json::parse(base.out)["status"], "not_converged");
 }
 
 TEST(Cli, BadInputIsOneLineOnStderrAndExitTwo) {
