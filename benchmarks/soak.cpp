@@ -80,6 +80,7 @@ struct Tally {
   long trajectories_with_collision = 0, trajectories_with_between_collision = 0;
   double worst_row = std::numeric_limits<double>::infinity();
   double worst_between = std::numeric_limits<double>::infinity();
+  double worst_margin_shortfall = 0.0;  // largest (margin - clearance) over margin violations
   long invalid_trajectories = 0;
 };
 
@@ -194,6 +195,7 @@ void check(const ArmModel& arm, const continuum::TimedPath& path, const std::vec
       row_hit = true;
     } else if (d < margin) {
       ++t.row_margin;
+      t.worst_margin_shortfall = std::max(t.worst_margin_shortfall, margin - d);
     }
     if (k + 1 == path.size()) break;
     // Dense states between rows k and k + 1: at most 0.25 mm of actuator change apart.
@@ -209,6 +211,7 @@ void check(const ArmModel& arm, const continuum::TimedPath& path, const std::vec
         between_hit = true;
       } else if (e < margin) {
         ++t.between_margin;
+        t.worst_margin_shortfall = std::max(t.worst_margin_shortfall, margin - e);
       }
     }
   }
@@ -327,13 +330,14 @@ int main(int argc, char** argv) {
       "section)\n"
       "soak: rows in collision %ld (in %ld trajectories), rows inside the safety margin %ld; "
       "between-row states in collision %ld (in %ld trajectories), inside the margin %ld\n"
-      "soak: worst clearance at rows %.6f m, between rows %.6f m\n"
+      "soak: worst clearance at rows %.6f m, between rows %.6f m; deepest inside the margin "
+      "%.6f m\n"
       "soak: RSS after setup %.0f MB, at the first report %.0f MB, at the end %.0f MB, peak %.0f MB; "
       "%.0f s\n",
       t.problems, t.planned, t.no_path, t.stopped, t.refused, t.failures, t.invalid_trajectories,
       t.rows, t.between_states, kBackboneSamples, t.row_collisions, t.trajectories_with_collision,
       t.row_margin, t.between_collisions, t.trajectories_with_between_collision, t.between_margin,
-      t.worst_row, t.worst_between, setup_rss, rss_at_first_report, currentRssMb(), peakRssMb(),
+      t.worst_row, t.worst_between, t.worst_margin_shortfall, setup_rss, rss_at_first_report, currentRssMb(), peakRssMb(),
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const bool ok = t.failures == 0 && t.invalid_trajectories == 0 && t.row_collisions == 0 &&
                   t.between_collisions == 0;
