@@ -66,10 +66,13 @@ struct PlannerOptions {
   /// more layer after the last cube's, joined to all of it (motion-checked), invalid ones
   /// dropped. Empty: the path ends anywhere in the last cube's layer.
   std::vector<Configuration> goal_layer;
+  /// Extra configurations [m] for the last cube's layer (e.g. the time-optimal goal
+  /// configuration), added before its IK configurations when valid.
+  std::vector<Configuration> last_layer_extra;
   /// Keep every layer's configurations in PlanResult::layers (for planner data).
   bool keep_layers = false;
   /// Lazy motion checks: a layer pair is checked completely after this many rejected edges.
-  int full_check_after = 2;
+  int full_check_after = 1;
   /// Polled between IK solves (thread-safe; IK planners) and before each layer of the search;
   /// when it returns true planOnCubePath returns Failed with PlanResult::stopped set.
   /// Empty = never.
@@ -112,7 +115,8 @@ struct PlanResult {
 /// Plans on the cube path @p cube_centres_m (ordered cube centres [m], consecutive cubes grid
 /// neighbours, cube size @p cube_size_m [m]); @p valid is the thread-safe collision-free
 /// predicate (e.g. CollisionChecker::isValid; empty = all valid). The chosen configuration of
-/// layer k is feasible, valid, and its tip lies in cube k (|tip - centre|_inf <= size / 2);
+/// layer k is feasible, valid, and its tip lies in cube k (|tip - centre|_inf <= size / 2;
+/// except the last layer's options.last_layer_extra, e.g. a goal configuration near the cube);
 /// every motion of the path (from the start, if given) passes options.motion_valid.
 /// Throws InputError for bad input (empty path, non-finite centre, non-positive size, invalid
 /// options, bf without a table or with another cube size, an infeasible start); planning
