@@ -30,11 +30,11 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCONTINUUM_BUILD_BENCHMARKS=OFF -DCONTINUUM_BUILD_EXAMPLES="$examples" \
   -DCONTINUUM_TEST_EXCLUDE="$exclude" \
-  -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 > /dev/null
+  -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 -DCONTINUUM_TEST_TIMEOUT=1800 > /dev/null
 cmake --build "$dir" -j"$jobs"
 cmake --build "$dir" -j"$jobs" --target continuum-soak
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 900 "$@"
+ctest --test-dir "$dir" --output-on-failure -j"$jobs" "$@"
 # The soak program under the sanitizers: random problems, no report, no leak, no collision.
 "$dir/continuum-soak" --problems "$soak_problems" --threads "$jobs" --report-every 100

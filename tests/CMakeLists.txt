@@ -11,6 +11,8 @@ include(GoogleTest)
 # CONTINUUM_TEST_EXCLUDE: a regex of test names (test_<module>) not to build, e.g. "^test_ompl"
 # for the sanitizer build of scripts/sanitize.sh; empty = build every test.
 set(CONTINUUM_TEST_EXCLUDE "" CACHE STRING "Regex of test executables not to build (empty: none)")
+# Per-test timeout [s]; the sanitizer build raises it (a test there runs several times slower).
+set(CONTINUUM_TEST_TIMEOUT 600 CACHE STRING "ctest timeout of each test [s]")
 file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CONTINUUM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -31,8 +33,8 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   if(name STREQUAL "test_ompl_planners")
     # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these
     # alone so that a parallel test does not steal the CPU they are timed on.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT} RUN_SERIAL TRUE)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
   endif()
 endforeach()
