@@ -7,6 +7,7 @@ project(continuum_planner VERSION 0.1.0 LANGUAGES CXX)
 option(CONTINUUM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONTINUUM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CONTINUUM_BUILD_EXAMPLES "Build the numbered examples" ON)
+option(CONTINUUM_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; scripts/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -63,6 +64,11 @@ add_executable(continuum-plan ${CONTINUUM_CLI_SOURCES})
 target_link_libraries(continuum-plan PRIVATE continuum continuum_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
+# The soak program (benchmarks/soak.cpp; README "Hardening"): not in ctest, not built by default:
+# cmake --build build --target continuum-soak
+add_executable(continuum-soak EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/benchmarks/soak.cpp)
+target_link_libraries(continuum-soak PRIVATE continuum continuum_warnings)
+
 if(CONTINUUM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -72,5 +78,8 @@ if(CONTINUUM_BUILD_BENCHMARKS)
 endif()
 if(CONTINUUM_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
+endif()
+if(CONTINUUM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 include(cmake/ContinuumInstall.cmake)

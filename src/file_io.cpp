@@ -11,11 +11,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "cache_file.hpp"
 #include "continuum/error.hpp"
 
 namespace continuum {
 
+void requireReplaceableFile(const std::string& file) { detail::checkReplaceableFile(file, ""); }
+
 void writeFileAtomically(const std::string& file, const std::string& content) {
+  detail::checkReplaceableFile(file, "");
   std::string temp = file + ".tmp.XXXXXX";
   std::vector<char> name(temp.begin(), temp.end());
   name.push_back('\0');
@@ -27,21 +31,23 @@ void writeFileAtomically(const std::string& file, const std::string& content) {
   ::fchmod(fd, 0644);  // mkstemp creates 0600; results are meant to be shared like any file
   const char* data = content.data();
   std::size_t left = content.size();
-  bool ok = true;
-  while (left > 0 && ok) {
+  int error = 0;
+  while (left > 0 && error == 0) {
     const ssize_t written = ::write(fd, data, left);
     if (written < 0) {
-      ok = (errno == EINTR);
+      if (errno != EINTR) error = errno;
       continue;
     }
     data += written;
     left -= static_cast<std::size_t>(written);
   }
-  ok = (::close(fd) == 0) && ok;
-  if (!ok || std::rename(temp.c_str(), file.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
+  // A full disk may only show at fsync (delayed allocation).
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && std::rename(temp.c_str(), file.c_str()) != 0) error = errno;
+  if (error != 0) {
     std::remove(temp.c_str());
-    throw InputError("cannot write '" + file + "': " + reason);
+    throw InputError("cannot write '" + file + "': " + std::strerror(error));
   }
 }
 
@@ -54,20 +60,38 @@ std::string trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+// @p s fit for a one-line message: control and non-ASCII bytes as \xNN, at most 60 bytes.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (std::size_t k = 0; k < s.size() && k < 60; ++k) {
+    const auto c = static_cast<unsigned char>(s[k]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
+  }
+  if (s.size() > 60) out += "...";
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::vector<double>> readNumericCsv(const std::string& file,
                                                 const std::string& expected_header,
                                                 std::vector<int>* line_numbers) {
   if (line_numbers != nullptr) line_numbers->clear();
+  detail::checkReadableFile(file, "");
   std::ifstream in(file);
-  if (!in) throw InputError("cannot open '" + file + "'");
+  if (!in) throw InputError("cannot open '" + file + "': " + std::strerror(errno));
   std::string line;
   if (!std::getline(in, line)) throw InputError("'" + file + "' is empty (expected header '" +
                                                 expected_header + "')");
   if (trim(line) != expected_header) {
     throw InputError("'" + file + "' line 1: header must be '" + expected_header + "' (got '" +
-                     trim(line) + "')");
+                     printable(trim(line)) + "')");
   }
   std::size_t columns = 1;
   for (char c : expected_header) columns += (c == ',');
@@ -84,17 +108,22 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
       char* end = nullptr;
       errno = 0;
       const double value = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0') {
-        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" + text +
-                         "' is not a number");
+      // The whole field must be the number (an embedded NUL must not end it early).
+      if (text.empty() || end != text.c_str() + text.size()) {
+        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" +
+                         printable(text) + "' is not a number");
       }
-      if (!std::isfinite(value) || errno == ERANGE) {
-        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" + text +
-                         "' is not finite");
+      // Overflow gives +-inf; underflow (ERANGE with a tiny value) is read as that tiny value.
+      if (!std::isfinite(value)) {
+        throw InputError("'" + file + "' line " + std::to_string(line_number) + ": '" +
+                         printable(text) + "' is not finite");
       }
       row.push_back(value);
     }
-    if (!line.empty() && line.back() == ',') row.push_back(NAN);  // trailing empty field
+    if (!trim(line).empty() && trim(line).back() == ',') {  // a trailing empty field
+      throw InputError("'" + file + "' line " + std::to_string(line_number) +
+                       ": empty field after the last comma");
+    }
     if (row.size() != columns) {
       throw InputError("'" + file + "' line " + std::to_string(line_number) + ": expected " +
                        std::to_string(columns) + " fields, got " + std::to_string(row.size()));

@@ -1,11 +1,24 @@
 find_package(GTest REQUIRED)
+
+# Scenario ids (comma-separated) that Reproduce.QuickRunProducesTheWholeTable runs; empty = all.
+# scripts/sanitize.sh sets one scenario (the whole quick run takes ~13 min under ASan).
+set(CONTINUUM_REPRODUCE_TEST_ONLY "" CACHE STRING
+    "Scenario ids of the quick reproduce test (comma-separated; empty: every scenario)")
 include(GoogleTest)
 
 # One executable per test file: tests/test_<module>.cpp tests module <module>.
 # Files named test_ompl_*.cpp also link the OMPL adapter.
+# CONTINUUM_TEST_EXCLUDE: a regex of test names (test_<module>) not to build, e.g. "^test_ompl"
+# for the sanitizer build of scripts/sanitize.sh; empty = build every test.
+set(CONTINUUM_TEST_EXCLUDE "" CACHE STRING "Regex of test executables not to build (empty: none)")
+# Per-test timeout [s]; the sanitizer build raises it (a test there runs several times slower).
+set(CONTINUUM_TEST_TIMEOUT 600 CACHE STRING "ctest timeout of each test [s]")
 file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CONTINUUM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  if(NOT CONTINUUM_TEST_EXCLUDE STREQUAL "" AND name MATCHES "${CONTINUUM_TEST_EXCLUDE}")
+    continue()
+  endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE continuum continuum_warnings GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json)
@@ -14,13 +27,14 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   endif()
   target_compile_definitions(${name} PRIVATE
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
-    CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CONTINUUM_REPRODUCE_TEST_ONLY="${CONTINUUM_REPRODUCE_TEST_ONLY}")
   add_dependencies(${name} continuum-plan)
   if(name STREQUAL "test_ompl_planners")
     # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these
     # alone so that a parallel test does not steal the CPU they are timed on.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT} RUN_SERIAL TRUE)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
   endif()
 endforeach()

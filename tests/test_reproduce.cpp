@@ -58,12 +58,31 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+// The scenarios of the quick run: all of them, or the comma-separated ids of the CMake option
+// CONTINUUM_REPRODUCE_TEST_ONLY (the sanitizer build runs one scenario: the whole quick run
+// takes about 13 minutes under ASan).
+std::vector<continuum::Scenario> quickRunScenarios(std::string* only_option) {
+  const std::string only = CONTINUUM_REPRODUCE_TEST_ONLY;
+  *only_option = only.empty() ? "" : " --only " + only;
+  const auto all = continuum::builtinScenarios();
+  if (only.empty()) return all;
+  std::vector<continuum::Scenario> out;
+  for (const auto& s : all) {
+    if (("," + only + ",").find("," + s.id + ",") != std::string::npos) out.push_back(s);
+  }
+  return out;
+}
+
 TEST(Reproduce, QuickRunProducesTheWholeTable) {
   const std::string out = tempDir("quick");
-  const auto r = runCli("reproduce --quick --threads 2 --json --out " + out);
+  std::string only;
+  const auto scenarios = quickRunScenarios(&only);
+  ASSERT_FALSE(scenarios.empty()) << "CONTINUUM_REPRODUCE_TEST_ONLY names no scenario";
+  const std::string lut = out + "_quick.lut";
+  std::remove(lut.c_str());
+  const auto r = runCli("reproduce --quick --threads 2 --json --out " + out + only);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  const auto scenarios = continuum::builtinScenarios();
 
   // Every scenario is a row, in the seed's order, with the three planner columns.
   ASSERT_EQ(j["rows"].size(), scenarios.size());
@@ -208,15 +227,33 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
     EXPECT_GT(j["fig2"]["ccg_configurations"].get<int>(), 0);
   }
 
-  // A second run loads the cached BF table, and the table is the same for another thread
+  // By default the BF table and the reachability map stay in memory: no cache file in --out.
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    EXPECT_NE(entry.path().extension(), ".bin") << entry.path();
+    EXPECT_NE(entry.path().extension(), ".lut") << entry.path();
+    if (entry.is_regular_file()) {
+      EXPECT_LT(entry.file_size(), 2u << 20) << entry.path();
+    }
+  }
+  EXPECT_TRUE(j["lut_built"].get<bool>());
+
+  // With --lut FILE a run saves the table there and the next run loads it, and the table is the same for another thread
   // count (only wall times may differ).
+  const std::string again_only =
+      only.empty() ? "small-circle-1,obstacle-trial-1" : scenarios.front().id;
   const auto again =
-      runCli("reproduce --quick --threads 1 --json --no-plots --only small-circle-1,obstacle-trial-1"
-             " --out " + out);
+      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --lut " +
+             lut + " --out " + out);
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  const auto k = nlohmann::json::parse(again.out);
+  EXPECT_TRUE(nlohmann::json::parse(again.out)["lut_built"].get<bool>());
+  EXPECT_TRUE(fs::exists(lut));
+  const auto third =
+      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --lut " +
+             lut + " --out " + out);
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  const auto k = nlohmann::json::parse(third.out);
   EXPECT_FALSE(k["lut_built"].get<bool>());
-  ASSERT_EQ(k["rows"].size(), 2u);
+  ASSERT_EQ(k["rows"].size(), only.empty() ? 2u : 1u);
   for (const auto& row : k["rows"]) {
     std::size_t s = 0;
     while (j["rows"][s]["scenario"] != row["scenario"]) ++s;
@@ -232,6 +269,7 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
     }
   }
   fs::remove_all(out);
+  fs::remove(lut);
 }
 
 // Seeds and the robustness column: IK planners run once per seed with mean and spread, BF once;
