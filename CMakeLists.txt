@@ -8,6 +8,9 @@ option(CONTINUUM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONTINUUM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CONTINUUM_BUILD_EXAMPLES "Build the numbered examples" ON)
 option(CONTINUUM_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; scripts/fuzz.sh)" OFF)
+# OFF: the core, the CLI and their tests only; neither OMPL nor Boost's compiled libraries are
+# looked for (the OMPL adapter, its tests, the examples and the OMPL benchmarks are left out).
+option(CONTINUUM_WITH_OMPL "Build the OMPL adapter (ompl_ext/) and what uses it" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,8 +29,12 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(fcl 0.7 REQUIRED)
-find_package(ompl 1.5 REQUIRED)
-find_package(Boost 1.74 REQUIRED COMPONENTS serialization filesystem system)
+# The core uses Boost's header-only Graph and Math; the OMPL adapter links what OMPL needs.
+find_package(Boost 1.74 REQUIRED)
+if(CONTINUUM_WITH_OMPL)
+  find_package(ompl 1.5 REQUIRED)
+  find_package(Boost 1.74 REQUIRED COMPONENTS serialization filesystem system)
+endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -36,27 +43,33 @@ add_library(continuum_warnings INTERFACE)
 target_compile_options(continuum_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
 
 # ---- core library ---------------------------------------------------------------------------
-file(GLOB CONTINUUM_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# One folder per module, mirrored in include/continuum/<module>/ and tests/<module>/
+# (docs/architecture.md).
+file(GLOB_RECURSE CONTINUUM_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(continuum ${CONTINUUM_CORE_SOURCES})
 add_library(continuum::continuum ALIAS continuum)
 target_include_directories(continuum PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Private headers of the core (src/common/parallel.hpp, src/io/cache_file.hpp).
+target_include_directories(continuum PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(continuum
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE continuum_warnings fcl nlohmann_json::nlohmann_json)
+  PRIVATE continuum_warnings fcl nlohmann_json::nlohmann_json Boost::headers)
 
 # ---- OMPL adapter ---------------------------------------------------------------------------
-file(GLOB CONTINUUM_OMPL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ompl_ext/src/*.cpp)
-add_library(continuum_ompl ${CONTINUUM_OMPL_SOURCES})
-add_library(continuum::continuum_ompl ALIAS continuum_ompl)
-target_include_directories(continuum_ompl PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/ompl_ext/include>
-  $<INSTALL_INTERFACE:include>)
-target_include_directories(continuum_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-target_link_libraries(continuum_ompl
-  PUBLIC continuum ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system
-  PRIVATE continuum_warnings fcl)
+if(CONTINUUM_WITH_OMPL)
+  file(GLOB CONTINUUM_OMPL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ompl_ext/src/*.cpp)
+  add_library(continuum_ompl ${CONTINUUM_OMPL_SOURCES})
+  add_library(continuum::continuum_ompl ALIAS continuum_ompl)
+  target_include_directories(continuum_ompl PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/ompl_ext/include>
+    $<INSTALL_INTERFACE:include>)
+  target_include_directories(continuum_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(continuum_ompl
+    PUBLIC continuum ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system
+    PRIVATE continuum_warnings fcl)
+endif()
 
 # ---- command-line tool ----------------------------------------------------------------------
 file(GLOB CONTINUUM_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/continuum-plan/*.cpp)
@@ -76,7 +89,7 @@ endif()
 if(CONTINUUM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
-if(CONTINUUM_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
+if(CONTINUUM_BUILD_EXAMPLES AND CONTINUUM_WITH_OMPL AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
 endif()
 if(CONTINUUM_BUILD_FUZZERS)

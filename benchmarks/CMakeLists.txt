@@ -16,12 +16,15 @@ target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warni
 add_executable(continuum-bench-planning bench_planning.cpp)
 target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
 
-# OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
-add_executable(continuum-bench-ompl bench_ompl.cpp)
-target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings
-  CLI11::CLI11)
+# The programs that compare with OMPL's planners need the adapter.
+if(CONTINUUM_WITH_OMPL)
+  # OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
+  add_executable(continuum-bench-ompl bench_ompl.cpp)
+  target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings
+    CLI11::CLI11)
 
-# Deng 2019's 1000-case point-to-point test: our planners vs RRTConnect and PRM (README "Performance").
-add_executable(continuum-bench-p2p bench_point_to_point.cpp)
-target_link_libraries(continuum-bench-p2p PRIVATE continuum_ompl continuum continuum_warnings
-  CLI11::CLI11)
+  # Deng 2019's 1000-case point-to-point test: our planners vs RRTConnect and PRM (README "Performance").
+  add_executable(continuum-bench-p2p bench_point_to_point.cpp)
+  target_link_libraries(continuum-bench-p2p PRIVATE continuum_ompl continuum continuum_warnings
+    CLI11::CLI11)
+endif()

@@ -4,9 +4,9 @@
 
 #include <vector>
 
-#include "continuum/dynamics.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/validation.hpp"
+#include "continuum/dynamics/dynamics.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/dynamics/validation.hpp"
 
 namespace {
 

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "continuum/feasible_set.hpp"
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/kinematics.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 
 namespace {
 

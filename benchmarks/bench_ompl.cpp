@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "continuum/error.hpp"
-#include "continuum/layered_graph.hpp"
-#include "continuum/lookup_table.hpp"
-#include "continuum/reachability.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/planning/layered_graph.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/workspace/reachability.hpp"
 #include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "continuum/lookup_table.hpp"
-#include "continuum/planner.hpp"
-#include "continuum/scenarios.hpp"
-#include "continuum/trace.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/planning/planner.hpp"
+#include "continuum/experiments/scenarios.hpp"
+#include "continuum/planning/trace.hpp"
 
 namespace {
 
@@ -46,7 +46,7 @@ std::vector<Vector3> cubesAlong(const std::function<Vector3(double)>& curve, dou
   std::vector<Vector3> out;
   const int samples = 200000;
   for (int i = 0; i <= samples; ++i) {
-    const Vector3 c = cubeCentreOf(cubeCoordinatesOf(curve(static_cast<double>(i) / samples), size), size);
+    const Vector3 c = continuum::WorkspaceGrid(size).centre(continuum::WorkspaceGrid(size).cubeOf(curve(static_cast<double>(i) / samples)));
     if (out.empty() || (c - out.back()).norm() > 1e-9) out.push_back(c);
   }
   if (out.size() > 1 && (out.front() - out.back()).norm() < 1e-9) out.pop_back();  // closed curve
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
       for (PlannerKind kind : {PlannerKind::IkSequential, PlannerKind::IkGlobal}) {
         TraceRequest request;
         request.waypoints_m = scenario.waypoints();
-        request.point_to_point = scenario.group == "obstacles";
+        request.point_to_point = scenario.group == ScenarioGroup::Obstacles;
         request.obstacles = scenario.obstacles;
         TraceOptions options;
         options.safety_margin_m = scenario.safety_margin_m;

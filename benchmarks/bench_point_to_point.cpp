@@ -42,17 +42,17 @@
 #include <string>
 #include <vector>
 
-#include "continuum/collision.hpp"
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/goal_configuration.hpp"
-#include "continuum/goal_shortcut.hpp"
-#include "continuum/kinematics.hpp"
-#include "continuum/layered_graph.hpp"
-#include "continuum/lookup_table.hpp"
-#include "continuum/reachability.hpp"
-#include "continuum/shortcut.hpp"
-#include "continuum/trace.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/planning/goal_configuration.hpp"
+#include "continuum/planning/goal_shortcut.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/planning/layered_graph.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/workspace/reachability.hpp"
+#include "continuum/planning/shortcut.hpp"
+#include "continuum/planning/trace.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
 

@@ -28,14 +28,14 @@
 #include <string>
 #include <vector>
 
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/kinematics.hpp"
-#include "continuum/lookup_table.hpp"
-#include "continuum/random.hpp"
-#include "continuum/reachability.hpp"
-#include "continuum/shapes.hpp"
-#include "continuum/trace.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/common/random.hpp"
+#include "continuum/workspace/reachability.hpp"
+#include "continuum/experiments/shapes.hpp"
+#include "continuum/planning/trace.hpp"
 
 namespace {
 

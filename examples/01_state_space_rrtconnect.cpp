@@ -11,8 +11,8 @@
 #include <iostream>
 #include <memory>
 
-#include "continuum/kinematics.hpp"
-#include "continuum/layered_graph.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/planning/layered_graph.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"

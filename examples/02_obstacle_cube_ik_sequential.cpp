@@ -8,7 +8,7 @@
 #include <iostream>
 #include <memory>
 
-#include "continuum/timed_path.hpp"
+#include "continuum/planning/timed_path.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/problems.hpp"
 

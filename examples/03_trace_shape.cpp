@@ -9,9 +9,9 @@
 #include <iostream>
 #include <memory>
 
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/kinematics.hpp"
-#include "continuum/scenarios.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/experiments/scenarios.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"

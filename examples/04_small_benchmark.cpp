@@ -10,7 +10,7 @@
 #include <iostream>
 #include <memory>
 
-#include "continuum/layered_graph.hpp"
+#include "continuum/planning/layered_graph.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/problems.hpp"
 

@@ -1,4 +1,4 @@
-# Numbered examples for OMPL users: examples/NN_name.cpp -> executable example_NN_name.
+# Numbered examples for OMPL users (built with CONTINUUM_WITH_OMPL): examples/NN_name.cpp -> executable example_NN_name.
 # Each also runs as a ctest smoke test (exit status 0).
 file(GLOB CONTINUUM_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(source ${CONTINUUM_EXAMPLE_SOURCES})

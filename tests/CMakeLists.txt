@@ -6,22 +6,27 @@ set(CONTINUUM_REPRODUCE_TEST_ONLY "" CACHE STRING
     "Scenario ids of the quick reproduce test (comma-separated; empty: every scenario)")
 include(GoogleTest)
 
-# One executable per test file: tests/test_<module>.cpp tests module <module>.
+# One executable per test file: tests/<module>/test_<name>.cpp tests <name> of that module.
 # Files named test_ompl_*.cpp also link the OMPL adapter.
 # CONTINUUM_TEST_EXCLUDE: a regex of test names (test_<module>) not to build, e.g. "^test_ompl"
 # for the sanitizer build of scripts/sanitize.sh; empty = build every test.
 set(CONTINUUM_TEST_EXCLUDE "" CACHE STRING "Regex of test executables not to build (empty: none)")
 # Per-test timeout [s]; the sanitizer build raises it (a test there runs several times slower).
 set(CONTINUUM_TEST_TIMEOUT 600 CACHE STRING "ctest timeout of each test [s]")
-file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(source ${CONTINUUM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   if(NOT CONTINUUM_TEST_EXCLUDE STREQUAL "" AND name MATCHES "${CONTINUUM_TEST_EXCLUDE}")
     continue()
   endif()
+  if(NOT CONTINUUM_WITH_OMPL AND name MATCHES "^test_ompl")
+    continue()
+  endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE continuum continuum_warnings GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json)
+  # Shared test helpers: tests/support/*.hpp
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(name MATCHES "^test_ompl")
     target_link_libraries(${name} PRIVATE continuum_ompl fcl)
   endif()
@@ -38,3 +43,9 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
   endif()
 endforeach()
+
+# The core is free of OMPL (docs/architecture.md): no OMPL include anywhere in the core, and
+# its public headers need neither FCL nor Boost.
+add_test(NAME core_free_of_ompl
+  COMMAND sh -c "! grep -rnE '#include <ompl/' include/continuum src && ! grep -rnE '#include <(fcl|boost)/' include/continuum"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
 
 namespace cli {
 
@@ -61,12 +61,6 @@ void requireFeasible(const continuum::ArmModel& arm, const continuum::Configurat
       }
     }
   }
-}
-
-std::string formatNumber(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
 }
 
 std::string formatVector(const Eigen::VectorXd& v) {

@@ -8,8 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "continuum/arm_model.hpp"
-#include "continuum/types.hpp"
+#include "continuum/io/file_io.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/common/types.hpp"
 
 namespace cli {
 
@@ -42,7 +43,7 @@ void requireFeasible(const continuum::ArmModel& arm, const continuum::Configurat
                      const std::string& what);
 
 /// A number with 9 significant digits ("%.9g").
-std::string formatNumber(double value);
+using continuum::formatNumber;
 
 /// "x y z" with 9 significant digits.
 std::string formatVector(const Eigen::VectorXd& v);

@@ -3,8 +3,8 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/kinematics.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 
 namespace cli {
 

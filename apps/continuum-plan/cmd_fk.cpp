@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "continuum/error.hpp"
-#include "continuum/kinematics.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/kinematics.hpp"
 
 namespace cli {
 

@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "continuum/error.hpp"
-#include "continuum/file_io.hpp"
-#include "continuum/shapes.hpp"
-#include "continuum/timed_path.hpp"
-#include "continuum/trace.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/io/file_io.hpp"
+#include "continuum/experiments/shapes.hpp"
+#include "continuum/planning/timed_path.hpp"
+#include "continuum/planning/trace.hpp"
 #include "trace_setup.hpp"
 
 namespace cli {

@@ -6,18 +6,17 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "continuum/error.hpp"
-#include "continuum/file_io.hpp"
-#include "continuum/target_files.hpp"
-#include "continuum/timed_path.hpp"
-#include "continuum/validation.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/io/file_io.hpp"
+#include "continuum/io/target_files.hpp"
+#include "continuum/planning/timed_path.hpp"
+#include "continuum/dynamics/validation.hpp"
 
 namespace cli {
 
 namespace {
+
 constexpr double kMaxAtDuration_s = 3600.0;
-}  // namespace
-namespace {
 
 // t, q, simulated tip, planned tip, pressures: one row per sample.
 std::string simulationCsv(const continuum::SimulationResult& r) {
@@ -42,21 +41,163 @@ std::string simulationCsv(const continuum::SimulationResult& r) {
   return out;
 }
 
+struct ValidateOptions {
+  std::string file;
+  std::string rms_limit = "0.01";
+  std::string at_duration;
+  std::string sim_out;
+  std::string plant;
+  std::string plant_mismatch;
+  std::string plant_seed = "1";
+  std::string target;
+  bool json = false;
+};
+
+// --at-duration [s], 0 when absent; refused when not in (0, 3600].
+double atDuration(const ValidateOptions& o) {
+  if (o.at_duration.empty()) return 0.0;
+  const double at_duration = parseNumber(o.at_duration, "--at-duration");
+  if (at_duration <= 0.0) {
+    throw continuum::InputError("--at-duration must be positive (got " + o.at_duration + ")");
+  }
+  // One simulated hour takes ~20 s here; a larger value would look like a hang.
+  if (at_duration > kMaxAtDuration_s) {
+    throw continuum::InputError("--at-duration must be at most 3600 s (got " + o.at_duration +
+                                ")");
+  }
+  return at_duration;
+}
+
+// The simulated plant: --plant's arm, the --arm model with --plant-mismatch, or @p arm itself.
+continuum::ArmModel plantFor(const continuum::ArmModel& arm, const ValidateOptions& o) {
+  if (!o.plant.empty() && !o.plant_mismatch.empty()) {
+    throw continuum::InputError("--plant and --plant-mismatch exclude each other");
+  }
+  if (!o.plant.empty()) return continuum::ArmModel(continuum::loadArmParameters(o.plant));
+  if (o.plant_mismatch.empty()) return arm;
+  const double f = parseNumber(o.plant_mismatch, "--plant-mismatch");
+  const double seed = parseNumber(o.plant_seed, "--plant-seed");
+  if (seed < 0.0 || seed != std::floor(seed)) {
+    throw continuum::InputError("--plant-seed must be a non-negative integer");
+  }
+  return continuum::ArmModel(continuum::scaledPlant(
+      arm.parameters(), continuum::mismatchScale(f, static_cast<std::uint64_t>(seed))));
+}
+
+/// What validate works on, read and checked before any simulation.
+struct ValidateJob {
+  continuum::ArmModel arm, plant;
+  bool separate_plant = false;
+  double limit_m = 0.01, at_duration_s = 0.0;
+  std::vector<continuum::Vector3> target;
+  continuum::TimedPath path;
+};
+
+ValidateJob makeJob(const continuum::ArmModel& arm, const ValidateOptions& o) {
+  const double limit_m = parseNumber(o.rms_limit, "--rms-limit");
+  if (limit_m <= 0.0) {
+    throw continuum::InputError("--rms-limit must be positive (got " + o.rms_limit + ")");
+  }
+  const double at_duration_s = atDuration(o);
+  ValidateJob job;
+  job.arm = arm;
+  job.plant = plantFor(arm, o);
+  job.separate_plant = !o.plant.empty() || !o.plant_mismatch.empty();
+  job.limit_m = limit_m;
+  job.at_duration_s = at_duration_s;
+  if (!o.target.empty()) job.target = continuum::readWaypointsCsv(o.target);
+  job.path = continuum::readTimedPathCsv(o.file, arm);
+  return job;
+}
+
+// One simulation at --at-duration: the JSON report; writes --sim-out.
+nlohmann::json simulateOnce(const ValidateJob& job, const ValidateOptions& o) {
+  const continuum::ArmDynamics nominal(job.arm), plant(job.plant);
+  continuum::SimulationOptions sim;
+  sim.record = !o.sim_out.empty();
+  sim.target = job.target;
+  const continuum::SimulationResult r = continuum::simulateTrajectory(
+      nominal, job.separate_plant ? plant : nominal, job.path, job.at_duration_s, sim);
+  const bool passed = !r.diverged && r.rms_m < job.limit_m;
+  nlohmann::json j;
+  j["verdict"] = passed ? "pass" : "DSF";
+  j["duration_s"] = job.at_duration_s;
+  j["rms_m"] = r.diverged ? nlohmann::json(nullptr) : nlohmann::json(r.rms_m);
+  j["max_error_m"] = r.max_error_m;
+  if (!job.target.empty()) j["max_target_deviation_m"] = r.max_target_deviation_m;
+  j["diverged"] = r.diverged;
+  j["simulations"] = 1;
+  j["planned_duration_s"] = job.path.duration();
+  if (!o.sim_out.empty()) continuum::writeFileAtomically(o.sim_out, simulationCsv(r));
+  return j;
+}
+
+// The duration search: the JSON report with every trial; writes --sim-out at the answer.
+nlohmann::json searchDuration(const ValidateJob& job, const ValidateOptions& o) {
+  continuum::ValidationOptions validation;
+  validation.rms_limit_m = job.limit_m;
+  validation.simulation.target = job.target;
+  const continuum::ValidationResult r =
+      job.separate_plant ? continuum::validateTrajectory(job.arm, job.plant, job.path, validation)
+                         : continuum::validateTrajectory(job.arm, job.path, validation);
+  nlohmann::json j;
+  j["verdict"] = r.passed ? "pass" : "DSF";
+  j["duration_s"] = r.duration_s;
+  j["rms_m"] = std::isfinite(r.rms_m) ? nlohmann::json(r.rms_m) : nlohmann::json(nullptr);
+  j["simulations"] = r.simulations;
+  j["planned_duration_s"] = r.planned_duration_s;
+  j["scale"] = r.scale;
+  j["max_error_m"] = r.max_error_m;
+  if (!job.target.empty()) j["max_target_deviation_m"] = r.max_target_deviation_m;
+  j["at_floor"] = r.at_floor;
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& t : r.trials) {
+    trials.push_back({{"duration_s", t.duration_s},
+                      {"rms_m", std::isfinite(t.rms_m) ? nlohmann::json(t.rms_m)
+                                                       : nlohmann::json(nullptr)},
+                      {"passed", t.passed}});
+  }
+  j["trials"] = trials;
+  if (!o.sim_out.empty()) {
+    const continuum::ArmDynamics nominal(job.arm), plant(job.plant);
+    continuum::SimulationOptions sim = validation.simulation;
+    sim.record = true;
+    continuum::writeFileAtomically(
+        o.sim_out, simulationCsv(continuum::simulateTrajectory(
+                       nominal, job.separate_plant ? plant : nominal, job.path, r.duration_s,
+                       sim)));
+  }
+  return j;
+}
+
+// "key value" lines of the report.
+std::string textReport(const nlohmann::json& j, const ValidateJob& job) {
+  std::ostringstream out;
+  out << "verdict " << j["verdict"].get<std::string>() << '\n'
+      << "duration_s " << formatNumber(j["duration_s"].get<double>()) << '\n'
+      << "rms_m "
+      << (j["rms_m"].is_null() ? std::string("inf") : formatNumber(j["rms_m"].get<double>()))
+      << '\n'
+      << "simulations " << j["simulations"].get<int>() << '\n'
+      << "planned_duration_s " << formatNumber(job.path.duration()) << '\n';
+  if (!job.target.empty()) {
+    out << "max_target_deviation_m " << formatNumber(j["max_target_deviation_m"].get<double>())
+        << '\n';
+  }
+  return out.str();
+}
+
+int runValidate(const continuum::ArmModel& arm, const ValidateOptions& o) {
+  const ValidateJob job = makeJob(arm, o);
+  const nlohmann::json j = job.at_duration_s > 0.0 ? simulateOnce(job, o) : searchDuration(job, o);
+  std::cout << (o.json ? j.dump() + "\n" : textReport(j, job));
+  return j["verdict"] == "pass" ? kExitOk : kExitDsf;
+}
+
 }  // namespace
 
 void registerValidate(CLI::App& app, Context& context) {
-  struct Options {
-    std::string file;
-    std::string rms_limit = "0.01";
-    std::string at_duration;
-    std::string sim_out;
-    std::string plant;
-    std::string plant_mismatch;
-    std::string plant_seed = "1";
-    std::string target;
-    bool json = false;
-  };
-  auto options = std::make_shared<Options>();
+  auto options = std::make_shared<ValidateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "validate",
       "Validate a trajectory CSV (of `trace`) by dynamic simulation: the shortest duration whose "
@@ -82,126 +223,7 @@ void registerValidate(CLI::App& app, Context& context) {
                 "print JSON: {\"verdict\":\"pass\"|\"DSF\",\"duration_s\",\"rms_m\","
                 "\"simulations\",...}");
   cmd->callback([&context, options] {
-    context.action = [&context, options]() -> int {
-      const continuum::ArmModel arm = context.arm();
-      const double limit = parseNumber(options->rms_limit, "--rms-limit");
-      if (limit <= 0.0) {
-        throw continuum::InputError("--rms-limit must be positive (got " + options->rms_limit +
-                                    ")");
-      }
-      double at_duration = 0.0;
-      if (!options->at_duration.empty()) {
-        at_duration = parseNumber(options->at_duration, "--at-duration");
-        if (at_duration <= 0.0) {
-          throw continuum::InputError("--at-duration must be positive (got " +
-                                      options->at_duration + ")");
-        }
-        // One simulated hour takes ~20 s here; a larger value would look like a hang.
-        if (at_duration > kMaxAtDuration_s) {
-          throw continuum::InputError("--at-duration must be at most 3600 s (got " +
-                                      options->at_duration + ")");
-        }
-      }
-      if (!options->plant.empty() && !options->plant_mismatch.empty()) {
-        throw continuum::InputError("--plant and --plant-mismatch exclude each other");
-      }
-      continuum::ArmModel plant = arm;
-      if (!options->plant.empty()) {
-        plant = continuum::ArmModel(continuum::loadArmParameters(options->plant));
-      } else if (!options->plant_mismatch.empty()) {
-        const double f = parseNumber(options->plant_mismatch, "--plant-mismatch");
-        const double seed = parseNumber(options->plant_seed, "--plant-seed");
-        if (seed < 0.0 || seed != std::floor(seed)) {
-          throw continuum::InputError("--plant-seed must be a non-negative integer");
-        }
-        plant = continuum::ArmModel(continuum::scaledPlant(
-            arm.parameters(), continuum::mismatchScale(f, static_cast<std::uint64_t>(seed))));
-      }
-      const bool separate_plant = !options->plant.empty() || !options->plant_mismatch.empty();
-      std::vector<continuum::Vector3> target;
-      if (!options->target.empty()) target = continuum::readWaypointsCsv(options->target);
-      const continuum::TimedPath path = continuum::readTimedPathCsv(options->file, arm);
-      const continuum::ArmDynamics nominal_dynamics(arm);
-      const continuum::ArmDynamics plant_dynamics(plant);
-      const continuum::ArmDynamics& plant_ref = separate_plant ? plant_dynamics : nominal_dynamics;
-
-      nlohmann::json j;
-      bool passed = false;
-      double duration = 0.0;
-      if (at_duration > 0.0) {
-        continuum::SimulationOptions sim;
-        sim.record = !options->sim_out.empty();
-        sim.target = target;
-        const continuum::SimulationResult r =
-            continuum::simulateTrajectory(nominal_dynamics, plant_ref, path, at_duration, sim);
-        passed = !r.diverged && r.rms_m < limit;
-        duration = at_duration;
-        j["verdict"] = passed ? "pass" : "DSF";
-        j["duration_s"] = at_duration;
-        j["rms_m"] = r.diverged ? nlohmann::json(nullptr) : nlohmann::json(r.rms_m);
-        j["max_error_m"] = r.max_error_m;
-        if (!target.empty()) j["max_target_deviation_m"] = r.max_target_deviation_m;
-        j["diverged"] = r.diverged;
-        j["simulations"] = 1;
-        j["planned_duration_s"] = path.duration();
-        if (!options->sim_out.empty()) {
-          continuum::writeFileAtomically(options->sim_out, simulationCsv(r));
-        }
-      } else {
-        continuum::ValidationOptions validation;
-        validation.rms_limit_m = limit;
-        validation.simulation.target = target;
-        const continuum::ValidationResult r =
-            separate_plant ? continuum::validateTrajectory(arm, plant, path, validation)
-                           : continuum::validateTrajectory(arm, path, validation);
-        passed = r.passed;
-        duration = r.duration_s;
-        j["verdict"] = passed ? "pass" : "DSF";
-        j["duration_s"] = r.duration_s;
-        j["rms_m"] = std::isfinite(r.rms_m) ? nlohmann::json(r.rms_m) : nlohmann::json(nullptr);
-        j["simulations"] = r.simulations;
-        j["planned_duration_s"] = r.planned_duration_s;
-        j["scale"] = r.scale;
-        j["max_error_m"] = r.max_error_m;
-        if (!target.empty()) j["max_target_deviation_m"] = r.max_target_deviation_m;
-        j["at_floor"] = r.at_floor;
-        nlohmann::json trials = nlohmann::json::array();
-        for (const auto& t : r.trials) {
-          trials.push_back({{"duration_s", t.duration_s},
-                            {"rms_m", std::isfinite(t.rms_m) ? nlohmann::json(t.rms_m)
-                                                             : nlohmann::json(nullptr)},
-                            {"passed", t.passed}});
-        }
-        j["trials"] = trials;
-        if (!options->sim_out.empty()) {
-          continuum::SimulationOptions sim = validation.simulation;
-          sim.record = true;
-          continuum::writeFileAtomically(
-              options->sim_out,
-              simulationCsv(continuum::simulateTrajectory(nominal_dynamics, plant_ref, path,
-                                                          r.duration_s, sim)));
-        }
-      }
-
-      std::ostringstream out;
-      if (options->json) {
-        out << j.dump() << '\n';
-      } else {
-        out << "verdict " << (passed ? "pass" : "DSF") << '\n'
-            << "duration_s " << formatNumber(duration) << '\n'
-            << "rms_m "
-            << (j["rms_m"].is_null() ? std::string("inf") : formatNumber(j["rms_m"].get<double>()))
-            << '\n'
-            << "simulations " << j["simulations"].get<int>() << '\n'
-            << "planned_duration_s " << formatNumber(path.duration()) << '\n';
-        if (!target.empty()) {
-          out << "max_target_deviation_m "
-              << formatNumber(j["max_target_deviation_m"].get<double>()) << '\n';
-        }
-      }
-      std::cout << out.str();
-      return passed ? kExitOk : kExitDsf;
-    };
+    context.action = [&context, options]() -> int { return runValidate(context.arm(), *options); };
   });
 }
 

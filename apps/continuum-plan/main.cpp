@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "continuum/error.hpp"
+#include "continuum/common/error.hpp"
 
 int main(int argc, char** argv) {
   // Past a file-size limit (ulimit -f) a write fails with EFBIG like a full disk's ENOSPC, and

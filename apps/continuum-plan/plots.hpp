@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/types.hpp"
+#include "continuum/common/types.hpp"
 
 namespace cli {
 

@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "continuum/error.hpp"
-#include "continuum/scenarios.hpp"
-#include "continuum/shapes.hpp"
-#include "continuum/target_files.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/experiments/scenarios.hpp"
+#include "continuum/experiments/shapes.hpp"
+#include "continuum/io/target_files.hpp"
 
 namespace cli {
 
@@ -139,8 +139,30 @@ std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::Ar
   return table;
 }
 
-TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& o) {
-  TraceSetup setup;
+namespace {
+
+// The waypoints of --shape.
+std::vector<continuum::Vector3> shapeTarget(const TraceCliOptions& o) {
+  continuum::ShapeSpec spec;
+  spec.kind = continuum::parseShapeKind(o.shape);
+  spec.centre_m = parseVector(o.centre, "--centre");
+  spec.size_m = parsePositive(o.size, "--size");
+  const continuum::Vector3 rpy = parseVector(o.rpy, "--rpy");
+  spec.orientation = continuum::rotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
+  spec.step_m = parsePositive(o.step, "--step");
+  if (spec.kind == continuum::ShapeKind::Line) {
+    if (o.line_start.empty() || o.line_end.empty()) {
+      throw InputError("--shape line needs --line-start X Y Z and --line-end X Y Z");
+    }
+    spec.line_start_m = parseVector(o.line_start, "--line-start");
+    spec.line_end_m = parseVector(o.line_end, "--line-end");
+  }
+  return continuum::shapeWaypoints(spec);
+}
+
+// The target (exactly one of --scenario, --shape, --waypoints) and the obstacles into
+// @p setup's request; returns the safety margin [m].
+double readTarget(const TraceCliOptions& o, TraceSetup& setup) {
   const int targets = !o.scenario.empty() + !o.shape.empty() + !o.waypoints_file.empty();
   if (targets != 1) {
     throw InputError("give exactly one target: --scenario, --shape or --waypoints");
@@ -153,24 +175,10 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
     setup.request.waypoints_m = scenario.waypoints();
     setup.request.obstacles = scenario.obstacles;
     safety_margin = scenario.safety_margin_m;
-    point_to_point = point_to_point || scenario.group == "obstacles";
+    point_to_point = point_to_point || scenario.group == continuum::ScenarioGroup::Obstacles;
   } else if (!o.shape.empty()) {
-    continuum::ShapeSpec spec;
-    spec.kind = continuum::parseShapeKind(o.shape);
-    spec.centre_m = parseVector(o.centre, "--centre");
-    spec.size_m = parsePositive(o.size, "--size");
-    const continuum::Vector3 rpy = parseVector(o.rpy, "--rpy");
-    spec.orientation = continuum::rotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
-    spec.step_m = parsePositive(o.step, "--step");
-    if (spec.kind == continuum::ShapeKind::Line) {
-      if (o.line_start.empty() || o.line_end.empty()) {
-        throw InputError("--shape line needs --line-start X Y Z and --line-end X Y Z");
-      }
-      spec.line_start_m = parseVector(o.line_start, "--line-start");
-      spec.line_end_m = parseVector(o.line_end, "--line-end");
-    }
     setup.target_name = "shape " + o.shape;
-    setup.request.waypoints_m = continuum::shapeWaypoints(spec);
+    setup.request.waypoints_m = shapeTarget(o);
   } else {
     setup.target_name = "waypoints " + o.waypoints_file;
     setup.request.waypoints_m = continuum::readWaypointsCsv(o.waypoints_file);
@@ -189,8 +197,12 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   if (point_to_point && setup.request.waypoints_m.size() < 2) {
     throw InputError("--point-to-point needs at least two waypoints (start and goal)");
   }
+  return safety_margin;
+}
 
-  continuum::TraceOptions& t = setup.options;
+continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const TraceCliOptions& o,
+                                     double safety_margin) {
+  continuum::TraceOptions t;
   t.cube_size_m = parsePositive(o.cube_size, "--cube-size");
   if (t.cube_size_m > 0.2) throw InputError("--cube-size must be at most 0.2 m");
   t.safety_margin_m = safety_margin;
@@ -202,8 +214,7 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   t.planner.metric = continuum::parseEdgeMetric(o.metric);
   if (!o.vth.empty()) t.planner.v_th_mps = parsePositive(o.vth, "--vth");
   if (!o.vdelta.empty()) t.planner.v_delta_mps = parsePositive(o.vdelta, "--vdelta");
-  const continuum::TimeMetric metric = continuum::timeMetricOf(arm, t.planner);  // validates
-  (void)metric;
+  (void)continuum::timeMetricOf(arm, t.planner);  // validates V_th and V_delta
   t.planner.bf_neighbourhood = o.bf_neighbourhood;
   t.planner.seed = o.seed;
   t.planner.threads = o.threads;
@@ -212,7 +223,16 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
     requireFeasible(arm, start, "--start");
     t.planner.start = start;
   }
+  return t;
+}
 
+}  // namespace
+
+TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& o) {
+  TraceSetup setup;
+  const double safety_margin = readTarget(o, setup);
+  setup.options = traceOptions(arm, o, safety_margin);
+  const continuum::TraceOptions& t = setup.options;
   const auto t0 = std::chrono::steady_clock::now();
   if (t.planner.kind == continuum::PlannerKind::BruteForce) {
     setup.table = lookupTableFor(arm, t.cube_size_m, o.lut_samples, o.lut_file, o.threads);

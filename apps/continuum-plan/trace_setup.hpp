@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/trace.hpp"
+#include "continuum/planning/trace.hpp"
 
 namespace cli {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "continuum/error.hpp"
+#include "continuum/common/error.hpp"
 
 namespace continuum_ompl {
 

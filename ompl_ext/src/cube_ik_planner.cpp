@@ -1,6 +1,6 @@
 #include "continuum_ompl/cube_ik_planner.hpp"
 
-#include "continuum/error.hpp"
+#include "continuum/common/error.hpp"
 #include <algorithm>
 
 namespace continuum_ompl {

@@ -11,12 +11,12 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 
-#include "continuum/cube_path.hpp"
-#include "continuum/trace.hpp"
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/kinematics.hpp"
+#include "continuum/workspace/cube_path.hpp"
+#include "continuum/planning/trace.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
@@ -152,7 +152,7 @@ continuum::TimeMetric CubePlannerBase::timeMetric() const {
   continuum::TimeMetric metric = continuum::defaultTimeMetric(arm());
   if (v_th_mps_ > 0.0) {
     metric.v_th_mps = v_th_mps_;
-    metric.v_delta_mps = 1.5 * v_th_mps_;
+    metric.v_delta_mps = continuum::kDefaultVdeltaPerVth * v_th_mps_;
   }
   if (v_delta_mps_ > 0.0) metric.v_delta_mps = v_delta_mps_;
   continuum::validate(metric);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "continuum/feasible_set.hpp"
+#include "continuum/model/feasible_set.hpp"
 
 namespace continuum_ompl {
 

@@ -6,13 +6,13 @@
 
 #include <ompl/base/ScopedState.h>
 
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/kinematics.hpp"
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/random.hpp"
-#include "continuum/scenarios.hpp"
-#include "continuum/workspace_grid.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/common/random.hpp"
+#include "continuum/experiments/scenarios.hpp"
+#include "continuum/workspace/workspace_grid.hpp"
 #include "continuum_ompl/cube_planner.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"

@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/kinematics.hpp"
-#include "continuum/random.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 
 namespace continuum_ompl {

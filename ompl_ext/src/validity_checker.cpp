@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 
 namespace continuum_ompl {

@@ -1,6 +1,6 @@
 // libFuzzer harness: continuum::loadArmParameters (the --arm JSON file); parameters the loader
 // accepts must be accepted by ArmModel too.
-#include "continuum/arm_model.hpp"
+#include "continuum/model/arm_model.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "continuum/error.hpp"
+#include "continuum/common/error.hpp"
 
 namespace continuum_fuzz {
 

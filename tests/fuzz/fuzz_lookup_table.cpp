@@ -1,7 +1,7 @@
 // libFuzzer harness: continuum::LookupTable::load (the BF table cache file). A table it accepts
 // must be consistent: every index in range, every cube found again by its coordinates, the
 // cubes' spans covering every configuration once.
-#include "continuum/lookup_table.hpp"
+#include "continuum/planning/lookup_table.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // libFuzzer harness: continuum::readObstaclesCsv on arbitrary bytes.
-#include "continuum/target_files.hpp"
+#include "continuum/io/target_files.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

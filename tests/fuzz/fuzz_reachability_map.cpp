@@ -1,5 +1,5 @@
 // libFuzzer harness: continuum::ReachabilityMap::load (the --reach-cache file), 25 cm grid (small files).
-#include "continuum/reachability.hpp"
+#include "continuum/workspace/reachability.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,6 @@
 // libFuzzer harness: continuum::readTimedPathCsv (the trajectory files of trace / validate).
-#include "continuum/feasible_set.hpp"
-#include "continuum/timed_path.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/planning/timed_path.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,7 +1,7 @@
 // libFuzzer harness: continuum::readWaypointsCsv on arbitrary bytes.
 #include <cmath>
 
-#include "continuum/target_files.hpp"
+#include "continuum/io/target_files.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "continuum/lookup_table.hpp"
-#include "continuum/reachability.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/workspace/reachability.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -6,7 +6,7 @@
 
 #include <ompl/base/ScopedState.h>
 
-#include "continuum/kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 
 int main() {

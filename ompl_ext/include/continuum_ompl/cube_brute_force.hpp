@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "continuum/lookup_table.hpp"
+#include "continuum/planning/lookup_table.hpp"
 #include "continuum_ompl/cube_planner.hpp"
 
 namespace continuum_ompl {

@@ -14,15 +14,15 @@
 
 #include <ompl/base/Planner.h>
 
-#include "continuum/arm_model.hpp"
-#include "continuum/collision.hpp"
-#include "continuum/cube_path.hpp"
-#include "continuum/layered_graph.hpp"
-#include "continuum/lookup_table.hpp"
-#include "continuum/reachability.hpp"
-#include "continuum/timed_path.hpp"
-#include "continuum/trace.hpp"
-#include "continuum/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/workspace/cube_path.hpp"
+#include "continuum/planning/layered_graph.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/workspace/reachability.hpp"
+#include "continuum/planning/timed_path.hpp"
+#include "continuum/planning/trace.hpp"
+#include "continuum/common/types.hpp"
 
 namespace continuum_ompl {
 

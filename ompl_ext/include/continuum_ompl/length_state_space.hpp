@@ -1,7 +1,7 @@
 /// @file length_state_space.hpp
 /// The configuration space of the 3-section arm as an OMPL state space: the 6 length changes
 /// q = (l_12, l_13, l_22, l_23, l_32, l_33) [m], restricted to the product of the three
-/// per-section hexagons |l_i2|, |l_i3|, |l_i2 + l_i3| <= l_max (continuum/feasible_set.hpp).
+/// per-section hexagons |l_i2|, |l_i3|, |l_i2 + l_i3| <= l_max (continuum/model/feasible_set.hpp).
 #pragma once
 
 #include <memory>
@@ -9,8 +9,8 @@
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
-#include "continuum/arm_model.hpp"
-#include "continuum/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/common/types.hpp"
 
 namespace continuum_ompl {
 

@@ -12,10 +12,10 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
-#include "continuum/arm_model.hpp"
-#include "continuum/collision.hpp"
-#include "continuum/layered_graph.hpp"
-#include "continuum/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/planning/layered_graph.hpp"
+#include "continuum/common/types.hpp"
 
 namespace continuum_ompl {
 

@@ -6,7 +6,7 @@
 
 #include <ompl/base/OptimizationObjective.h>
 
-#include "continuum/layered_graph.hpp"
+#include "continuum/planning/layered_graph.hpp"
 
 namespace continuum_ompl {
 

@@ -8,8 +8,8 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 
-#include "continuum/arm_model.hpp"
-#include "continuum/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/common/types.hpp"
 
 namespace continuum_ompl {
 

@@ -1,0 +1,117 @@
+/// @file trace.hpp
+/// The one planning road for one problem: target (waypoints to trace, or start and goal points)
+/// and sphere obstacles -> cube path -> layers (Sequential-IK, Global-IK or the BF look-up
+/// table) -> layered-graph search over collision-free motions (lazy checks) -> cube repair
+/// (re-plan around a cube whose layer cannot be used) -> the final step onto the exact target ->
+/// timed trajectory. `continuum-plan trace`, `continuum-plan reproduce` and the OMPL planners
+/// CubeIKSequential, CubeIKGlobal and CubeBruteForce all call planTrace.
+///
+/// Guarantee of a planned trajectory (obstacles given, default options): every row keeps the
+/// body's capsules out of every sphere grown by the safety margin, and so does every state of
+/// the straight (linearly interpolated) motion between consecutive rows, up to the motion
+/// tolerance (0.1 mm): no interpolated state's capsules come nearer a sphere than margin - 0.1
+/// mm. The capsules' axes are chords of the backbone arc, at most kappa_max h^2 / 8 from it (h
+/// the chord length; 0.96 mm for the default arm and 8 samples per section), so the real body
+/// keeps at least margin - 1.1 mm (8.9 mm with the defaults) from every sphere.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "continuum/model/arm_model.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/workspace/cube_path.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/planning/planner.hpp"
+#include "continuum/workspace/reachability.hpp"
+#include "continuum/workspace/workspace_grid.hpp"
+
+namespace continuum {
+
+/// One planning problem in the workspace.
+struct TraceRequest {
+  /// Target polyline [m] (>= 1 point). With point_to_point, the first and last points are the
+  /// start and goal and the cube path is the shortest one between them.
+  std::vector<Vector3> waypoints_m;
+  bool point_to_point = false;
+  std::vector<Sphere> obstacles;  ///< sphere obstacles (may be empty)
+  /// End exactly on the last target point: after the last cube, one local IK step from the
+  /// chosen configuration to the point (tolerance goal_tolerance_m / 2), kept when it is valid,
+  /// its motion collision-free and it brings the tip nearer. TraceResult::on_target says whether
+  /// the final tip is within goal_tolerance_m.
+  bool end_on_target = false;
+  double goal_tolerance_m = 1e-3;  ///< [m], > 0
+  /// Exact goal configurations [m] (e.g. an OMPL GoalState): the path ends on one of them
+  /// (PlannerOptions::goal_layer); their tips should lie near the last target point, which the
+  /// cube path heads for. Replaces the end_on_target step.
+  std::vector<Configuration> goal_configurations;
+};
+
+/// Options of planTrace.
+struct TraceOptions {
+  double cube_size_m = 0.01;        ///< cube edge [m]
+  /// Safety margin [m] added to every obstacle: configurations must keep their body this far
+  /// from the spheres, and a cube is unusable when the margin- and body-radius-grown spheres
+  /// reach into it (cubeObstaclesForArm).
+  double safety_margin_m = 0.01;
+  int body_samples_per_section = 8;  ///< backbone samples (capsules) per section for collisions
+  Connectivity connectivity = Connectivity::Full26;
+  PlannerOptions planner;           ///< which planner and its settings
+  /// Motion checks: an accepted motion's capsules come at most this much nearer an obstacle
+  /// than the margin (CollisionChecker::checkMotion) [m], > 0.
+  double motion_tolerance_m = 1e-4;
+  /// Cube repair, for point-to-point problems and problems with obstacles: when a cube's layer
+  /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
+  /// re-planned around it, at most this many times (0 = never).
+  int max_cube_repairs = 30;
+  /// Point to point with a start configuration, beyond the seed's method (both on by default;
+  /// `pure_seed` turns both off for the reproduction): the last cube's layer also holds the
+  /// time-optimal goal configuration (timeOptimalGoalConfiguration: the valid IK solution of the
+  /// goal nearest the start in max_j |q_j - q0_j|), and the planned path is shortcut under the
+  /// time metric (shortcutPath), every new motion checked like the layered graph's.
+  bool time_optimal_goal = true;
+  bool shortcut = true;
+  /// Point to point, refined (time_optimal_goal or shortcut): weighted A* for the cube path
+  /// (CubePathOptions::heuristic_weight; the seed's shortest cube path with 1). Around the
+  /// unreachable middle of the workspace the shortest path explores up to ~10^5 cubes (0.7 s);
+  /// the shortcut replaces most of the path anyway.
+  double refined_cube_path_weight = 2.0;
+  /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
+  /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
+  /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
+  /// the obstacles and the margin.
+  Validity valid;
+  MotionValidity motion_valid;
+};
+
+enum class TraceStatus { Planned, NoPath };
+
+/// Outcome of planTrace. Planning failures are a status with a reason; never an exception.
+struct TraceResult {
+  TraceStatus status = TraceStatus::NoPath;
+  std::string reason;            ///< why there is no path (empty when planned)
+  CubePath cube_path;            ///< the cube path (its status says whether it was found)
+  PlanResult plan;               ///< layers, search and trajectory (when a cube path exists)
+  int cube_repairs = 0;          ///< cubes banned and the cube path re-planned
+  double seed_cost_s = 0.0;      ///< the layered path's duration before shortcutting [s]
+  double lower_bound_s = 0.0;    ///< point to point with a start: LB, the time-optimal goal's [s] (0: unknown)
+  bool on_target = false;        ///< the final tip is within goal_tolerance_m of the last target
+  double tip_error_m = 0.0;      ///< |final tip - last target| [m] (when planned)
+  double cube_path_time_s = 0.0; ///< wall time of the cube-path searches [s]
+  double total_time_s = 0.0;     ///< wall time of the whole call [s]
+  bool planned() const { return status == TraceStatus::Planned; }
+};
+
+/// Plans @p request. The IK planners need @p reach (built on a grid of origin 0 and cube size
+/// options.cube_size_m) for usable cubes; BF needs @p table (options.planner.table is set from
+/// it) and its cube path runs only through cubes holding table configurations. Cubes that the
+/// grown obstacles reach into are unusable for both (except the start configuration's cube).
+/// options.planner.start is the start configuration (its tip should lie in the first
+/// waypoint's cube); options.planner.should_stop stops the call (status NoPath, plan.stopped).
+/// Throws InputError for bad input (no waypoints, non-finite values, a missing map or table,
+/// mismatched cube sizes, non-positive tolerances).
+TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
+                      const TraceOptions& options, const ReachabilityMap* reach,
+                      const LookupTable* table);
+
+}  // namespace continuum

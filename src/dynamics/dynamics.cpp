@@ -1,0 +1,423 @@
+#include "continuum/dynamics/dynamics.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <boost/math/quadrature/gauss.hpp>
+#include <boost/math/special_functions/legendre.hpp>
+#include <cmath>
+#include <stdexcept>
+
+#include "continuum/common/error.hpp"
+
+namespace continuum {
+namespace {
+
+// ---- Taylor jet of one section's quantities -------------------------------------------------
+//
+// A scalar f(l2, l3) of one section, carried with its two partial derivatives g = (df/dl2,
+// df/dl3) and with the first and second derivatives along the motion t -> (l2, l3) + t (qd2, qd3):
+// d = f'(t) = g . qd, h = f''(t) = qd^T Hess(f) qd. Arithmetic is exact (forward mode).
+struct Jet {
+  double v, g0, g1, d, h;
+};
+
+inline Jet operator+(const Jet& a, const Jet& b) {
+  return {a.v + b.v, a.g0 + b.g0, a.g1 + b.g1, a.d + b.d, a.h + b.h};
+}
+inline Jet operator-(const Jet& a, const Jet& b) {
+  return {a.v - b.v, a.g0 - b.g0, a.g1 - b.g1, a.d - b.d, a.h - b.h};
+}
+inline Jet operator*(const Jet& a, const Jet& b) {
+  return {a.v * b.v, a.g0 * b.v + a.v * b.g0, a.g1 * b.v + a.v * b.g1, a.d * b.v + a.v * b.d,
+          a.h * b.v + 2.0 * a.d * b.d + a.v * b.h};
+}
+inline Jet operator*(double s, const Jet& a) {
+  return {s * a.v, s * a.g0, s * a.g1, s * a.d, s * a.h};
+}
+inline Jet constant(double c) { return {c, 0.0, 0.0, 0.0, 0.0}; }
+// f(a) given f, f', f'' at a.v.
+inline Jet apply(const Jet& a, double f0, double f1, double f2) {
+  return {f0, f1 * a.g0, f1 * a.g1, f1 * a.d, f1 * a.h + f2 * a.d * a.d};
+}
+
+// S(x) = sin(a)/a and C(x) = (1 - cos a)/a^2 with x = a^2, and their first two x-derivatives.
+struct Shape2 {
+  double S, S1, S2, C, C1, C2;
+};
+
+Shape2 shapeFunctions2(double x) {
+  Shape2 f{};
+  if (x < 1.0) {
+    // Taylor series: S = sum (-1)^n x^n/(2n+1)!, C = sum (-1)^n x^n/(2n+2)!, n = 0..13; the
+    // first omitted term is below 1/29! < 1e-30 for x < 1 (all three derivatives likewise).
+    constexpr int kTerms = 12;
+    double s_coef[kTerms + 2], c_coef[kTerms + 2];
+    double fact = 1.0;  // (2n+1)! then (2n+2)!
+    for (int n = 0; n < kTerms + 2; ++n) {
+      fact = (n == 0) ? 1.0 : fact * (2 * n) * (2 * n + 1);
+      const double sign = (n % 2 == 0) ? 1.0 : -1.0;
+      s_coef[n] = sign / fact;
+      c_coef[n] = sign / (fact * (2 * n + 2));
+    }
+    // Horner for the series and its derivatives.
+    double S = 0, S1 = 0, S2 = 0, C = 0, C1 = 0, C2 = 0;
+    for (int n = kTerms + 1; n >= 0; --n) {
+      S = S * x + s_coef[n];
+      C = C * x + c_coef[n];
+      if (n >= 1) {
+        S1 = S1 * x + n * s_coef[n];
+        C1 = C1 * x + n * c_coef[n];
+      }
+      if (n >= 2) {
+        S2 = S2 * x + n * (n - 1) * s_coef[n];
+        C2 = C2 * x + n * (n - 1) * c_coef[n];
+      }
+    }
+    f = {S, S1, S2, C, C1, C2};
+    return f;
+  }
+  // Closed forms in a = sqrt(x) (a >= 1: no catastrophic cancellation), then
+  // f_x = f_a / (2a), f_xx = (f_aa - f_a / a) / (4 a^2).
+  const double a = std::sqrt(x);
+  const double sa = std::sin(a), ca = std::cos(a);
+  const double half = std::sin(0.5 * a);
+  const double omc = 2.0 * half * half;  // 1 - cos a
+  const double S = sa / a;
+  const double Sa = (a * ca - sa) / x;
+  const double Saa = (-x * sa - 2.0 * a * ca + 2.0 * sa) / (x * a);
+  const double C = omc / x;
+  const double Ca = (a * sa - 2.0 * omc) / (x * a);
+  const double Caa = (x * ca - 4.0 * a * sa + 6.0 * omc) / (x * x);
+  f.S = S;
+  f.S1 = Sa / (2.0 * a);
+  f.S2 = (Saa - Sa / a) / (4.0 * x);
+  f.C = C;
+  f.C1 = Ca / (2.0 * a);
+  f.C2 = (Caa - Ca / a) / (4.0 * x);
+  return f;
+}
+
+// The local shape of one section at xi, as jets: R (row-major 3x3) and p.
+struct LocalJets {
+  Jet R[9];
+  Jet p[3];
+};
+
+struct SectionInputs {
+  Jet u, v, P;  // u, v and P = u^2 + v^2
+};
+
+SectionInputs sectionInputs(double r, double l2, double l3, double qd2, double qd3) {
+  const double ku = 1.0 / r, kv = 1.0 / (std::sqrt(3.0) * r);
+  SectionInputs in;
+  in.u = {(l2 + l3) * ku, ku, ku, (qd2 + qd3) * ku, 0.0};
+  in.v = {(l3 - l2) * kv, -kv, kv, (qd3 - qd2) * kv, 0.0};
+  in.P = in.u * in.u + in.v * in.v;
+  return in;
+}
+
+void localJets(const SectionInputs& in, double L, double xi, bool want_rotation, LocalJets& out) {
+  const double xi2 = xi * xi;
+  const Jet x = xi2 * in.P;
+  const Shape2 f = shapeFunctions2(x.v);
+  const Jet s = xi * apply(x, f.S, f.S1, f.S2);
+  const Jet c = xi2 * apply(x, f.C, f.C1, f.C2);
+  const Jet cu = c * in.u, cv = c * in.v;
+  out.p[0] = L * cu;
+  out.p[1] = L * cv;
+  out.p[2] = L * s;
+  if (!want_rotation) return;
+  // R = I + s W + c W^2, W = [[0,0,u],[0,0,v],[-u,-v,0]].
+  const Jet su = s * in.u, sv = s * in.v;
+  const Jet cuv = cu * in.v;
+  out.R[0] = constant(1.0) - cu * in.u;
+  out.R[1] = constant(0.0) - cuv;
+  out.R[2] = su;
+  out.R[3] = constant(0.0) - cuv;
+  out.R[4] = constant(1.0) - cv * in.v;
+  out.R[5] = sv;
+  out.R[6] = constant(0.0) - su;
+  out.R[7] = constant(0.0) - sv;
+  out.R[8] = constant(1.0) - c * in.P;
+}
+
+// Splits a 3-vector (or 3x3 matrix) of jets into its value, partials and directional parts.
+struct VecParts {
+  Vector3 v, g0, g1, d, h;
+};
+struct MatParts {
+  Matrix3 v, g0, g1, d, h;
+};
+VecParts parts(const Jet* p) {
+  VecParts o;
+  for (int i = 0; i < 3; ++i) {
+    o.v[i] = p[i].v;
+    o.g0[i] = p[i].g0;
+    o.g1[i] = p[i].g1;
+    o.d[i] = p[i].d;
+    o.h[i] = p[i].h;
+  }
+  return o;
+}
+MatParts parts9(const Jet* R) {
+  MatParts o;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Jet& e = R[3 * i + j];
+      o.v(i, j) = e.v;
+      o.g0(i, j) = e.g0;
+      o.g1(i, j) = e.g1;
+      o.d(i, j) = e.d;
+      o.h(i, j) = e.h;
+    }
+  }
+  return o;
+}
+
+// The frame at the base of a section, with its derivatives: partials with respect to the
+// coordinates of the earlier sections and the first and second derivatives along qd.
+struct BaseFrame {
+  Matrix3 R = Matrix3::Identity();
+  Vector3 P = Vector3::Zero();
+  Matrix3 dR[kConfigurationSize];
+  Vector3 dP[kConfigurationSize];
+  Matrix3 Rd = Matrix3::Zero(), Rh = Matrix3::Zero();
+  Vector3 Pd = Vector3::Zero(), Ph = Vector3::Zero();
+};
+
+enum Want : unsigned { kMass = 1u, kCoriolis = 2u, kGravity = 4u };
+
+// One pass over all quadrature nodes of all sections; accumulates the requested terms.
+void accumulate(const ArmModel& arm, const QuadratureRule& rule, const Configuration& q,
+                const Vector6& qd, unsigned want, Matrix6* M, Vector6* Cqd, Vector6* G) {
+  const ArmParameters& par = arm.parameters();
+  const double L = par.section_length_m, r = par.actuator_offset_m, m = par.section_mass_kg;
+  const Vector3 g = par.dynamics.gravity_mps2;
+  if (M) M->setZero();
+  if (Cqd) Cqd->setZero();
+  if (G) G->setZero();
+  BaseFrame base;
+  LocalJets local;
+  PointJacobian J;
+  for (int k = 0; k < kSectionCount; ++k) {
+    const int c0 = 2 * k;       // first column of this section
+    const int active = c0 + 2;  // columns that can be non-zero
+    const SectionInputs in = sectionInputs(r, q[c0], q[c0 + 1], qd[c0], qd[c0 + 1]);
+    for (std::size_t n = 0; n < rule.node.size(); ++n) {
+      localJets(in, L, rule.node[n], false, local);
+      const VecParts p = parts(local.p);
+      J.setZero();
+      for (int c = 0; c < c0; ++c) J.col(c) = base.dP[c] + base.dR[c] * p.v;
+      J.col(c0) = base.R * p.g0;
+      J.col(c0 + 1) = base.R * p.g1;
+      const double w = m * rule.weight[n];
+      const auto Ja = J.leftCols(active);
+      if (want & kMass) M->topLeftCorner(active, active).noalias() += w * Ja.transpose() * Ja;
+      if (want & kGravity) G->head(active).noalias() -= w * Ja.transpose() * g;
+      if (want & kCoriolis) {
+        // Second time derivative of x = P + R p at qdd = 0: that is (dJ/dt) qd.
+        const Vector3 acc = base.Ph + base.Rh * p.v + 2.0 * base.Rd * p.d + base.R * p.h;
+        Cqd->head(active).noalias() += w * Ja.transpose() * acc;
+      }
+    }
+    if (k + 1 == kSectionCount) break;
+    // Advance the base frame to this section's tip.
+    localJets(in, L, 1.0, true, local);
+    const VecParts p = parts(local.p);
+    const MatParts R = parts9(local.R);
+    BaseFrame next;
+    next.R = base.R * R.v;
+    next.P = base.P + base.R * p.v;
+    for (int c = 0; c < c0; ++c) {
+      next.dR[c] = base.dR[c] * R.v;
+      next.dP[c] = base.dP[c] + base.dR[c] * p.v;
+    }
+    next.dR[c0] = base.R * R.g0;
+    next.dR[c0 + 1] = base.R * R.g1;
+    next.dP[c0] = base.R * p.g0;
+    next.dP[c0 + 1] = base.R * p.g1;
+    next.Rd = base.Rd * R.v + base.R * R.d;
+    next.Rh = base.Rh * R.v + 2.0 * base.Rd * R.d + base.R * R.h;
+    next.Pd = base.Pd + base.Rd * p.v + base.R * p.d;
+    next.Ph = base.Ph + base.Rh * p.v + 2.0 * base.Rd * p.d + base.R * p.h;
+    base = next;
+  }
+  if (M) *M = M->selfadjointView<Eigen::Upper>();  // exact symmetry
+}
+
+}  // namespace
+
+QuadratureRule gaussLegendreUnit(int count) {
+  if (count < 1) throw InputError("gaussLegendreUnit: count must be >= 1");
+  // Boost.Math returns the non-negative zeros of P_count on [-1, 1]; mirror them.
+  const std::vector<double> zeros = boost::math::legendre_p_zeros<double>(count);
+  std::vector<std::pair<double, double>> points;
+  for (const double z : zeros) {
+    const double dp = boost::math::legendre_p_prime(count, z);
+    const double w = 2.0 / ((1.0 - z * z) * dp * dp);
+    points.emplace_back(z, w);
+    if (z != 0.0) points.emplace_back(-z, w);
+  }
+  std::sort(points.begin(), points.end());
+  QuadratureRule rule;
+  for (const auto& [z, w] : points) {
+    rule.node.push_back(0.5 * (1.0 + z));
+    rule.weight.push_back(0.5 * w);
+  }
+  return rule;
+}
+
+ArmDynamics::ArmDynamics(const ArmModel& arm)
+    : arm_(arm), rule_(gaussLegendreUnit(arm.parameters().dynamics.quadrature_nodes)) {}
+
+void ArmDynamics::evaluate(const Configuration& q, const Vector6& qd, DynamicsTerms& t) const {
+  accumulate(arm_, rule_, q, qd, kMass | kCoriolis | kGravity, &t.mass, &t.coriolis, &t.gravity);
+  t.elastic = elasticForce(q);
+  t.damping = arm_.parameters().dynamics.damping_Nspm * qd;
+}
+
+Matrix6 ArmDynamics::massMatrix(const Configuration& q) const {
+  Matrix6 M;
+  accumulate(arm_, rule_, q, Vector6::Zero(), kMass, &M, nullptr, nullptr);
+  return M;
+}
+
+Vector6 ArmDynamics::gravityForce(const Configuration& q) const {
+  Vector6 G;
+  accumulate(arm_, rule_, q, Vector6::Zero(), kGravity, nullptr, nullptr, &G);
+  return G;
+}
+
+Vector6 ArmDynamics::coriolisForce(const Configuration& q, const Vector6& qd) const {
+  Vector6 C;
+  accumulate(arm_, rule_, q, qd, kCoriolis, nullptr, &C, nullptr);
+  return C;
+}
+
+double ArmDynamics::stiffnessAt(double s) const {
+  const DynamicsParameters& d = arm_.parameters().dynamics;
+  const double a = arm_.lengthLimit() + d.barrier_margin_m;
+  const double mu = d.barrier_sharpness_per_m;
+  return d.stiffness_Npm +
+         0.5 * d.barrier_stiffness_Npm * (2.0 + std::tanh(mu * (s - a)) - std::tanh(mu * (s + a)));
+}
+
+Vector6 ArmDynamics::elasticForce(const Configuration& q) const {
+  Vector6 f;
+  for (int j = 0; j < kConfigurationSize; ++j) f[j] = stiffnessAt(q[j]) * q[j];
+  return f;
+}
+
+Vector6 ArmDynamics::elasticStiffness(const Configuration& q) const {
+  const DynamicsParameters& d = arm_.parameters().dynamics;
+  const double a = arm_.lengthLimit() + d.barrier_margin_m;
+  const double mu = d.barrier_sharpness_per_m;
+  Vector6 k;
+  for (int j = 0; j < kConfigurationSize; ++j) {
+    const double s = q[j];
+    const double ch1 = std::cosh(mu * (s - a)), ch2 = std::cosh(mu * (s + a));
+    const double dK = 0.5 * d.barrier_stiffness_Npm * mu * (1.0 / (ch1 * ch1) - 1.0 / (ch2 * ch2));
+    k[j] = stiffnessAt(s) + s * dK;
+  }
+  return k;
+}
+
+Vector6 ArmDynamics::holdingForce(const Configuration& q) const {
+  return elasticForce(q) + gravityForce(q);
+}
+
+Vector6 ArmDynamics::acceleration(const Configuration& q, const Vector6& qd,
+                                  const Vector6& tau) const {
+  DynamicsTerms t;
+  evaluate(q, qd, t);
+  return t.mass.llt().solve(tau - t.coriolis - t.damping - t.gravity - t.elastic);
+}
+
+double ArmDynamics::kineticEnergy(const Configuration& q, const Vector6& qd) const {
+  return 0.5 * qd.dot(massMatrix(q) * qd);
+}
+
+double ArmDynamics::gravityEnergy(const Configuration& q) const {
+  const ArmParameters& par = arm_.parameters();
+  const double L = par.section_length_m, r = par.actuator_offset_m, m = par.section_mass_kg;
+  const Vector3 g = par.dynamics.gravity_mps2;
+  // V = -sum m w g . x; positions from the same chain (values only).
+  Matrix3 R = Matrix3::Identity();
+  Vector3 P = Vector3::Zero();
+  LocalJets local;
+  double V = 0.0;
+  for (int k = 0; k < kSectionCount; ++k) {
+    const SectionInputs in = sectionInputs(r, q[2 * k], q[2 * k + 1], 0.0, 0.0);
+    for (std::size_t n = 0; n < rule_.node.size(); ++n) {
+      localJets(in, L, rule_.node[n], false, local);
+      const Vector3 x = P + R * parts(local.p).v;
+      V -= m * rule_.weight[n] * g.dot(x);
+    }
+    localJets(in, L, 1.0, true, local);
+    P += R * parts(local.p).v;
+    R = R * parts9(local.R).v;
+  }
+  return V;
+}
+
+double ArmDynamics::elasticEnergy(const Configuration& q) const {
+  // V_j = k q_j^2 / 2 + int_0^{q_j} s B(s) ds with B the barrier part of K_jj. B < K_max e^-36
+  // for |s| < a - 18 / mu (a = l_max + margin), so only [a - 18/mu, |q_j|] (B is even) needs
+  // quadrature: 8-point Gauss-Legendre on pieces of width 0.25 / mu (the barrier's scale is
+  // 1 / mu), which integrates it to ~1e-15 relative.
+  const DynamicsParameters& d = arm_.parameters().dynamics;
+  const double a = arm_.lengthLimit() + d.barrier_margin_m;
+  const double mu = d.barrier_sharpness_per_m;
+  const double k = d.stiffness_Npm;
+  using Rule = boost::math::quadrature::gauss<double, 8>;
+  auto barrier = [&](double s) { return (stiffnessAt(s) - k) * s; };  // s B(s), even in s
+  double V = 0.0;
+  for (int j = 0; j < kConfigurationSize; ++j) {
+    const double x = std::abs(q[j]);
+    V += 0.5 * k * x * x;
+    const double from = std::max(0.0, a - 18.0 / mu);
+    if (x <= from || d.barrier_stiffness_Npm == 0.0) continue;
+    const int pieces = static_cast<int>(std::ceil((x - from) * mu / 0.25));
+    const double width = (x - from) / pieces;
+    for (int p = 0; p < pieces; ++p) {
+      V += Rule::integrate(barrier, from + p * width, from + (p + 1) * width);
+    }
+  }
+  return V;
+}
+
+double ArmDynamics::totalEnergy(const Configuration& q, const Vector6& qd) const {
+  return kineticEnergy(q, qd) + gravityEnergy(q) + elasticEnergy(q);
+}
+
+void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& tau, double h) {
+  const double gamma = 1.0 + 1.0 / std::sqrt(2.0);
+  const double d = dynamics.arm().parameters().dynamics.damping_Nspm;
+  DynamicsTerms t;
+  // Stage 1 at y_n.
+  dynamics.evaluate(state.q, state.qd, t);
+  const Matrix6 Mn = t.mass;
+  const Vector6 Kp = dynamics.elasticStiffness(state.q);
+  const double gh = gamma * h;
+  Matrix6 W = Mn;
+  W.diagonal().array() += gh * d + gh * gh * Kp.array();
+  const Eigen::LLT<Matrix6> Wf(W);
+  // (I - gamma h A) k = b  <=>  k_v = W^-1 (M b_v - gamma h K' b_q),  k_q = b_q + gamma h k_v,
+  // with M b_v = M a = the force residual for b = F(y).
+  const Vector6 r1 = tau - t.coriolis - t.damping - t.gravity - t.elastic;
+  const Vector6 k1v = Wf.solve(r1 - gh * Kp.cwiseProduct(state.qd));
+  const Vector6 k1q = state.qd + gh * k1v;
+  // Stage 2 at y_n + h k1: b = F(y_n + h k1) - 2 k1.
+  const Configuration q2 = state.q + h * k1q;
+  const Vector6 qd2 = state.qd + h * k1v;
+  dynamics.evaluate(q2, qd2, t);
+  const Vector6 a2 = t.mass.llt().solve(tau - t.coriolis - t.damping - t.gravity - t.elastic);
+  const Vector6 bq = qd2 - 2.0 * k1q;
+  const Vector6 bv = a2 - 2.0 * k1v;
+  const Vector6 k2v = Wf.solve(Mn * bv - gh * Kp.cwiseProduct(bq));
+  const Vector6 k2q = bq + gh * k2v;
+  state.q += h * (1.5 * k1q + 0.5 * k2q);
+  state.qd += h * (1.5 * k1v + 0.5 * k2v);
+}
+
+}  // namespace continuum

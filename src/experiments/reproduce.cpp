@@ -1,0 +1,330 @@
+// The reproduce experiment: plan every cell, then validate every planned trajectory (two phases
+// over the worker pool: nominal plant first, then the mismatched plant). Report writers are in
+// reproduce_report.cpp.
+#include "continuum/experiments/reproduce.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+
+#include "common/parallel.hpp"
+#include "continuum/io/file_io.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/planning/timed_path.hpp"
+
+namespace continuum {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The used cells' runs name: "large-circle-1 IK-Seq seed 3" (BF without a seed).
+std::string cellName(const ReproduceResult& r, const ReproduceCell& c) {
+  return r.scenarios[c.scenario].id + " " + reproduceColumnName(c.planner) +
+         (c.planner == 0 ? std::string() : " seed " + std::to_string(c.seed));
+}
+
+// The common start of a scenario: IK from the straight arm to the first waypoint
+// (deterministic). Without it each planner would start from its own first-layer configuration
+// and the trajectories would begin at different arm shapes.
+std::optional<Configuration> commonStart(const ArmModel& arm, const Scenario& scenario,
+                                         std::string& note) {
+  const IkResult ik = solveIk(arm, Configuration::Zero(), scenario.waypoints().front());
+  if (ik.status == IkStatus::Converged) return ik.q;
+  note = "no common start (IK from the straight arm did not converge)";
+  return std::nullopt;
+}
+
+TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cell,
+                              const std::optional<Configuration>& start) {
+  TraceOptions options;
+  options.cube_size_m = r.options.cube_size_m;
+  options.safety_margin_m = r.scenarios[cell.scenario].safety_margin_m;
+  options.planner.kind = reproducePlanner(cell.planner);
+  options.planner.per_cube = r.settings.per_cube;
+  options.planner.min_per_cube = std::min(options.planner.min_per_cube, r.settings.per_cube);
+  options.planner.seed = cell.seed;
+  options.planner.threads = r.settings.threads;
+  options.planner.bf_neighbourhood = r.options.bf_neighbourhood;
+  options.planner.start = start;
+  return options;
+}
+
+// Plans one cell; drops the common start (for this and the scenario's later cells) when it
+// collides with an obstacle.
+void planCell(const ArmModel& arm, ReproduceResult& r, ReproduceCell& cell,
+              std::optional<Configuration>& start, const ReachabilityMap& reach,
+              const LookupTable& table) {
+  const Scenario& scenario = r.scenarios[cell.scenario];
+  TraceRequest request;
+  request.waypoints_m = scenario.waypoints();
+  request.obstacles = scenario.obstacles;
+  request.point_to_point = scenario.group == ScenarioGroup::Obstacles;
+  cell.trace = planTrace(arm, request, cellTraceOptions(r, cell, start), &reach, &table);
+  if (!cell.trace.planned() && start &&
+      cell.trace.reason.find("start configuration collides") != std::string::npos) {
+    start.reset();
+    r.start_notes[cell.scenario] = "no common start (it collides with an obstacle)";
+    cell.trace = planTrace(arm, request, cellTraceOptions(r, cell, start), &reach, &table);
+  }
+  if (!cell.trace.planned()) {
+    cell.status = RunStatus::Failure;
+    return;
+  }
+  if (r.options.out_dir.empty()) return;
+  cell.trajectory_file =
+      (fs::path("trajectories") /
+       (scenario.id + "_" + toString(reproducePlanner(cell.planner)) +
+        (cell.planner == 0 ? std::string() : "_seed" + std::to_string(cell.seed)) + ".csv"))
+          .string();
+  writeTimedPathCsv((fs::path(r.options.out_dir) / cell.trajectory_file).string(),
+                    cell.trace.plan.path);
+}
+
+std::string plannedLine(const ReproduceResult& r, const ReproduceCell& cell) {
+  const TraceResult& t = cell.trace;
+  return "planned  " + cellName(r, cell) + ": " +
+         (t.planned() ? "cost " + formatFixed(t.plan.cost_s, 2) + " s over " +
+                            std::to_string(t.cube_path.size()) + " cubes"
+                      : "Failure (" + t.reason + ")") +
+         (t.plan.bf_neighbourhood > 0
+              ? ", BF neighbourhood " + std::to_string(t.plan.bf_neighbourhood)
+              : std::string()) +
+         ", planning " + formatFixed(t.total_time_s, 2) + " s";
+}
+
+// Planning: one cell at a time, each planner on all threads (results independent of them). IK
+// planners once per seed; BF, which draws nothing at random, once.
+void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& reach,
+             const LookupTable& table, const ReproduceProgressFn& progress) {
+  const int seeds = r.options.seeds;
+  const std::size_t to_plan = r.scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds));
+  std::size_t planned = 0;
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    std::optional<Configuration> start;
+    if (r.options.common_start) start = commonStart(arm, r.scenarios[s], r.start_notes[s]);
+    for (int p = 0; p < kReproducePlannerCount; ++p) {
+      for (int k = 0; k < seeds; ++k) {
+        ReproduceCell& cell = r.cells[(s * 3 + static_cast<std::size_t>(p)) *
+                                          static_cast<std::size_t>(seeds) +
+                                      static_cast<std::size_t>(k)];
+        cell.scenario = s;
+        cell.planner = p;
+        cell.run = k;
+        cell.seed = r.options.seed + static_cast<std::uint64_t>(k);
+        if (p == 0 && k > 0) continue;  // BF: one run
+        cell.used = true;
+        planCell(arm, r, cell, start, reach, table);
+        if (progress) {
+          progress({ReproduceProgress::Phase::Planning, ++planned, to_plan, plannedLine(r, cell)});
+        }
+      }
+    }
+  }
+}
+
+bool samePath(const TimedPath& a, const TimedPath& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a.time_s[i] != b.time_s[i] || a.q[i] != b.q[i]) return false;
+  }
+  return true;
+}
+
+// twin[k]: an earlier seed's cell with the same trajectory (Sequential-IK from the common start
+// often gives one), whose validation cell k takes instead of repeating the simulations; or
+// cells.size().
+std::vector<std::size_t> findTwins(const std::vector<ReproduceCell>& cells) {
+  std::vector<std::size_t> twin(cells.size(), cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const ReproduceCell& c = cells[k];
+    if (!c.used || !c.trace.planned() || c.run == 0) continue;
+    for (std::size_t e = k - static_cast<std::size_t>(c.run); e < k; ++e) {
+      if (cells[e].used && cells[e].trace.planned() &&
+          samePath(cells[e].trace.plan.path, c.trace.plan.path)) {
+        twin[k] = e;
+        break;
+      }
+    }
+  }
+  return twin;
+}
+
+std::string validatedLine(const ReproduceResult& r, const ReproduceCell& cell, bool robustness,
+                          std::size_t finished, std::size_t total) {
+  std::string line = "[" + std::to_string(finished) + "/" + std::to_string(total) + "] " +
+                     cellName(r, cell) + (robustness ? " mismatched plant" : "") + ": ";
+  const ValidationResult& v = robustness ? cell.robust : cell.validation;
+  if (!cell.trace.planned()) return line + "Failure (no path)";
+  return line + (v.passed ? formatFixed(v.duration_s, 2) + " s" : std::string("DSF")) + " (planned " +
+         formatFixed(cell.trace.plan.cost_s, 2) + " s, rms " + formatFixed(v.rms_m * 1000.0, 2) +
+         " mm, max deviation from the target " + formatFixed(v.max_target_deviation_m * 1000.0, 1) +
+         " mm, " + std::to_string(v.simulations) + " simulations)";
+}
+
+// Validates one cell against the nominal plant (and records the first run's simulated tip for
+// the plots) or, with @p robustness, against the mismatched plant.
+void validateCell(const ArmModel& arm, const ArmModel& plant, const ReproduceResult& r,
+                  ReproduceCell& cell, bool robustness) {
+  ValidationOptions validation = r.settings.validation;
+  validation.simulation.target = r.scenarios[cell.scenario].waypoints();
+  const TimedPath& path = cell.trace.plan.path;
+  if (robustness) {
+    cell.robust = validateTrajectory(arm, plant, path, validation);
+    cell.robust_done = true;
+    return;
+  }
+  cell.validation = validateTrajectory(arm, path, validation);
+  cell.status = cell.validation.passed ? RunStatus::Pass : RunStatus::Dsf;
+  if (!r.options.record_tips || cell.run != 0) return;
+  SimulationOptions sim = r.settings.validation.simulation;
+  sim.record = true;
+  const double duration = cell.validation.passed ? cell.validation.duration_s : path.duration();
+  for (const auto& sample : simulateTrajectory(arm, path, duration, sim).samples) {
+    cell.simulated_tip_m.push_back(sample.tip_m);
+  }
+}
+
+// Validation: independent simulations over the worker pool, each result in its cell. The
+// robustness validations run after all nominal ones (the order changes no result). A worker's
+// exception stops the others and is rethrown here.
+void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgressFn& progress) {
+  const std::vector<std::size_t> twin = findTwins(r.cells);
+  const std::size_t n = r.cells.size();
+  std::vector<std::pair<std::size_t, bool>> items;  // (cell, robustness)
+  for (std::size_t k = 0; k < n; ++k) {
+    if (r.cells[k].used && r.cells[k].trace.planned() && twin[k] == n) items.push_back({k, false});
+  }
+  const std::size_t nominal = items.size();
+  if (r.settings.plant_mismatch > 0.0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const ReproduceCell& c = r.cells[k];
+      if (c.used && c.run == 0 && c.trace.planned()) items.push_back({k, true});
+    }
+  }
+  const ArmModel plant(scaledPlant(arm.parameters(), r.settings.mismatch));
+  std::atomic<std::size_t> done{0};
+  auto work = [&](std::size_t item) {
+    ReproduceCell& cell = r.cells[items[item].first];
+    validateCell(arm, plant, r, cell, items[item].second);
+    const std::size_t finished = ++done;
+    if (progress) {
+      progress({ReproduceProgress::Phase::Validating, finished, items.size(),
+                validatedLine(r, cell, items[item].second, finished, items.size())});
+    }
+  };
+  detail::parallelFor(nominal, r.settings.threads, work);
+  detail::parallelFor(items.size() - nominal, r.settings.threads,
+                      [&](std::size_t i) { work(nominal + i); });
+  for (std::size_t k = 0; k < n; ++k) {
+    if (twin[k] == n) continue;
+    r.cells[k].validation = r.cells[twin[k]].validation;
+    r.cells[k].status = r.cells[twin[k]].status;
+    ++r.shared_validations;
+  }
+}
+
+}  // namespace
+
+const char* toString(RunStatus status) {
+  switch (status) {
+    case RunStatus::Pass: return "pass";
+    case RunStatus::Dsf: return "DSF";
+    case RunStatus::Failure: return "Failure";
+  }
+  return "Failure";
+}
+
+PlannerKind reproducePlanner(int column) {
+  static constexpr PlannerKind kinds[kReproducePlannerCount] = {
+      PlannerKind::BruteForce, PlannerKind::IkGlobal, PlannerKind::IkSequential};
+  if (column < 0 || column >= kReproducePlannerCount) {
+    throw InternalError("reproducePlanner: column " + std::to_string(column) + " out of range");
+  }
+  return kinds[column];
+}
+
+const char* reproduceColumnName(int column) {
+  static const char* const names[kReproducePlannerCount] = {"BF", "IK-Global", "IK-Seq"};
+  reproducePlanner(column);  // range check
+  return names[column];
+}
+
+ReproduceSettings resolveReproduceSettings(const ReproduceOptions& o) {
+  if (o.seeds < 1) throw InputError("reproduce: seeds must be >= 1, got " + std::to_string(o.seeds));
+  if (o.threads < 0) throw InputError("reproduce: threads must be >= 0 (0 = all cores)");
+  if (o.lut_samples < 0 || o.per_cube < 0 || o.bf_neighbourhood < 0) {
+    throw InputError("reproduce: lut_samples, per_cube and bf_neighbourhood must be >= 0");
+  }
+  if (!(o.plant_mismatch < 1.0)) {
+    throw InputError("reproduce: plant_mismatch must be < 1 (a fraction; < 0 = the default)");
+  }
+  ReproduceSettings s;
+  s.lut_samples = o.lut_samples > 0 ? o.lut_samples : (o.quick ? 21 : kPaperSamplesPerCoordinate);
+  s.per_cube = o.per_cube > 0 ? o.per_cube : (o.quick ? 20 : 100);
+  s.threads = detail::resolveThreads(o.threads);
+  if (o.quick) {
+    s.validation.resolution = 0.1;
+    s.validation.simulation.step_s = 2.0e-3;
+  }
+  s.plant_mismatch = o.plant_mismatch >= 0.0 ? o.plant_mismatch : (o.quick ? 0.0 : 0.1);
+  s.mismatch = mismatchScale(s.plant_mismatch, childSeed(o.seed, 0x9A47));
+  return s;
+}
+
+std::vector<Scenario> selectScenarios(const std::vector<std::string>& ids) {
+  const std::vector<Scenario> all = builtinScenarios();
+  if (ids.empty()) return all;
+  for (const std::string& id : ids) findScenario(id);  // throws InputError listing the ids
+  std::vector<Scenario> selected;  // in the table's order
+  for (const auto& s : all) {
+    if (std::find(ids.begin(), ids.end(), s.id) != ids.end()) selected.push_back(s);
+  }
+  return selected;
+}
+
+const ReproduceCell& ReproduceResult::cell(std::size_t s, int p, int k) const {
+  const std::size_t seeds = static_cast<std::size_t>(options.seeds);
+  return cells.at((s * 3 + static_cast<std::size_t>(p)) * seeds + static_cast<std::size_t>(k));
+}
+
+std::vector<const ReproduceCell*> ReproduceResult::runs(std::size_t s, int p) const {
+  std::vector<const ReproduceCell*> out;
+  for (int k = 0; k < options.seeds; ++k) {
+    if (cell(s, p, k).used) out.push_back(&cell(s, p, k));
+  }
+  return out;
+}
+
+ReproduceResult runReproduce(const ArmModel& arm, const ReproduceOptions& options,
+                             const ReachabilityMap& reach, const LookupTable& table,
+                             const ReproduceProgressFn& progress) {
+  ReproduceResult r;
+  r.options = options;
+  r.settings = resolveReproduceSettings(options);
+  r.scenarios = selectScenarios(options.scenario_ids);
+  r.start_notes.assign(r.scenarios.size(), std::string());
+  r.cells.resize(r.scenarios.size() * 3 * static_cast<std::size_t>(options.seeds));
+  r.info.table_samples = table.samplesPerCoordinate();
+  r.info.table_configurations = table.configurationCount();
+  auto phase = std::chrono::steady_clock::now();
+  planAll(arm, r, reach, table, progress);
+  r.info.planning_s = secondsSince(phase);
+  phase = std::chrono::steady_clock::now();
+  validateAll(arm, r, progress);
+  r.info.validation_s = secondsSince(phase);
+  return r;
+}
+
+}  // namespace continuum

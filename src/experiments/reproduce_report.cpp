@@ -1,0 +1,312 @@
+// The reproduce experiment's reports: the run summaries, the Markdown tables in the seed's
+// layout and the CSV of every run.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "continuum/experiments/reproduce.hpp"
+#include "continuum/io/file_io.hpp"
+
+namespace continuum {
+
+namespace {
+
+// The mean and sample standard deviation of @p d into @p m.
+void spread(const std::vector<double>& d, ReproduceSummary& m) {
+  if (d.empty()) return;
+  double sum = 0.0;
+  for (double x : d) sum += x;
+  m.mean_s = sum / static_cast<double>(d.size());
+  double sq = 0.0;
+  for (double x : d) sq += (x - m.mean_s) * (x - m.mean_s);
+  m.sd_s = d.size() > 1 ? std::sqrt(sq / static_cast<double>(d.size() - 1)) : 0.0;
+  m.min_s = *std::min_element(d.begin(), d.end());
+  m.max_s = *std::max_element(d.begin(), d.end());
+}
+
+std::string cellText(const ReproduceCell& c) {
+  if (c.status != RunStatus::Pass) return toString(c.status);
+  return formatFixed(c.validation.duration_s, 2);
+}
+
+/// "mean +- sd" over the passing runs, with the count when not every run passed.
+std::string summaryText(const ReproduceSummary& m) {
+  if (m.passed == 0) return m.dsf > 0 ? "DSF" : "Failure";
+  std::string t = formatFixed(m.mean_s, 2);
+  if (m.runs > 1) t += " ± " + formatFixed(m.sd_s, 2);
+  if (m.passed < m.runs) {
+    t += " (" + std::to_string(m.passed) + "/" + std::to_string(m.runs) + " pass";
+    if (m.dsf) t += ", " + std::to_string(m.dsf) + " DSF";
+    if (m.failures) t += ", " + std::to_string(m.failures) + " Failure";
+    t += ")";
+  }
+  return t;
+}
+
+std::string layerMin(const ReproduceCell& c) {
+  const auto& v = c.trace.plan.layer_counts;
+  return v.empty() ? std::string() : std::to_string(*std::min_element(v.begin(), v.end()));
+}
+
+std::string layerMedian(const ReproduceCell& c) {
+  std::vector<int> v = c.trace.plan.layer_counts;
+  if (v.empty()) return std::string();
+  std::sort(v.begin(), v.end());
+  return std::to_string(v[v.size() / 2]);
+}
+
+const char* groupTitle(ScenarioGroup group) {
+  switch (group) {
+    case ScenarioGroup::Small: return "Table I, small shapes";
+    case ScenarioGroup::Large: return "Table I, large shapes";
+    case ScenarioGroup::Obstacles: return "Table II, obstacle trials";
+  }
+  return "";
+}
+
+std::string header(const ReproduceResult& r) {
+  const ReproduceOptions& o = r.options;
+  const ReproduceSettings& s = r.settings;
+  const ReproduceRunInfo& i = r.info;
+  std::ostringstream h;
+  h << "# Reproduction of the seed's Tables I and II\n\n"
+    << "Settings: " << (o.quick ? "--quick" : "full (default)") << ", seed " << o.seed
+    << ", BF table m = " << i.table_samples << " (" << i.table_configurations
+    << " configurations), n = " << s.per_cube << " configurations per cube (IK), BF neighbourhood "
+    << (o.bf_neighbourhood > 0 ? std::to_string(o.bf_neighbourhood)
+                               : std::string("automatic (the smallest of 1, 2, 3 that plans)"))
+    << ", cube 0.01 m, time metric, RMS limit " << formatNumber(s.validation.rms_limit_m)
+    << " m, validation resolution " << formatNumber(s.validation.resolution) << ", step "
+    << formatNumber(s.validation.simulation.step_s) << " s, tail "
+    << formatNumber(s.validation.simulation.settle_fraction * 100.0)
+    << " % of the duration, cap " << formatNumber(s.validation.max_scale) << "x planned.\n"
+    << "Seeds: " << o.seeds << " (IK planners: seeds " << o.seed << ".."
+    << o.seed + static_cast<std::uint64_t>(o.seeds) - 1 << "; BF: one run). Start: "
+    << (o.common_start ? "one common start configuration per scenario (IK from the "
+                         "straight arm to the first waypoint)"
+                       : std::string("each planner's own"))
+    << ".\n";
+  if (s.plant_mismatch > 0.0) {
+    const PlantScale& m = s.mismatch;
+    h << "Robustness plant: stiffness x" << formatNumber(m.stiffness) << ", damping x"
+      << formatNumber(m.damping) << ", mass x" << formatNumber(m.mass) << ", gravity x"
+      << formatNumber(m.gravity) << ", actuator gain x" << formatNumber(m.actuator_gain)
+      << " (--plant-mismatch " << formatNumber(s.plant_mismatch) << ").\n";
+  }
+  for (std::size_t k = 0; k < r.scenarios.size(); ++k) {
+    if (!r.start_notes[k].empty()) h << r.scenarios[k].id << ": " << r.start_notes[k] << ".\n";
+  }
+  h << "Wall time " << formatFixed(i.total_s, 1) << " s on " << s.threads << " threads (reachability map "
+    << formatFixed(i.reachability_s, 1) << " s, BF table " << (i.table_built ? "build " : "load ")
+    << formatFixed(i.table_s, 1) << " s, planning phase " << formatFixed(i.planning_s, 1)
+    << " s, validation phase " << formatFixed(i.validation_s, 1) << " s, plots " << formatFixed(i.plots_s, 1)
+    << " s).\n";
+  return h.str();
+}
+
+/// Writes Markdown tables row by row: "| name (id) | ... |", with a group row in the first.
+class TableWriter {
+ public:
+  explicit TableWriter(const ReproduceResult& r) : r_(r) {}
+  std::ostringstream& out() { return out_; }
+  std::string rowName(std::size_t s) const {
+    return "| " + r_.scenarios[s].display_name + " (" + r_.scenarios[s].id + ")";
+  }
+  void groupRow(std::size_t s, int columns) {
+    if (group_started_ && r_.scenarios[s].group == group_) return;
+    group_started_ = true;
+    group_ = r_.scenarios[s].group;
+    out_ << "| *" << groupTitle(group_) << "*";
+    for (int k = 0; k < columns; ++k) out_ << " |";
+    out_ << "\n";
+  }
+
+ private:
+  const ReproduceResult& r_;
+  std::ostringstream out_;
+  bool group_started_ = false;
+  ScenarioGroup group_ = ScenarioGroup::Small;
+};
+
+void timesTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "Validated traversal time: the shortest duration whose RMS tip error in the dynamic "
+             "simulation is below the limit (DSF: none up to the cap; Failure: no path); IK "
+             "columns: mean ± sample standard deviation over the passing seeds (BF draws nothing "
+             "at random: one run).\n\n"
+          << "| Scenario | BF Time(s) | IK-Global Time(s) | IK-Seq Time(s) |\n"
+          << "| --- | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    w.groupRow(s, 3);
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) w.out() << " | " << summaryText(r.summary(s, p));
+    w.out() << " |\n";
+  }
+}
+
+void ratioTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nValidated / planned duration (mean over the passing runs) and the planned "
+             "time-metric duration (s, mean over the runs).\n\n"
+          << "| Scenario | BF val/plan | BF planned | IK-Global val/plan | IK-Global planned | "
+             "IK-Seq val/plan | IK-Seq planned |\n"
+          << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) {
+      const ReproduceSummary m = r.summary(s, p);
+      w.out() << " | " << (m.passed ? formatFixed(m.ratio_mean, 2) : std::string("-")) << " | "
+              << (m.failures < m.runs ? formatFixed(m.planned_mean_s, 2) : std::string("Failure"));
+    }
+    w.out() << " |\n";
+  }
+}
+
+void robustnessTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nRobustness: validated duration (s) of the first seed's trajectory against the "
+             "mismatched plant, beside the nominal plant's.\n\n"
+          << "| Scenario | BF mismatched | BF nominal | IK-Global mismatched | IK-Global nominal "
+             "| IK-Seq mismatched | IK-Seq nominal |\n"
+          << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) {
+      const ReproduceCell& c = r.cell(s, p, 0);
+      std::string text = "Failure";
+      if (c.robust_done) text = c.robust.passed ? formatFixed(c.robust.duration_s, 2) : toString(RunStatus::Dsf);
+      w.out() << " | " << text << " | " << cellText(c);
+    }
+    w.out() << " |\n";
+  }
+}
+
+void perCubeTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nPer cube: mean validated time / mean cube count (s per cube), and the largest "
+             "distance of the simulated tip from the target shape (mm, mean over the passing "
+             "runs).\n\n"
+          << "| Scenario | cubes (BF/IK) | BF s/cube | BF dev mm | IK-Global s/cube | IK-Global "
+             "dev mm | IK-Seq s/cube | IK-Seq dev mm |\n"
+          << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    ReproduceSummary m[3];
+    for (int p = 0; p < 3; ++p) m[p] = r.summary(s, p);
+    w.out() << w.rowName(s) << " | " << formatFixed(m[0].cubes, 0) << "/" << formatFixed(m[2].cubes, 0);
+    for (int p = 0; p < 3; ++p) {
+      if (m[p].passed) {
+        w.out() << " | " << formatFixed(m[p].mean_s / m[p].cubes, 3) << " | "
+                << formatFixed(m[p].deviation_mean_m * 1000.0, 1);
+      } else {
+        w.out() << " | - | -";
+      }
+    }
+    w.out() << " |\n";
+  }
+}
+
+void planningTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nPlanning time (s, wall, mean over the runs; varies between runs).\n\n"
+          << "| Scenario | BF plan | IK-Global plan | IK-Seq plan |\n"
+          << "| --- | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) w.out() << " | " << formatFixed(r.summary(s, p).planning_mean_s, 2);
+    w.out() << " |\n";
+  }
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string numberOrEmpty(bool present, double value) {
+  return present ? formatNumber(value) : std::string();
+}
+
+void csvRow(const ReproduceResult& r, const ReproduceCell& c, std::ostringstream& out) {
+  const Scenario& sc = r.scenarios[c.scenario];
+  const bool planned = c.trace.planned();
+  const bool pass = c.status == RunStatus::Pass;
+  const bool rms_finite = planned && std::isfinite(c.validation.rms_m);
+  const ValidationResult& v = c.validation;
+  out << sc.id << ',' << csvField(sc.display_name) << ',' << sc.table << ',' << toString(sc.group)
+      << ',' << toString(reproducePlanner(c.planner)) << ',' << c.seed << ',' << toString(c.status)
+      << ',' << numberOrEmpty(planned, c.trace.plan.cost_s) << ','
+      << numberOrEmpty(pass, v.duration_s) << ','
+      << numberOrEmpty(pass, v.duration_s / c.trace.plan.cost_s) << ','
+      << numberOrEmpty(rms_finite, v.rms_m) << ',' << numberOrEmpty(planned, v.max_error_m) << ','
+      << numberOrEmpty(planned, v.max_target_deviation_m) << ','
+      << (planned ? std::to_string(v.simulations) : std::string()) << ','
+      << (c.robust_done ? std::string(toString(c.robust.passed ? RunStatus::Pass : RunStatus::Dsf)) : std::string()) << ','
+      << numberOrEmpty(c.robust_done && c.robust.passed, c.robust.duration_s) << ','
+      << formatNumber(c.trace.total_time_s) << ',' << c.trace.cube_path.size() << ','
+      << layerMin(c) << ',' << layerMedian(c) << ','
+      << (c.trace.plan.bf_neighbourhood > 0 ? std::to_string(c.trace.plan.bf_neighbourhood)
+                                            : std::string())
+      << ',' << c.trajectory_file << ',' << csvField(c.trace.reason) << '\n';
+}
+
+}  // namespace
+
+ReproduceSummary ReproduceResult::summary(std::size_t s, int p) const {
+  ReproduceSummary m;
+  std::vector<double> d;
+  double ratio = 0.0, planned = 0.0, cubes = 0.0, dev = 0.0, plan_t = 0.0;
+  int planned_n = 0;
+  for (const ReproduceCell* c : runs(s, p)) {
+    ++m.runs;
+    plan_t += c->trace.total_time_s;
+    if (c->status == RunStatus::Failure) {
+      ++m.failures;
+      continue;
+    }
+    ++planned_n;
+    planned += c->trace.plan.cost_s;
+    cubes += static_cast<double>(c->trace.cube_path.size());
+    if (c->status == RunStatus::Dsf) {
+      ++m.dsf;
+      continue;
+    }
+    ++m.passed;
+    d.push_back(c->validation.duration_s);
+    ratio += c->validation.duration_s / c->trace.plan.cost_s;
+    dev += c->validation.max_target_deviation_m;
+  }
+  m.planning_mean_s = m.runs ? plan_t / m.runs : 0.0;
+  if (planned_n > 0) {
+    m.planned_mean_s = planned / planned_n;
+    m.cubes = cubes / planned_n;
+  }
+  spread(d, m);
+  if (!d.empty()) {
+    m.ratio_mean = ratio / static_cast<double>(d.size());
+    m.deviation_mean_m = dev / static_cast<double>(d.size());
+  }
+  return m;
+}
+
+std::string reproduceMarkdown(const ReproduceResult& r) {
+  TableWriter w(r);
+  w.out() << header(r) << "\n";
+  timesTable(r, w);
+  ratioTable(r, w);
+  if (r.settings.plant_mismatch > 0.0) robustnessTable(r, w);
+  perCubeTable(r, w);
+  planningTable(r, w);
+  return w.out().str();
+}
+
+std::string reproduceCsv(const ReproduceResult& r) {
+  std::ostringstream out;
+  out << "scenario,display_name,table,group,planner,seed,status,planned_cost_s,"
+         "validated_duration_s,validated_over_planned,rms_m,max_error_m,max_target_deviation_m,"
+         "simulations,robust_status,robust_duration_s,planning_time_s,cubes,layer_min,"
+         "layer_median,bf_neighbourhood,trajectory,reason\n";
+  for (const ReproduceCell& c : r.cells) {
+    if (c.used) csvRow(r, c, out);
+  }
+  return out.str();
+}
+
+}  // namespace continuum

@@ -1,0 +1,66 @@
+#include "continuum/model/feasible_set.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace continuum {
+
+bool sectionFeasible(const Eigen::Vector2d& l23, double l_max, double tol) {
+  const double bound = l_max + tol;
+  return std::abs(l23.x()) <= bound && std::abs(l23.y()) <= bound &&
+         std::abs(l23.x() + l23.y()) <= bound;
+}
+
+bool isFeasible(const Configuration& q, double l_max, double tol) {
+  if (!q.allFinite()) return false;
+  for (int i = 0; i < kSectionCount; ++i) {
+    if (!sectionFeasible(q.segment<2>(2 * i), l_max, tol)) return false;
+  }
+  return true;
+}
+
+Eigen::Vector2d projectSection(const Eigen::Vector2d& l23, double l_max) {
+  if (sectionFeasible(l23, l_max, 0.0)) return l23;
+  // Outside a convex polygon the nearest point lies on its boundary: take the nearest of the
+  // nearest points of the six edges.
+  const double a = l_max;
+  const Eigen::Vector2d vertices[6] = {{a, 0.0}, {0.0, a}, {-a, a}, {-a, 0.0}, {0.0, -a}, {a, -a}};
+  Eigen::Vector2d best = vertices[0];
+  double best_distance2 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector2d& p0 = vertices[k];
+    const Eigen::Vector2d edge = vertices[(k + 1) % 6] - p0;
+    const double t = std::clamp((l23 - p0).dot(edge) / edge.squaredNorm(), 0.0, 1.0);
+    const Eigen::Vector2d candidate = p0 + t * edge;
+    const double distance2 = (candidate - l23).squaredNorm();
+    if (distance2 < best_distance2) {
+      best_distance2 = distance2;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+Configuration projectToFeasible(const Configuration& q, double l_max) {
+  Configuration out;
+  for (int i = 0; i < kSectionCount; ++i) {
+    out.segment<2>(2 * i) = projectSection(q.segment<2>(2 * i), l_max);
+  }
+  return out;
+}
+
+Eigen::Vector2d sampleSection(double l_max, Rng& rng) {
+  for (;;) {
+    const Eigen::Vector2d candidate(rng.uniform(-l_max, l_max), rng.uniform(-l_max, l_max));
+    if (std::abs(candidate.x() + candidate.y()) <= l_max) return candidate;
+  }
+}
+
+Configuration sampleFeasible(double l_max, Rng& rng) {
+  Configuration q;
+  for (int i = 0; i < kSectionCount; ++i) q.segment<2>(2 * i) = sampleSection(l_max, rng);
+  return q;
+}
+
+}  // namespace continuum

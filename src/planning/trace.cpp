@@ -1,0 +1,292 @@
+#include "continuum/planning/trace.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include "continuum/common/error.hpp"
+#include "continuum/planning/goal_configuration.hpp"
+#include "continuum/planning/shortcut.hpp"
+#include "continuum/model/kinematics.hpp"
+
+namespace continuum {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void checkRequest(const TraceRequest& request, const TraceOptions& options,
+                  const ReachabilityMap* reach, const LookupTable* table) {
+  if (request.waypoints_m.empty()) throw InputError("the target has no waypoints");
+  if (request.point_to_point && request.waypoints_m.size() < 2) {
+    throw InputError("a point-to-point problem needs a start and a goal point");
+  }
+  if (!(request.goal_tolerance_m > 0.0) || !std::isfinite(request.goal_tolerance_m)) {
+    throw InputError("the goal tolerance must be positive and finite [m]");
+  }
+  if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
+    throw InputError("the motion tolerance must be positive and finite [m]");
+  }
+  if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
+  const bool bf = options.planner.kind == PlannerKind::BruteForce;
+  if (bf && table == nullptr) throw InputError("the bf planner needs a look-up table");
+  if (!bf && reach == nullptr) throw InputError("the IK planners need a reachability map");
+  if (bf && std::abs(table->cubeSize() - options.cube_size_m) > 1e-12) {
+    throw InputError("the look-up table was binned with cube size " +
+                     std::to_string(table->cubeSize()) + " m, not " +
+                     std::to_string(options.cube_size_m) + " m");
+  }
+  if (!bf && std::abs(reach->grid().cubeSize() - options.cube_size_m) > 1e-12) {
+    throw InputError("the reachability map's cube size differs from the planning cube size");
+  }
+}
+
+// What the road checks configurations and motions with.
+struct Checks {
+  std::optional<CollisionChecker> checker;  // owned when derived from the obstacles
+  Validity valid;
+  MotionValidity motion_valid;
+};
+
+void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
+                Checks& checks) {
+  if (options.valid || options.motion_valid) {
+    checks.valid = options.valid;
+    checks.motion_valid = options.motion_valid;
+    return;
+  }
+  if (request.obstacles.empty()) return;
+  CollisionOptions collision;
+  collision.margin_m = options.safety_margin_m;
+  collision.samples_per_section = options.body_samples_per_section;
+  checks.checker.emplace(arm, request.obstacles, collision);
+  const CollisionChecker* c = &*checks.checker;
+  const double tolerance = options.motion_tolerance_m;
+  checks.valid = [c](const Configuration& q) { return c->isValid(q); };
+  checks.motion_valid = [c, tolerance](const Configuration& a, const Configuration& b) {
+    return c->checkMotion(a, b, tolerance).valid;
+  };
+}
+
+// The cube graph's classifier: the planner's usable cubes minus the grown obstacles and the
+// banned cubes; the start configuration's own cube stays usable (the start is valid).
+CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
+                              const CubeObstacles* obstacles, const TraceOptions& options,
+                              const ReachabilityMap* reach, const LookupTable* table,
+                              const std::set<CubeIndex>* banned, CubePathOptions& path_options) {
+  CubeClassifier inner;
+  if (options.planner.kind == PlannerKind::BruteForce) {
+    inner = [table, obstacles](const CubeIndex& c) {
+      if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
+      return table->holdsConfigurations(c) ? CubeState::Usable
+                                                                        : CubeState::OutOfReach;
+    };
+  } else {
+    inner = workspaceClassifier(*reach, obstacles);
+    path_options.limits = reach->bounds();
+    path_options.waypoint_fallback = ikWaypointFallback(arm, grid, options.planner.seed);
+  }
+  std::optional<CubeIndex> start_cube;
+  if (options.planner.start) start_cube = grid.cubeOf(tipPosition(arm, *options.planner.start));
+  return [inner, start_cube, banned](const CubeIndex& c) {
+    if (start_cube && c == *start_cube) return CubeState::Usable;
+    if (banned->count(c) != 0) return CubeState::Unusable;
+    return inner(c);
+  };
+}
+
+// One local IK step from the path's last configuration onto the last target, kept when valid,
+// collision-free in motion and nearer the target; the path is re-timed.
+void endOnTarget(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
+                 const Checks& checks, PlanResult& plan) {
+  const Vector3& target = request.waypoints_m.back();
+  const Configuration last = plan.path.q.back();
+  IkOptions ik = planner.ik;
+  ik.tolerance_m = 0.5 * request.goal_tolerance_m;
+  ik.max_restarts = 0;  // stay local: a small, smooth last move
+  const IkResult step = solveIk(arm, last, target, ik);
+  if (!(step.error_m < (tipPosition(arm, last) - target).norm())) return;
+  if (checks.valid && !checks.valid(step.q)) return;
+  if (checks.motion_valid) {
+    ++plan.motion.edges_checked;
+    if (!checks.motion_valid(last, step.q)) {
+      ++plan.motion.edges_rejected;
+      return;
+    }
+  }
+  std::vector<Configuration> q = plan.path.q;
+  q.push_back(step.q);
+  const TimeMetric metric = timeMetricOf(arm, planner);
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(q);
+  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
+
+// The time-optimal goal configuration for the last layer (point to point with a start).
+std::optional<Configuration> addTimeOptimalGoal(const ArmModel& arm, const TraceRequest& request,
+                                                const Checks& checks, PlannerOptions& planner,
+                                                TraceResult& result) {
+  GoalConfigurationOptions o;
+  o.tolerance_m = 0.5 * request.goal_tolerance_m;
+  o.v_th_mps = timeMetricOf(arm, planner).v_th_mps;
+  o.seed = planner.seed;
+  const GoalConfiguration goal =
+      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, checks.valid);
+  if (!goal.found) return std::nullopt;
+  planner.last_layer_extra.push_back(goal.q);
+  result.lower_bound_s = goal.lower_bound_s;
+  return goal.q;
+}
+
+// Time-metric shortcutting of the planned path, and of the path continued to the time-optimal
+// goal configuration @p goal (when given): the faster wins. Every new motion is checked.
+void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Checks& checks,
+                  const std::optional<Configuration>& goal, PlanResult& plan) {
+  ShortcutOptions o;
+  o.time = timeMetricOf(arm, planner);
+  o.seed = planner.seed;
+  o.should_stop = planner.should_stop;
+  MotionPredicate counted;
+  if (checks.motion_valid) {
+    counted = [&](const Configuration& a, const Configuration& b) {
+      ++plan.motion.edges_checked;
+      const bool ok = checks.motion_valid(a, b);
+      if (!ok) ++plan.motion.edges_rejected;
+      return ok;
+    };
+  }
+  ShortcutResult r = shortcutPath(plan.path.q, counted, o);
+  if (goal && !(plan.path.q.back() == *goal) && (!counted || counted(plan.path.q.back(), *goal))) {
+    std::vector<Configuration> to_goal = plan.path.q;
+    to_goal.push_back(*goal);
+    ShortcutResult g = shortcutPath(to_goal, counted, o);
+    if (g.cost_after_s < r.cost_after_s) r = std::move(g);
+  }
+  if (!(r.cost_after_s < plan.cost_s)) return;
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(r.path, o.time)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(r.path);
+  plan.path = makeTimedPath(arm, r.path, std::move(t));
+}
+
+// Whether a failed plan may be repaired by banning its failed cube and re-planning.
+bool repairable(const TraceRequest& request, const TraceResult& result, const std::set<CubeIndex>& banned) {
+  const PlanResult& p = result.plan;
+  if (p.stopped || p.failed_layer < 0) return false;
+  if (!request.point_to_point && request.obstacles.empty()) return false;  // the seed's Table I as is
+  const CubeIndex& cube = result.cube_path.cubes[static_cast<std::size_t>(p.failed_layer)];
+  return p.failed_layer > 0 && banned.count(cube) == 0;
+}
+
+// The polyline the cube path follows: with a start configuration, point to point starts at its
+// tip, and a trace starts there when the tip is not in the first waypoint's cube.
+std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid, const TraceRequest& request,
+                             const PlannerOptions& planner) {
+  std::vector<Vector3> route = request.waypoints_m;
+  if (!planner.start) return route;
+  const Vector3 tip = tipPosition(arm, *planner.start);
+  if (request.point_to_point) {
+    route.front() = tip;
+  } else if (!(grid.cubeOf(tip) == grid.cubeOf(route.front()))) {
+    route.insert(route.begin(), tip);
+  }
+  return route;
+}
+
+}  // namespace
+
+TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
+                      const TraceOptions& options, const ReachabilityMap* reach,
+                      const LookupTable* table) {
+  const auto started = std::chrono::steady_clock::now();
+  checkRequest(request, options, reach, table);
+  const bool bf = options.planner.kind == PlannerKind::BruteForce;
+  const WorkspaceGrid grid = bf ? WorkspaceGrid(options.cube_size_m) : reach->grid();
+  const CubeObstacles cube_obstacles = cubeObstaclesForArm(
+      grid, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m);
+  const CubeObstacles* obstacles = request.obstacles.empty() ? nullptr : &cube_obstacles;
+  std::set<CubeIndex> banned;
+  CubePathOptions path_options;
+  path_options.connectivity = options.connectivity;
+  const CubeClassifier classify =
+      makeClassifier(arm, grid, obstacles, options, reach, table, &banned, path_options);
+  Checks checks;
+  makeChecks(arm, request, options, checks);
+  PlannerOptions planner = options.planner;
+  if (bf) planner.table = table;
+  planner.motion_valid = checks.motion_valid;
+  planner.goal_layer = request.goal_configurations;
+  const bool refine = request.point_to_point && planner.start.has_value();
+  if (refine && (options.time_optimal_goal || options.shortcut)) {
+    path_options.heuristic_weight = options.refined_cube_path_weight;
+  }
+  if (refine && options.shortcut && planner.metric == EdgeMetric::Time) {
+    // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
+    // its first-order form, one state per vertex instead of up to 729 sign patterns.
+    planner.metric = EdgeMetric::TimeFirstOrder;
+  }
+  TraceResult result;
+  std::optional<Configuration> fast_goal;
+  if (refine && options.time_optimal_goal && request.goal_configurations.empty()) {
+    fast_goal = addTimeOptimalGoal(arm, request, checks, planner, result);
+  }
+
+  const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
+  std::string first_failure;
+  MotionCheckStats motion;  // over every attempt
+  double population_s = 0.0, search_s = 0.0;
+  for (;;) {
+    const auto path_started = std::chrono::steady_clock::now();
+    CubePath cube_path =
+        request.point_to_point
+            ? pointToPointCubePath(grid, route.front(), route.back(), classify, path_options)
+            : traceCubePath(grid, route, classify, path_options);
+    result.cube_path_time_s += secondsSince(path_started);
+    if (!cube_path.ok()) {
+      if (first_failure.empty()) result.cube_path = cube_path;  // no cube path at all
+      result.reason = first_failure.empty()
+                          ? cube_path.reason
+                          : first_failure + "; no way around it after " +
+                                std::to_string(result.cube_repairs) + " cube repairs (" + cube_path.reason + ")";
+      break;
+    }
+    result.cube_path = std::move(cube_path);
+    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, planner);
+    population_s += result.plan.population_time_s;
+    search_s += result.plan.search_time_s;
+    motion += result.plan.motion;
+    if (result.plan.planned()) {
+      result.status = TraceStatus::Planned;
+      result.reason.clear();
+      break;
+    }
+    if (first_failure.empty()) first_failure = result.plan.reason;
+    result.reason = result.plan.reason;
+    if (!repairable(request, result, banned) || result.cube_repairs >= options.max_cube_repairs ||
+        (planner.should_stop && planner.should_stop())) {
+      break;
+    }
+    banned.insert(result.cube_path.cubes[static_cast<std::size_t>(result.plan.failed_layer)]);
+    ++result.cube_repairs;
+  }
+  result.plan.motion = motion;
+  result.plan.population_time_s = population_s;
+  result.plan.search_time_s = search_s;
+  if (result.planned()) {
+    if (request.end_on_target && request.goal_configurations.empty()) endOnTarget(arm, request, planner, checks, result.plan);
+    result.seed_cost_s = result.plan.cost_s;
+    if (refine && options.shortcut) shortcutPlan(arm, planner, checks, fast_goal, result.plan);
+    result.tip_error_m = (result.plan.path.tip_m.back() - request.waypoints_m.back()).norm();
+    result.on_target = result.tip_error_m <= request.goal_tolerance_m;
+  }
+  result.total_time_s = secondsSince(started);
+  return result;
+}
+
+}  // namespace continuum

@@ -1,0 +1,183 @@
+// The reproduce experiment in process (continuum/experiments/reproduce.hpp): cell layout, the
+// statuses against the validations, summaries against the runs, seeds, the report writers, and
+// bad options. The CLI's reproduce (tests/experiments/test_reproduce.cpp) runs the same code.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "continuum/common/error.hpp"
+#include "continuum/experiments/reproduce.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/workspace/reachability.hpp"
+
+namespace {
+
+using namespace continuum;
+
+struct Inputs {
+  ArmModel arm;
+  ReachabilityMap reach;
+  LookupTable table;
+};
+
+// A small table and map: enough for the small shapes (BF may fail: a Failure is a result).
+const Inputs& inputs() {
+  static const Inputs in = [] {
+    ArmModel arm;
+    ReachabilityOptions ro;
+    ro.samples = 400'000;
+    ReachabilityMap reach = ReachabilityMap::build(arm, WorkspaceGrid(0.01), ro);
+    LookupTable table = LookupTable::build(arm, 11, 0.01, 2);
+    return Inputs{arm, std::move(reach), std::move(table)};
+  }();
+  return in;
+}
+
+ReproduceOptions quickOptions() {
+  ReproduceOptions o;
+  o.quick = true;
+  o.scenario_ids = {"small-circle-2"};
+  o.seeds = 2;
+  o.threads = 2;
+  o.per_cube = 20;
+  o.lut_samples = 11;
+  o.record_tips = false;
+  return o;
+}
+
+std::size_t countLines(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+TEST(ReproduceExperiment, CellsStatusesAndSummariesAgreeWithTheRuns) {
+  const Inputs& in = inputs();
+  const ReproduceResult r = runReproduce(in.arm, quickOptions(), in.reach, in.table);
+  ASSERT_EQ(r.scenarios.size(), 1u);
+  EXPECT_EQ(r.scenarios[0].id, "small-circle-2");
+  ASSERT_EQ(r.cells.size(), 1u * 3 * 2);
+  std::size_t used = 0;
+  for (int p = 0; p < kReproducePlannerCount; ++p) {
+    for (int k = 0; k < 2; ++k) {
+      const ReproduceCell& c = r.cell(0, p, k);
+      EXPECT_EQ(c.planner, p);
+      EXPECT_EQ(c.run, k);
+      EXPECT_EQ(c.seed, 1u + static_cast<std::uint64_t>(k));
+      EXPECT_EQ(c.used, p != 0 || k == 0) << "BF runs once";
+      if (!c.used) continue;
+      ++used;
+      if (!c.trace.planned()) {
+        EXPECT_EQ(c.status, RunStatus::Failure);
+        continue;
+      }
+      EXPECT_EQ(c.status, c.validation.passed ? RunStatus::Pass : RunStatus::Dsf);
+      EXPECT_GT(c.validation.simulations, 0);
+      if (c.status == RunStatus::Pass) EXPECT_GT(c.validation.duration_s, 0.0);
+    }
+    // The summary is the mean and sample deviation of the passing runs.
+    const ReproduceSummary m = r.summary(0, p);
+    std::vector<double> d;
+    for (const ReproduceCell* c : r.runs(0, p)) {
+      if (c->status == RunStatus::Pass) d.push_back(c->validation.duration_s);
+    }
+    EXPECT_EQ(m.passed, static_cast<int>(d.size()));
+    EXPECT_EQ(m.runs, p == 0 ? 1 : 2);
+    if (!d.empty()) {
+      double mean = 0.0;
+      for (double x : d) mean += x / static_cast<double>(d.size());
+      EXPECT_NEAR(m.mean_s, mean, 1e-12);
+      if (d.size() == 2) EXPECT_NEAR(m.sd_s, std::abs(d[0] - d[1]) / std::sqrt(2.0), 1e-12);
+    }
+  }
+  // The IK planners plan this small circle; Sequential-IK's validated run passes.
+  EXPECT_TRUE(r.cell(0, 2, 0).trace.planned());
+  EXPECT_EQ(r.cell(0, 2, 0).status, RunStatus::Pass);
+  // CSV: a header and one row per used cell; Markdown: the row in every table.
+  EXPECT_EQ(countLines(reproduceCsv(r)), 1 + used);
+  const std::string md = reproduceMarkdown(r);
+  std::size_t rows = 0;
+  for (std::size_t at = md.find("(small-circle-2)"); at != std::string::npos;
+       at = md.find("(small-circle-2)", at + 1)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4u);  // times, val/plan, per cube, planning (no robustness column in quick)
+}
+
+TEST(ReproduceExperiment, ResultDoesNotDependOnTheThreadCount) {
+  const Inputs& in = inputs();
+  ReproduceOptions o = quickOptions();
+  o.seeds = 1;
+  o.threads = 1;
+  const ReproduceResult one = runReproduce(in.arm, o, in.reach, in.table);
+  o.threads = 2;
+  const ReproduceResult two = runReproduce(in.arm, o, in.reach, in.table);
+  ASSERT_EQ(one.cells.size(), two.cells.size());
+  for (std::size_t k = 0; k < one.cells.size(); ++k) {
+    EXPECT_EQ(one.cells[k].status, two.cells[k].status);
+    EXPECT_EQ(one.cells[k].trace.plan.cost_s, two.cells[k].trace.plan.cost_s);
+    EXPECT_EQ(one.cells[k].validation.duration_s, two.cells[k].validation.duration_s);
+  }
+}
+
+TEST(ReproduceExperiment, ProgressReportsEveryCellAndValidation) {
+  const Inputs& in = inputs();
+  ReproduceOptions o = quickOptions();
+  o.seeds = 1;
+  std::size_t planned = 0, validated = 0, last_total = 0;
+  std::mutex m;
+  const ReproduceResult r = runReproduce(in.arm, o, in.reach, in.table,
+                                         [&](const ReproduceProgress& p) {
+    std::lock_guard<std::mutex> lock(m);
+    EXPECT_LE(p.done, p.total);
+    EXPECT_FALSE(p.line.empty());
+    if (p.phase == ReproduceProgress::Phase::Planning) {
+      ++planned;
+    } else {
+      ++validated;
+      last_total = p.total;
+    }
+  });
+  EXPECT_EQ(planned, 3u);
+  std::size_t paths = 0;
+  for (const ReproduceCell& c : r.cells) paths += c.used && c.trace.planned();
+  EXPECT_EQ(validated, paths);
+  EXPECT_EQ(last_total, paths);
+}
+
+TEST(ReproduceExperiment, BadOptionsAreInputErrors) {
+  const Inputs& in = inputs();
+  ReproduceOptions o = quickOptions();
+  o.scenario_ids = {"no-such-scenario"};
+  EXPECT_THROW(runReproduce(in.arm, o, in.reach, in.table), InputError);
+  o = quickOptions();
+  o.seeds = 0;
+  EXPECT_THROW(resolveReproduceSettings(o), InputError);
+  o = quickOptions();
+  o.threads = -1;
+  EXPECT_THROW(resolveReproduceSettings(o), InputError);
+  o = quickOptions();
+  o.plant_mismatch = 1.5;
+  EXPECT_THROW(resolveReproduceSettings(o), InputError);
+  EXPECT_EQ(std::string(toString(RunStatus::Dsf)), "DSF");
+  EXPECT_THROW(reproducePlanner(3), InternalError);
+}
+
+TEST(ReproduceExperiment, ModeDefaults) {
+  ReproduceOptions o;
+  ReproduceSettings s = resolveReproduceSettings(o);
+  EXPECT_EQ(s.lut_samples, 31);
+  EXPECT_EQ(s.per_cube, 100);
+  EXPECT_DOUBLE_EQ(s.plant_mismatch, 0.1);
+  o.quick = true;
+  s = resolveReproduceSettings(o);
+  EXPECT_EQ(s.lut_samples, 21);
+  EXPECT_EQ(s.per_cube, 20);
+  EXPECT_DOUBLE_EQ(s.plant_mismatch, 0.0);
+  EXPECT_DOUBLE_EQ(s.validation.resolution, 0.1);
+}
+
+}  // namespace

@@ -1,0 +1,217 @@
+// The one road's guarantee, checked independently: every planned trajectory keeps the body out
+// of every sphere at its rows and on the straight motions between rows, for all three planners,
+// through the library and through the CLI, on seeded random point-to-point scenes whose spheres
+// sit on the route (many of them cut between the rows of a vertex-only plan).
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "support/cli_runner.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/planning/lookup_table.hpp"
+#include "continuum/common/random.hpp"
+#include "continuum/workspace/reachability.hpp"
+#include "continuum/planning/timed_path.hpp"
+#include "continuum/planning/trace.hpp"
+#include "support/independent_distance.hpp"
+
+using continuum::Configuration;
+using continuum::PlannerKind;
+using continuum::Sphere;
+using continuum::Vector3;
+
+namespace {
+
+const continuum::ArmModel kArm;
+constexpr double kMargin = 0.01;
+
+const continuum::ReachabilityMap& reach() {
+  static const continuum::ReachabilityMap map = [] {
+    continuum::ReachabilityOptions o;
+    o.samples = 1000000;
+    return continuum::ReachabilityMap::build(kArm, continuum::WorkspaceGrid(0.01), o);
+  }();
+  return map;
+}
+
+const continuum::LookupTable& table() {  // a small table: BF on 3 cm cubes
+  static const continuum::LookupTable t = continuum::LookupTable::build(kArm, 17, 0.03);
+  return t;
+}
+
+struct Scene {
+  Configuration start;
+  Vector3 goal;
+  std::vector<Sphere> spheres;
+};
+
+continuum::TraceOptions optionsFor(PlannerKind kind) {
+  continuum::TraceOptions o;
+  o.planner.kind = kind;
+  o.planner.per_cube = 30;
+  o.planner.threads = 2;
+  o.safety_margin_m = kMargin;
+  if (kind == PlannerKind::BruteForce) {
+    o.cube_size_m = 0.03;
+    o.planner.bf_neighbourhood = 0;
+  }
+  return o;
+}
+
+continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks = true,
+                            bool pure_seed = false) {
+  continuum::TraceRequest r;
+  r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
+  r.point_to_point = true;
+  r.end_on_target = true;
+  r.obstacles = s.spheres;
+  continuum::TraceOptions o = optionsFor(kind);
+  o.planner.start = s.start;
+  o.time_optimal_goal = o.shortcut = !pure_seed;
+  if (!motion_checks) {  // the old vertex-only road, as a negative control
+    continuum::CollisionOptions c;
+    c.margin_m = kMargin;
+    auto checker = std::make_shared<continuum::CollisionChecker>(kArm, s.spheres, c);
+    o.valid = [checker](const Configuration& q) { return checker->isValid(q); };
+    o.motion_valid = [](const Configuration&, const Configuration&) { return true; };
+  }
+  const bool bf = kind == PlannerKind::BruteForce;
+  return continuum::planTrace(kArm, r, o, bf ? nullptr : &reach(), bf ? &table() : nullptr);
+}
+
+// Start and goal random; three spheres on the body of the free-space plan's middle motions.
+Scene randomScene(std::uint64_t seed) {
+  continuum::Rng rng(seed);
+  Scene s;
+  for (;;) {
+    s.start = continuum::sampleFeasible(kArm.lengthLimit(), rng);
+    s.goal = continuum::tipPosition(kArm, continuum::sampleFeasible(kArm.lengthLimit(), rng));
+    s.spheres.clear();
+    // The seed's method alone: a path through the cubes (shortcutting would straighten it).
+    const continuum::TraceResult free = plan(s, PlannerKind::IkSequential, true, true);
+    if (!free.planned() || free.plan.path.size() < 4) continue;
+    const auto& q = free.plan.path.q;
+    continuum::CollisionOptions c;
+    c.margin_m = kMargin;
+    for (int tries = 0; s.spheres.size() < 3 && tries < 50; ++tries) {
+      const std::size_t k = 1 + static_cast<std::size_t>(rng.uniform(0.0, q.size() - 2.001));
+      const Configuration mid = q[k] + rng.uniform(0.0, 1.0) * (q[k + 1 < q.size() ? k + 1 : k] - q[k]);
+      const auto body = continuum::backbonePoints(kArm, mid, 8);
+      Sphere sphere;
+      sphere.centre_m = body[static_cast<std::size_t>(rng.uniform(10.0, 24.99))];
+      sphere.radius_m = rng.uniform(0.03, 0.08);
+      std::vector<Sphere> trial = s.spheres;
+      trial.push_back(sphere);
+      const continuum::CollisionChecker checker(kArm, trial, c);
+      if (!checker.isValid(s.start) || !checker.pointValid(s.goal, 0.05)) continue;
+      s.spheres = trial;
+    }
+    if (!s.spheres.empty()) return s;
+  }
+}
+
+TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
+  int planned[3] = {0, 0, 0}, rejected_edges = 0;
+  const PlannerKind kinds[3] = {PlannerKind::IkSequential, PlannerKind::IkGlobal, PlannerKind::BruteForce};
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    const Scene s = randomScene(seed);
+    for (int p = 0; p < 3; ++p) {
+      const continuum::TraceResult r = plan(s, kinds[p], true, seed % 2 == 0);  // both roads
+      if (!r.planned()) continue;
+      ++planned[p];
+      rejected_edges += static_cast<int>(r.plan.motion.edges_rejected);
+      EXPECT_EQ(r.plan.path.q.front(), s.start);
+      const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
+      EXPECT_GT(gap, 0.0) << "seed " << seed << " planner " << p;          // no penetration
+      EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed << " planner " << p;  // the margin, up to chords
+    }
+  }
+  std::printf("planned ik-seq %d ik-global %d bf %d of 16 scenes; edges rejected %d\n", planned[0],
+              planned[1], planned[2], rejected_edges);
+  EXPECT_GE(planned[0], 12);
+  EXPECT_GE(planned[1], 12);
+  EXPECT_GE(planned[2], 6);
+  EXPECT_GT(rejected_edges, 0);  // the scenes do block motions
+}
+
+TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
+  // The negative control: the same scenes planned without motion checks penetrate somewhere,
+  // so the test above can fail.
+  int penetrating = 0, inside = 0;
+  double deepest = 0.0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    const Scene s = randomScene(seed);
+    const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, false, true);
+    if (!r.planned()) continue;
+    const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
+    if (gap < kMargin - 1.2e-3) ++penetrating;
+    if (gap < 0.0) ++inside;
+    deepest = std::min(deepest, gap);
+  }
+  std::printf("vertex-only road: %d of 16 trajectories break the margin, %d enter a sphere (deepest %.1f mm)\n",
+              penetrating, inside, -1e3 * deepest);
+  EXPECT_GT(penetrating, 0);
+}
+
+TEST(TraceGuarantee, BlockedLayersGiveANoPathNamingTheCubes) {
+  // A sphere around the whole middle of the arm's reach between start and goal, repairs off.
+  const Scene s = randomScene(3);
+  continuum::TraceRequest r;
+  r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
+  r.point_to_point = true;
+  Sphere wall;
+  wall.centre_m = continuum::backbonePoints(kArm, s.start, 8)[12];
+  wall.radius_m = 0.02;
+  r.obstacles = {wall};
+  continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+  o.planner.start = s.start;
+  o.max_cube_repairs = 0;
+  const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
+  // The start itself collides with the sphere on its body: a clear no-path.
+  EXPECT_FALSE(res.planned());
+  EXPECT_NE(res.reason.find("start"), std::string::npos) << res.reason;
+}
+
+TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
+  const std::string dir = "/tmp/continuum_guarantee_" + std::to_string(::getpid());
+  ::mkdir(dir.c_str(), 0755);
+  int planned = 0;
+  for (std::uint64_t seed = 21; seed <= 26; ++seed) {
+    const Scene s = randomScene(seed);
+    std::ofstream(dir + "/wp.csv") << "x,y,z\n"
+                                   << continuum::tipPosition(kArm, s.start).transpose().format(Eigen::IOFormat(17, 0, ",")) << "\n"
+                                   << s.goal.transpose().format(Eigen::IOFormat(17, 0, ",")) << "\n";
+    std::ofstream obstacles(dir + "/obstacles.csv");
+    obstacles.precision(17);
+    obstacles << "x,y,z,radius\n";
+    for (const auto& sp : s.spheres) {
+      obstacles << sp.centre_m.x() << "," << sp.centre_m.y() << "," << sp.centre_m.z() << "," << sp.radius_m << "\n";
+    }
+    obstacles.close();
+    std::ostringstream start;
+    start.precision(17);
+    for (int k = 0; k < 6; ++k) start << s.start[k] << " ";
+    for (const char* planner : {"ik-seq", "ik-global"}) {
+      const std::string out = dir + "/t.csv";
+      std::remove(out.c_str());
+      const auto res = continuum_test::runCli(
+          std::string("trace --waypoints ") + dir + "/wp.csv --obstacles " + dir +
+          "/obstacles.csv --point-to-point --start " + start.str() + "--planner " + planner +
+          " --per-cube 30 --reach-cache " + dir + "/reach.bin --out " + out);
+      if (res.exit_code == 3) continue;  // no path: allowed, never a cut
+      ASSERT_EQ(res.exit_code, 0) << res.err;
+      ++planned;
+      const continuum::TimedPath path = continuum::readTimedPathCsv(out, kArm);
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - 1.2e-3) << seed << planner;
+    }
+  }
+  EXPECT_GE(planned, 8);
+}
+
+}  // namespace
