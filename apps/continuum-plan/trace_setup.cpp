@@ -105,37 +105,10 @@ std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::Ar
                                                              const std::string& file,
                                                              int threads, bool* built,
                                                              bool any_samples) {
-  if (built != nullptr) *built = false;
-  struct stat st {};
-  if (!file.empty() && ::stat(file.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw InputError("--lut '" + file + "' is a directory, not a file");
-    if (!S_ISREG(st.st_mode)) {
-      throw InputError("--lut '" + file + "' exists and is not a regular file (a device or pipe "
-                       "is not replaced)");
-    }
-    std::string problem;
-    try {
-      auto table = std::make_shared<const continuum::LookupTable>(
-          continuum::LookupTable::load(file, arm));
-      if (std::abs(table->cubeSize() - cube_size_m) > 1e-12) {
-        problem = "look-up table '" + file + "' was binned with cube size " +
-                  formatNumber(table->cubeSize()) + " m, not " + formatNumber(cube_size_m) + " m";
-      } else if (!any_samples && table->samplesPerCoordinate() != samples) {
-        problem = "look-up table '" + file + "' has " +
-                  std::to_string(table->samplesPerCoordinate()) +
-                  " samples per coordinate, not the requested " + std::to_string(samples);
-      } else {
-        return table;
-      }
-    } catch (const InputError& e) {
-      problem = e.what();
-    }
-    std::cerr << "warning: " << problem << "; rebuilt and replaced\n";
-  }
-  auto table = std::make_shared<const continuum::LookupTable>(
-      continuum::LookupTable::build(arm, samples, cube_size_m, threads));
-  if (!file.empty()) table->save(file);
-  if (built != nullptr) *built = true;
+  std::string warning;
+  auto table = std::make_shared<const continuum::LookupTable>(continuum::loadOrBuildLookupTable(
+      file, arm, samples, cube_size_m, threads, built, &warning, any_samples));
+  if (!warning.empty()) std::cerr << "warning: " << warning << '\n';
   return table;
 }
 

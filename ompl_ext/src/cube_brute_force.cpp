@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <ompl/util/Console.h>
 
 #include "continuum/common/error.hpp"
 
@@ -53,20 +54,14 @@ std::shared_ptr<const continuum::LookupTable> CubeBruteForce::lookupTable() {
       table_->samplesPerCoordinate() == samples_per_coordinate_) {
     return table_;
   }
-  if (!table_file_.empty() && std::ifstream(table_file_).good()) {
-    auto loaded = std::make_shared<const continuum::LookupTable>(
-        continuum::LookupTable::load(table_file_, arm()));
-    if (std::abs(loaded->cubeSize() - cube_size_m_) > 1e-12) {
-      throw continuum::InputError(getName() + ": the table in " + table_file_ +
-                                  " has another cube size than cube_size");
-    }
-    samples_per_coordinate_ = loaded->samplesPerCoordinate();
-    table_ = loaded;
-    return table_;
-  }
-  table_ = std::make_shared<const continuum::LookupTable>(
-      continuum::LookupTable::build(arm(), samples_per_coordinate_, cube_size_m_, threads_));
-  if (!table_file_.empty()) table_->save(table_file_);
+  // The library's one cache rule: a file that fits is used (any m), one that does not is
+  // rebuilt and replaced with a warning (OMPL's log).
+  std::string warning;
+  table_ = std::make_shared<const continuum::LookupTable>(continuum::loadOrBuildLookupTable(
+      table_file_, arm(), samples_per_coordinate_, cube_size_m_, threads_, nullptr, &warning,
+      true));
+  if (!warning.empty()) OMPL_WARN("%s: %s", getName().c_str(), warning.c_str());
+  samples_per_coordinate_ = table_->samplesPerCoordinate();
   return table_;
 }
 

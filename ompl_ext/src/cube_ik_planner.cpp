@@ -1,13 +1,18 @@
 #include "continuum_ompl/cube_ik_planner.hpp"
 
-#include "continuum/common/error.hpp"
 #include <algorithm>
+
+#include "continuum/common/error.hpp"
 
 namespace continuum_ompl {
 
 CubeIKPlanner::CubeIKPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
-                             Starts starts)
-    : CubePlannerBase(si, name), starts_(starts) {
+                             continuum::PlannerKind kind)
+    : CubePlannerBase(si, name), kind_(kind) {
+  if (kind != continuum::PlannerKind::IkSequential && kind != continuum::PlannerKind::IkGlobal) {
+    throw continuum::InputError(name + ": CubeIKPlanner plans with ik-seq or ik-global, not " +
+                                continuum::toString(kind));
+  }
   declareParam<int>("min_per_cube", this, &CubeIKPlanner::setMinPerCube,
                     &CubeIKPlanner::getMinPerCube, "0:1:1000");
   declareParam<int>("max_extra_solves", this, &CubeIKPlanner::setMaxExtraSolves,
@@ -27,8 +32,7 @@ void CubeIKPlanner::setMaxExtraSolves(int n) {
 void CubeIKPlanner::configureRoad(continuum::TraceOptions& options,
                                   std::shared_ptr<const continuum::ReachabilityMap>& reach,
                                   std::shared_ptr<const continuum::LookupTable>& /*table*/) {
-  options.planner.kind = starts_ == Starts::Sequential ? continuum::PlannerKind::IkSequential
-                                                       : continuum::PlannerKind::IkGlobal;
+  options.planner.kind = kind_;
   options.planner.min_per_cube = std::min(min_per_cube_, configurations_per_cube_);
   options.planner.max_extra_solves = max_extra_solves_;
   reach = reachabilityMap();

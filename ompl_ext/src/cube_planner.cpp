@@ -135,10 +135,11 @@ std::shared_ptr<const continuum::ReachabilityMap> CubePlannerBase::reachabilityM
   options.samples = reachability_samples_;
   options.seed = seed_;
   options.threads = threads_;
-  reach_ = std::make_shared<const continuum::ReachabilityMap>(
-      reachability_file_.empty()
-          ? continuum::ReachabilityMap::build(arm(), grid, options)
-          : continuum::ReachabilityMap::loadOrBuild(reachability_file_, arm(), grid, options));
+  // loadOrBuild without a file only builds; a file that cannot be used is rebuilt with a warning.
+  std::string warning;
+  reach_ = std::make_shared<const continuum::ReachabilityMap>(continuum::ReachabilityMap::loadOrBuild(
+      reachability_file_, arm(), grid, options, &warning));
+  if (!warning.empty()) OMPL_WARN("%s: %s", getName().c_str(), warning.c_str());
   return reach_;
 }
 

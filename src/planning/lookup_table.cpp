@@ -354,7 +354,7 @@ namespace continuum {
 
 LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm, int samples,
                                    double cube_size_m, int threads, bool* built,
-                                   std::string* warning) {
+                                   std::string* warning, bool accept_any_samples) {
   if (built) *built = false;
   if (warning) warning->clear();
   struct stat st {};
@@ -367,7 +367,7 @@ LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
       if (!(std::abs(t.cubeSize() - cube_size_m) <= 1e-12 * cube_size_m)) {
         reason = "look-up table '" + file + "': cube size " + std::to_string(t.cubeSize()) +
                  " m, not the requested " + std::to_string(cube_size_m) + " m";
-      } else if (samples > 0 && t.samplesPerCoordinate() != samples) {
+      } else if (samples > 0 && !accept_any_samples && t.samplesPerCoordinate() != samples) {
         reason = "look-up table '" + file + "': " + std::to_string(t.samplesPerCoordinate()) +
                  " samples per coordinate, not the requested " + std::to_string(samples);
       } else {

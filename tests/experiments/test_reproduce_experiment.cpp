@@ -76,7 +76,9 @@ TEST(ReproduceExperiment, CellsStatusesAndSummariesAgreeWithTheRuns) {
       }
       EXPECT_EQ(c.status, c.validation.passed ? RunStatus::Pass : RunStatus::Dsf);
       EXPECT_GT(c.validation.simulations, 0);
-      if (c.status == RunStatus::Pass) EXPECT_GT(c.validation.duration_s, 0.0);
+      if (c.status == RunStatus::Pass) {
+        EXPECT_GT(c.validation.duration_s, 0.0);
+      }
     }
     // The summary is the mean and sample deviation of the passing runs.
     const ReproduceSummary m = r.summary(0, p);
@@ -90,7 +92,9 @@ TEST(ReproduceExperiment, CellsStatusesAndSummariesAgreeWithTheRuns) {
       double mean = 0.0;
       for (double x : d) mean += x / static_cast<double>(d.size());
       EXPECT_NEAR(m.mean_s, mean, 1e-12);
-      if (d.size() == 2) EXPECT_NEAR(m.sd_s, std::abs(d[0] - d[1]) / std::sqrt(2.0), 1e-12);
+      if (d.size() == 2) {
+        EXPECT_NEAR(m.sd_s, std::abs(d[0] - d[1]) / std::sqrt(2.0), 1e-12);
+      }
     }
   }
   // The IK planners plan this small circle; Sequential-IK's validated run passes.

@@ -136,8 +136,10 @@ inline constexpr int kPaperSamplesPerCoordinate = 31;
 /// file that cannot be used (zero-length, truncated, corrupt, other format version, other arm,
 /// cube size or requested m): it is rebuilt and replaced, and @p warning (if not null) receives
 /// the reason; it is empty when the file was used or did not exist. A directory at @p file is an
-/// InputError. @p built (optional) tells whether it was built.
+/// InputError. @p built (optional) tells whether it was built. With @p accept_any_samples an
+/// existing file of any m is used, and a new table is built with @p samples_per_coordinate.
 LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
                                    int samples_per_coordinate, double cube_size_m, int threads = 0,
-                                   bool* built = nullptr, std::string* warning = nullptr);
+                                   bool* built = nullptr, std::string* warning = nullptr,
+                                   bool accept_any_samples = false);
 }  // namespace continuum

@@ -14,7 +14,7 @@ namespace continuum_ompl {
 class CubeIKGlobal : public CubeIKPlanner {
  public:
   explicit CubeIKGlobal(const ompl::base::SpaceInformationPtr& si)
-      : CubeIKPlanner(si, "CubeIKGlobal", Starts::Global) {}
+      : CubeIKPlanner(si, "CubeIKGlobal", continuum::PlannerKind::IkGlobal) {}
 };
 
 }  // namespace continuum_ompl

@@ -17,13 +17,11 @@ namespace continuum_ompl {
 /// result independent of the thread count).
 class CubeIKPlanner : public CubePlannerBase {
  public:
-  /// Which starts the IK solves of a cube use.
-  enum class Starts {
-    Sequential,  ///< seed Algorithm 2: the previous layer's configurations
-    Global,      ///< seed Algorithm 1: random starts for every cube
-  };
-
-  CubeIKPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name, Starts starts);
+  /// @p kind: continuum::PlannerKind::IkSequential (seed Algorithm 2: the previous layer's
+  /// configurations as IK starts) or IkGlobal (Algorithm 1: random starts for every cube);
+  /// InputError otherwise.
+  CubeIKPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
+                continuum::PlannerKind kind);
 
   void setMinPerCube(int n);
   int getMinPerCube() const { return min_per_cube_; }
@@ -38,7 +36,7 @@ class CubeIKPlanner : public CubePlannerBase {
                      std::shared_ptr<const continuum::LookupTable>& table) override;
 
  private:
-  Starts starts_;
+  continuum::PlannerKind kind_;
   int min_per_cube_ = 10;
   int max_extra_solves_ = 400;
 };

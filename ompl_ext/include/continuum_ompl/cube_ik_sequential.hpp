@@ -15,7 +15,7 @@ namespace continuum_ompl {
 class CubeIKSequential : public CubeIKPlanner {
  public:
   explicit CubeIKSequential(const ompl::base::SpaceInformationPtr& si)
-      : CubeIKPlanner(si, "CubeIKSequential", Starts::Sequential) {}
+      : CubeIKPlanner(si, "CubeIKSequential", continuum::PlannerKind::IkSequential) {}
 };
 
 }  // namespace continuum_ompl
