@@ -30,7 +30,7 @@ struct TraceCliOptions {
   std::vector<std::string> start;
   std::string planner = "ik-seq";
   std::string cube_size = "0.01";
-  int per_cube = 100;
+  int per_cube = continuum::kDefaultPerCube;
   std::string metric = "time";
   std::string vth;     ///< empty: l_max / 3 per second
   std::string vdelta;  ///< empty: 1.5 V_th

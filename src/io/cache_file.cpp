@@ -157,19 +157,52 @@ void checkReplaceableFile(const std::string& file, const std::string& what) {
   }
 }
 
-void writeCacheFile(const std::string& file, const std::string& what, const char (&magic)[8],
-                    std::uint32_t version, const std::string& params,
-                    const std::vector<PayloadPiece>& payload) {
-  checkReplaceableFile(file, what);
-  const std::string fail = "cannot write " + what + " '" + file + "': ";
-  std::string temp = file + ".tmp.XXXXXX";
+namespace {
+
+// A unique temporary file beside @p file (mkstemp), mode 0644; its name into @p temp.
+int openTemporary(const std::string& file, const std::string& fail, std::string& temp) {
+  temp = file + ".tmp.XXXXXX";
   std::vector<char> name(temp.begin(), temp.end());
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw InputError(fail + errnoText());
   temp = name.data();
   ::fchmod(fd, 0644);
+  return fd;
+}
 
+// Writes the payload little-endian in blocks, feeding @p checksum; errno-style error or 0.
+int writePayload(int fd, const std::vector<PayloadPiece>& payload, StreamChecksum& checksum) {
+  std::vector<unsigned char> swapped;
+  for (const PayloadPiece& piece : payload) {
+    const auto* p = static_cast<const unsigned char*>(piece.data);
+    std::size_t left = piece.bytes();
+    while (left > 0) {
+      const std::size_t n = std::min(left, kBlockBytes);
+      const unsigned char* block = p;
+      if (!kHostLittleEndian && piece.element_size > 1) {
+        swapped.assign(p, p + n);
+        swapElements(swapped.data(), piece.element_size, n / piece.element_size);
+        block = swapped.data();
+      }
+      checksum.update(block, n);
+      if (!writeAll(fd, block, n)) return errno != 0 ? errno : EIO;
+      p += n;
+      left -= n;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void writeCacheFile(const std::string& file, const std::string& what, const char (&magic)[8],
+                    std::uint32_t version, const std::string& params,
+                    const std::vector<PayloadPiece>& payload) {
+  checkReplaceableFile(file, what);
+  const std::string fail = "cannot write " + what + " '" + file + "': ";
+  std::string temp;
+  const int fd = openTemporary(file, fail, temp);
   std::uint64_t payload_bytes = 0;
   for (const PayloadPiece& piece : payload) payload_bytes += piece.bytes();
   unsigned char header[kCacheHeaderBytes] = {};
@@ -181,35 +214,17 @@ void writeCacheFile(const std::string& file, const std::string& what, const char
   StreamChecksum checksum;
   checksum.update(header, 32);
   checksum.update(params.data(), params.size());
-
   int error = 0;
-  auto put = [&](const void* data, std::size_t size) {
-    if (error == 0 && !writeAll(fd, data, size)) error = errno != 0 ? errno : EIO;
-  };
-  put(header, sizeof header);
-  put(params.data(), params.size());
-  std::vector<unsigned char> swapped;
-  for (const PayloadPiece& piece : payload) {
-    const auto* p = static_cast<const unsigned char*>(piece.data);
-    std::size_t left = piece.bytes();
-    while (error == 0 && left > 0) {
-      const std::size_t n = std::min(left, kBlockBytes);
-      const unsigned char* block = p;
-      if (!kHostLittleEndian && piece.element_size > 1) {
-        swapped.assign(p, p + n);
-        swapElements(swapped.data(), piece.element_size, n / piece.element_size);
-        block = swapped.data();
-      }
-      checksum.update(block, n);
-      put(block, n);
-      p += n;
-      left -= n;
-    }
+  if (!writeAll(fd, header, sizeof header) || !writeAll(fd, params.data(), params.size())) {
+    error = errno != 0 ? errno : EIO;
   }
+  if (error == 0) error = writePayload(fd, payload, checksum);
   if (error == 0) {
     unsigned char sum[8];
     storeLe64(sum, checksum.finish());
-    if (::pwrite(fd, sum, sizeof sum, 32) != static_cast<ssize_t>(sizeof sum)) error = errno != 0 ? errno : EIO;
+    if (::pwrite(fd, sum, sizeof sum, 32) != static_cast<ssize_t>(sizeof sum)) {
+      error = errno != 0 ? errno : EIO;
+    }
   }
   // A full disk may only show at fsync (delayed allocation).
   if (error == 0 && ::fsync(fd) != 0) error = errno;

@@ -53,7 +53,7 @@ struct ReproduceOptions {
   bool record_tips = true;    ///< keep the simulated tip of each first run (for plots)
   /// Folder into which trajectories/<scenario>_<planner>[_seedN].csv are written; empty: none.
   std::string out_dir;
-  double cube_size_m = 0.01;  ///< the seed's 1 cm cubes
+  double cube_size_m = kSeedCubeSize_m;  ///< the seed's 1 cm cubes
 };
 
 /// The options after the mode's defaults are applied.

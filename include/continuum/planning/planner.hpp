@@ -43,10 +43,10 @@ EdgeMetric parseEdgeMetric(const std::string& name);
 /// and V_delta = 1.5 V_th.
 struct PlannerOptions {
   PlannerKind kind = PlannerKind::IkSequential;
-  int per_cube = 100;                   ///< n (IK planners)
-  int min_per_cube = 10;                ///< richness threshold (IK planners), <= n
-  int max_extra_solves = 400;           ///< refill cap per layer (IK planners)
-  double duplicate_tolerance_m = 1e-4;  ///< near-duplicate threshold, inf-norm [m]
+  int per_cube = kDefaultPerCube;             ///< n (IK planners)
+  int min_per_cube = kDefaultMinPerCube;      ///< richness threshold (IK planners), <= n
+  int max_extra_solves = kDefaultMaxExtraSolves;  ///< refill cap per layer (IK planners)
+  double duplicate_tolerance_m = kDefaultDuplicateTolerance_m;  ///< inf-norm [m]
   IkOptions ik;                         ///< IK settings (IK planners)
   EdgeMetric metric = EdgeMetric::Time;
   double v_th_mps = 0.0;     ///< V_th [m/s]; 0 = l_max / 3 per second of the arm

@@ -37,17 +37,24 @@ using Validity = std::function<bool(const Configuration&)>;
 /// then each configuration of the previous layer as a start).
 enum class PopulationMethod { Sequential, Global };
 
+/// Defaults of the IK layers, in one place: PopulationOptions, PlannerOptions, the CLI and the
+/// OMPL planners use these.
+inline constexpr int kDefaultPerCube = 100;                 ///< n, the seed's
+inline constexpr int kDefaultMinPerCube = 10;               ///< richness threshold
+inline constexpr int kDefaultMaxExtraSolves = 400;          ///< refill cap per layer
+inline constexpr double kDefaultDuplicateTolerance_m = 1e-4;  ///< near-duplicate, inf-norm [m]
+
 /// Options of populateCubes.
 struct PopulationOptions {
   PopulationMethod method = PopulationMethod::Sequential;
-  int per_cube = 100;                    ///< n: random starts per cube, and the layer cap (>= 1)
+  int per_cube = kDefaultPerCube;  ///< n: random starts per cube, and the layer cap (>= 1)
   /// Richness on the fly: a layer with fewer configurations than this is refilled (0 = never;
   /// at most per_cube).
-  int min_per_cube = 10;
+  int min_per_cube = kDefaultMinPerCube;
   /// Cap on the extra IK solves spent refilling one layer (random starts first, up to half of
   /// it, then starts from the neighbouring layers); >= 0.
-  int max_extra_solves = 400;
-  double duplicate_tolerance_m = 1e-4;   ///< near-duplicate threshold, inf-norm [m], >= 0
+  int max_extra_solves = kDefaultMaxExtraSolves;
+  double duplicate_tolerance_m = kDefaultDuplicateTolerance_m;  ///< inf-norm [m], >= 0
   IkOptions ik;                          ///< IK settings (tolerance capped at cube size / 4)
   std::uint64_t seed = 1;                ///< seed of all random starts
   int threads = 0;                       ///< worker threads, 0 = all cores

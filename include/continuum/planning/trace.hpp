@@ -49,7 +49,7 @@ struct TraceRequest {
 
 /// Options of planTrace.
 struct TraceOptions {
-  double cube_size_m = 0.01;        ///< cube edge [m]
+  double cube_size_m = kSeedCubeSize_m;  ///< cube edge [m]
   /// Safety margin [m] added to every obstacle: configurations must keep their body this far
   /// from the spheres, and a cube is unusable when the margin- and body-radius-grown spheres
   /// reach into it (cubeObstaclesForArm).

@@ -78,11 +78,15 @@ enum class Connectivity {
 /// A uniform grid of cubes of edge cube_size_m. Cube (i, j, k) spans
 /// [origin + (i, j, k) s, origin + (i + 1, j + 1, k + 1) s); its centre represents it.
 /// Immutable; safe to share between threads.
+/// The seed's cube edge, 1 cm [m]: the default of every grid, trace and planner.
+inline constexpr double kSeedCubeSize_m = 0.01;
+
 class WorkspaceGrid {
  public:
   /// @p cube_size_m: cube edge [m], finite and > 0 (default 0.01 m, the seed's 1 cm).
   /// @p origin_m: the lower corner of cube (0, 0, 0) [m]. Throws InputError for bad values.
-  explicit WorkspaceGrid(double cube_size_m = 0.01, const Vector3& origin_m = Vector3::Zero());
+  explicit WorkspaceGrid(double cube_size_m = kSeedCubeSize_m,
+                         const Vector3& origin_m = Vector3::Zero());
 
   double cubeSize() const { return cube_size_m_; }
   const Vector3& origin() const { return origin_m_; }

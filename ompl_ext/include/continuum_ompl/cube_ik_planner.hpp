@@ -37,8 +37,8 @@ class CubeIKPlanner : public CubePlannerBase {
 
  private:
   continuum::PlannerKind kind_;
-  int min_per_cube_ = 10;
-  int max_extra_solves_ = 400;
+  int min_per_cube_ = continuum::kDefaultMinPerCube;
+  int max_extra_solves_ = continuum::kDefaultMaxExtraSolves;
 };
 
 }  // namespace continuum_ompl

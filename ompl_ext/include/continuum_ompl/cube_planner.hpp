@@ -176,8 +176,8 @@ class CubePlannerBase : public ompl::base::Planner {
   /// The arm of the LengthStateSpace.
   const continuum::ArmModel& arm() const;
 
-  double cube_size_m_ = 0.01;
-  int configurations_per_cube_ = 100;
+  double cube_size_m_ = continuum::kSeedCubeSize_m;
+  int configurations_per_cube_ = continuum::kDefaultPerCube;
   std::string metric_ = "time";
   double v_th_mps_ = 0.0;
   double v_delta_mps_ = 0.0;
