@@ -1,9 +1,11 @@
 #!/bin/sh
-# AddressSanitizer + UndefinedBehaviorSanitizer build of the test suite in build-asan/ (-O1 -g,
-# assertions on, ccache), then runs ctest in it. UBSan halts on the first report
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the test suite in build-asan/ (-O1 -g1:
+# line tables for the reports' stack traces, no variable info; assertions on, ccache), then runs
+# ctest in it. UBSan halts on the first report
 # (-fno-sanitize-recover=all); ASan's leak checker is on. The quick reproduce test runs one
 # scenario here (CONTINUUM_REPRODUCE_TEST_ONLY; the whole quick run takes ~13 min under ASan);
-# the install-consumer test builds its consumer with the same flags. OMPL, FCL and Boost are
+# the install-consumer test builds its consumer with the same flags; CONTINUUM_SANITIZED_BUILD
+# leaves out the tests' wall-clock bounds (instrumented code is several times slower). OMPL, FCL and Boost are
 # Debian's uninstrumented binaries: errors inside them are not seen.
 #
 # By default the build holds the core and CLI tests, the install-consumer test and the
@@ -25,12 +27,13 @@ else
   exclude="^test_ompl" examples=OFF
 fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCONTINUUM_BUILD_BENCHMARKS=OFF -DCONTINUUM_BUILD_EXAMPLES="$examples" \
   -DCONTINUUM_TEST_EXCLUDE="$exclude" \
-  -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 -DCONTINUUM_TEST_TIMEOUT=1800 > /dev/null
+  -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 -DCONTINUUM_TEST_TIMEOUT=1800 \
+  -DCONTINUUM_SANITIZED_BUILD=ON > /dev/null
 cmake --build "$dir" -j"$jobs"
 cmake --build "$dir" -j"$jobs" --target continuum-soak
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"

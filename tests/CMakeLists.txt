@@ -11,6 +11,14 @@ include(GoogleTest)
 # CONTINUUM_TEST_EXCLUDE: a regex of test names (test_<module>) not to build, e.g. "^test_ompl"
 # for the sanitizer build of scripts/sanitize.sh; empty = build every test.
 set(CONTINUUM_TEST_EXCLUDE "" CACHE STRING "Regex of test executables not to build (empty: none)")
+# The sanitizer build (scripts/sanitize.sh) sets this: tests then skip their wall-clock bounds
+# (instrumented code at -O1 is several times slower), and nothing else changes.
+option(CONTINUUM_SANITIZED_BUILD "The tests run in a sanitizer build (no wall-clock bounds)" OFF)
+if(CONTINUUM_SANITIZED_BUILD)
+  set(CONTINUUM_SANITIZED_VALUE 1)
+else()
+  set(CONTINUUM_SANITIZED_VALUE 0)
+endif()
 # Per-test timeout [s]; the sanitizer build raises it (a test there runs several times slower).
 set(CONTINUUM_TEST_TIMEOUT 600 CACHE STRING "ctest timeout of each test [s]")
 file(GLOB CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -28,8 +36,13 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
     CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CONTINUUM_REPRODUCE_TEST_ONLY="${CONTINUUM_REPRODUCE_TEST_ONLY}")
-  add_dependencies(${name} continuum-plan)
+    CONTINUUM_REPRODUCE_TEST_ONLY="${CONTINUUM_REPRODUCE_TEST_ONLY}"
+    CONTINUUM_SANITIZED_BUILD=${CONTINUUM_SANITIZED_VALUE})
+  # Only the tests that run the CLI wait for it (the ThreadSanitizer build then skips it).
+  file(STRINGS ${source} runs_cli REGEX "CONTINUUM_CLI_PATH|cli_runner.hpp")
+  if(runs_cli)
+    add_dependencies(${name} continuum-plan)
+  endif()
   if(name STREQUAL "test_ompl_planners")
     # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these
     # alone so that a parallel test does not steal the CPU they are timed on.

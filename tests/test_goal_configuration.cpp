@@ -148,8 +148,12 @@ TEST(GoalConfiguration, LowerBoundNeverExceedsAnyPlainIkSolutionOnManySeededCase
   }
   std::printf("300 cases: mean %.3f ms, max %.3f ms; worst LB - plain-IK time %.3g s\n",
               total_ms / cases.size(), max_ms, worst_gap);
-  // About 1 ms on an idle core; generous for a loaded machine.
+  // About 1 ms on an idle core; generous for a loaded machine. Not asserted in the sanitizer
+  // build (CONTINUUM_SANITIZED_BUILD, set by scripts/sanitize.sh): ASan at -O1 is several
+  // times slower (43.8 ms measured there), and it times the instrumentation, not this code.
+#if !CONTINUUM_SANITIZED_BUILD
   EXPECT_LT(total_ms / cases.size(), 15.0);
+#endif
 }
 
 TEST(GoalConfiguration, IsDeterministic) {

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -169,7 +170,16 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
       EXPECT_GE(cells[p]["max_target_deviation_m"].get<double>(), 0.0);
     }
   }
-  EXPECT_GE(bf_large_lost, 1);
+  // "BF fails on at least one large shape" is a claim about the set of large shapes: asserted
+  // when the run holds all of them (not in the one-scenario mode of the sanitizer build, where
+  // the per-scenario orderings above are what holds).
+  const auto all = continuum::builtinScenarios();
+  const auto large_in = [](const std::vector<continuum::Scenario>& v) {
+    return std::count_if(v.begin(), v.end(), [](const continuum::Scenario& s) { return s.group == "large"; });
+  };
+  if (large_in(scenarios) == large_in(all)) {
+    EXPECT_GE(bf_large_lost, 1);
+  }
   EXPECT_GT(ratio_max, 1.5);  // some cells need clearly more than their planned time
   EXPECT_LT(ratio_min, 1.2);
   // The BF column is exercised end to end: the quick table plans some of the scenarios.
