@@ -25,3 +25,8 @@ target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum cont
 add_executable(continuum-bench-p2p bench_point_to_point.cpp)
 target_link_libraries(continuum-bench-p2p PRIVATE continuum_ompl continuum continuum_warnings
   CLI11::CLI11)
+
+# How closely the cube planners' solve(ptc) keeps its time limit, idle and under load (README "Performance").
+add_executable(continuum-bench-time-limit bench_time_limit.cpp)
+target_link_libraries(continuum-bench-time-limit PRIVATE continuum_ompl continuum continuum_warnings
+  CLI11::CLI11)

@@ -1,6 +1,7 @@
 #include "continuum/lookup_table.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -366,7 +367,7 @@ LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
 
 BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Vector3>& centres,
                                   double cube_size_m, const Validity& valid, int neighbourhood,
-                                  int threads) {
+                                  int threads, const std::function<bool()>& should_stop) {
   if (centres.empty()) throw InputError("the cube path is empty");
   if (!(std::abs(cube_size_m - table.cubeSize()) <= 1e-12 * table.cubeSize())) {
     throw InputError("cube size " + std::to_string(cube_size_m) + " m differs from the look-up table's " +
@@ -381,11 +382,21 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
   out.binned.resize(K);
   for (std::size_t k = 0; k < K; ++k) {
     if (!centres[k].allFinite()) throw InputError("cube centre " + std::to_string(k) + " is not finite");
+  }
+  std::atomic<bool> stopped{false};
+  auto stop = [&] {
+    if (stopped.load(std::memory_order_relaxed)) return true;
+    if (should_stop && should_stop()) stopped = true;
+    return stopped.load(std::memory_order_relaxed);
+  };
+  for (std::size_t k = 0; k < K; ++k) {
+    if (stop()) break;
     const IndexSpan span = table.configurationsIn(cubeCoordinatesOf(centres[k], cube_size_m));
     out.binned[k] = span.size;
     std::vector<char> keep(span.size, 1);
     if (valid) {
       detail::parallelFor(span.size, threads, [&](std::size_t i) {
+        if (stopped.load(std::memory_order_relaxed) || (i % 64 == 0 && stop())) return;
         keep[i] = valid(table.configuration(span.data[i])) ? 1 : 0;
       }, 64);
     }
@@ -400,6 +411,7 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
   std::size_t offsets = 1;
   for (int j = 0; j < kConfigurationSize; ++j) offsets *= static_cast<std::size_t>(2 * w + 1);
   for (std::size_t k = 1; k < K; ++k) {
+    if (stop()) break;
     const auto& prev = out.indices[k - 1];
     const auto& cur = out.indices[k];
     std::vector<Grid> prev_grid(prev.size());
@@ -408,6 +420,7 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
     pred.assign(cur.size(), {});
     const bool scan = prev.size() <= offsets;
     detail::parallelFor(cur.size(), threads, [&](std::size_t v) {
+      if (stop()) return;
       const Grid g = table.gridCoordinates(cur[v]);
       auto& list = pred[v];
       if (scan) {
@@ -440,6 +453,7 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
       std::sort(list.begin(), list.end());
     }, 16);
   }
+  out.stopped = stopped.load();
   return out;
 }
 

@@ -134,8 +134,14 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
   const auto t0 = std::chrono::steady_clock::now();
   if (options.start) graph.layers.push_back({*options.start});
   if (options.kind == PlannerKind::BruteForce) {
-    BruteForceLayers bf =
-        bruteForceLayers(*options.table, centres, size, valid, options.bf_neighbourhood, options.threads);
+    BruteForceLayers bf = bruteForceLayers(*options.table, centres, size, valid, options.bf_neighbourhood,
+                                           options.threads, options.should_stop);
+    if (bf.stopped) {
+      result.population_time_s = secondsSince(t0);
+      result.stopped = true;
+      result.reason = "stopped before every layer was filled";
+      return false;
+    }
     binned = std::move(bf.binned);
     for (auto& layer : bf.graph.layers) graph.layers.push_back(std::move(layer));
     // Layer k of the table is graph layer k + shift; the start joins all of the first one.

@@ -188,7 +188,14 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
   if (options.method == PopulationMethod::Global) {
     // All cubes' random starts in one parallel batch (work item = one cube x one start).
     std::vector<std::vector<Configuration>> starts(K);
-    for (std::size_t k = 0; k < K; ++k) starts[k] = initialStarts(k);
+    for (std::size_t k = 0; k < K; ++k) {
+      if (stopRequested(options)) {  // K x n random starts take a while on a long path
+        pop.layers.assign(K, {});
+        pop.stopped = true;
+        return pop;
+      }
+      starts[k] = initialStarts(k);
+    }
     IkOptions ik = options.ik;
     ik.tolerance_m = std::min(ik.tolerance_m, 0.25 * size);
     std::vector<Candidate> all(K * n);
@@ -213,6 +220,11 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
       return pop;
     }
     for (std::size_t k = 0; k < K; ++k) {
+      if (stopRequested(options)) {  // the near-duplicate filter is quadratic in n per cube
+        pop.layers.assign(K, {});
+        pop.stopped = true;
+        return pop;
+      }
       auto& layer = pop.layers[k];
       LayerStats& st = pop.stats[k];
       for (std::size_t s = 0; s < n; ++s) {

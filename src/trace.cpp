@@ -135,8 +135,16 @@ std::optional<Configuration> addTimeOptimalGoal(const ArmModel& arm, const Trace
   o.tolerance_m = 0.5 * request.goal_tolerance_m;
   o.v_th_mps = timeMetricOf(arm, planner).v_th_mps;
   o.seed = planner.seed;
+  // Stop-aware through its validity predicate: once should_stop fires every candidate is
+  // rejected, so the bisection ends after its IK solves without more collision checks.
+  Validity valid = checks.valid;
+  if (planner.should_stop) {
+    valid = [&checks, &planner](const Configuration& q) {
+      return !planner.should_stop() && (!checks.valid || checks.valid(q));
+    };
+  }
   const GoalConfiguration goal =
-      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, checks.valid);
+      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, valid);
   if (!goal.found) return std::nullopt;
   planner.last_layer_extra.push_back(goal.q);
   result.lower_bound_s = goal.lower_bound_s;

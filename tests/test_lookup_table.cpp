@@ -2,6 +2,8 @@
 // errors, thread independence, and BF planning on a tiny grid equals exhaustive search.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <unistd.h>
@@ -373,6 +375,33 @@ TEST(BruteForce, WiderNeighbourhoodJoinsMore) {
   EXPECT_GE(e2, e1);
   EXPECT_THROW(bruteForceLayers(t, centres, 0.05, {}, 1), InputError);
   EXPECT_THROW(bruteForceLayers(t, centres, size, {}, 0), InputError);
+}
+
+TEST(BruteForce, StopHookStopsTheLayersAndANeverFiringOneChangesNothing) {
+  const double size = 0.06;
+  const LookupTable t = LookupTable::build(kArm, 6, size, 2);
+  Rng rng(11);
+  const auto walk = smallCubeWalk(t, 5, 200, rng);
+  ASSERT_EQ(walk.size(), 5u);
+  std::vector<Vector3> centres;
+  for (const auto& c : walk) centres.push_back(cubeCentreOf(c, size));
+  const Validity valid = [](const Configuration& q) { return q(0) <= 0.015; };
+  const BruteForceLayers plain = bruteForceLayers(t, centres, size, valid, 1, 2);
+  EXPECT_FALSE(plain.stopped);
+  int polls = 0;
+  const BruteForceLayers never =
+      bruteForceLayers(t, centres, size, valid, 1, 2, [&polls] { ++polls; return false; });
+  EXPECT_FALSE(never.stopped);
+  EXPECT_GT(polls, 0);
+  EXPECT_EQ(never.graph.layers, plain.graph.layers);
+  EXPECT_EQ(never.graph.predecessors, plain.graph.predecessors);
+  EXPECT_EQ(never.indices, plain.indices);
+  // Fires on the second poll (one thread, so the count is exact): the result says so.
+  std::atomic<int> count{0};
+  const BruteForceLayers stopped =
+      bruteForceLayers(t, centres, size, valid, 1, 1, [&count] { return ++count >= 2; });
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_LE(count.load(), 3);
 }
 
 }  // namespace
