@@ -2,6 +2,7 @@
 // L-infinity-nearest IK solution against brute-force searches, the lower-bound property on many
 // seeded cases, the validity-predicate variant, speed and input errors.
 #include <gtest/gtest.h>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -123,16 +124,23 @@ TEST(GoalConfiguration, NoBruteForceSearchBeatsItByMoreThanATenthOfAMillimetre) 
   }
 }
 
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 TEST(GoalConfiguration, LowerBoundNeverExceedsAnyPlainIkSolutionOnManySeededCases) {
   const std::vector<Case> cases = randomCases(300, 2024);
   double worst_gap = -INFINITY;
   double max_ms = 0.0, total_ms = 0.0;
   for (std::size_t n = 0; n < cases.size(); ++n) {
     const Case& c = cases[n];
-    const auto t0 = std::chrono::steady_clock::now();
+    // CPU time of this thread (the call is single-threaded): a loaded machine stretches the
+    // wall time, not this.
+    const double t0 = threadCpuMs();
     const GoalConfiguration g = timeOptimalGoalConfiguration(kArm, c.start, c.goal);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms = threadCpuMs() - t0;
     max_ms = std::max(max_ms, ms);
     total_ms += ms;
     expectValidResult(g, c, 1e-3);
@@ -146,9 +154,9 @@ TEST(GoalConfiguration, LowerBoundNeverExceedsAnyPlainIkSolutionOnManySeededCase
       EXPECT_LE(g.lower_bound_s, t + 1e-12) << "case " << n;
     }
   }
-  std::printf("300 cases: mean %.3f ms, max %.3f ms; worst LB - plain-IK time %.3g s\n",
+  std::printf("300 cases: mean %.3f ms, max %.3f ms of CPU; worst LB - plain-IK time %.3g s\n",
               total_ms / cases.size(), max_ms, worst_gap);
-  // About 1 ms on an idle core; generous for a loaded machine. Not asserted in the sanitizer
+  // About 1-2 ms of CPU per call; generous. Not asserted in the sanitizer
   // build (CONTINUUM_SANITIZED_BUILD, set by scripts/sanitize.sh): ASan at -O1 is several
   // times slower (43.8 ms measured there), and it times the instrumentation, not this code.
 #if !CONTINUUM_SANITIZED_BUILD
