@@ -212,7 +212,11 @@ Population populateGlobal(const ArmModel& arm, const std::vector<Vector3>& centr
   const std::size_t K = centres.size();
   const auto n = static_cast<std::size_t>(options.per_cube);
   std::vector<std::vector<Configuration>> starts(K);
-  for (std::size_t k = 0; k < K; ++k) starts[k] = initialStarts(arm, options, k, start);
+  for (std::size_t k = 0; k < K; ++k) {
+    // K x n random starts take a while on a long path.
+    if (stopRequested(options)) return stoppedPopulation(K);
+    starts[k] = initialStarts(arm, options, k, start);
+  }
   const IkOptions ik = cubeIkOptions(options, size);
   std::vector<Candidate> all(K * n);
   std::atomic<bool> stopped{false};
@@ -229,6 +233,8 @@ Population populateGlobal(const ArmModel& arm, const std::vector<Vector3>& centr
   pop.layers.resize(K);
   pop.stats.resize(K);
   for (std::size_t k = 0; k < K; ++k) {
+    // The near-duplicate filter is quadratic in n per cube.
+    if (stopRequested(options)) return stoppedPopulation(K);
     acceptInto(all.data() + k * n, all.data() + (k + 1) * n, options, pop.layers[k], pop.stats[k]);
   }
   const std::vector<bool> usable(K, true);
