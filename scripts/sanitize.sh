@@ -8,10 +8,10 @@
 # leaves out the tests' wall-clock bounds (instrumented code is several times slower). OMPL, FCL and Boost are
 # Debian's uninstrumented binaries: errors inside them are not seen.
 #
-# By default the build holds the core and CLI tests, the install-consumer test and the
-# continuum-soak program (run with a small count at the end), but not the OMPL adapter's tests
-# (test_ompl_*) nor the examples, to keep .ci/run within its time; SANITIZE_ALL=1 builds and
-# runs everything.
+# By default the build holds the core and CLI tests, the core install-consumer test and the
+# continuum-soak program (run with a small count at the end), built with CONTINUUM_WITH_OMPL=OFF
+# (neither the OMPL adapter nor its tests nor the examples), to keep .ci/run within its time;
+# SANITIZE_ALL=1 builds and runs everything.
 #
 #   scripts/sanitize.sh [ctest arguments...]      e.g. scripts/sanitize.sh -R 'Lookup|Cli'
 #   SANITIZE_ALL=1 SOAK_PROBLEMS=300 ASAN_BUILD_DIR=build-asan JOBS=2 scripts/sanitize.sh
@@ -22,16 +22,16 @@ jobs=${JOBS:-2}
 soak_problems=${SOAK_PROBLEMS:-200}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ "${SANITIZE_ALL:-0}" = 1 ]; then
-  exclude="" examples=ON
+  with_ompl=ON examples=ON
 else
-  exclude="^test_ompl" examples=OFF
+  with_ompl=OFF examples=OFF
 fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCONTINUUM_BUILD_BENCHMARKS=OFF -DCONTINUUM_BUILD_EXAMPLES="$examples" \
-  -DCONTINUUM_TEST_EXCLUDE="$exclude" \
+  -DCONTINUUM_WITH_OMPL="$with_ompl" -DCONTINUUM_TEST_EXCLUDE="" \
   -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 -DCONTINUUM_TEST_TIMEOUT=1800 \
   -DCONTINUUM_SANITIZED_BUILD=ON > /dev/null
 cmake --build "$dir" -j"$jobs"
