@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -16,19 +17,40 @@ namespace {
 
 using GridCoordinates = std::array<int, kConfigurationSize>;
 
+// The stop hook, latched: once it fired every later poll says stop (thread-safe).
+class StopLatch {
+ public:
+  explicit StopLatch(const std::function<bool()>& should_stop) : should_stop_(should_stop) {}
+  bool operator()() {
+    if (stopped_.load(std::memory_order_relaxed)) return true;
+    if (should_stop_ && should_stop_()) stopped_ = true;
+    return stopped_.load(std::memory_order_relaxed);
+  }
+  bool fired() const { return stopped_.load(std::memory_order_relaxed); }
+
+ private:
+  const std::function<bool()>& should_stop_;
+  std::atomic<bool> stopped_{false};
+};
+
 // Layer k: the table's configurations in cube k that pass @p valid (table indices in order).
 void fillLayers(const LookupTable& table, const std::vector<Vector3>& centres,
-                double cube_size_m, const Validity& valid, int threads, BruteForceLayers& out) {
+                double cube_size_m, const Validity& valid, int threads, StopLatch& stop,
+                BruteForceLayers& out) {
   const WorkspaceGrid grid(cube_size_m);
   for (std::size_t k = 0; k < centres.size(); ++k) {
     if (!centres[k].allFinite()) {
       throw InputError("cube centre " + std::to_string(k) + " is not finite");
     }
+  }
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    if (stop()) return;
     const IndexSpan span = table.configurationsIn(grid.cubeOf(centres[k]));
     out.binned[k] = span.size;
     std::vector<char> keep(span.size, 1);
     if (valid) {
       detail::parallelFor(span.size, threads, [&](std::size_t i) {
+        if (stop.fired() || (i % 64 == 0 && stop())) return;
         keep[i] = valid(table.configuration(span.data[i])) ? 1 : 0;
       }, 64);
     }
@@ -85,7 +107,7 @@ std::vector<std::uint32_t> nearByOffsets(const LookupTable& table,
 
 BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Vector3>& centres,
                                   double cube_size_m, const Validity& valid, int neighbourhood,
-                                  int threads) {
+                                  int threads, const std::function<bool()>& should_stop) {
   if (centres.empty()) throw InputError("the cube path is empty");
   if (!(std::abs(cube_size_m - table.cubeSize()) <= 1e-12 * table.cubeSize())) {
     throw InputError("cube size " + std::to_string(cube_size_m) +
@@ -99,11 +121,12 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
   out.graph.predecessors.resize(K);
   out.indices.resize(K);
   out.binned.resize(K);
-  fillLayers(table, centres, cube_size_m, valid, threads, out);
+  StopLatch stop(should_stop);
+  fillLayers(table, centres, cube_size_m, valid, threads, stop, out);
   const int w = neighbourhood;
   std::size_t offsets = 1;
   for (int j = 0; j < kConfigurationSize; ++j) offsets *= static_cast<std::size_t>(2 * w + 1);
-  for (std::size_t k = 1; k < K; ++k) {
+  for (std::size_t k = 1; k < K && !stop(); ++k) {
     const auto& prev = out.indices[k - 1];
     const auto& cur = out.indices[k];
     std::vector<GridCoordinates> prev_grid(prev.size());
@@ -112,10 +135,12 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
     pred.assign(cur.size(), {});
     const bool scan = prev.size() <= offsets;
     detail::parallelFor(cur.size(), threads, [&](std::size_t v) {
+      if (stop()) return;
       const GridCoordinates g = table.gridCoordinates(cur[v]);
       pred[v] = scan ? nearByScan(prev_grid, g, w) : nearByOffsets(table, prev, g, w);
     }, 16);
   }
+  out.stopped = stop.fired();
   return out;
 }
 
