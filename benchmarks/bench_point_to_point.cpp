@@ -280,6 +280,10 @@ struct Row {
   std::string reason;
   continuum::MotionCheckStats motion;  // our planners: the road's motion checks
   int repairs = 0;
+  // Our planners: where the time went and which stage's path was returned.
+  bool layered = false;      // the layered stage found a path
+  bool detour = false;       // the returned path is the detour searches'
+  double population_s = 0.0, cube_path_s = 0.0, goal_s = 0.0, detour_s = 0.0, shortcut_s = 0.0;
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
 
@@ -445,6 +449,13 @@ int run(const Settings& s) {
           else row.reason = r.reason;
           row.motion = r.plan.motion;
           row.repairs = r.cube_repairs;
+          row.layered = r.layered_planned;
+          row.detour = r.detour_path;
+          row.population_s = r.plan.population_time_s;
+          row.cube_path_s = r.cube_path_time_s;
+          row.goal_s = r.goal_time_s;
+          row.detour_s = r.detour_time_s;
+          row.shortcut_s = r.shortcut_time_s;
         } else {
           continuum_ompl::PointToPointProblem problem;
           problem.name = "case-" + std::to_string(n);
@@ -522,14 +533,16 @@ int run(const Settings& s) {
     std::ofstream out(s.csv);
     if (!out) throw continuum::InputError("cannot write " + s.csv);
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
-           "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,repairs,search_s,check_s,reason\n";
+           "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,shortcut_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
           << ',' << r.time_s << ',' << r.cost_s << ',' << r.lb_s << ',' << r.cost_s / r.lb_s
           << ',' << r.rows << ',' << r.motion.searches << ',' << r.motion.edges_checked << ','
           << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs << ','
-          << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << csvEscape(r.reason) << '\n';
+          << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered << ','
+          << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s << ','
+          << r.detour_s << ',' << r.shortcut_s << ',' << csvEscape(r.reason) << '\n';
     }
   }
 

@@ -8,6 +8,7 @@
 
 #include "continuum/error.hpp"
 #include "continuum/goal_configuration.hpp"
+#include "continuum/goal_shortcut.hpp"
 #include "continuum/shortcut.hpp"
 #include "continuum/kinematics.hpp"
 
@@ -175,6 +176,38 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   plan.path = makeTimedPath(arm, r.path, std::move(t));
 }
 
+double pathDuration(const std::vector<Configuration>& q, const TimeMetric& metric) {
+  double total = 0.0;
+  for (double s : pathStepTimes(q, metric)) total += s;
+  return total;
+}
+
+// Replaces the plan's trajectory by @p q, timed by the time rule.
+void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q, PlanResult& plan) {
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(q);
+  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
+
+// A detour search (searchDetours) from the start to the goal, every motion checked.
+DetourResult detours(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
+                     const Checks& checks, const std::vector<Configuration>& goals,
+                     const std::vector<Configuration>& initial, bool first_only, int max_checks,
+                     std::uint64_t seed) {
+  DetourOptions o;
+  o.time = timeMetricOf(arm, planner);
+  o.goal.tolerance_m = 0.5 * request.goal_tolerance_m;
+  o.sample_goal_configurations = request.goal_configurations.empty();
+  o.max_checks = max_checks;
+  o.stop_at_first = first_only;
+  o.seed = seed;
+  o.should_stop = planner.should_stop;
+  return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial, checks.valid,
+                       checks.motion_valid, o);
+}
+
 // Whether a failed plan may be repaired by banning its failed cube and re-planning.
 bool repairable(const TraceRequest& request, const TraceResult& result, const std::set<CubeIndex>& banned) {
   const PlanResult& p = result.plan;
@@ -234,7 +267,21 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   TraceResult result;
   std::optional<Configuration> fast_goal;
   if (refine && options.time_optimal_goal && request.goal_configurations.empty()) {
+    const auto goal_started = std::chrono::steady_clock::now();
     fast_goal = addTimeOptimalGoal(arm, request, checks, planner, result);
+    result.goal_time_s = secondsSince(goal_started);
+  }
+  // The detour searches' goal configurations and the insurance path.
+  const bool use_detours = refine && options.shortcut && options.detours;
+  std::vector<Configuration> detour_goals = request.goal_configurations;
+  if (fast_goal) detour_goals.push_back(*fast_goal);
+  DetourResult insurance;
+  if (use_detours) {
+    const auto detour_started = std::chrono::steady_clock::now();
+    insurance = detours(arm, request, planner, checks, detour_goals, {}, true, options.detour_first_checks,
+                        childSeed(planner.seed, 0xD1));
+    result.detour_checks += insurance.checks;
+    result.detour_time_s += secondsSince(detour_started);
   }
 
   const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
@@ -283,10 +330,64 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   result.plan.motion = motion;
   result.plan.population_time_s = population_s;
   result.plan.search_time_s = search_s;
+  result.layered_planned = result.planned();
   if (result.planned()) {
     if (request.end_on_target && request.goal_configurations.empty()) endOnTarget(arm, request, planner, checks, result.plan);
     result.seed_cost_s = result.plan.cost_s;
+    const auto shortcut_started = std::chrono::steady_clock::now();
     if (refine && options.shortcut) shortcutPlan(arm, planner, checks, fast_goal, result.plan);
+    result.shortcut_time_s += secondsSince(shortcut_started);
+  }
+  if (use_detours) {
+    // Improve the faster of the layered path and the insurance; the other one's end is one
+    // more goal configuration. A stopped or failed layered stage leaves the insurance.
+    const TimeMetric metric = timeMetricOf(arm, planner);
+    const bool layered_reaches =
+        result.planned() && (tipPosition(arm, result.plan.path.q.back()) - request.waypoints_m.back()).norm() <=
+                                0.5 * request.goal_tolerance_m;
+    std::vector<Configuration> initial;
+    if (insurance.found) initial = insurance.path;
+    if (layered_reaches && (!insurance.found || result.plan.cost_s <= insurance.cost_s)) {
+      if (insurance.found) detour_goals.push_back(insurance.path.back());
+      initial = result.plan.path.q;
+    } else if (layered_reaches) {
+      detour_goals.push_back(result.plan.path.q.back());
+    }
+    const auto detour_started = std::chrono::steady_clock::now();
+    DetourResult better = detours(arm, request, planner, checks, detour_goals, initial, false,
+                                  options.detour_checks, childSeed(planner.seed, 0xD2));
+    result.detour_checks += better.checks;
+    result.detour_time_s += secondsSince(detour_started);
+    if (better.found && (better.improved || !layered_reaches || !(result.plan.cost_s <= better.cost_s))) {
+      std::vector<Configuration> q = better.path;
+      const auto shortcut_started = std::chrono::steady_clock::now();
+      ShortcutOptions so;
+      so.time = metric;
+      so.seed = planner.seed;
+      so.should_stop = planner.should_stop;
+      MotionPredicate counted;
+      if (checks.motion_valid) {
+        counted = [&](const Configuration& a, const Configuration& b) {
+          ++result.detour_checks;
+          return checks.motion_valid(a, b);
+        };
+      }
+      ShortcutResult r = shortcutPath(q, counted, so);
+      if (r.cost_after_s < better.cost_s) q = std::move(r.path);
+      result.shortcut_time_s += secondsSince(shortcut_started);
+      if (!result.planned() || pathDuration(q, metric) < result.plan.cost_s) {
+        setPath(arm, metric, std::move(q), result.plan);
+        result.detour_path = true;
+        result.status = TraceStatus::Planned;
+        result.plan.status = PlanStatus::Planned;
+        result.reason.clear();
+        result.plan.reason.clear();
+        result.plan.failed_layer = -1;
+      }
+    }
+    result.plan.motion.edges_checked += static_cast<std::uint64_t>(result.detour_checks);
+  }
+  if (result.planned()) {
     result.tip_error_m = (result.plan.path.tip_m.back() - request.waypoints_m.back()).norm();
     result.on_target = result.tip_error_m <= request.goal_tolerance_m;
   }

@@ -76,6 +76,16 @@ struct TraceOptions {
   /// unreachable middle of the workspace the shortest path explores up to ~10^5 cubes (0.7 s);
   /// the shortcut replaces most of the path anyway.
   double refined_cube_path_weight = 2.0;
+  /// Point to point with a start, with shortcut on: detour searches (searchDetours,
+  /// goal_shortcut.hpp), every motion checked like the layered graph's. Before the layered
+  /// stage a first one, which stops at its first path (at most detour_first_checks motion
+  /// checks), insures against the layered stage running out of time: when that stage is
+  /// stopped or finds no path, its path is returned. After the layered stage and the shortcut,
+  /// a second one (at most detour_checks checks) improves the faster of the two paths; the
+  /// result is shortcut once more. false: the layered road alone (as before).
+  bool detours = true;
+  int detour_first_checks = 300;
+  int detour_checks = 1500;
   /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
   /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
   /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
@@ -98,6 +108,14 @@ struct TraceResult {
   bool on_target = false;        ///< the final tip is within goal_tolerance_m of the last target
   double tip_error_m = 0.0;      ///< |final tip - last target| [m] (when planned)
   double cube_path_time_s = 0.0; ///< wall time of the cube-path searches [s]
+  double goal_time_s = 0.0;      ///< wall time of the time-optimal goal configuration [s]
+  double detour_time_s = 0.0;    ///< wall time of the detour searches [s]
+  double shortcut_time_s = 0.0;  ///< wall time of the shortcutting [s]
+  int detour_checks = 0;         ///< motion checks of the detour searches
+  /// The returned path is the detour searches' (the layered stage's path was slower, or it
+  /// found none in time).
+  bool detour_path = false;
+  bool layered_planned = false;  ///< the layered stage (with its repairs) found a path
   double total_time_s = 0.0;     ///< wall time of the whole call [s]
   bool planned() const { return status == TraceStatus::Planned; }
 };
