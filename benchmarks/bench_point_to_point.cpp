@@ -86,6 +86,12 @@ struct Settings {
   int shortcut_checks = 300;   // +sc: motion-check budget per shortcut call
   int shortcut_partial = 200;  // +sc: partial-shortcut attempts per call
   bool goal_jumps = true;      // +sc: the goal-aware pass
+  int detour_checks = -1;      // TraceOptions::detour_checks (-1: the default)
+  double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
+  bool detours = true;         // TraceOptions::detours
+  bool pure_seed = false;      // our planners: the seed's method alone (no refinement)
+  int first_case = 0;          // run cases first_case .. cases - 1
+  int lb_starts = 64;          // LB search: random starts (initial and per bisection step)
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -357,7 +363,7 @@ int run(const Settings& s) {
   double scene_s = 0.0, check_s = 0.0;
   const auto bench_started = std::chrono::steady_clock::now();
   int cases_done = 0;
-  for (int n = 0; n < s.cases; ++n) {
+  for (int n = s.first_case; n < s.cases; ++n) {
     continuum::Rng rng(continuum::childSeed(s.seed, static_cast<std::uint64_t>(n)));
     Case base;
     base.start = continuum::sampleFeasible(arm.lengthLimit(), rng);
@@ -384,11 +390,17 @@ int run(const Settings& s) {
       continuum::GoalConfigurationOptions goal_options;
       goal_options.tolerance_m = s.goal_tolerance_m;
       goal_options.seed = continuum::childSeed(s.seed, 1000000 + n);
+      // LB is a search (goal_configuration.hpp): searched harder than the planners do, so that
+      // it is rarely beaten by a goal configuration a planner finds (the LB check below).
+      continuum::GoalConfigurationOptions lb_options = goal_options;
+      lb_options.initial_starts = s.lb_starts;
+      lb_options.box_starts = s.lb_starts;
+      lb_options.max_solves = 40 * s.lb_starts;
       const auto lb_started = std::chrono::steady_clock::now();
       continuum::ConfigurationPredicate valid;
       if (!c.spheres.empty()) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
       const continuum::GoalConfiguration lb =
-          continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, goal_options, valid);
+          continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, lb_options, valid);
       const double lb_seconds = seconds(lb_started);
       lb_ms.push_back(1000.0 * lb_seconds);
       if (lb.found) lb_values.push_back(lb.lower_bound_s);
@@ -432,6 +444,10 @@ int run(const Settings& s) {
           options.planner.threads = s.threads;
           options.planner.seed = continuum::childSeed(s.seed, 2000000 + n);
           options.planner.bf_neighbourhood = 0;
+          if (s.detour_checks >= 0) options.detour_checks = s.detour_checks;
+          if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
+          options.detours = s.detours;
+          if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
           const auto deadline = std::chrono::steady_clock::now() +
                                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(s.time_limit_s));
@@ -519,7 +535,7 @@ int run(const Settings& s) {
         rows.push_back(row);
       }
     }
-    cases_done = n + 1;
+    cases_done = n + 1 - s.first_case;
     if ((n + 1) % 50 == 0 || n + 1 == s.cases) {
       std::fprintf(stderr, "%d / %d cases, %.0f s\n", n + 1, s.cases, seconds(bench_started));
     }
@@ -649,6 +665,19 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-goal-jumps", s.goal_jumps,
                "+sc: leave out the jumps from each vertex to its own time-optimal goal "
                "configuration");
+  app.add_option("--detour-checks", s.detour_checks,
+                 "our planners: motion checks of the improving detour search (-1: default)")
+      ->capture_default_str();
+  app.add_option("--layered-budget", s.layered_budget_s,
+                 "our planners: time budget of the layered stage once insured [s] (-1: default)")
+      ->capture_default_str();
+  app.add_flag("!--no-detours", s.detours, "our planners: no detour searches");
+  app.add_flag("--pure-seed", s.pure_seed, "our planners: the seed's method alone");
+  app.add_option("--lb-starts", s.lb_starts,
+                 "LB search: random IK starts, initially and per bisection step (16 in the planners)")
+      ->capture_default_str();
+  app.add_option("--first-case", s.first_case, "first case index (cases first-case .. cases - 1)")
+      ->capture_default_str();
   app.add_option("--max-seconds", s.max_seconds,
                  "start no new case after this wall time [s] (0 = run all cases)")
       ->capture_default_str();

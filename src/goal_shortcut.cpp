@@ -318,7 +318,9 @@ DetourResult searchDetours(const ArmModel& arm, const Configuration& start, cons
 
   constexpr std::size_t kMaxGoals = 256;  // keeps the nearest-goal bound cheap
   std::vector<std::pair<double, int>> parents;
-  while (result.samples < options.max_samples && !exhausted() &&
+  // Without a motion predicate the straight motion to the nearest goal configuration is the
+  // fastest path to any of them: nothing to search.
+  while (motion_valid && result.samples < options.max_samples && !exhausted() &&
          !(options.stop_at_first && !best_path.empty() && best < initial_cost)) {
     ++result.samples;
     if (result.samples % 64 == 0 && stop()) break;

@@ -1,6 +1,7 @@
 #include "continuum/trace.hpp"
 
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -176,12 +177,6 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   plan.path = makeTimedPath(arm, r.path, std::move(t));
 }
 
-double pathDuration(const std::vector<Configuration>& q, const TimeMetric& metric) {
-  double total = 0.0;
-  for (double s : pathStepTimes(q, metric)) total += s;
-  return total;
-}
-
 // Replaces the plan's trajectory by @p q, timed by the time rule.
 void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q, PlanResult& plan) {
   std::vector<double> t{0.0};
@@ -284,6 +279,15 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     result.detour_time_s += secondsSince(detour_started);
   }
 
+  // The layered stage's own stop: the caller's, and with detours its time budget.
+  PlannerOptions layered = planner;
+  if (use_detours && insurance.found && options.layered_budget_s > 0.0) {
+    const auto deadline = started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(options.layered_budget_s));
+    layered.should_stop = [user = planner.should_stop, deadline] {
+      return (user && user()) || std::chrono::steady_clock::now() >= deadline;
+    };
+  }
   const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
   std::string first_failure;
   MotionCheckStats motion;  // over every attempt
@@ -304,7 +308,7 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
       break;
     }
     result.cube_path = std::move(cube_path);
-    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, planner);
+    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, layered);
     population_s += result.plan.population_time_s;
     search_s += result.plan.search_time_s;
     motion.searches += result.plan.motion.searches;
@@ -321,7 +325,7 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     if (first_failure.empty()) first_failure = result.plan.reason;
     result.reason = result.plan.reason;
     if (!repairable(request, result, banned) || result.cube_repairs >= options.max_cube_repairs ||
-        (planner.should_stop && planner.should_stop())) {
+        (layered.should_stop && layered.should_stop())) {
       break;
     }
     banned.insert(result.cube_path.cubes[static_cast<std::size_t>(result.plan.failed_layer)]);
@@ -342,6 +346,7 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     // Improve the faster of the layered path and the insurance; the other one's end is one
     // more goal configuration. A stopped or failed layered stage leaves the insurance.
     const TimeMetric metric = timeMetricOf(arm, planner);
+    const bool motion_checks_needed = static_cast<bool>(checks.motion_valid);
     const bool layered_reaches =
         result.planned() && (tipPosition(arm, result.plan.path.q.back()) - request.waypoints_m.back()).norm() <=
                                 0.5 * request.goal_tolerance_m;
@@ -353,37 +358,49 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     } else if (layered_reaches) {
       detour_goals.push_back(result.plan.path.q.back());
     }
-    const auto detour_started = std::chrono::steady_clock::now();
-    DetourResult better = detours(arm, request, planner, checks, detour_goals, initial, false,
-                                  options.detour_checks, childSeed(planner.seed, 0xD2));
-    result.detour_checks += better.checks;
-    result.detour_time_s += secondsSince(detour_started);
-    if (better.found && (better.improved || !layered_reaches || !(result.plan.cost_s <= better.cost_s))) {
-      std::vector<Configuration> q = better.path;
+    // Rounds of detour search then shortcut, each round starting from the last one's path
+    // (the shortcut's nudges and partial shortcuts move it off the tree's vertices).
+    MotionPredicate counted;
+    if (checks.motion_valid) {
+      counted = [&](const Configuration& a, const Configuration& b) {
+        ++result.detour_checks;
+        return checks.motion_valid(a, b);
+      };
+    }
+    ShortcutOptions so;
+    so.time = metric;
+    so.seed = planner.seed;
+    so.should_stop = planner.should_stop;
+    std::vector<Configuration> current;
+    double current_cost = std::numeric_limits<double>::infinity();
+    constexpr int kRounds = 2;
+    for (int round = 0; round < kRounds; ++round) {
+      if (planner.should_stop && planner.should_stop()) break;
+      const auto detour_started = std::chrono::steady_clock::now();
+      const DetourResult better =
+          detours(arm, request, planner, checks, detour_goals, current.empty() ? initial : current, false,
+                  options.detour_checks / kRounds, childSeed(planner.seed, 0xD2 + static_cast<unsigned>(round)));
+      result.detour_checks += better.checks;
+      result.detour_time_s += secondsSince(detour_started);
+      if (!better.found) break;
       const auto shortcut_started = std::chrono::steady_clock::now();
-      ShortcutOptions so;
-      so.time = metric;
-      so.seed = planner.seed;
-      so.should_stop = planner.should_stop;
-      MotionPredicate counted;
-      if (checks.motion_valid) {
-        counted = [&](const Configuration& a, const Configuration& b) {
-          ++result.detour_checks;
-          return checks.motion_valid(a, b);
-        };
-      }
-      ShortcutResult r = shortcutPath(q, counted, so);
-      if (r.cost_after_s < better.cost_s) q = std::move(r.path);
+      ShortcutResult r = shortcutPath(better.path, counted, so);
       result.shortcut_time_s += secondsSince(shortcut_started);
-      if (!result.planned() || pathDuration(q, metric) < result.plan.cost_s) {
-        setPath(arm, metric, std::move(q), result.plan);
-        result.detour_path = true;
-        result.status = TraceStatus::Planned;
-        result.plan.status = PlanStatus::Planned;
-        result.reason.clear();
-        result.plan.reason.clear();
-        result.plan.failed_layer = -1;
-      }
+      const bool shorter = r.cost_after_s < better.cost_s;
+      const double cost = shorter ? r.cost_after_s : better.cost_s;
+      if (!(cost < current_cost - 1e-9)) break;  // no progress
+      current = shorter ? std::move(r.path) : better.path;
+      current_cost = cost;
+      if (!motion_checks_needed) break;  // free space: the straight motion is final
+    }
+    if (!current.empty() && (!layered_reaches || current_cost < result.plan.cost_s)) {
+      setPath(arm, metric, std::move(current), result.plan);
+      result.detour_path = true;
+      result.status = TraceStatus::Planned;
+      result.plan.status = PlanStatus::Planned;
+      result.reason.clear();
+      result.plan.reason.clear();
+      result.plan.failed_layer = -1;
     }
     result.plan.motion.edges_checked += static_cast<std::uint64_t>(result.detour_checks);
   }

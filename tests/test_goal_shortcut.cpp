@@ -300,7 +300,9 @@ TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
   o.stop_at_first = false;
   o.sample_goal_configurations = false;
   const DetourResult fixed = searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
-  if (fixed.found) EXPECT_EQ(fixed.path.back(), s.goal_configuration);
+  if (fixed.found) {
+    EXPECT_EQ(fixed.path.back(), s.goal_configuration);
+  }
   EXPECT_EQ(fixed.goal_configurations, 1);
   // The stop hook: no check at all, the initial path comes back.
   std::vector<Configuration> initial{s.start, s.goal_configuration};

@@ -140,6 +140,47 @@ TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
   EXPECT_GT(rejected_edges, 0);  // the scenes do block motions
 }
 
+TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredStage) {
+  // Refined road: the detour searches' paths (returned in most cases) and, with the layered
+  // stage's budget spent at once, the insurance path alone, both through planTrace.
+  int detour_paths = 0, insured = 0;
+  for (std::uint64_t seed = 31; seed <= 40; ++seed) {
+    const Scene s = randomScene(seed);
+    for (bool starve : {false, true}) {
+      continuum::TraceRequest r;
+      r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
+      r.point_to_point = true;
+      r.end_on_target = true;
+      r.obstacles = s.spheres;
+      continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+      o.planner.start = s.start;
+      if (starve) o.layered_budget_s = 1e-9;
+      const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
+      if (!res.planned()) continue;
+      EXPECT_EQ(res.plan.path.q.front(), s.start);
+      EXPECT_TRUE(res.on_target);
+      detour_paths += res.detour_path;
+      if (starve && !res.layered_planned) {
+        ++insured;
+        EXPECT_TRUE(res.detour_path);
+      }
+      const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
+      EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed << (starve ? " starved" : "");
+    }
+  }
+  std::printf("detour paths returned: %d of 20 plans; %d plans by the insurance alone\n", detour_paths, insured);
+  EXPECT_GE(detour_paths, 5);
+  EXPECT_GE(insured, 5);
+}
+
+TEST(TraceGuarantee, ThePureSeedRoadRunsNoDetourSearch) {
+  const Scene s = randomScene(5);
+  const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, true, true);
+  EXPECT_EQ(r.detour_checks, 0);
+  EXPECT_FALSE(r.detour_path);
+  EXPECT_EQ(r.planned(), r.layered_planned);
+}
+
 TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
   // The negative control: the same scenes planned without motion checks penetrate somewhere,
   // so the test above can fail.

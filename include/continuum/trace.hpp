@@ -83,9 +83,14 @@ struct TraceOptions {
   /// stopped or finds no path, its path is returned. After the layered stage and the shortcut,
   /// a second one (at most detour_checks checks) improves the faster of the two paths; the
   /// result is shortcut once more. false: the layered road alone (as before).
+  /// With detours, the layered stage (with its cube repairs) is stopped once the call has run
+  /// this long [s] when the first detour search found a path (0 = only the caller's
+  /// should_stop), leaving the rest to the second detour
+  /// search; the layered path is rarely the fastest once refined.
   bool detours = true;
   int detour_first_checks = 300;
-  int detour_checks = 1500;
+  int detour_checks = 3000;
+  double layered_budget_s = 0.5;
   /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
   /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
   /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
