@@ -281,7 +281,7 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
 
   // The layered stage's own stop: the caller's, and with detours its time budget.
   PlannerOptions layered = planner;
-  if (use_detours && insurance.found && options.layered_budget_s > 0.0) {
+  if (use_detours && insurance.found && options.layered_budget_s > 0.0 && planner.should_stop) {
     const auto deadline = started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                         std::chrono::duration<double>(options.layered_budget_s));
     layered.should_stop = [user = planner.should_stop, deadline] {

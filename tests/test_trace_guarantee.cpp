@@ -154,7 +154,10 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
       r.obstacles = s.spheres;
       continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
       o.planner.start = s.start;
-      if (starve) o.layered_budget_s = 1e-9;
+      if (starve) {  // the budget applies under a caller's stop hook (a time limit)
+        o.layered_budget_s = 1e-9;
+        o.planner.should_stop = [] { return false; };
+      }
       const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
       if (!res.planned()) continue;
       EXPECT_EQ(res.plan.path.q.front(), s.start);

@@ -83,10 +83,12 @@ struct TraceOptions {
   /// stopped or finds no path, its path is returned. After the layered stage and the shortcut,
   /// a second one (at most detour_checks checks) improves the faster of the two paths; the
   /// result is shortcut once more. false: the layered road alone (as before).
-  /// With detours, the layered stage (with its cube repairs) is stopped once the call has run
-  /// this long [s] when the first detour search found a path (0 = only the caller's
-  /// should_stop), leaving the rest to the second detour
-  /// search; the layered path is rarely the fastest once refined.
+  /// With detours and a caller's should_stop (a time limit), the layered stage (with its cube
+  /// repairs) is stopped once the call has run this long [s] when the first detour search found
+  /// a path (0 = only the caller's should_stop), leaving the rest of the time to the second
+  /// detour search; the layered path is rarely the fastest once refined. Without should_stop
+  /// (e.g. reproduce) the layered stage always runs to its end, so results do not depend on
+  /// the machine's speed.
   bool detours = true;
   int detour_first_checks = 300;
   int detour_checks = 3000;
