@@ -19,6 +19,9 @@
 /// predicate. Among three spheres (continuum-bench-p2p, 561 cases) it brings RRTConnect's
 /// simplified paths from a median 2.22 to 1.47 times LB and the refined ik-seq road's from 1.85
 /// to 1.72 (the seed-only road's from 3.34 to 1.95 on 208 cases).
+///
+/// searchDetours (below) is the search planTrace uses for point-to-point plans among obstacles:
+/// an anytime tree of checked straight motions from the start to many goal configurations.
 #pragma once
 
 #include <cstdint>
