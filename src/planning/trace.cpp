@@ -1,6 +1,7 @@
 #include "continuum/planning/trace.hpp"
 
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/goal_shortcut.hpp"
 
 namespace continuum {
 namespace {
@@ -183,6 +185,32 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   plan.path = makeTimedPath(arm, r.path, std::move(t));
 }
 
+// Replaces the plan's trajectory by @p q, timed by the time rule.
+void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q, PlanResult& plan) {
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(q);
+  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
+
+// A detour search (searchDetours) from the start to the goal, every motion checked.
+DetourResult detours(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
+                     const Checks& checks, const std::vector<Configuration>& goals,
+                     const std::vector<Configuration>& initial, bool first_only, int max_checks,
+                     std::uint64_t seed) {
+  DetourOptions o;
+  o.time = timeMetricOf(arm, planner);
+  o.goal.tolerance_m = 0.5 * request.goal_tolerance_m;
+  o.sample_goal_configurations = request.goal_configurations.empty();
+  o.max_checks = max_checks;
+  o.stop_at_first = first_only;
+  o.seed = seed;
+  o.should_stop = planner.should_stop;
+  return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial, checks.valid,
+                       checks.motion_valid, o);
+}
+
 // Whether a failed plan may be repaired by banning its failed cube and re-planning.
 bool repairable(const TraceRequest& request, const TraceResult& result, const std::set<CubeIndex>& banned) {
   const PlanResult& p = result.plan;
@@ -242,9 +270,32 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   TraceResult result;
   std::optional<Configuration> fast_goal;
   if (refine && options.time_optimal_goal && request.goal_configurations.empty()) {
+    const auto goal_started = std::chrono::steady_clock::now();
     fast_goal = addTimeOptimalGoal(arm, request, checks, planner, result);
+    result.goal_time_s = secondsSince(goal_started);
+  }
+  // The detour searches' goal configurations and the insurance path.
+  const bool use_detours = refine && options.shortcut && options.detours;
+  std::vector<Configuration> detour_goals = request.goal_configurations;
+  if (fast_goal) detour_goals.push_back(*fast_goal);
+  DetourResult insurance;
+  if (use_detours) {
+    const auto detour_started = std::chrono::steady_clock::now();
+    insurance = detours(arm, request, planner, checks, detour_goals, {}, true, options.detour_first_checks,
+                        childSeed(planner.seed, 0xD1));
+    result.detour_checks += insurance.checks;
+    result.detour_time_s += secondsSince(detour_started);
   }
 
+  // The layered stage's own stop: the caller's, and with detours its time budget.
+  PlannerOptions layered = planner;
+  if (use_detours && insurance.found && options.layered_budget_s > 0.0 && planner.should_stop) {
+    const auto deadline = started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(options.layered_budget_s));
+    layered.should_stop = [user = planner.should_stop, deadline] {
+      return (user && user()) || std::chrono::steady_clock::now() >= deadline;
+    };
+  }
   const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
   std::string first_failure;
   MotionCheckStats motion;  // over every attempt
@@ -265,7 +316,7 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
       break;
     }
     result.cube_path = std::move(cube_path);
-    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, planner);
+    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, layered);
     population_s += result.plan.population_time_s;
     search_s += result.plan.search_time_s;
     motion += result.plan.motion;
@@ -277,7 +328,7 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     if (first_failure.empty()) first_failure = result.plan.reason;
     result.reason = result.plan.reason;
     if (!repairable(request, result, banned) || result.cube_repairs >= options.max_cube_repairs ||
-        (planner.should_stop && planner.should_stop())) {
+        (layered.should_stop && layered.should_stop())) {
       break;
     }
     banned.insert(result.cube_path.cubes[static_cast<std::size_t>(result.plan.failed_layer)]);
@@ -286,10 +337,77 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   result.plan.motion = motion;
   result.plan.population_time_s = population_s;
   result.plan.search_time_s = search_s;
+  result.layered_planned = result.planned();
   if (result.planned()) {
     if (request.end_on_target && request.goal_configurations.empty()) endOnTarget(arm, request, planner, checks, result.plan);
     result.seed_cost_s = result.plan.cost_s;
+    const auto shortcut_started = std::chrono::steady_clock::now();
     if (refine && options.shortcut) shortcutPlan(arm, planner, checks, fast_goal, result.plan);
+    result.shortcut_time_s += secondsSince(shortcut_started);
+  }
+  if (use_detours) {
+    // Improve the faster of the layered path and the insurance; the other one's end is one
+    // more goal configuration. A stopped or failed layered stage leaves the insurance.
+    const TimeMetric metric = timeMetricOf(arm, planner);
+    const bool motion_checks_needed = static_cast<bool>(checks.motion_valid);
+    const bool layered_reaches =
+        result.planned() && (tipPosition(arm, result.plan.path.q.back()) - request.waypoints_m.back()).norm() <=
+                                0.5 * request.goal_tolerance_m;
+    std::vector<Configuration> initial;
+    if (insurance.found) initial = insurance.path;
+    if (layered_reaches && (!insurance.found || result.plan.cost_s <= insurance.cost_s)) {
+      if (insurance.found) detour_goals.push_back(insurance.path.back());
+      initial = result.plan.path.q;
+    } else if (layered_reaches) {
+      detour_goals.push_back(result.plan.path.q.back());
+    }
+    // Rounds of detour search then shortcut, each round starting from the last one's path
+    // (the shortcut's nudges and partial shortcuts move it off the tree's vertices).
+    MotionPredicate counted;
+    if (checks.motion_valid) {
+      counted = [&](const Configuration& a, const Configuration& b) {
+        ++result.detour_checks;
+        return checks.motion_valid(a, b);
+      };
+    }
+    ShortcutOptions so;
+    so.time = metric;
+    so.seed = planner.seed;
+    so.should_stop = planner.should_stop;
+    std::vector<Configuration> current;
+    double current_cost = std::numeric_limits<double>::infinity();
+    constexpr int kRounds = 2;
+    for (int round = 0; round < kRounds; ++round) {
+      if (planner.should_stop && planner.should_stop()) break;
+      const auto detour_started = std::chrono::steady_clock::now();
+      const DetourResult better =
+          detours(arm, request, planner, checks, detour_goals, current.empty() ? initial : current, false,
+                  options.detour_checks / kRounds, childSeed(planner.seed, 0xD2 + static_cast<unsigned>(round)));
+      result.detour_checks += better.checks;
+      result.detour_time_s += secondsSince(detour_started);
+      if (!better.found) break;
+      const auto shortcut_started = std::chrono::steady_clock::now();
+      ShortcutResult r = shortcutPath(better.path, counted, so);
+      result.shortcut_time_s += secondsSince(shortcut_started);
+      const bool shorter = r.cost_after_s < better.cost_s;
+      const double cost = shorter ? r.cost_after_s : better.cost_s;
+      if (!(cost < current_cost - 1e-9)) break;  // no progress
+      current = shorter ? std::move(r.path) : better.path;
+      current_cost = cost;
+      if (!motion_checks_needed) break;  // free space: the straight motion is final
+    }
+    if (!current.empty() && (!layered_reaches || current_cost < result.plan.cost_s)) {
+      setPath(arm, metric, std::move(current), result.plan);
+      result.detour_path = true;
+      result.status = TraceStatus::Planned;
+      result.plan.status = PlanStatus::Planned;
+      result.reason.clear();
+      result.plan.reason.clear();
+      result.plan.failed_layer = -1;
+    }
+    result.plan.motion.edges_checked += static_cast<std::uint64_t>(result.detour_checks);
+  }
+  if (result.planned()) {
     result.tip_error_m = (result.plan.path.tip_m.back() - request.waypoints_m.back()).norm();
     result.on_target = result.tip_error_m <= request.goal_tolerance_m;
   }
