@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "continuum/common/error.hpp"
+#include "model/active_set.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 
@@ -17,59 +18,17 @@ std::string toString(IkStatus status) {
 
 namespace {
 
-// Outward normals n of the hexagon's six edges, n . (l2, l3) <= l_max.
-const Eigen::Vector2d kEdgeNormals[6] = {{1, 0}, {0, 1}, {1, 1}, {-1, 0}, {0, -1}, {-1, -1}};
-
-// Directions a section may move along without leaving its hexagon, given the proposed step:
-// an edge the section lies on binds when the step points out through it. Returns the number of
-// free directions (2, 1 or 0) and writes them as columns of `basis`.
-int freeDirections(const Eigen::Vector2d& l, const Eigen::Vector2d& step, double l_max,
-                   Eigen::Matrix2d& basis) {
-  constexpr double kOnBoundary = 1e-12;
-  int binding[6];
-  int count = 0;
-  for (int k = 0; k < 6; ++k) {
-    const Eigen::Vector2d& n = kEdgeNormals[k];
-    if (n.dot(l) >= l_max - kOnBoundary && n.dot(step) > 0.0) binding[count++] = k;
-  }
-  if (count == 0) {
-    basis.setIdentity();
-    return 2;
-  }
-  // Slide along one binding edge if that keeps every other binding edge satisfied.
-  for (int a = 0; a < count; ++a) {
-    const Eigen::Vector2d& n = kEdgeNormals[binding[a]];
-    const Eigen::Vector2d tangent = Eigen::Vector2d(-n.y(), n.x()).normalized();
-    const Eigen::Vector2d slide = step.dot(tangent) * tangent;
-    bool ok = true;
-    for (int b = 0; b < count; ++b) {
-      if (b != a && kEdgeNormals[binding[b]].dot(slide) > 0.0) ok = false;
-    }
-    if (ok) {
-      basis.col(0) = tangent;
-      return 1;
-    }
-  }
-  return 0;  // pinned at a vertex
-}
-
 // The damped least-squares step dq = N (JN)^T (JN (JN)^T + lambda I)^-1 e over the free
-// directions N of each section.
+// directions N of each section's hexagon.
 Configuration dampedStep(const PointJacobian& J, const Vector3& error, const Configuration& q,
                          double lambda, double l_max) {
   const Matrix3 damping = lambda * Matrix3::Identity();
   const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
-
-  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N =
-      Eigen::Matrix<double, kConfigurationSize, kConfigurationSize>::Zero();
-  int columns = 0;
+  const detail::SectionBounds hexagon{{l_max, l_max, l_max, l_max, l_max, l_max}};
+  const detail::SectionBounds sections[kSectionCount] = {hexagon, hexagon, hexagon};
+  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
   bool constrained = false;
-  for (int i = 0; i < kSectionCount; ++i) {
-    Eigen::Matrix2d basis;
-    const int free = freeDirections(q.segment<2>(2 * i), free_step.segment<2>(2 * i), l_max, basis);
-    constrained = constrained || free < 2;
-    for (int c = 0; c < free; ++c) N.block<2, 1>(2 * i, columns++) = basis.col(c);
-  }
+  const int columns = detail::activeSetBasis(sections, q, free_step, N, constrained);
   if (!constrained) return free_step;
   if (columns == 0) return Configuration::Zero();
   const Eigen::MatrixXd Jn = J * N.leftCols(columns);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "continuum/common/error.hpp"
+#include "model/active_set.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/layered_graph.hpp"
@@ -19,12 +20,10 @@ namespace {
 
 // Outward normals of the hexagon's edges; the box adds nothing new, it only lowers the bounds
 // of the four axis-aligned ones.
-const Eigen::Vector2d kNormals[6] = {{1, 0}, {0, 1}, {1, 1}, {-1, 0}, {0, -1}, {-1, -1}};
+const auto& kNormals = detail::kSectionEdgeNormals;
 
 // One section's convex polygon {x : n_k . x <= b_k}: its hexagon cut by the box.
-struct Polygon {
-  double b[6];
-};
+using Polygon = detail::SectionBounds;
 
 Polygon sectionPolygon(const Eigen::Vector2d& centre, double half_width, double l_max) {
   Polygon p;
@@ -99,53 +98,13 @@ Configuration projectRegion(const Region& r, const Configuration& q) {
   return out;
 }
 
-// Directions a section may move along without leaving its polygon, given the proposed step
-// (an edge the section lies on binds when the step points out through it); as in solveIk.
-int freeDirections(const Polygon& p, const Eigen::Vector2d& l, const Eigen::Vector2d& step,
-                   Eigen::Matrix2d& basis) {
-  constexpr double kOnBoundary = 1e-12;
-  int binding[6];
-  int count = 0;
-  for (int k = 0; k < 6; ++k) {
-    if (kNormals[k].dot(l) >= p.b[k] - kOnBoundary && kNormals[k].dot(step) > 0.0) {
-      binding[count++] = k;
-    }
-  }
-  if (count == 0) {
-    basis.setIdentity();
-    return 2;
-  }
-  for (int a = 0; a < count; ++a) {
-    const Eigen::Vector2d& n = kNormals[binding[a]];
-    const Eigen::Vector2d tangent = Eigen::Vector2d(-n.y(), n.x()).normalized();
-    const Eigen::Vector2d slide = step.dot(tangent) * tangent;
-    bool ok = true;
-    for (int b = 0; b < count; ++b) {
-      if (b != a && kNormals[binding[b]].dot(slide) > 0.0) ok = false;
-    }
-    if (ok) {
-      basis.col(0) = tangent;
-      return 1;
-    }
-  }
-  return 0;
-}
-
 Configuration dampedStep(const Region& r, const PointJacobian& J, const Vector3& error,
                          const Configuration& q, double lambda) {
   const Matrix3 damping = lambda * Matrix3::Identity();
   const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
-  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N =
-      Eigen::Matrix<double, kConfigurationSize, kConfigurationSize>::Zero();
-  int columns = 0;
+  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
   bool constrained = false;
-  for (int i = 0; i < kSectionCount; ++i) {
-    Eigen::Matrix2d basis;
-    const int free =
-        freeDirections(r.section[i], q.segment<2>(2 * i), free_step.segment<2>(2 * i), basis);
-    constrained = constrained || free < 2;
-    for (int c = 0; c < free; ++c) N.block<2, 1>(2 * i, columns++) = basis.col(c);
-  }
+  const int columns = detail::activeSetBasis(r.section, q, free_step, N, constrained);
   if (!constrained) return free_step;
   if (columns == 0) return Configuration::Zero();
   // Fixed-capacity matrices: no heap allocation in the inner loop.
