@@ -11,12 +11,12 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 
-#include "continuum/cube_path.hpp"
-#include "continuum/trace.hpp"
-#include "continuum/error.hpp"
-#include "continuum/feasible_set.hpp"
-#include "continuum/inverse_kinematics.hpp"
-#include "continuum/kinematics.hpp"
+#include "continuum/workspace/cube_path.hpp"
+#include "continuum/planning/trace.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
@@ -135,10 +135,11 @@ std::shared_ptr<const continuum::ReachabilityMap> CubePlannerBase::reachabilityM
   options.samples = reachability_samples_;
   options.seed = seed_;
   options.threads = threads_;
-  reach_ = std::make_shared<const continuum::ReachabilityMap>(
-      reachability_file_.empty()
-          ? continuum::ReachabilityMap::build(arm(), grid, options)
-          : continuum::ReachabilityMap::loadOrBuild(reachability_file_, arm(), grid, options));
+  // loadOrBuild without a file only builds; a file that cannot be used is rebuilt with a warning.
+  std::string warning;
+  reach_ = std::make_shared<const continuum::ReachabilityMap>(continuum::ReachabilityMap::loadOrBuild(
+      reachability_file_, arm(), grid, options, &warning));
+  if (!warning.empty()) OMPL_WARN("%s: %s", getName().c_str(), warning.c_str());
   return reach_;
 }
 
@@ -152,7 +153,7 @@ continuum::TimeMetric CubePlannerBase::timeMetric() const {
   continuum::TimeMetric metric = continuum::defaultTimeMetric(arm());
   if (v_th_mps_ > 0.0) {
     metric.v_th_mps = v_th_mps_;
-    metric.v_delta_mps = 1.5 * v_th_mps_;
+    metric.v_delta_mps = continuum::kDefaultVdeltaPerVth * v_th_mps_;
   }
   if (v_delta_mps_ > 0.0) metric.v_delta_mps = v_delta_mps_;
   continuum::validate(metric);
