@@ -7,11 +7,11 @@
 #include <utility>
 
 #include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/layered_graph.hpp"
-#include "continuum/common/random.hpp"
 
 namespace continuum {
 

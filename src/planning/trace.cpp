@@ -9,9 +9,9 @@
 
 #include "continuum/common/error.hpp"
 #include "continuum/planning/goal_configuration.hpp"
+#include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "continuum/planning/goal_shortcut.hpp"
 
 namespace continuum {
 namespace {
