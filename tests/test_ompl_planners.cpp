@@ -560,7 +560,11 @@ TEST_F(OmplCubePlanners, SolveReturnsWithinItsTimeBudgetOnALongTrace) {
     const auto t0 = std::chrono::steady_clock::now();
     const ob::PlannerStatus status = planner->solve(limit);
     const double elapsed = seconds(t0);
-    EXPECT_LE(elapsed, 1.1 * limit + 0.01) << status.asString();
+    // How closely solve() keeps its limit is measured by continuum-bench-time-limit (README
+    // "Performance"); this catches a stage that ignores ptc, with room for a loaded machine's
+    // scheduling (gaps of up to ~40 ms between polls measured there; 0.121 s was seen here for
+    // 0.1 s with load average 12).
+    EXPECT_LE(elapsed, 1.1 * limit + 0.05) << status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
           << status.asString();
