@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "continuum/dynamics/dynamics.hpp"
-#include "continuum/model/feasible_set.hpp"
 #include "continuum/dynamics/validation.hpp"
+#include "continuum/model/feasible_set.hpp"
 
 namespace {
 

@@ -42,8 +42,8 @@ struct Settings {
   std::uint64_t seed = 1;
   bool seed_trials = true;
   std::string output_dir = "results/ompl";
-  std::vector<std::string> planners{"CubeIKSequential", "CubeIKGlobal", "CubeBruteForce",
-                                    "RRT", "RRTConnect", "PRM"};
+  std::vector<std::string> planners{"CubeIKSequential", "CubeIKGlobal", "CubeBruteForce", "RRT",
+                                    "RRTConnect",       "PRM"};
   double cube_size_m = 0.01;
   int per_cube = 50;
   double bf_cube_size_m = 0.03;
@@ -59,10 +59,11 @@ int run(const Settings& s) {
   if (s.runs < 1) throw continuum::InputError("--runs must be >= 1");
   if (!(s.time_limit_s > 0.0)) throw continuum::InputError("--time-limit must be positive");
   for (const auto& name : s.planners) {
-    if (name != "CubeIKSequential" && name != "CubeIKGlobal" && name != "CubeBruteForce" && name != "RRT" &&
-        name != "RRTConnect" && name != "PRM") {
-      throw continuum::InputError("--planners: unknown planner \"" + name +
-                                  "\" (CubeIKSequential, CubeIKGlobal, CubeBruteForce, RRT, RRTConnect, PRM)");
+    if (name != "CubeIKSequential" && name != "CubeIKGlobal" && name != "CubeBruteForce" &&
+        name != "RRT" && name != "RRTConnect" && name != "PRM") {
+      throw continuum::InputError(
+          "--planners: unknown planner \"" + name +
+          "\" (CubeIKSequential, CubeIKGlobal, CubeBruteForce, RRT, RRTConnect, PRM)");
     }
   }
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(s.seed));
@@ -73,11 +74,13 @@ int run(const Settings& s) {
     for (auto& p : seedObstacleTrials(arm, s.seed)) problems.push_back(p);
   }
   for (auto& p : randomObstacleScenes(arm, s.random_scenes, s.seed)) problems.push_back(p);
-  if (problems.empty()) throw continuum::InputError("no problems: use the seed trials or --random-scenes > 0");
+  if (problems.empty())
+    throw continuum::InputError("no problems: use the seed trials or --random-scenes > 0");
 
   // Shared, problem-independent data of the cube planners, built once.
   const bool want_ik = std::count(s.planners.begin(), s.planners.end(), "CubeIKSequential") +
-                           std::count(s.planners.begin(), s.planners.end(), "CubeIKGlobal") > 0;
+                           std::count(s.planners.begin(), s.planners.end(), "CubeIKGlobal") >
+                       0;
   const bool want_bf = std::count(s.planners.begin(), s.planners.end(), "CubeBruteForce") > 0;
   std::shared_ptr<const continuum::ReachabilityMap> reach;
   if (want_ik) {
@@ -86,13 +89,15 @@ int run(const Settings& s) {
     options.seed = s.seed;
     const continuum::WorkspaceGrid grid(s.cube_size_m);
     reach = std::make_shared<const continuum::ReachabilityMap>(
-        s.reachability_file.empty() ? continuum::ReachabilityMap::build(arm, grid, options)
-                                    : continuum::ReachabilityMap::loadOrBuild(s.reachability_file, arm, grid, options));
+        s.reachability_file.empty()
+            ? continuum::ReachabilityMap::build(arm, grid, options)
+            : continuum::ReachabilityMap::loadOrBuild(s.reachability_file, arm, grid, options));
   }
   std::shared_ptr<const continuum::LookupTable> table;
   if (want_bf) {
     if (!s.bf_table_file.empty() && std::filesystem::exists(s.bf_table_file)) {
-      table = std::make_shared<const continuum::LookupTable>(continuum::LookupTable::load(s.bf_table_file, arm));
+      table = std::make_shared<const continuum::LookupTable>(
+          continuum::LookupTable::load(s.bf_table_file, arm));
     } else {
       table = std::make_shared<const continuum::LookupTable>(
           continuum::LookupTable::build(arm, s.bf_samples, s.bf_cube_size_m));
@@ -106,16 +111,20 @@ int run(const Settings& s) {
     const PointToPointProblem& problem = problems[n];
     auto ss = makeSimpleSetup(arm, problem, s.motion_resolution_m, s.seed);
     ompl::tools::Benchmark benchmark(*ss, problem.name);
-    benchmark.addExperimentParameter("obstacles", "INTEGER", std::to_string(problem.obstacles.size()));
+    benchmark.addExperimentParameter("obstacles", "INTEGER",
+                                     std::to_string(problem.obstacles.size()));
     benchmark.addExperimentParameter("goal tolerance", "REAL", std::to_string(problem.tolerance_m));
-    benchmark.addExperimentParameter("motion resolution", "REAL", std::to_string(s.motion_resolution_m));
+    benchmark.addExperimentParameter("motion resolution", "REAL",
+                                     std::to_string(s.motion_resolution_m));
     const auto si = ss->getSpaceInformation();
     for (const auto& name : s.planners) {
       ob::PlannerPtr planner;
       if (name == "CubeIKSequential" || name == "CubeIKGlobal") {
         std::shared_ptr<CubePlannerBase> p;
-        if (name == "CubeIKSequential") p = std::make_shared<CubeIKSequential>(si);
-        else p = std::make_shared<CubeIKGlobal>(si);
+        if (name == "CubeIKSequential")
+          p = std::make_shared<CubeIKSequential>(si);
+        else
+          p = std::make_shared<CubeIKGlobal>(si);
         p->setCubeSize(s.cube_size_m);
         p->setConfigurationsPerCube(s.per_cube);
         p->setReachabilityMap(reach);
@@ -137,7 +146,8 @@ int run(const Settings& s) {
     installBenchmarkEvents(benchmark, metric, continuum::childSeed(s.seed, n));
     // saveConsoleOutput = false: the Benchmark would otherwise write <host>_<date>.console files
     // into the working directory.
-    ompl::tools::Benchmark::Request request(s.time_limit_s, 4096.0, s.runs, 0.05, !s.quiet, false, true);
+    ompl::tools::Benchmark::Request request(s.time_limit_s, 4096.0, s.runs, 0.05, !s.quiet, false,
+                                            true);
     benchmark.benchmark(request);
     const std::string file = s.output_dir + "/" + problem.name + ".log";
     if (!benchmark.saveResultsToFile(file.c_str())) {
@@ -155,16 +165,23 @@ int main(int argc, char** argv) {
   Settings s;
   app.add_option("--time-limit", s.time_limit_s, "time limit per run [s]")->capture_default_str();
   app.add_option("--runs", s.runs, "runs per planner and problem")->capture_default_str();
-  app.add_option("--random-scenes", s.random_scenes, "seeded random scenes (3 spheres, r in [0.04, 0.15] m)")
+  app.add_option("--random-scenes", s.random_scenes,
+                 "seeded random scenes (3 spheres, r in [0.04, 0.15] m)")
       ->capture_default_str();
-  app.add_option("--seed", s.seed, "seed of the scenes, the goal sampling and the planners")->capture_default_str();
-  app.add_flag("!--no-seed-trials", s.seed_trials, "leave out the seed paper's two obstacle trials");
+  app.add_option("--seed", s.seed, "seed of the scenes, the goal sampling and the planners")
+      ->capture_default_str();
+  app.add_flag("!--no-seed-trials", s.seed_trials,
+               "leave out the seed paper's two obstacle trials");
   app.add_option("--output-dir", s.output_dir, "where the .log files go")->capture_default_str();
   app.add_option("--planners", s.planners, "planners to run")->capture_default_str();
-  app.add_option("--cube-size", s.cube_size_m, "cube size of the IK planners [m]")->capture_default_str();
-  app.add_option("--per-cube", s.per_cube, "configurations per cube of the IK planners")->capture_default_str();
-  app.add_option("--bf-cube-size", s.bf_cube_size_m, "cube size of the BF planner [m]")->capture_default_str();
-  app.add_option("--bf-samples", s.bf_samples, "BF table samples per coordinate")->capture_default_str();
+  app.add_option("--cube-size", s.cube_size_m, "cube size of the IK planners [m]")
+      ->capture_default_str();
+  app.add_option("--per-cube", s.per_cube, "configurations per cube of the IK planners")
+      ->capture_default_str();
+  app.add_option("--bf-cube-size", s.bf_cube_size_m, "cube size of the BF planner [m]")
+      ->capture_default_str();
+  app.add_option("--bf-samples", s.bf_samples, "BF table samples per coordinate")
+      ->capture_default_str();
   app.add_option("--bf-table-file", s.bf_table_file, "BF table cache file (loaded if it exists)");
   app.add_option("--reachability-file", s.reachability_file, "reachability map cache file");
   app.add_option("--motion-resolution", s.motion_resolution_m,

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "continuum/experiments/scenarios.hpp"
 #include "continuum/planning/lookup_table.hpp"
 #include "continuum/planning/planner.hpp"
-#include "continuum/experiments/scenarios.hpp"
 #include "continuum/planning/trace.hpp"
 
 namespace {
@@ -46,7 +46,8 @@ std::vector<Vector3> cubesAlong(const std::function<Vector3(double)>& curve, dou
   std::vector<Vector3> out;
   const int samples = 200000;
   for (int i = 0; i <= samples; ++i) {
-    const Vector3 c = continuum::WorkspaceGrid(size).centre(continuum::WorkspaceGrid(size).cubeOf(curve(static_cast<double>(i) / samples)));
+    const Vector3 c = continuum::WorkspaceGrid(size).centre(
+        continuum::WorkspaceGrid(size).cubeOf(curve(static_cast<double>(i) / samples)));
     if (out.empty() || (c - out.back()).norm() > 1e-9) out.push_back(c);
   }
   if (out.size() > 1 && (out.front() - out.back()).norm() < 1e-9) out.pop_back();  // closed curve
@@ -55,7 +56,9 @@ std::vector<Vector3> cubesAlong(const std::function<Vector3(double)>& curve, dou
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+  return v.empty()
+             ? 0.0
+             : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
 struct Shape {
@@ -72,11 +75,13 @@ int main(int argc, char** argv) {
   bool full = false;
   std::string save_file;
   bool scenarios = true;
-  app.add_option("--scenarios", scenarios, "plan every built-in scenario with ik-seq and ik-global (default true)");
+  app.add_option("--scenarios", scenarios,
+                 "plan every built-in scenario with ik-seq and ik-global (default true)");
   app.add_option("--runs", runs, "runs per measurement (median)")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   app.add_option("--per-cube", per_cube, "n, IK starts per cube")->check(CLI::PositiveNumber);
-  app.add_option("--bf-samples", bf_samples, "BF samples per coordinate to build (ascending)")->delimiter(',');
+  app.add_option("--bf-samples", bf_samples, "BF samples per coordinate to build (ascending)")
+      ->delimiter(',');
   app.add_flag("--full", full, "also build the paper-scale table (m = 31, 374.8 M configurations)");
   app.add_option("--save", save_file, "save (and reload) the largest table to this file");
   CLI11_PARSE(app, argc, argv);
@@ -84,19 +89,24 @@ int main(int argc, char** argv) {
   const ArmModel arm;
   const double size = 0.01;
   std::vector<Shape> shapes;
-  shapes.push_back({"circle r=0.15 z=0.6", cubesAlong([](double s) {
-                      return Vector3(0.15 * std::cos(2 * M_PI * s), 0.15 * std::sin(2 * M_PI * s), 0.6);
-                    }, size)});
-  shapes.push_back({"circle r=0.30 z=0.5", cubesAlong([](double s) {
-                      return Vector3(0.3 * std::cos(2 * M_PI * s), 0.3 * std::sin(2 * M_PI * s), 0.5);
-                    }, size)});
-  shapes.push_back({"line 0.4 m z=0.6", cubesAlong([](double s) {
-                      return Vector3(-0.2 + 0.4 * s, 0.05, 0.6);
-                    }, size)});
+  shapes.push_back({"circle r=0.15 z=0.6", cubesAlong(
+                                               [](double s) {
+                                                 return Vector3(0.15 * std::cos(2 * M_PI * s),
+                                                                0.15 * std::sin(2 * M_PI * s), 0.6);
+                                               },
+                                               size)});
+  shapes.push_back({"circle r=0.30 z=0.5", cubesAlong(
+                                               [](double s) {
+                                                 return Vector3(0.3 * std::cos(2 * M_PI * s),
+                                                                0.3 * std::sin(2 * M_PI * s), 0.5);
+                                               },
+                                               size)});
+  shapes.push_back({"line 0.4 m z=0.6",
+                    cubesAlong([](double s) { return Vector3(-0.2 + 0.4 * s, 0.05, 0.6); }, size)});
 
   std::printf("threads=%d per_cube=%d runs=%d cube=%.3g m\n\n", threads, per_cube, runs, size);
-  std::printf("%-22s %-10s %6s %8s %8s %10s %10s %10s %9s\n", "shape", "planner", "cubes", "min_lay",
-              "med_lay", "pop_s", "search_s", "total_s", "cost_s");
+  std::printf("%-22s %-10s %6s %8s %8s %10s %10s %10s %9s\n", "shape", "planner", "cubes",
+              "min_lay", "med_lay", "pop_s", "search_s", "total_s", "cost_s");
   double ik_seq_small = 0.0;
   for (const Shape& shape : shapes) {
     for (PlannerKind kind : {PlannerKind::IkSequential, PlannerKind::IkGlobal}) {
@@ -121,7 +131,8 @@ int main(int argc, char** argv) {
                   toString(kind).c_str(), shape.cubes.size(), min_layer, med_layer, median(pop),
                   median(search), median(total), r.planned() ? r.cost_s : 0.0,
                   r.planned() ? "" : ("  FAILED: " + r.reason).c_str());
-      if (kind == PlannerKind::IkSequential && &shape == &shapes.front()) ik_seq_small = median(total);
+      if (kind == PlannerKind::IkSequential && &shape == &shapes.front())
+        ik_seq_small = median(total);
     }
   }
 
@@ -129,7 +140,8 @@ int main(int argc, char** argv) {
   // reachability map built once, as `continuum-plan trace` runs it.
   if (scenarios) {
     const ReachabilityMap reach = ReachabilityMap::build(arm, WorkspaceGrid(size));
-    std::printf("\nScenarios (planTrace, n = %d, median of %d runs; map built once):\n", per_cube, runs);
+    std::printf("\nScenarios (planTrace, n = %d, median of %d runs; map built once):\n", per_cube,
+                runs);
     std::printf("%-20s %-10s %6s %8s %8s %10s %10s %10s %9s\n", "scenario", "planner", "cubes",
                 "min_lay", "med_lay", "pop_s", "search_s", "total_s", "cost_s");
     for (const Scenario& scenario : builtinScenarios()) {
@@ -164,7 +176,8 @@ int main(int argc, char** argv) {
 
   // Layered search alone on fixed layers (the large circle), per metric and thread count.
   std::printf("\nLayered search alone, %s (layers populated once):\n", shapes[1].name.c_str());
-  std::printf("%-10s %-17s %8s %11s %11s %10s\n", "layers", "metric", "edges", "1thread_s", "2threads_s", "cost");
+  std::printf("%-10s %-17s %8s %11s %11s %10s\n", "layers", "metric", "edges", "1thread_s",
+              "2threads_s", "cost");
   for (PopulationMethod method : {PopulationMethod::Sequential, PopulationMethod::Global}) {
     PopulationOptions po;
     po.method = method;
@@ -174,8 +187,10 @@ int main(int argc, char** argv) {
     LayeredGraph g;
     g.layers = pop.layers;
     double edges = 0;
-    for (std::size_t k = 1; k < g.layers.size(); ++k) edges += static_cast<double>(g.layers[k].size() * g.layers[k - 1].size());
-    for (EdgeMetric metric : {EdgeMetric::Time, EdgeMetric::TimeFirstOrder, EdgeMetric::Euclidean}) {
+    for (std::size_t k = 1; k < g.layers.size(); ++k)
+      edges += static_cast<double>(g.layers[k].size() * g.layers[k - 1].size());
+    for (EdgeMetric metric :
+         {EdgeMetric::Time, EdgeMetric::TimeFirstOrder, EdgeMetric::Euclidean}) {
       double t_s[2] = {0, 0};
       LayeredPath p;
       for (int th = 1; th <= 2; ++th) {
@@ -192,18 +207,19 @@ int main(int argc, char** argv) {
         t_s[th - 1] = median(times);
       }
       std::printf("%-10s %-17s %8.0f %11.4f %11.4f %10.4f\n",
-                  method == PopulationMethod::Sequential ? "ik-seq" : "ik-global", toString(metric).c_str(), edges,
-                  t_s[0], t_s[1], p.cost);
+                  method == PopulationMethod::Sequential ? "ik-seq" : "ik-global",
+                  toString(metric).c_str(), edges, t_s[0], t_s[1], p.cost);
     }
   }
 
   std::vector<int> samples = bf_samples;
   if (full) samples.push_back(kPaperSamplesPerCoordinate);
-  std::printf("\nBF on the small circle (cubes holding no configuration are left out of its path);\n"
-              "w = C-grid neighbourhood joining consecutive layers (1 = reference [6])\n");
-  std::printf("%-4s %6s %14s %10s %9s %11s %11s %8s %11s %10s %8s %11s %10s\n", "m", "S", "configs", "cubes",
-              "build_s", "table_GiB", "peakRSS_GiB", "med_lay", "w1_query_s", "w1_cost_s", "bf_path",
-              "w2_query_s", "w2_cost_s");
+  std::printf(
+      "\nBF on the small circle (cubes holding no configuration are left out of its path);\n"
+      "w = C-grid neighbourhood joining consecutive layers (1 = reference [6])\n");
+  std::printf("%-4s %6s %14s %10s %9s %11s %11s %8s %11s %10s %8s %11s %10s\n", "m", "S", "configs",
+              "cubes", "build_s", "table_GiB", "peakRSS_GiB", "med_lay", "w1_query_s", "w1_cost_s",
+              "bf_path", "w2_query_s", "w2_cost_s");
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const double t0 = now_s();
     LookupTable table = LookupTable::build(arm, samples[i], size, threads);
@@ -227,18 +243,24 @@ int main(int argc, char** argv) {
     }
     std::vector<int> counts = r[0].layer_counts;
     std::sort(counts.begin(), counts.end());
-    auto cost = [](const PlanResult& p) { return p.planned() ? std::to_string(p.cost_s).substr(0, 8) : std::string("none"); };
-    std::printf("%-4d %6zu %14llu %10zu %9.2f %11.3f %11.3f %8d %11.4f %10s %8zu %11.4f %10s\n", samples[i],
-                table.sectionStateCount(), static_cast<unsigned long long>(table.configurationCount()),
-                table.cubeCount(), build_s, static_cast<double>(table.memoryBytes()) / (1024.0 * 1024.0 * 1024.0),
-                peak, counts.empty() ? 0 : counts[counts.size() / 2], query_s[0], cost(r[0]).c_str(),
-                path.size(), query_s[1], cost(r[1]).c_str());
+    auto cost = [](const PlanResult& p) {
+      return p.planned() ? std::to_string(p.cost_s).substr(0, 8) : std::string("none");
+    };
+    std::printf("%-4d %6zu %14llu %10zu %9.2f %11.3f %11.3f %8d %11.4f %10s %8zu %11.4f %10s\n",
+                samples[i], table.sectionStateCount(),
+                static_cast<unsigned long long>(table.configurationCount()), table.cubeCount(),
+                build_s, static_cast<double>(table.memoryBytes()) / (1024.0 * 1024.0 * 1024.0),
+                peak, counts.empty() ? 0 : counts[counts.size() / 2], query_s[0],
+                cost(r[0]).c_str(), path.size(), query_s[1], cost(r[1]).c_str());
     if (!r[0].planned()) std::printf("     w=1: %s\n", r[0].reason.c_str());
     if (i + 1 == samples.size()) {
       const double q = r[0].planned() ? query_s[0] : query_s[1];
       if (ik_seq_small > 0.0) {
-        std::printf("\nratio (BF build + query%s) / IK-Seq total (small circle): (%.2f + %.4f) / %.4f = %.0f\n",
-                    r[0].planned() ? "" : " with w = 2", build_s, q, ik_seq_small, (build_s + q) / ik_seq_small);
+        std::printf(
+            "\nratio (BF build + query%s) / IK-Seq total (small circle): (%.2f + %.4f) / %.4f = "
+            "%.0f\n",
+            r[0].planned() ? "" : " with w = 2", build_s, q, ik_seq_small,
+            (build_s + q) / ik_seq_small);
         std::printf("ratio BF query alone / IK-Seq total: %.2f\n", q / ik_seq_small);
       }
       if (!save_file.empty()) {
@@ -247,7 +269,8 @@ int main(int argc, char** argv) {
         const double save_s = now_s() - s0;
         const double l0 = now_s();
         const LookupTable back = LookupTable::load(save_file, arm);
-        std::printf("save %.2f s, load %.2f s (%zu cubes)\n", save_s, now_s() - l0, back.cubeCount());
+        std::printf("save %.2f s, load %.2f s (%zu cubes)\n", save_s, now_s() - l0,
+                    back.cubeCount());
       }
     }
   }

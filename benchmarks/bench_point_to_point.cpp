@@ -42,17 +42,17 @@
 #include <string>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
+#include "continuum/model/kinematics.hpp"
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
-#include "continuum/model/kinematics.hpp"
 #include "continuum/planning/layered_graph.hpp"
 #include "continuum/planning/lookup_table.hpp"
-#include "continuum/workspace/reachability.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/planning/trace.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/workspace/reachability.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
 
@@ -68,8 +68,8 @@ struct Settings {
   int cases = 1000;
   std::uint64_t seed = 1;
   std::string mode = "both";  // free | obstacles | both
-  std::vector<std::string> planners{"ik-seq",    "ik-global",    "bf", "RRTConnect", "PRM",
-                                    "ik-seq+sc", "RRTConnect+sc"};
+  std::vector<std::string> planners{"ik-seq", "ik-global", "bf",           "RRTConnect",
+                                    "PRM",    "ik-seq+sc", "RRTConnect+sc"};
   double time_limit_s = 1.0;
   double simplify_time_s = 0.2;
   double goal_tolerance_m = 0.001;
@@ -82,16 +82,16 @@ struct Settings {
   double motion_resolution_m = 0.01;
   std::string csv;
   std::string reachability_file;
-  double max_seconds = 0.0;  // stop starting new cases after this wall time (0 = no cap)
-  int shortcut_checks = 300;   // +sc: motion-check budget per shortcut call
-  int shortcut_partial = 200;  // +sc: partial-shortcut attempts per call
-  bool goal_jumps = true;      // +sc: the goal-aware pass
-  int detour_checks = -1;      // TraceOptions::detour_checks (-1: the default)
+  double max_seconds = 0.0;        // stop starting new cases after this wall time (0 = no cap)
+  int shortcut_checks = 300;       // +sc: motion-check budget per shortcut call
+  int shortcut_partial = 200;      // +sc: partial-shortcut attempts per call
+  bool goal_jumps = true;          // +sc: the goal-aware pass
+  int detour_checks = -1;          // TraceOptions::detour_checks (-1: the default)
   double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
-  bool detours = true;         // TraceOptions::detours
-  bool pure_seed = false;      // our planners: the seed's method alone (no refinement)
-  int first_case = 0;          // run cases first_case .. cases - 1
-  int lb_starts = 64;          // LB search: random starts (initial and per bisection step)
+  bool detours = true;             // TraceOptions::detours
+  bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
+  int first_case = 0;              // run cases first_case .. cases - 1
+  int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -121,7 +121,8 @@ bool walkMotion(const continuum::ArmModel& arm, const Configuration& a, const Co
     Configuration q = a + (b - a) * next;
     std::vector<Vector3> there = continuum::backbonePoints(arm, q, 20);
     double moved = 0.0;
-    for (std::size_t k = 0; k < here.size(); ++k) moved = std::max(moved, (there[k] - here[k]).norm());
+    for (std::size_t k = 0; k < here.size(); ++k)
+      moved = std::max(moved, (there[k] - here[k]).norm());
     if (moved > max_displacement_m && ds * length > 1e-7) {
       ds *= 0.5;
       continue;
@@ -172,8 +173,9 @@ double deepestPenetration(const continuum::ArmModel& arm, const std::vector<Conf
 // (goal_shortcut.hpp: the time-optimal goal configuration appended or the end snapped onto the
 // goal, shortcut under the time rule, then jumps from each vertex to its own time-optimal goal
 // configuration) with the margin's motion check.
-std::vector<Configuration> polish(const continuum::ArmModel& arm, const std::vector<Configuration>& p,
-                                  const Vector3& goal, const continuum::CollisionChecker& checker,
+std::vector<Configuration> polish(const continuum::ArmModel& arm,
+                                  const std::vector<Configuration>& p, const Vector3& goal,
+                                  const continuum::CollisionChecker& checker,
                                   const continuum::TimeMetric& metric,
                                   const continuum::GoalConfigurationOptions& goal_options,
                                   const Settings& settings) {
@@ -207,14 +209,13 @@ struct Case {
   Configuration goal_configuration;
   Vector3 goal;
   std::vector<Sphere> spheres;
-  int redraws = 0;            // sphere sets rejected before this one
-  bool straight_blocked = false;  // the witness needed two legs
+  int redraws = 0;                     // sphere sets rejected before this one
+  bool straight_blocked = false;       // the witness needed two legs
   std::vector<Configuration> witness;  // the known collision-free path (obstacle scenes)
 };
 
 // The scene rule of the file comment. Returns false when no scene was found for this start/goal.
-bool placeSpheres(const continuum::ArmModel& arm, Case& c, const Settings& s,
-                  continuum::Rng& rng) {
+bool placeSpheres(const continuum::ArmModel& arm, Case& c, const Settings& s, continuum::Rng& rng) {
   const double body = arm.parameters().body_radius_m;
   const double end_clearance = body + s.safety_margin_m + 0.5 * std::sqrt(3.0) * s.bf_cube_size_m;
   const Vector3 tip0 = continuum::tipPosition(arm, c.start);
@@ -287,8 +288,8 @@ struct Row {
   continuum::MotionCheckStats motion;  // our planners: the road's motion checks
   int repairs = 0;
   // Our planners: where the time went and which stage's path was returned.
-  bool layered = false;      // the layered stage found a path
-  bool detour = false;       // the returned path is the detour searches'
+  bool layered = false;  // the layered stage found a path
+  bool detour = false;   // the returned path is the detour searches'
   double population_s = 0.0, cube_path_s = 0.0, goal_s = 0.0, detour_s = 0.0, shortcut_s = 0.0;
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
@@ -319,15 +320,16 @@ int run(const Settings& s) {
   for (const std::string& name : s.planners) {
     auto strip = [](const std::string& x, const char* suffix) {
       return x.size() > 3 && x.compare(x.size() - 3, 3, suffix) == 0 ? x.substr(0, x.size() - 3)
-                                                                       : x;
+                                                                     : x;
     };
     std::string p = strip(name, "+sc");
     if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
         p != "witness") {
-      throw continuum::InputError("unknown planner \"" + name +
-                                  "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, witness, "
-                                  "each also with +sc)");
+      throw continuum::InputError(
+          "unknown planner \"" + name +
+          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, witness, "
+          "each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
@@ -335,9 +337,8 @@ int run(const Settings& s) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(s.seed));
 
-  const bool want_bf =
-      std::find(s.planners.begin(), s.planners.end(), "bf") != s.planners.end() ||
-      std::find(s.planners.begin(), s.planners.end(), "bf+sc") != s.planners.end();
+  const bool want_bf = std::find(s.planners.begin(), s.planners.end(), "bf") != s.planners.end() ||
+                       std::find(s.planners.begin(), s.planners.end(), "bf+sc") != s.planners.end();
   auto t0 = std::chrono::steady_clock::now();
   const continuum::ReachabilityMap reach = continuum::ReachabilityMap::loadOrBuild(
       s.reachability_file, arm, continuum::WorkspaceGrid(s.cube_size_m));
@@ -398,13 +399,16 @@ int run(const Settings& s) {
       lb_options.max_solves = 40 * s.lb_starts;
       const auto lb_started = std::chrono::steady_clock::now();
       continuum::ConfigurationPredicate valid;
-      if (!c.spheres.empty()) valid = [&checker](const Configuration& q) { return checker.isValid(q); };
+      if (!c.spheres.empty())
+        valid = [&checker](const Configuration& q) { return checker.isValid(q); };
       const continuum::GoalConfiguration lb =
           continuum::timeOptimalGoalConfiguration(arm, c.start, c.goal, lb_options, valid);
       const double lb_seconds = seconds(lb_started);
       lb_ms.push_back(1000.0 * lb_seconds);
-      if (lb.found) lb_values.push_back(lb.lower_bound_s);
-      else ++lb_missing;
+      if (lb.found)
+        lb_values.push_back(lb.lower_bound_s);
+      else
+        ++lb_missing;
 
       // Each base planner runs once per case; "<planner>+sc" post-processes its path.
       std::map<std::string, std::pair<Row, std::vector<Configuration>>> base_results;
@@ -425,8 +429,8 @@ int run(const Settings& s) {
                    planner.rfind("bf", 0) == 0) {
           // "<planner>+gc": the path must end on the time-optimal goal configuration (the LB's
           // q', computed above; its time is added) instead of the final IK step.
-          const bool goal_configuration = planner.size() > 3 &&
-                                          planner.compare(planner.size() - 3, 3, "+gc") == 0;
+          const bool goal_configuration =
+              planner.size() > 3 && planner.compare(planner.size() - 3, 3, "+gc") == 0;
           const std::string kind =
               goal_configuration ? planner.substr(0, planner.size() - 3) : planner;
           continuum::TraceRequest request;
@@ -461,8 +465,10 @@ int run(const Settings& s) {
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
           row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
           row.planned = r.planned();
-          if (row.planned) path = r.plan.path.q;
-          else row.reason = r.reason;
+          if (row.planned)
+            path = r.plan.path.q;
+          else
+            row.reason = r.reason;
           row.motion = r.plan.motion;
           row.repairs = r.cube_repairs;
           row.layered = r.layered_planned;
@@ -499,7 +505,8 @@ int run(const Settings& s) {
             const og::PathGeometric& p = ss->getSolutionPath();
             for (std::size_t k = 0; k < p.getStateCount(); ++k) {
               const Configuration q = continuum_ompl::toConfiguration(p.getState(k));
-              if (path.empty() || (q - path.back()).cwiseAbs().maxCoeff() > 1e-12) path.push_back(q);
+              if (path.empty() || (q - path.back()).cwiseAbs().maxCoeff() > 1e-12)
+                path.push_back(q);
             }
             row.planned = true;
           } else {
@@ -549,39 +556,44 @@ int run(const Settings& s) {
     std::ofstream out(s.csv);
     if (!out) throw continuum::InputError("cannot write " + s.csv);
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
-           "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,shortcut_s,reason\n";
+           "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,"
+           "repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,"
+           "shortcut_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
-          << ',' << r.time_s << ',' << r.cost_s << ',' << r.lb_s << ',' << r.cost_s / r.lb_s
-          << ',' << r.rows << ',' << r.motion.searches << ',' << r.motion.edges_checked << ','
-          << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs << ','
-          << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered << ','
-          << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s << ','
-          << r.detour_s << ',' << r.shortcut_s << ',' << csvEscape(r.reason) << '\n';
+          << ',' << r.time_s << ',' << r.cost_s << ',' << r.lb_s << ',' << r.cost_s / r.lb_s << ','
+          << r.rows << ',' << r.motion.searches << ',' << r.motion.edges_checked << ','
+          << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs
+          << ',' << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered
+          << ',' << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s
+          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << csvEscape(r.reason) << '\n';
     }
   }
 
-  std::printf("Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s, goal "
-              "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
-              cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s,
-              s.goal_tolerance_m, s.safety_margin_m, s.threads);
-  std::printf("LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms; LB "
-              "median %.2f s, p90 %.2f s; %d cases without a goal configuration\n",
-              percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0),
-              percentile(lb_values, 0.5), percentile(lb_values, 0.9), lb_missing);
+  std::printf(
+      "Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s, goal "
+      "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
+      cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s, s.goal_tolerance_m,
+      s.safety_margin_m, s.threads);
+  std::printf(
+      "LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms; LB "
+      "median %.2f s, p90 %.2f s; %d cases without a goal configuration\n",
+      percentile(lb_ms, 0.5), percentile(lb_ms, 0.9), percentile(lb_ms, 1.0),
+      percentile(lb_values, 0.5), percentile(lb_values, 0.9), lb_missing);
   if (scenes > 0) {
-    std::printf("obstacle scenes: %d, %.1f sphere redraws per scene, straight C-space motion to "
-                "the witness goal configuration blocked in %d; scene generation %.1f s, "
-                "independent path checks %.1f s\n",
-                scenes, static_cast<double>(redraws_total) / scenes, straight_blocked, scene_s,
-                check_s);
+    std::printf(
+        "obstacle scenes: %d, %.1f sphere redraws per scene, straight C-space motion to "
+        "the witness goal configuration blocked in %d; scene generation %.1f s, "
+        "independent path checks %.1f s\n",
+        scenes, static_cast<double>(redraws_total) / scenes, straight_blocked, scene_s, check_s);
   }
   for (const std::string& mode : modes) {
     std::printf("\n%s\n", mode == "free" ? "free space" : "three spheres");
-    std::printf("| planner | success | planned | goal reached | penetrating | tip error median "
-                "[mm] | time median [s] | p90 | max | cost/LB median | p90 |\n| --- | --- | --- "
-                "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    std::printf(
+        "| planner | success | planned | goal reached | penetrating | tip error median "
+        "[mm] | time median [s] | p90 | max | cost/LB median | p90 |\n| --- | --- | --- "
+        "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (const std::string& planner : s.planners) {
       int total = 0, success = 0, planned = 0, reached = 0, penetrating = 0;
       std::vector<double> times, ratios, tip_errors;
@@ -601,8 +613,8 @@ int run(const Settings& s) {
       std::printf("| %s | %.1f %% | %d | %d | %d | %.2f | %.3f | %.3f | %.3f | %.2f | %.2f |\n",
                   planner.c_str(), 100.0 * success / std::max(total, 1), planned, reached,
                   penetrating, percentile(tip_errors, 0.5), percentile(times, 0.5),
-                  percentile(times, 0.9),
-                  percentile(times, 1.0), percentile(ratios, 0.5), percentile(ratios, 0.9));
+                  percentile(times, 0.9), percentile(times, 1.0), percentile(ratios, 0.5),
+                  percentile(ratios, 0.9));
     }
   }
   // LB check: no path that reaches the goal may be faster than the lower bound.
@@ -616,13 +628,15 @@ int run(const Settings& s) {
       worst = std::max(worst, r.lb_s - r.cost_s);
     }
   }
-  std::printf("\nLB check: %d of %d paths that reach the goal are faster than LB (worst by %.4f s)\n",
-              lb_violations, lb_checked, worst);
-  std::printf("\nsuccess = planned, final tip within the goal tolerance and no penetration; "
-              "time = all planning time (OMPL: solve + simplify); cost/LB over planned paths "
-              "without penetration and with LB > 0 (whether or not they reach the goal); total "
-              "%.0f s\n",
-              seconds(bench_started));
+  std::printf(
+      "\nLB check: %d of %d paths that reach the goal are faster than LB (worst by %.4f s)\n",
+      lb_violations, lb_checked, worst);
+  std::printf(
+      "\nsuccess = planned, final tip within the goal tolerance and no penetration; "
+      "time = all planning time (OMPL: solve + simplify); cost/LB over planned paths "
+      "without penetration and with LB > 0 (whether or not they reach the goal); total "
+      "%.0f s\n",
+      seconds(bench_started));
   return 0;
 }
 
@@ -637,7 +651,8 @@ int main(int argc, char** argv) {
   app.add_flag("--free", free_only, "free space only");
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
-  app.add_option("--planners", s.planners, "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
+  app.add_option("--planners", s.planners,
+                 "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
                  "not a planner); ik-seq+gc ik-global+gc bf+gc: ending on the time-optimal goal "
                  "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
                  "appended, then shortcut")
@@ -673,8 +688,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("!--no-detours", s.detours, "our planners: no detour searches");
   app.add_flag("--pure-seed", s.pure_seed, "our planners: the seed's method alone");
-  app.add_option("--lb-starts", s.lb_starts,
-                 "LB search: random IK starts, initially and per bisection step (16 in the planners)")
+  app.add_option(
+         "--lb-starts", s.lb_starts,
+         "LB search: random IK starts, initially and per bisection step (16 in the planners)")
       ->capture_default_str();
   app.add_option("--first-case", s.first_case, "first case index (cases first-case .. cases - 1)")
       ->capture_default_str();

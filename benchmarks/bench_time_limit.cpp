@@ -36,11 +36,11 @@
 #include <vector>
 
 #include "continuum/common/error.hpp"
+#include "continuum/experiments/scenarios.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/lookup_table.hpp"
 #include "continuum/workspace/reachability.hpp"
-#include "continuum/experiments/scenarios.hpp"
 #include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
@@ -113,9 +113,10 @@ std::vector<Problem> makeProblems(const continuum::ArmModel& arm, const Settings
       problem.waypoints = scenario.waypoints();
       // The start: a configuration whose tip is the first waypoint; the goal: the last one.
       continuum::IkOptions ik;
-      const continuum::IkResult r = continuum::solveIk(arm, continuum::Configuration::Zero(),
-                                                       problem.waypoints.front(), ik);
-      if (!r.converged()) throw continuum::InputError("trace: no IK solution at the circle's first point");
+      const continuum::IkResult r =
+          continuum::solveIk(arm, continuum::Configuration::Zero(), problem.waypoints.front(), ik);
+      if (!r.converged())
+        throw continuum::InputError("trace: no IK solution at the circle's first point");
       problem.p2p.name = "trace";
       problem.p2p.start = r.q;
       problem.p2p.target_m = problem.waypoints.back();
@@ -128,7 +129,8 @@ std::vector<Problem> makeProblems(const continuum::ArmModel& arm, const Settings
       problem.p2p = randomObstacleScenes(arm, 1, s.seed + 100, o).front();
       problem.p2p.name = "dense";
     } else {
-      throw continuum::InputError("--problems: unknown problem \"" + name + "\" (trial, trace, dense)");
+      throw continuum::InputError("--problems: unknown problem \"" + name +
+                                  "\" (trial, trace, dense)");
     }
     out.push_back(std::move(problem));
   }
@@ -167,7 +169,8 @@ int run(const Settings& s) {
   ro.seed = s.seed;
   const auto reach = std::make_shared<const continuum::ReachabilityMap>(
       continuum::ReachabilityMap::build(arm, continuum::WorkspaceGrid(0.01), ro));
-  const auto table = std::make_shared<const continuum::LookupTable>(continuum::LookupTable::build(arm, 17, 0.03));
+  const auto table =
+      std::make_shared<const continuum::LookupTable>(continuum::LookupTable::build(arm, 17, 0.03));
 
   std::vector<Cell> cells;
   for (int busy : s.busy) {
@@ -175,7 +178,8 @@ int run(const Settings& s) {
     for (const Problem& problem : problems) {
       auto ss = makeSimpleSetup(arm, problem.p2p, 0.01, s.seed);
       const auto si = ss->getSpaceInformation();
-      ss->setOptimizationObjective(std::make_shared<TimeMetricObjective>(si, continuum::defaultTimeMetric(arm)));
+      ss->setOptimizationObjective(
+          std::make_shared<TimeMetricObjective>(si, continuum::defaultTimeMetric(arm)));
       for (const auto& name : s.planners) {
         std::shared_ptr<CubePlannerBase> planner;
         if (name == "CubeBruteForce") {
@@ -184,8 +188,10 @@ int run(const Settings& s) {
           bf->setLookupTable(table);
           planner = bf;
         } else {
-          if (name == "CubeIKSequential") planner = std::make_shared<CubeIKSequential>(si);
-          else planner = std::make_shared<CubeIKGlobal>(si);
+          if (name == "CubeIKSequential")
+            planner = std::make_shared<CubeIKSequential>(si);
+          else
+            planner = std::make_shared<CubeIKGlobal>(si);
           planner->setReachabilityMap(reach);
           planner->setConfigurationsPerCube(s.per_cube);
         }
@@ -208,7 +214,8 @@ int run(const Settings& s) {
             if (s.diagnose) {
               double last_s = 0.0;
               const ob::PlannerTerminationCondition ptc([&] {
-                const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                const double now_s =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 if (now_s - last_s > max_gap_s) {
                   max_gap_s = now_s - last_s;
                   gap_at_s = last_s;
@@ -221,25 +228,32 @@ int run(const Settings& s) {
             } else {
               status = planner->solve(limit);
             }
-            cell.wall_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            cell.wall_s.push_back(
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             if (s.diagnose) {
-              std::printf("  %s %s limit %.3f run %d: wall %.4f s, largest poll gap %.4f s from %.4f s, "
-                          "first poll past the limit at %.4f s; %s\n",
-                          name.c_str(), problem.name.c_str(), limit, r, cell.wall_s.back(), max_gap_s, gap_at_s,
-                          first_true_s, planner->lastRun().message.c_str());
+              std::printf(
+                  "  %s %s limit %.3f run %d: wall %.4f s, largest poll gap %.4f s from %.4f s, "
+                  "first poll past the limit at %.4f s; %s\n",
+                  name.c_str(), problem.name.c_str(), limit, r, cell.wall_s.back(), max_gap_s,
+                  gap_at_s, first_true_s, planner->lastRun().message.c_str());
             }
-            if (status == ob::PlannerStatus::EXACT_SOLUTION) ++cell.exact;
-            else if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION) ++cell.approximate;
-            else if (status == ob::PlannerStatus::TIMEOUT) ++cell.timeout;
-            else ++cell.other;
+            if (status == ob::PlannerStatus::EXACT_SOLUTION)
+              ++cell.exact;
+            else if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+              ++cell.approximate;
+            else if (status == ob::PlannerStatus::TIMEOUT)
+              ++cell.timeout;
+            else
+              ++cell.other;
           }
           const double tol = std::max(0.1 * limit, 0.02);
           const double worst = *std::max_element(cell.wall_s.begin(), cell.wall_s.end());
-          std::printf("%-17s %-6s busy %d limit %6.3f s: median %7.4f s, max %7.4f s (%+6.1f %%) %s  "
-                      "[exact %d, approx %d, timeout %d, other %d]\n",
-                      name.c_str(), problem.name.c_str(), busy, limit, median(cell.wall_s), worst,
-                      100.0 * (worst - limit) / limit, worst <= limit + tol ? "ok" : "OVER", cell.exact,
-                      cell.approximate, cell.timeout, cell.other);
+          std::printf(
+              "%-17s %-6s busy %d limit %6.3f s: median %7.4f s, max %7.4f s (%+6.1f %%) %s  "
+              "[exact %d, approx %d, timeout %d, other %d]\n",
+              name.c_str(), problem.name.c_str(), busy, limit, median(cell.wall_s), worst,
+              100.0 * (worst - limit) / limit, worst <= limit + tol ? "ok" : "OVER", cell.exact,
+              cell.approximate, cell.timeout, cell.other);
           std::fflush(stdout);
           cells.push_back(std::move(cell));
         }
@@ -284,7 +298,8 @@ int run(const Settings& s) {
       }
     }
   }
-  std::printf("\n%s: every run within max(10 %% of the limit, 20 ms) of its limit\n", all_ok ? "met" : "MISSED");
+  std::printf("\n%s: every run within max(10 %% of the limit, 20 ms) of its limit\n",
+              all_ok ? "met" : "MISSED");
   return all_ok ? 0 : 3;
 }
 
@@ -292,11 +307,13 @@ int run(const Settings& s) {
 
 int main(int argc, char** argv) {
   Settings s;
-  CLI::App app{"continuum-bench-time-limit: wall time of the cube planners' solve(ptc) against its limit"};
+  CLI::App app{
+      "continuum-bench-time-limit: wall time of the cube planners' solve(ptc) against its limit"};
   app.add_option("--limits", s.limits_s, "time limits [s]")->delimiter(',');
   app.add_option("--runs", s.runs, "runs per planner, problem, limit and load");
   app.add_option("--busy", s.busy, "spinning threads per load (0 = idle)")->delimiter(',');
-  app.add_option("--planners", s.planners, "CubeIKSequential, CubeIKGlobal, CubeBruteForce")->delimiter(',');
+  app.add_option("--planners", s.planners, "CubeIKSequential, CubeIKGlobal, CubeBruteForce")
+      ->delimiter(',');
   app.add_option("--problems", s.problems, "trial, trace, dense")->delimiter(',');
   app.add_option("--threads", s.threads, "planner worker threads (0 = all cores)");
   app.add_option("--per-cube", s.per_cube, "n of the IK planners");

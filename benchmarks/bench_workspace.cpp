@@ -6,11 +6,11 @@
 #include <memory>
 #include <vector>
 
+#include "continuum/experiments/scenarios.hpp"
+#include "continuum/model/feasible_set.hpp"
 #include "continuum/workspace/collision.hpp"
 #include "continuum/workspace/cube_path.hpp"
-#include "continuum/model/feasible_set.hpp"
 #include "continuum/workspace/reachability.hpp"
-#include "continuum/experiments/scenarios.hpp"
 
 namespace {
 

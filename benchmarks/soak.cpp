@@ -29,13 +29,13 @@
 #include <vector>
 
 #include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
+#include "continuum/experiments/shapes.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/lookup_table.hpp"
-#include "continuum/common/random.hpp"
-#include "continuum/workspace/reachability.hpp"
-#include "continuum/experiments/shapes.hpp"
 #include "continuum/planning/trace.hpp"
+#include "continuum/workspace/reachability.hpp"
 
 namespace {
 
@@ -117,8 +117,10 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
     case 3: {
       *kind = "line";
       const Vector3 end = randomWorkspacePoint(arm, rng);
-      if ((end - centre).norm() > 1e-9) r.waypoints_m = continuum::lineWaypoints(centre, end, step);
-      else r.waypoints_m = {centre};
+      if ((end - centre).norm() > 1e-9)
+        r.waypoints_m = continuum::lineWaypoints(centre, end, step);
+      else
+        r.waypoints_m = {centre};
       break;
     }
     case 4: {
@@ -135,7 +137,8 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
       r.waypoints_m = {centre};
       const Vector3 dir = Vector3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
       const double d = rng.uniform(0.85, 3.0);
-      r.waypoints_m.push_back(dir.norm() > 1e-9 ? Vector3(dir.normalized() * d) : Vector3(0, 0, -d));
+      r.waypoints_m.push_back(dir.norm() > 1e-9 ? Vector3(dir.normalized() * d)
+                                                : Vector3(0, 0, -d));
       break;
     }
     case 6:
@@ -163,8 +166,9 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
   const int count = static_cast<int>(rng.below(5));
   for (int k = 0; k < count; ++k) {
     Sphere s;
-    s.centre_m = r.waypoints_m[rng.below(r.waypoints_m.size())] +
-                 Vector3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
+    s.centre_m =
+        r.waypoints_m[rng.below(r.waypoints_m.size())] +
+        Vector3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
     s.radius_m = rng.uniform(0.005, 0.08);
     r.obstacles.push_back(s);
   }
@@ -173,8 +177,8 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
   return r;
 }
 
-void check(const ArmModel& arm, const continuum::TimedPath& path, const std::vector<Sphere>& obstacles,
-           double margin, Tally& t) {
+void check(const ArmModel& arm, const continuum::TimedPath& path,
+           const std::vector<Sphere>& obstacles, double margin, Tally& t) {
   bool invalid = path.size() < 1 || path.time_s.size() != path.size();
   for (std::size_t k = 0; k < path.size() && !invalid; ++k) {
     if (!path.q[k].allFinite() || !std::isfinite(path.time_s[k])) invalid = true;
@@ -200,7 +204,8 @@ void check(const ArmModel& arm, const continuum::TimedPath& path, const std::vec
     if (k + 1 == path.size()) break;
     // Dense states between rows k and k + 1: at most 0.25 mm of actuator change apart.
     const Configuration dq = path.q[k + 1] - path.q[k];
-    const int steps = std::max(8, static_cast<int>(std::ceil(dq.lpNorm<Eigen::Infinity>() / 2.5e-4)));
+    const int steps =
+        std::max(8, static_cast<int>(std::ceil(dq.lpNorm<Eigen::Infinity>() / 2.5e-4)));
     for (int s = 1; s < steps; ++s) {
       const Configuration q = path.q[k] + dq * (static_cast<double>(s) / steps);
       ++t.between_states;
@@ -236,11 +241,16 @@ int main(int argc, char** argv) {
       }
       return argv[++a];
     };
-    if (arg == "--problems") problems = std::stol(value());
-    else if (arg == "--seed") seed = std::stoull(value());
-    else if (arg == "--threads") threads = std::stoi(value());
-    else if (arg == "--report-every") report_every = std::max(1L, std::stol(value()));
-    else if (arg == "--quiet") quiet = true;
+    if (arg == "--problems")
+      problems = std::stol(value());
+    else if (arg == "--seed")
+      seed = std::stoull(value());
+    else if (arg == "--threads")
+      threads = std::stoi(value());
+    else if (arg == "--report-every")
+      report_every = std::max(1L, std::stol(value()));
+    else if (arg == "--quiet")
+      quiet = true;
     else {
       std::fprintf(stderr,
                    "usage: continuum-soak [--problems N] [--seed S] [--threads T] "
@@ -282,12 +292,14 @@ int main(int argc, char** argv) {
     const std::uint64_t stop_kind = problem_rng.below(4);
     auto polls = std::make_shared<std::atomic<long>>(0);
     const long stop_after = static_cast<long>(problem_rng.below(400));
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::microseconds(problem_rng.below(200'000));
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::microseconds(problem_rng.below(200'000));
     if (stop_kind == 1) {
       options.planner.should_stop = [polls, stop_after] { return ++*polls > stop_after; };
     } else if (stop_kind == 2) {
-      options.planner.should_stop = [deadline] { return std::chrono::steady_clock::now() > deadline; };
+      options.planner.should_stop = [deadline] {
+        return std::chrono::steady_clock::now() > deadline;
+      };
     }
     ++t.problems;
     try {
@@ -307,19 +319,21 @@ int main(int argc, char** argv) {
       }
     } catch (const continuum::InputError& e) {
       ++t.refused;
-      if (!quiet && t.refused <= 5) std::printf("soak: problem %ld (%s) refused: %s\n", n, kind.c_str(), e.what());
+      if (!quiet && t.refused <= 5)
+        std::printf("soak: problem %ld (%s) refused: %s\n", n, kind.c_str(), e.what());
     } catch (const std::exception& e) {
       ++t.failures;
       std::printf("soak: problem %ld (%s): unexpected exception: %s\n", n, kind.c_str(), e.what());
     }
     if ((n + 1) % report_every == 0 || n + 1 == problems) {
       if (rss_at_first_report == 0.0) rss_at_first_report = currentRssMb();
-      std::printf("soak: %ld/%ld problems, %ld planned, %ld no path (%ld stopped), %ld refused, "
-                  "%ld failures, row collisions %ld, between-row collisions %ld, RSS %.0f MB, "
-                  "%.0f s\n",
-                  n + 1, problems, t.planned, t.no_path, t.stopped, t.refused, t.failures,
-                  t.row_collisions, t.between_collisions, currentRssMb(),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::printf(
+          "soak: %ld/%ld problems, %ld planned, %ld no path (%ld stopped), %ld refused, "
+          "%ld failures, row collisions %ld, between-row collisions %ld, RSS %.0f MB, "
+          "%.0f s\n",
+          n + 1, problems, t.planned, t.no_path, t.stopped, t.refused, t.failures, t.row_collisions,
+          t.between_collisions, currentRssMb(),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       std::fflush(stdout);
     }
   }
@@ -332,12 +346,14 @@ int main(int argc, char** argv) {
       "between-row states in collision %ld (in %ld trajectories), inside the margin %ld\n"
       "soak: worst clearance at rows %.6f m, between rows %.6f m; deepest inside the margin "
       "%.6f m\n"
-      "soak: RSS after setup %.0f MB, at the first report %.0f MB, at the end %.0f MB, peak %.0f MB; "
+      "soak: RSS after setup %.0f MB, at the first report %.0f MB, at the end %.0f MB, peak %.0f "
+      "MB; "
       "%.0f s\n",
       t.problems, t.planned, t.no_path, t.stopped, t.refused, t.failures, t.invalid_trajectories,
       t.rows, t.between_states, kBackboneSamples, t.row_collisions, t.trajectories_with_collision,
       t.row_margin, t.between_collisions, t.trajectories_with_between_collision, t.between_margin,
-      t.worst_row, t.worst_between, t.worst_margin_shortfall, setup_rss, rss_at_first_report, currentRssMb(), peakRssMb(),
+      t.worst_row, t.worst_between, t.worst_margin_shortfall, setup_rss, rss_at_first_report,
+      currentRssMb(), peakRssMb(),
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const bool ok = t.failures == 0 && t.invalid_trajectories == 0 && t.row_collisions == 0 &&
                   t.between_collisions == 0;

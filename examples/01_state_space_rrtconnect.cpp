@@ -32,7 +32,8 @@ int main() {
   continuum::Sphere sphere;
   sphere.centre_m = {0.15, 0.05, 0.65};
   sphere.radius_m = 0.06;
-  auto checker = std::make_shared<continuum::CollisionChecker>(arm, std::vector<continuum::Sphere>{sphere});
+  auto checker =
+      std::make_shared<continuum::CollisionChecker>(arm, std::vector<continuum::Sphere>{sphere});
   // Validity checker + motion validator (motions checked so that no backbone point moves more
   // than 1 cm between two checks).
   continuum_ompl::configureSpaceInformation(ss.getSpaceInformation(), checker, 0.01);
@@ -44,7 +45,8 @@ int main() {
   continuum_ompl::fromConfiguration(q0, start.get());
   ss.setStartState(start);
   const continuum::Vector3 target(0.3, 0.1, 0.6);
-  auto goal = std::make_shared<continuum_ompl::TipPositionGoal>(ss.getSpaceInformation(), target, 0.005);
+  auto goal =
+      std::make_shared<continuum_ompl::TipPositionGoal>(ss.getSpaceInformation(), target, 0.005);
   ss.setGoal(goal);
 
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
@@ -55,9 +57,11 @@ int main() {
   }
   ss.simplifySolution();
   const og::PathGeometric& path = ss.getSolutionPath();
-  const continuum::Configuration q_end = continuum_ompl::toConfiguration(path.getState(path.getStateCount() - 1));
+  const continuum::Configuration q_end =
+      continuum_ompl::toConfiguration(path.getState(path.getStateCount() - 1));
   std::cout << "RRTConnect: " << path.getStateCount() << " states, tip error "
-            << (continuum::tipPosition(arm, q_end) - target).norm() * 1000 << " mm, time-metric cost "
+            << (continuum::tipPosition(arm, q_end) - target).norm() * 1000
+            << " mm, time-metric cost "
             << continuum_ompl::timeMetricCost(path, continuum::defaultTimeMetric(arm)) << " s\n";
   return 0;
 }

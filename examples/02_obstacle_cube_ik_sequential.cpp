@@ -19,22 +19,24 @@ int main() {
   auto ss = continuum_ompl::makeSimpleSetup(arm, trial);  // space, checker, motion validator, goal
 
   auto planner = std::make_shared<continuum_ompl::CubeIKSequential>(ss->getSpaceInformation());
-  planner->setCubeSize(0.01);              // the seed's 1 cm cubes
-  planner->setConfigurationsPerCube(50);   // n IK solutions per cube
+  planner->setCubeSize(0.01);             // the seed's 1 cm cubes
+  planner->setConfigurationsPerCube(50);  // n IK solutions per cube
   planner->params().setParam("metric", "time");
   ss->setPlanner(planner);
 
   const auto status = ss->solve(5.0);
   if (status != ompl::base::PlannerStatus::EXACT_SOLUTION) {
-    std::cerr << trial.name << ": " << status.asString() << " (" << planner->lastRun().message << ")\n";
+    std::cerr << trial.name << ": " << status.asString() << " (" << planner->lastRun().message
+              << ")\n";
     return 1;
   }
   const continuum::TimedPath& timed = planner->lastTimedPath();
   const auto& run = planner->lastRun();
   std::cout << trial.name << ": " << run.cube_centres_m.size() << " cubes, "
             << run.configurations_generated << " configurations, " << timed.size()
-            << " path states, duration " << timed.duration() << " s under the time metric, tip error "
-            << run.tip_error_m * 1000 << " mm, planned in " << run.planning_time_s << " s\n";
+            << " path states, duration " << timed.duration()
+            << " s under the time metric, tip error " << run.tip_error_m * 1000
+            << " mm, planned in " << run.planning_time_s << " s\n";
   continuum::writeTimedPathCsv("02_obstacle_trial_1.csv", timed);
   std::cout << "wrote 02_obstacle_trial_1.csv\n";
   return 0;

@@ -9,9 +9,9 @@
 #include <iostream>
 #include <memory>
 
+#include "continuum/experiments/scenarios.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "continuum/experiments/scenarios.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
@@ -23,12 +23,14 @@ namespace og = ompl::geometric;
 int main() {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const continuum::ArmModel arm;
-  const std::vector<continuum::Vector3> circle = continuum::findScenario("small-circle-1").waypoints();
+  const std::vector<continuum::Vector3> circle =
+      continuum::findScenario("small-circle-1").waypoints();
 
   auto space = std::make_shared<continuum_ompl::LengthStateSpace>(arm);
   og::SimpleSetup ss(space);
   continuum_ompl::configureSpaceInformation(
-      ss.getSpaceInformation(), std::make_shared<continuum::CollisionChecker>(arm, std::vector<continuum::Sphere>{}));
+      ss.getSpaceInformation(),
+      std::make_shared<continuum::CollisionChecker>(arm, std::vector<continuum::Sphere>{}));
   // Start on the first waypoint (IK from random starts, seeded).
   continuum::Rng rng(7);
   const continuum::IkResult ik = continuum::solveIkRandomRestarts(arm, circle.front(), rng, 50);
@@ -40,7 +42,8 @@ int main() {
   continuum_ompl::fromConfiguration(ik.q, start.get());
   ss.setStartState(start);
   // The goal decides exactness at the end: the last waypoint within 5 mm.
-  ss.setGoal(std::make_shared<continuum_ompl::TipPositionGoal>(ss.getSpaceInformation(), circle.back(), 0.005));
+  ss.setGoal(std::make_shared<continuum_ompl::TipPositionGoal>(ss.getSpaceInformation(),
+                                                               circle.back(), 0.005));
 
   auto planner = std::make_shared<continuum_ompl::CubeIKSequential>(ss.getSpaceInformation());
   planner->setConfigurationsPerCube(30);
@@ -59,8 +62,9 @@ int main() {
     for (const auto& w : circle) nearest = std::min(nearest, (tip - w).norm());
     worst = std::max(worst, nearest);
   }
-  std::cout << "small-circle-1: " << circle.size() << " waypoints, " << planner->lastRun().cube_centres_m.size()
-            << " cubes, " << timed.size() << " configurations, duration " << timed.duration()
+  std::cout << "small-circle-1: " << circle.size() << " waypoints, "
+            << planner->lastRun().cube_centres_m.size() << " cubes, " << timed.size()
+            << " configurations, duration " << timed.duration()
             << " s, largest tip distance to the circle " << worst * 1000 << " mm\n";
   return 0;
 }

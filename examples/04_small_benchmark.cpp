@@ -37,8 +37,10 @@ int main() {
   for (const auto& planner : benchmark.getRecordedExperimentData().planners) {
     std::cout << planner.name << ":";
     for (const auto& run : planner.runs) {
-      std::cout << "  [solved " << run.at("solved BOOLEAN") << ", time " << run.at("time REAL") << " s, cost "
-                << (run.count("time metric cost REAL") ? run.at("time metric cost REAL") : "-") << " s]";
+      std::cout << "  [solved " << run.at("solved BOOLEAN") << ", time " << run.at("time REAL")
+                << " s, cost "
+                << (run.count("time metric cost REAL") ? run.at("time metric cost REAL") : "-")
+                << " s]";
     }
     std::cout << "\n";
   }

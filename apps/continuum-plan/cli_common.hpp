@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "continuum/common/types.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/model/arm_model.hpp"
-#include "continuum/common/types.hpp"
 
 namespace cli {
 
@@ -25,8 +25,8 @@ enum ExitCode : int {
 
 /// State shared by all subcommands: global options, and the action chosen by the parser.
 struct Context {
-  std::string arm_file;                ///< --arm FILE (JSON), empty for the default arm
-  std::function<int()> action;         ///< set by the selected subcommand's callback
+  std::string arm_file;         ///< --arm FILE (JSON), empty for the default arm
+  std::function<int()> action;  ///< set by the selected subcommand's callback
   /// The arm: default, or loaded from --arm (throws continuum::InputError).
   continuum::ArmModel arm() const;
 };

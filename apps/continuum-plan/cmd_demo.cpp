@@ -21,19 +21,18 @@ void registerDemo(CLI::App& app, Context& context) {
       out << "straight arm q = 0: tip " << formatVector(continuum::tipPosition(arm, straight))
           << " m\n";
       const auto curve = continuum::sectionCurve(arm, bent, 0);
-      out << "bent arm q = (" << formatNumber(bent[0])
-          << ", 0, 0, 0, 0, 0): section 1 bends by " << formatNumber(curve.bending_angle_rad *
-                                                                     180.0 / 3.14159265358979)
-          << " deg, tip " << formatVector(continuum::tipPosition(arm, bent)) << " m\n";
+      out << "bent arm q = (" << formatNumber(bent[0]) << ", 0, 0, 0, 0, 0): section 1 bends by "
+          << formatNumber(curve.bending_angle_rad * 180.0 / 3.14159265358979) << " deg, tip "
+          << formatVector(continuum::tipPosition(arm, bent)) << " m\n";
 
       const continuum::Vector3 target(0.2, 0.1, 0.7);
       continuum::Rng rng(1);
       int attempts = 0;
       const continuum::IkResult ik =
           continuum::solveIkRandomRestarts(arm, target, rng, 200, {}, &attempts);
-      out << "ik to (0.2, 0.1, 0.7) m: " << continuum::toString(ik.status) << " after "
-          << attempts << " start(s), " << ik.iterations << " iterations, tip error "
-          << formatNumber(ik.error_m) << " m\n"
+      out << "ik to (0.2, 0.1, 0.7) m: " << continuum::toString(ik.status) << " after " << attempts
+          << " start(s), " << ik.iterations << " iterations, tip error " << formatNumber(ik.error_m)
+          << " m\n"
           << "  q = " << formatVector(ik.q) << " m\n";
       std::cout << out.str();
       return kExitOk;

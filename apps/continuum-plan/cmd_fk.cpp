@@ -17,7 +17,8 @@ void registerFk(CLI::App& app, Context& context) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* fk = app.add_subcommand(
-      "fk", "Forward kinematics: print the tip 'x y z' [m] of configuration L12 L13 L22 L23 L32 L33 [m]");
+      "fk",
+      "Forward kinematics: print the tip 'x y z' [m] of configuration L12 L13 L22 L23 L32 L33 [m]");
   fk->add_option("q", options->q, "the 6 length changes [m]")->required()->expected(6);
   fk->add_option("--backbone", options->backbone,
                  "print the 3N+1 backbone points instead of the tip (N per section)")

@@ -77,9 +77,9 @@ int runIk(const continuum::ArmModel& arm, const IkCliOptions& o) {
   if (out_of_reach) {
     result.error_m = (result.tip - target).stableNorm();
     status = "out_of_reach";
-    std::cerr << "continuum-plan: target " << formatVector(target) << " is out of reach: "
-              << formatNumber(distance) << " m from the base, the arm reaches at most "
-              << formatNumber(reach) << " m\n";
+    std::cerr << "continuum-plan: target " << formatVector(target)
+              << " is out of reach: " << formatNumber(distance)
+              << " m from the base, the arm reaches at most " << formatNumber(reach) << " m\n";
   }
   std::cout << ikReport(result, status, attempts, o.json);
   return result.converged() && !out_of_reach ? kExitOk : kExitNotConverged;

@@ -55,8 +55,10 @@ void checkLutFile(const std::string& file) {
   if (file.empty() || fs::exists(file)) return;
   const fs::path parent = fs::absolute(file).parent_path();
   if (!fs::is_directory(parent) || ::access(parent.c_str(), W_OK) != 0) {
-    throw InputError("--lut '" + file + "' does not exist and cannot be created (no writable "
-                     "folder '" + parent.string() + "')");
+    throw InputError("--lut '" + file +
+                     "' does not exist and cannot be created (no writable "
+                     "folder '" +
+                     parent.string() + "')");
   }
 }
 
@@ -92,8 +94,9 @@ nlohmann::json cellJson(const continuum::ReproduceCell& c) {
     return j;
   }
   j["planned_cost_s"] = c.trace.plan.cost_s;
-  j["validated_duration_s"] =
-      c.status == continuum::RunStatus::Pass ? nlohmann::json(c.validation.duration_s) : nlohmann::json(nullptr);
+  j["validated_duration_s"] = c.status == continuum::RunStatus::Pass
+                                  ? nlohmann::json(c.validation.duration_s)
+                                  : nlohmann::json(nullptr);
   j["rms_m"] = std::isfinite(c.validation.rms_m) ? nlohmann::json(c.validation.rms_m)
                                                  : nlohmann::json(nullptr);
   j["simulations"] = c.validation.simulations;
@@ -103,8 +106,8 @@ nlohmann::json cellJson(const continuum::ReproduceCell& c) {
   j["max_error_m"] = c.validation.max_error_m;
   j["max_target_deviation_m"] = c.validation.max_target_deviation_m;
   if (c.robust_done) {
-    j["robust_status"] =
-        continuum::toString(c.robust.passed ? continuum::RunStatus::Pass : continuum::RunStatus::Dsf);
+    j["robust_status"] = continuum::toString(c.robust.passed ? continuum::RunStatus::Pass
+                                                             : continuum::RunStatus::Dsf);
     j["robust_duration_s"] =
         c.robust.passed ? nlohmann::json(c.robust.duration_s) : nlohmann::json(nullptr);
   }
@@ -113,18 +116,19 @@ nlohmann::json cellJson(const continuum::ReproduceCell& c) {
 }
 
 nlohmann::json summaryJson(const continuum::ReproduceSummary& m) {
-  return {{"runs", m.runs},         {"passed", m.passed},
-          {"dsf", m.dsf},           {"failures", m.failures},
-          {"mean_s", m.passed ? nlohmann::json(m.mean_s) : nlohmann::json(nullptr)},
-          {"sd_s", m.passed ? nlohmann::json(m.sd_s) : nlohmann::json(nullptr)},
-          {"min_s", m.passed ? nlohmann::json(m.min_s) : nlohmann::json(nullptr)},
-          {"max_s", m.passed ? nlohmann::json(m.max_s) : nlohmann::json(nullptr)},
-          {"validated_over_planned",
-           m.passed ? nlohmann::json(m.ratio_mean) : nlohmann::json(nullptr)},
-          {"planned_mean_s", m.planned_mean_s},
-          {"cubes_mean", m.cubes}};
+  return {
+      {"runs", m.runs},
+      {"passed", m.passed},
+      {"dsf", m.dsf},
+      {"failures", m.failures},
+      {"mean_s", m.passed ? nlohmann::json(m.mean_s) : nlohmann::json(nullptr)},
+      {"sd_s", m.passed ? nlohmann::json(m.sd_s) : nlohmann::json(nullptr)},
+      {"min_s", m.passed ? nlohmann::json(m.min_s) : nlohmann::json(nullptr)},
+      {"max_s", m.passed ? nlohmann::json(m.max_s) : nlohmann::json(nullptr)},
+      {"validated_over_planned", m.passed ? nlohmann::json(m.ratio_mean) : nlohmann::json(nullptr)},
+      {"planned_mean_s", m.planned_mean_s},
+      {"cubes_mean", m.cubes}};
 }
-
 
 nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePlots& plots,
                           const ReproduceCliOptions& o) {
@@ -135,8 +139,10 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
   j["seed"] = o.run.seed;
   j["seeds"] = o.run.seeds;
   j["plant_mismatch"] = s.plant_mismatch;
-  j["mismatch_factors"] = {{"stiffness", s.mismatch.stiffness}, {"damping", s.mismatch.damping},
-                           {"mass", s.mismatch.mass}, {"gravity", s.mismatch.gravity},
+  j["mismatch_factors"] = {{"stiffness", s.mismatch.stiffness},
+                           {"damping", s.mismatch.damping},
+                           {"mass", s.mismatch.mass},
+                           {"gravity", s.mismatch.gravity},
                            {"actuator_gain", s.mismatch.actuator_gain}};
   j["common_start"] = o.run.common_start;
   j["threads"] = s.threads;
@@ -155,8 +161,10 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < r.scenarios.size(); ++k) {
     const continuum::Scenario& sc = r.scenarios[k];
-    nlohmann::json row{{"scenario", sc.id}, {"display_name", sc.display_name},
-                       {"table", sc.table}, {"group", continuum::toString(sc.group)}};
+    nlohmann::json row{{"scenario", sc.id},
+                       {"display_name", sc.display_name},
+                       {"table", sc.table},
+                       {"group", continuum::toString(sc.group)}};
     nlohmann::json row_cells = nlohmann::json::array();
     for (int p = 0; p < continuum::kReproducePlannerCount; ++p) {
       // The first seed's cell, with the runs of every seed and their summary.
@@ -176,7 +184,8 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
   }
   j["rows"] = rows;
   j["plots"] = plots.files;
-  if (!o.no_plots) j["fig2"] = {{"bf_configurations", plots.fig2_bf}, {"ccg_configurations", plots.fig2_ccg}};
+  if (!o.no_plots)
+    j["fig2"] = {{"bf_configurations", plots.fig2_bf}, {"ccg_configurations", plots.fig2_ccg}};
   return j;
 }
 
@@ -201,8 +210,8 @@ ReproduceInputs buildInputs(const continuum::ArmModel& arm, const ReproduceCliOp
   in.table = lookupTableFor(arm, o.run.cube_size_m, settings.lut_samples, o.lut_file,
                             settings.threads, &in.built, o.run.lut_samples == 0);
   in.table_s = log.elapsed() - t;
-  log.line(std::string("BF table ") + (in.built ? "built" : "loaded") + ": m = " +
-           std::to_string(in.table->samplesPerCoordinate()) + ", " +
+  log.line(std::string("BF table ") + (in.built ? "built" : "loaded") +
+           ": m = " + std::to_string(in.table->samplesPerCoordinate()) + ", " +
            std::to_string(in.table->configurationCount()) + " configurations in " +
            std::to_string(in.table->cubeCount()) + " cubes (" +
            continuum::formatFixed(in.table_s, 1) + " s, " +
@@ -230,7 +239,8 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
       });
   log.bar("", 0, 0);  // no bar from here on
   if (result.shared_validations > 0) {
-    log.line(std::to_string(result.shared_validations) + " run(s) had the same trajectory as an "
+    log.line(std::to_string(result.shared_validations) +
+             " run(s) had the same trajectory as an "
              "earlier seed of their cell and share its validation");
   }
   const double plots_start = log.elapsed();
@@ -287,10 +297,11 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_option("--per-cube", options->run.per_cube,
                   "configurations per cube n for the IK planners (default 100; --quick 20)")
       ->check(CLI::Range(1, 5000));
-  cmd->add_option("--bf-neighbourhood", options->run.bf_neighbourhood,
-                  "BF: grid steps (per coordinate) joining configurations of consecutive cubes; "
-                  "1 = reference [6]'s rule, which fails on every scenario at m = 31; 0 (default) = "
-                  "the smallest of 1, 2, 3 that plans, as in `trace`")
+  cmd->add_option(
+         "--bf-neighbourhood", options->run.bf_neighbourhood,
+         "BF: grid steps (per coordinate) joining configurations of consecutive cubes; "
+         "1 = reference [6]'s rule, which fails on every scenario at m = 31; 0 (default) = "
+         "the smallest of 1, 2, 3 that plans, as in `trace`")
       ->check(CLI::Range(0, 8));
   cmd->add_option("--only", options->only,
                   "comma-separated scenario ids to run (default all; see `continuum-plan "

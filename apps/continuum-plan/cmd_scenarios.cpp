@@ -8,9 +8,9 @@
 
 #include "cli_common.hpp"
 #include "continuum/common/error.hpp"
-#include "continuum/workspace/reachability.hpp"
 #include "continuum/experiments/scenarios.hpp"
 #include "continuum/io/target_files.hpp"
+#include "continuum/workspace/reachability.hpp"
 
 namespace cli {
 
@@ -143,8 +143,8 @@ std::string scenariosText(const std::vector<continuum::Scenario>& scenarios,
     const auto waypoints = s.waypoints();
     out << padded(s.id, 20) << padded(s.table, 6) << padded(continuum::toString(s.group), 10)
         << padded(s.display_name, 18) << padded(continuum::toString(s.shape.kind), 13)
-        << padded(shortNumber(s.shape.size_m), 8)
-        << padded(std::to_string(waypoints.size()), 10) << s.obstacles.size();
+        << padded(shortNumber(s.shape.size_m), 8) << padded(std::to_string(waypoints.size()), 10)
+        << s.obstacles.size();
     if (map) {
       const RedundancyStats r = redundancy(*map, waypoints);
       char buffer[96];
@@ -155,8 +155,7 @@ std::string scenariosText(const std::vector<continuum::Scenario>& scenarios,
     out << '\n';
   }
   if (map) {
-    out << "reachability map: " << map->reachableCubeCount()
-        << " reachable 1 cm cubes, mean count "
+    out << "reachability map: " << map->reachableCubeCount() << " reachable 1 cm cubes, mean count "
         << formatNumber(static_cast<double>(map->binnedTips()) /
                         static_cast<double>(map->reachableCubeCount()))
         << ", built in " << formatNumber(map->buildSeconds()) << " s\n";

@@ -7,8 +7,8 @@
 
 #include "cli_common.hpp"
 #include "continuum/common/error.hpp"
-#include "continuum/io/file_io.hpp"
 #include "continuum/experiments/shapes.hpp"
+#include "continuum/io/file_io.hpp"
 #include "continuum/planning/timed_path.hpp"
 #include "continuum/planning/trace.hpp"
 #include "trace_setup.hpp"
@@ -24,16 +24,16 @@ void registerTrace(CLI::App& app, Context& context) {
   addTraceOptions(*trace, *options);
   trace->add_option("--out", options->out, "output trajectory CSV (written whole or not at all)")
       ->required();
-  trace->add_flag("--json", options->json,
-                  "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
+  trace->add_flag(
+      "--json", options->json,
+      "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
   trace->callback([&context, options] {
     context.action = [&context, options]() -> int {
       const continuum::ArmModel arm = context.arm();
       continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
       TraceSetup setup = makeTraceSetup(arm, *options);
-      const continuum::TraceResult result =
-          continuum::planTrace(arm, setup.request, setup.options, setup.reach.get(),
-                               setup.table.get());
+      const continuum::TraceResult result = continuum::planTrace(
+          arm, setup.request, setup.options, setup.reach.get(), setup.table.get());
       if (result.planned()) continuum::writeTimedPathCsv(options->out, result.plan.path);
       const nlohmann::json summary = traceSummary(setup, result);
       std::ostringstream out;

@@ -7,10 +7,10 @@
 
 #include "cli_common.hpp"
 #include "continuum/common/error.hpp"
+#include "continuum/dynamics/validation.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/io/target_files.hpp"
 #include "continuum/planning/timed_path.hpp"
-#include "continuum/dynamics/validation.hpp"
 
 namespace cli {
 
@@ -62,8 +62,7 @@ double atDuration(const ValidateOptions& o) {
   }
   // One simulated hour takes ~20 s here; a larger value would look like a hang.
   if (at_duration > kMaxAtDuration_s) {
-    throw continuum::InputError("--at-duration must be at most 3600 s (got " + o.at_duration +
-                                ")");
+    throw continuum::InputError("--at-duration must be at most 3600 s (got " + o.at_duration + ")");
   }
   return at_duration;
 }
@@ -152,20 +151,19 @@ nlohmann::json searchDuration(const ValidateJob& job, const ValidateOptions& o) 
   j["at_floor"] = r.at_floor;
   nlohmann::json trials = nlohmann::json::array();
   for (const auto& t : r.trials) {
-    trials.push_back({{"duration_s", t.duration_s},
-                      {"rms_m", std::isfinite(t.rms_m) ? nlohmann::json(t.rms_m)
-                                                       : nlohmann::json(nullptr)},
-                      {"passed", t.passed}});
+    trials.push_back(
+        {{"duration_s", t.duration_s},
+         {"rms_m", std::isfinite(t.rms_m) ? nlohmann::json(t.rms_m) : nlohmann::json(nullptr)},
+         {"passed", t.passed}});
   }
   j["trials"] = trials;
   if (!o.sim_out.empty()) {
     const continuum::ArmDynamics nominal(job.arm), plant(job.plant);
     continuum::SimulationOptions sim = validation.simulation;
     sim.record = true;
-    continuum::writeFileAtomically(
-        o.sim_out, simulationCsv(continuum::simulateTrajectory(
-                       nominal, job.separate_plant ? plant : nominal, job.path, r.duration_s,
-                       sim)));
+    continuum::writeFileAtomically(o.sim_out, simulationCsv(continuum::simulateTrajectory(
+                                                  nominal, job.separate_plant ? plant : nominal,
+                                                  job.path, r.duration_s, sim)));
   }
   return j;
 }
@@ -202,7 +200,8 @@ void registerValidate(CLI::App& app, Context& context) {
       "validate",
       "Validate a trajectory CSV (of `trace`) by dynamic simulation: the shortest duration whose "
       "RMS tip error is below --rms-limit (exit 0), or DSF (exit 4)");
-  cmd->add_option("file", options->file, "trajectory CSV of `trace` (t,l12,...,l33,x,y,z)")->required();
+  cmd->add_option("file", options->file, "trajectory CSV of `trace` (t,l12,...,l33,x,y,z)")
+      ->required();
   cmd->add_option("--rms-limit", options->rms_limit, "RMS tip error limit [m] (default 0.01)");
   cmd->add_option("--at-duration", options->at_duration,
                   "simulate once at this total duration [s] (at most 3600) instead of searching");

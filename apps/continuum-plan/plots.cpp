@@ -75,8 +75,8 @@ std::string renderPathPlot(const std::string& png_file, const std::string& title
        << "unset multiplot\n";
     if (!gp) return "cannot write plot script '" + script + "'";
   }
-  const std::string command = "gnuplot " + shellQuote(script) + " >" +
-                              shellQuote(dir + "/gnuplot.log") + " 2>&1";
+  const std::string command =
+      "gnuplot " + shellQuote(script) + " >" + shellQuote(dir + "/gnuplot.log") + " 2>&1";
   const int status = std::system(command.c_str());
   if (status != 0) return "gnuplot failed (see " + dir + "/gnuplot.log)";
   if (!isPngFile(png_file)) return "gnuplot produced no PNG at '" + png_file + "'";

@@ -12,8 +12,8 @@ namespace cli {
 /// One polyline of a plot [m].
 struct PlotLine {
   std::vector<continuum::Vector3> points;
-  std::string title;     ///< legend entry; empty: no legend entry
-  std::string style;     ///< gnuplot "with" clause, e.g. "lines lw 2 lc rgb '#1f77b4'"
+  std::string title;  ///< legend entry; empty: no legend entry
+  std::string style;  ///< gnuplot "with" clause, e.g. "lines lw 2 lc rgb '#1f77b4'"
 };
 
 /// Renders @p lines side by side as a top view (x-y) and a 3-D view into @p png_file.

@@ -63,9 +63,10 @@ std::string scenarioPlot(const continuum::ArmModel& arm, const std::string& png,
     const int shapes = 5;
     for (int k = 0; k < shapes; ++k) {
       const std::size_t index = (q.size() - 1) * k / (shapes - 1);
-      PlotLine arm_line{continuum::backbonePoints(arm, q[index], 12),
-                        k == 0 ? std::string("arm shapes (") + continuum::reproduceColumnName(p) + ")" : "",
-                        "lines lw 1.5 lc rgb '#9467bd'"};
+      PlotLine arm_line{
+          continuum::backbonePoints(arm, q[index], 12),
+          k == 0 ? std::string("arm shapes (") + continuum::reproduceColumnName(p) + ")" : "",
+          "lines lw 1.5 lc rgb '#9467bd'"};
       lines.push_back(arm_line);
     }
     break;
@@ -73,18 +74,21 @@ std::string scenarioPlot(const continuum::ArmModel& arm, const std::string& png,
   for (int p = 0; p < 3; ++p) {
     const continuum::ReproduceCell& c = result.cell(s, p, 0);
     if (!c.trace.planned()) continue;
-    lines.push_back(PlotLine{c.trace.plan.path.tip_m, std::string(continuum::reproduceColumnName(p)) + " planned",
+    lines.push_back(PlotLine{c.trace.plan.path.tip_m,
+                             std::string(continuum::reproduceColumnName(p)) + " planned",
                              std::string("lines lw 2 dt 2 lc rgb '") + kPlannerColours[p] + "'"});
     if (!c.simulated_tip_m.empty()) {
-      lines.push_back(PlotLine{c.simulated_tip_m,
-                               std::string(continuum::reproduceColumnName(p)) + " simulated" +
-                                   (c.status == continuum::RunStatus::Pass ? "" : " (DSF, at the cap)"),
-                               std::string("lines lw 1 lc rgb '") + kPlannerColours[p] + "'"});
+      lines.push_back(
+          PlotLine{c.simulated_tip_m,
+                   std::string(continuum::reproduceColumnName(p)) + " simulated" +
+                       (c.status == continuum::RunStatus::Pass ? "" : " (DSF, at the cap)"),
+                   std::string("lines lw 1 lc rgb '") + kPlannerColours[p] + "'"});
     }
   }
-  return renderPathPlot(png, scenario.display_name + " (" + scenario.id +
-                                 "): target, planned and simulated tip paths",
-                        lines);
+  return renderPathPlot(
+      png,
+      scenario.display_name + " (" + scenario.id + "): target, planned and simulated tip paths",
+      lines);
 }
 
 /// The 12 edges of the cube of centre @p c and edge @p size as one polyline.
@@ -105,15 +109,16 @@ std::vector<Vector3> cubeOutline(const Vector3& c, double size) {
 std::string cubeConfigurationPlot(const continuum::ArmModel& arm, const std::string& png,
                                   const continuum::LookupTable& table, const Vector3& point_m,
                                   const continuum::ReproduceSettings& settings, std::uint64_t seed,
-                                  double cube_size_m,
-                                  std::size_t* bf_count, std::size_t* ccg_count) {
+                                  double cube_size_m, std::size_t* bf_count,
+                                  std::size_t* ccg_count) {
   // The cube of @p point_m, or, when the table holds nothing there (a coarse table), the
   // non-empty table cube nearest to it.
   continuum::CubeIndex cube = continuum::WorkspaceGrid(cube_size_m).cubeOf(point_m);
   if (!table.holdsConfigurations(cube) && table.cubeCount() > 0) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < table.cubeCount(); ++c) {
-      const double d = (continuum::WorkspaceGrid(cube_size_m).centre(table.cube(c)) - point_m).norm();
+      const double d =
+          (continuum::WorkspaceGrid(cube_size_m).centre(table.cube(c)) - point_m).norm();
       if (d < best) {
         best = d;
         cube = table.cube(c);
@@ -145,20 +150,18 @@ std::string cubeConfigurationPlot(const continuum::ArmModel& arm, const std::str
                              "lines lw 1 lc rgb '#d62728'"});
   }
   for (std::size_t k = 0; k < std::min(shown, ccg.size()); ++k) {
-    lines.push_back(PlotLine{continuum::backbonePoints(arm, ccg[k * ccg.size() /
-                                                                std::min(shown, ccg.size())],
-                                                       12),
-                             k == 0 ? "Cube Configuration Generation" : "",
-                             "lines lw 1 lc rgb '#1f77b4'"});
+    lines.push_back(PlotLine{
+        continuum::backbonePoints(arm, ccg[k * ccg.size() / std::min(shown, ccg.size())], 12),
+        k == 0 ? "Cube Configuration Generation" : "", "lines lw 1 lc rgb '#1f77b4'"});
   }
-  lines.push_back(PlotLine{cubeOutline(centre, cube_size_m), "the cube",
-                           "lines lw 2 lc rgb '#000000'"});
+  lines.push_back(
+      PlotLine{cubeOutline(centre, cube_size_m), "the cube", "lines lw 2 lc rgb '#000000'"});
   std::ostringstream title;
-  title << "Fig. 2: cube at (" << continuum::formatFixed(centre.x(), 3) << ", " << continuum::formatFixed(centre.y(), 3) << ", "
-        << continuum::formatFixed(centre.z(), 3) << ") m: " << bf.size << " BF configurations (m = "
-        << table.samplesPerCoordinate() << ") vs " << ccg.size()
-        << " by Cube Configuration Generation (n = " << settings.per_cube << "); "
-        << std::min(shown, bf.size) << " + " << std::min(shown, ccg.size()) << " shown";
+  title << "Fig. 2: cube at (" << continuum::formatFixed(centre.x(), 3) << ", "
+        << continuum::formatFixed(centre.y(), 3) << ", " << continuum::formatFixed(centre.z(), 3)
+        << ") m: " << bf.size << " BF configurations (m = " << table.samplesPerCoordinate()
+        << ") vs " << ccg.size() << " by Cube Configuration Generation (n = " << settings.per_cube
+        << "); " << std::min(shown, bf.size) << " + " << std::min(shown, ccg.size()) << " shown";
   return renderPathPlot(png, title.str(), lines);
 }
 
@@ -183,10 +186,10 @@ ReproducePlots drawReproducePlots(const continuum::ArmModel& arm,
   }
   const std::string relative = "plots/fig2_cube_configurations.png";
   const Vector3 point = continuum::findScenario("small-circle-1").waypoints().front();
-  keep(relative, cubeConfigurationPlot(arm, (out / relative).string(), table, point,
-                                       result.settings, result.options.seed,
-                                       result.options.cube_size_m, &plots.fig2_bf,
-                                       &plots.fig2_ccg));
+  keep(relative,
+       cubeConfigurationPlot(arm, (out / relative).string(), table, point, result.settings,
+                             result.options.seed, result.options.cube_size_m, &plots.fig2_bf,
+                             &plots.fig2_ccg));
   return plots;
 }
 

@@ -12,7 +12,7 @@
 namespace cli {
 
 struct ReproducePlots {
-  std::vector<std::string> files;  ///< written, relative to the out dir
+  std::vector<std::string> files;         ///< written, relative to the out dir
   std::size_t fig2_bf = 0, fig2_ccg = 0;  ///< Fig. 2: BF table vs generated configurations
 };
 

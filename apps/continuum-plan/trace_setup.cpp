@@ -3,10 +3,10 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <cmath>
-#include <iostream>
 #include <chrono>
+#include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -102,9 +102,8 @@ std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuu
 
 std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::ArmModel& arm,
                                                              double cube_size_m, int samples,
-                                                             const std::string& file,
-                                                             int threads, bool* built,
-                                                             bool any_samples) {
+                                                             const std::string& file, int threads,
+                                                             bool* built, bool any_samples) {
   std::string warning;
   auto table = std::make_shared<const continuum::LookupTable>(continuum::loadOrBuildLookupTable(
       file, arm, samples, cube_size_m, threads, built, &warning, any_samples));
@@ -226,15 +225,15 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
   j["waypoints"] = setup.request.waypoints_m.size();
   j["obstacles"] = setup.request.obstacles.size();
   j["cubes"] = result.cube_path.size();
-  if (setup.options.planner.kind == continuum::PlannerKind::BruteForce && result.plan.bf_neighbourhood > 0) {
+  if (setup.options.planner.kind == continuum::PlannerKind::BruteForce &&
+      result.plan.bf_neighbourhood > 0) {
     j["bf_neighbourhood"] = result.plan.bf_neighbourhood;
   }
   std::vector<int> counts = result.plan.layer_counts;
   if (!counts.empty()) {
     std::sort(counts.begin(), counts.end());
-    j["layer_configurations"] = {{"min", counts.front()},
-                                 {"median", counts[counts.size() / 2]},
-                                 {"max", counts.back()}};
+    j["layer_configurations"] = {
+        {"min", counts.front()}, {"median", counts[counts.size() / 2]}, {"max", counts.back()}};
   }
   j["setup_time_s"] = setup.setup_time_s;
   j["cube_path_time_s"] = result.cube_path_time_s;

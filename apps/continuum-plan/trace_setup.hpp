@@ -38,7 +38,7 @@ struct TraceCliOptions {
   int threads = 0;
   std::string lut_file;
   int lut_samples = continuum::kPaperSamplesPerCoordinate;  ///< 31: 375 M configurations
-  int bf_neighbourhood = 0;  ///< 0: the smallest of 1, 2, 3 that plans
+  int bf_neighbourhood = 0;   ///< 0: the smallest of 1, 2, 3 that plans
   std::string safety_margin;  ///< empty: 0.01 m or the scenario's
   std::string reach_cache;
   std::string out;
@@ -76,8 +76,8 @@ std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuu
 /// tells whether it was built.
 std::shared_ptr<const continuum::LookupTable> lookupTableFor(const continuum::ArmModel& arm,
                                                              double cube_size_m, int samples,
-                                                             const std::string& file,
-                                                             int threads, bool* built = nullptr,
+                                                             const std::string& file, int threads,
+                                                             bool* built = nullptr,
                                                              bool any_samples = true);
 
 /// The summary of a trace as JSON: status, reason, cubes, layer counts (min / median / max),

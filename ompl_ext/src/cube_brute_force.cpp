@@ -1,8 +1,8 @@
 #include "continuum_ompl/cube_brute_force.hpp"
 
+#include <ompl/util/Console.h>
 #include <cmath>
 #include <fstream>
-#include <ompl/util/Console.h>
 
 #include "continuum/common/error.hpp"
 
@@ -39,7 +39,8 @@ void CubeBruteForce::setNeighbourhood(int steps) {
 void CubeBruteForce::setLookupTable(std::shared_ptr<const continuum::LookupTable> table) {
   if (table) {
     if (std::abs(table->cubeSize() - cube_size_m_) > 1e-12) {
-      throw continuum::InputError(getName() + ": the look-up table's cube size differs from cube_size");
+      throw continuum::InputError(getName() +
+                                  ": the look-up table's cube size differs from cube_size");
     }
     if (table->armHash() != continuum::armKinematicsHash(arm())) {
       throw continuum::InputError(getName() + ": the look-up table was built for another arm");
@@ -57,9 +58,9 @@ std::shared_ptr<const continuum::LookupTable> CubeBruteForce::lookupTable() {
   // The library's one cache rule: a file that fits is used (any m), one that does not is
   // rebuilt and replaced with a warning (OMPL's log).
   std::string warning;
-  table_ = std::make_shared<const continuum::LookupTable>(continuum::loadOrBuildLookupTable(
-      table_file_, arm(), samples_per_coordinate_, cube_size_m_, threads_, nullptr, &warning,
-      true));
+  table_ = std::make_shared<const continuum::LookupTable>(
+      continuum::loadOrBuildLookupTable(table_file_, arm(), samples_per_coordinate_, cube_size_m_,
+                                        threads_, nullptr, &warning, true));
   if (!warning.empty()) OMPL_WARN("%s: %s", getName().c_str(), warning.c_str());
   samples_per_coordinate_ = table_->samplesPerCoordinate();
   return table_;

@@ -11,12 +11,12 @@
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/geometric/PathGeometric.h>
 
-#include "continuum/workspace/cube_path.hpp"
-#include "continuum/planning/trace.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/trace.hpp"
+#include "continuum/workspace/cube_path.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
@@ -28,11 +28,11 @@ namespace og = ompl::geometric;
 using continuum::Configuration;
 using continuum::Vector3;
 
-
 CubePlannerBase::CubePlannerBase(const ob::SpaceInformationPtr& si, const std::string& name)
     : ob::Planner(si, name) {
   if (dynamic_cast<const LengthStateSpace*>(si->getStateSpace().get()) == nullptr) {
-    throw continuum::InputError(name + ": the state space must be a continuum_ompl::LengthStateSpace");
+    throw continuum::InputError(name +
+                                ": the state space must be a continuum_ompl::LengthStateSpace");
   }
   specs_.approximateSolutions = true;
   specs_.multithreaded = true;
@@ -123,7 +123,8 @@ void CubePlannerBase::setWaypoints(const std::vector<Vector3>& waypoints_m) {
 
 void CubePlannerBase::setReachabilityMap(std::shared_ptr<const continuum::ReachabilityMap> map) {
   if (map && std::abs(map->grid().cubeSize() - cube_size_m_) > 1e-12) {
-    throw continuum::InputError(getName() + ": the reachability map's cube size differs from cube_size");
+    throw continuum::InputError(getName() +
+                                ": the reachability map's cube size differs from cube_size");
   }
   reach_ = std::move(map);
 }
@@ -137,14 +138,15 @@ std::shared_ptr<const continuum::ReachabilityMap> CubePlannerBase::reachabilityM
   options.threads = threads_;
   // loadOrBuild without a file only builds; a file that cannot be used is rebuilt with a warning.
   std::string warning;
-  reach_ = std::make_shared<const continuum::ReachabilityMap>(continuum::ReachabilityMap::loadOrBuild(
-      reachability_file_, arm(), grid, options, &warning));
+  reach_ = std::make_shared<const continuum::ReachabilityMap>(
+      continuum::ReachabilityMap::loadOrBuild(reachability_file_, arm(), grid, options, &warning));
   if (!warning.empty()) OMPL_WARN("%s: %s", getName().c_str(), warning.c_str());
   return reach_;
 }
 
 void CubePlannerBase::setReachabilitySamples(unsigned int samples) {
-  if (samples < 1000) throw continuum::InputError(getName() + ": reachability_samples must be >= 1000");
+  if (samples < 1000)
+    throw continuum::InputError(getName() + ": reachability_samples must be >= 1000");
   if (samples != reachability_samples_) reach_.reset();
   reachability_samples_ = samples;
 }
@@ -239,9 +241,10 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
     return false;
   }
   // Head for the tip of the goal state the slowest actuator reaches first.
-  std::stable_sort(states.begin(), states.end(), [&](const Configuration& a, const Configuration& b) {
-    return (a - start).cwiseAbs().maxCoeff() < (b - start).cwiseAbs().maxCoeff();
-  });
+  std::stable_sort(states.begin(), states.end(),
+                   [&](const Configuration& a, const Configuration& b) {
+                     return (a - start).cwiseAbs().maxCoeff() < (b - start).cwiseAbs().maxCoeff();
+                   });
   request.waypoints_m.push_back(continuum::tipPosition(model, states.front()));
   request.goal_configurations = std::move(states);
   return true;
@@ -249,9 +252,11 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
 
 void CubePlannerBase::roadValidity(continuum::TraceRequest& request,
                                    continuum::TraceOptions& options) const {
-  const auto* ours = dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
+  const auto* ours =
+      dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
   if (ours != nullptr) {
-    const std::shared_ptr<const continuum::CollisionChecker> collision = ours->collisionCheckerPtr();
+    const std::shared_ptr<const continuum::CollisionChecker> collision =
+        ours->collisionCheckerPtr();
     request.obstacles = collision->obstacles();
     options.safety_margin_m = collision->options().margin_m;
     options.body_samples_per_section = collision->options().samples_per_section;
@@ -299,9 +304,10 @@ ob::PlannerStatus CubePlannerBase::addSolution(const continuum::TraceResult& res
   last_timed_path_ = result.plan.path;
   pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance, getName());
   if (exact) return ob::PlannerStatus::EXACT_SOLUTION;
-  last_run_.message = last_run_.invalid_motions > 0
-                          ? std::to_string(last_run_.invalid_motions) + " motions of the path are in collision"
-                          : "the final state misses the goal by " + std::to_string(distance);
+  last_run_.message =
+      last_run_.invalid_motions > 0
+          ? std::to_string(last_run_.invalid_motions) + " motions of the path are in collision"
+          : "the final state misses the goal by " + std::to_string(distance);
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
@@ -315,12 +321,15 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   progress_configurations_ = 0;
   auto finish = [&](ob::PlannerStatus status, const std::string& message) {
     if (!message.empty()) last_run_.message = message;
-    last_run_.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) OMPL_WARN("%s: %s", getName().c_str(), last_run_.message.c_str());
+    last_run_.planning_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status != ob::PlannerStatus::EXACT_SOLUTION)
+      OMPL_WARN("%s: %s", getName().c_str(), last_run_.message.c_str());
     return status;
   };
   const ob::State* start_state = pis_.nextStart();
-  if (start_state == nullptr) return finish(ob::PlannerStatus::INVALID_START, "no valid start state");
+  if (start_state == nullptr)
+    return finish(ob::PlannerStatus::INVALID_START, "no valid start state");
   const Configuration start = toConfiguration(start_state);
 
   continuum::TraceRequest request;
@@ -344,12 +353,15 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   std::shared_ptr<const continuum::LookupTable> table;
   configureRoad(options, reach, table);
 
-  continuum::TraceResult result = continuum::planTrace(arm(), request, options, reach.get(), table.get());
+  continuum::TraceResult result =
+      continuum::planTrace(arm(), request, options, reach.get(), table.get());
   recordRun(result);
   if (!result.planned()) {
-    if (result.plan.stopped || ptc.eval()) return finish(ob::PlannerStatus::TIMEOUT, "time limit hit: " + result.reason);
-    return finish(result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL,
-                  (result.cube_path.ok() ? "" : "no cube path: ") + result.reason);
+    if (result.plan.stopped || ptc.eval())
+      return finish(ob::PlannerStatus::TIMEOUT, "time limit hit: " + result.reason);
+    return finish(
+        result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL,
+        (result.cube_path.ok() ? "" : "no cube path: ") + result.reason);
   }
   last_run_.message = "ok";
   status = addSolution(result, request);
@@ -357,7 +369,8 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   // keep the fastest path (by the time rule); every one is added, OMPL ranks them by the objective.
   for (unsigned k = 1; pdef_->hasOptimizationObjective() && !ptc.eval(); ++k) {
     options.planner.seed = seed_ + k;
-    continuum::TraceResult next = continuum::planTrace(arm(), request, options, reach.get(), table.get());
+    continuum::TraceResult next =
+        continuum::planTrace(arm(), request, options, reach.get(), table.get());
     if (!next.planned() || !(next.plan.cost_s < result.plan.cost_s)) continue;
     if (status == ob::PlannerStatus::EXACT_SOLUTION && !next.on_target) continue;  // keep exact
     const int improvements = last_run_.improvements + 1;
@@ -379,7 +392,8 @@ void CubePlannerBase::recordRun(const continuum::TraceResult& result) {
     last_run_.layers.resize(result.cube_path.size());  // the goal layer is not a cube's
   }
   for (const auto& layer : last_run_.layers) last_run_.configurations_generated += layer.size();
-  for (const auto& s : plan.layer_stats) last_run_.ik_solves += static_cast<std::uint64_t>(s.solves);
+  for (const auto& s : plan.layer_stats)
+    last_run_.ik_solves += static_cast<std::uint64_t>(s.solves);
   last_run_.path_q = plan.path.q;
   last_run_.time_metric_cost_s = result.planned() ? plan.cost_s : 0.0;
   last_run_.euclidean_length_m = result.planned() ? plan.euclidean_length_m : 0.0;
@@ -402,9 +416,11 @@ void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
     return s;
   };
   if (!last_run_.path_q.empty()) {
-    const unsigned start_index = data.addStartVertex(ob::PlannerDataVertex(add_state(last_run_.path_q.front()), 0));
+    const unsigned start_index =
+        data.addStartVertex(ob::PlannerDataVertex(add_state(last_run_.path_q.front()), 0));
     for (std::size_t k = 0; k < last_run_.layers.size(); ++k) {
-      for (const auto& c : last_run_.layers[k]) data.addVertex(ob::PlannerDataVertex(add_state(c), static_cast<int>(k) + 1));
+      for (const auto& c : last_run_.layers[k])
+        data.addVertex(ob::PlannerDataVertex(add_state(c), static_cast<int>(k) + 1));
     }
     const std::vector<double> steps = continuum::pathStepTimes(last_run_.path_q, timeMetric());
     unsigned previous = start_index;
@@ -417,7 +433,8 @@ void CubePlannerBase::getPlannerData(ob::PlannerData& data) const {
       previous = index;
     }
   }
-  data.properties["configurations generated INTEGER"] = std::to_string(last_run_.configurations_generated);
+  data.properties["configurations generated INTEGER"] =
+      std::to_string(last_run_.configurations_generated);
   data.properties["layers INTEGER"] = std::to_string(last_run_.layers.size());
   data.properties["ik solves INTEGER"] = std::to_string(last_run_.ik_solves);
   data.properties["time metric cost REAL"] = std::to_string(last_run_.time_metric_cost_s);

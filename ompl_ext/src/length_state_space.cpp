@@ -72,8 +72,7 @@ void HexagonStateSampler::sampleUniform(ob::State* state) {
 
 void HexagonStateSampler::sampleUniformNear(ob::State* state, const ob::State* near,
                                             double distance) {
-  const Configuration centre =
-      continuum::projectToFeasible(toConfiguration(near), l_max_);
+  const Configuration centre = continuum::projectToFeasible(toConfiguration(near), l_max_);
   const double d = std::max(0.0, distance);
   Configuration q;
   for (int i = 0; i < continuum::kSectionCount; ++i) {
@@ -94,8 +93,7 @@ void HexagonStateSampler::sampleUniformNear(ob::State* state, const ob::State* n
   fromConfiguration(q, state);
 }
 
-void HexagonStateSampler::sampleGaussian(ob::State* state, const ob::State* mean,
-                                         double std_dev) {
+void HexagonStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double std_dev) {
   Configuration q = toConfiguration(mean);
   for (int k = 0; k < kConfigurationSize; ++k) q[k] = rng_.gaussian(q[k], std_dev);
   fromConfiguration(continuum::projectToFeasible(q, l_max_), state);

@@ -7,11 +7,11 @@
 #include <ompl/base/ScopedState.h>
 
 #include "continuum/common/error.hpp"
-#include "continuum/model/feasible_set.hpp"
-#include "continuum/model/kinematics.hpp"
-#include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/experiments/scenarios.hpp"
+#include "continuum/model/feasible_set.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
 #include "continuum_ompl/cube_planner.hpp"
 #include "continuum_ompl/length_state_space.hpp"
@@ -54,7 +54,8 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
     PointToPointProblem problem;
     problem.name = "random-" + std::to_string(n + 1);
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 100000) throw continuum::InputError("randomObstacleScenes: cannot place the spheres");
+      if (attempt > 100000)
+        throw continuum::InputError("randomObstacleScenes: cannot place the spheres");
       const Configuration start = continuum::sampleFeasible(l_max, rng);
       const Configuration goal = continuum::sampleFeasible(l_max, rng);
       const Vector3 a = continuum::tipPosition(arm, start);
@@ -71,7 +72,8 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
           } while (offset.norm() > 1.0);
           s.centre_m = 0.5 * (a + b) + options.midpoint_offset_m * offset;
         } else {
-          for (int j = 0; j < 3; ++j) s.centre_m[j] = rng.uniform(options.box_lo_m[j], options.box_hi_m[j]);
+          for (int j = 0; j < 3; ++j)
+            s.centre_m[j] = rng.uniform(options.box_lo_m[j], options.box_hi_m[j]);
         }
         spheres.push_back(s);
       }
@@ -88,7 +90,8 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
   return scenes;
 }
 
-std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& arm, std::uint64_t seed) {
+std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& arm,
+                                                    std::uint64_t seed) {
   std::vector<PointToPointProblem> problems;
   for (const char* id : {"obstacle-trial-1", "obstacle-trial-2"}) {
     const continuum::Scenario scenario = continuum::findScenario(id);
@@ -106,14 +109,16 @@ std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& a
     ik.tolerance_m = 5e-4;
     bool found = false;
     for (int attempt = 0; attempt < 200 && !found; ++attempt) {
-      const continuum::IkResult r =
-          continuum::solveIk(arm, continuum::sampleFeasible(arm.lengthLimit(), rng), line.front(), ik);
+      const continuum::IkResult r = continuum::solveIk(
+          arm, continuum::sampleFeasible(arm.lengthLimit(), rng), line.front(), ik);
       if (r.converged() && checker.isValid(r.q)) {
         problem.start = r.q;
         found = true;
       }
     }
-    if (!found) throw continuum::InputError(std::string(id) + ": no collision-free start configuration found");
+    if (!found)
+      throw continuum::InputError(std::string(id) +
+                                  ": no collision-free start configuration found");
     problems.push_back(problem);
   }
   return problems;
@@ -121,17 +126,20 @@ std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& a
 
 std::shared_ptr<og::SimpleSetup> makeSimpleSetup(const continuum::ArmModel& arm,
                                                  const PointToPointProblem& problem,
-                                                 double motion_resolution_m, std::uint64_t goal_seed,
+                                                 double motion_resolution_m,
+                                                 std::uint64_t goal_seed,
                                                  continuum::CollisionOptions collision) {
   if (!continuum::isFeasible(problem.start, arm.lengthLimit())) {
-    throw continuum::InputError("problem " + problem.name + ": the start configuration is infeasible");
+    throw continuum::InputError("problem " + problem.name +
+                                ": the start configuration is infeasible");
   }
   collision.margin_m = std::max(collision.margin_m, problem.safety_margin_m);
   auto space = std::make_shared<LengthStateSpace>(arm);
   auto ss = std::make_shared<og::SimpleSetup>(space);
-  configureSpaceInformation(ss->getSpaceInformation(),
-                            std::make_shared<continuum::CollisionChecker>(arm, problem.obstacles, collision),
-                            motion_resolution_m);
+  configureSpaceInformation(
+      ss->getSpaceInformation(),
+      std::make_shared<continuum::CollisionChecker>(arm, problem.obstacles, collision),
+      motion_resolution_m);
   ob::ScopedState<> start(space);
   fromConfiguration(problem.start, start.get());
   ss->setStartState(start);
@@ -172,7 +180,8 @@ void installBenchmarkEvents(ompl::tools::Benchmark& benchmark, const continuum::
       if (auto* goal = dynamic_cast<TipPositionGoal*>(pdef->getGoal().get())) goal->reseed(seed);
     }
   });
-  benchmark.setPostRunEvent([metric](const ob::PlannerPtr& planner, ompl::tools::Benchmark::RunProperties& run) {
+  benchmark.setPostRunEvent([metric](const ob::PlannerPtr& planner,
+                                     ompl::tools::Benchmark::RunProperties& run) {
     const auto& pdef = planner->getProblemDefinition();
     const auto* goal = pdef ? dynamic_cast<const TipPositionGoal*>(pdef->getGoal().get()) : nullptr;
     const auto* cube = dynamic_cast<const CubePlannerBase*>(planner.get());

@@ -17,7 +17,8 @@ ompl::base::Cost TimeMetricObjective::stateCost(const ompl::base::State* /*s*/) 
 
 ompl::base::Cost TimeMetricObjective::motionCost(const ompl::base::State* s1,
                                                  const ompl::base::State* s2) const {
-  return ompl::base::Cost((toConfiguration(s2) - toConfiguration(s1)).cwiseAbs().maxCoeff() / metric_.v_th_mps);
+  return ompl::base::Cost((toConfiguration(s2) - toConfiguration(s1)).cwiseAbs().maxCoeff() /
+                          metric_.v_th_mps);
 }
 
 }  // namespace continuum_ompl

@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "continuum/common/random.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 
 namespace continuum_ompl {
@@ -18,7 +18,8 @@ namespace {
 
 const continuum::ArmModel& armOf(const ob::SpaceInformationPtr& si) {
   const auto* space = dynamic_cast<const LengthStateSpace*>(si->getStateSpace().get());
-  if (space == nullptr) throw continuum::InputError("TipPositionGoal: the state space is not a LengthStateSpace");
+  if (space == nullptr)
+    throw continuum::InputError("TipPositionGoal: the state space is not a LengthStateSpace");
   return space->arm();
 }
 
@@ -89,7 +90,8 @@ void TipPositionGoal::resetSampling() {
 }
 
 void TipPositionGoal::setAttemptsPerSample(int attempts) {
-  if (attempts < 1) throw continuum::InputError("TipPositionGoal: attempts per sample must be >= 1");
+  if (attempts < 1)
+    throw continuum::InputError("TipPositionGoal: attempts per sample must be >= 1");
   attempts_per_sample_ = attempts;
 }
 

@@ -47,7 +47,8 @@ namespace {
 const LengthStateSpace& lengthSpace(const ob::SpaceInformationPtr& si) {
   const auto* space = dynamic_cast<const LengthStateSpace*>(si->getStateSpace().get());
   if (space == nullptr) {
-    throw continuum::InputError("BackboneMotionValidator: the state space is not a LengthStateSpace");
+    throw continuum::InputError(
+        "BackboneMotionValidator: the state space is not a LengthStateSpace");
   }
   return *space;
 }
@@ -82,7 +83,8 @@ bool BackboneMotionValidator::checkMotion(const ob::State* s1, const ob::State* 
     ++invalid_;
     return false;
   };
-  const auto* ours = dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
+  const auto* ours =
+      dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
   if (ours != nullptr) {
     const double l_max = arm_.lengthLimit();
     const Configuration a = toConfiguration(s1), b = toConfiguration(s2);

@@ -34,8 +34,8 @@ void parallelForWorker(std::size_t count, int threads, F&& fn, std::size_t chunk
   if (count == 0) return;
   chunk = std::max<std::size_t>(chunk, 1);
   const std::size_t chunks = (count + chunk - 1) / chunk;
-  const int workers = static_cast<int>(std::min<std::size_t>(
-      static_cast<std::size_t>(resolveThreads(threads)), chunks));
+  const int workers = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(resolveThreads(threads)), chunks));
   if (workers <= 1) {
     for (std::size_t i = 0; i < count; ++i) fn(i, 0);
     return;
@@ -70,7 +70,8 @@ void parallelForWorker(std::size_t count, int threads, F&& fn, std::size_t chunk
 /// of @p chunk consecutive items. The first exception thrown by any item is rethrown.
 template <class F>
 void parallelFor(std::size_t count, int threads, F&& fn, std::size_t chunk = 1) {
-  parallelForWorker(count, threads, [&fn](std::size_t i, int) { fn(i); }, chunk);
+  parallelForWorker(
+      count, threads, [&fn](std::size_t i, int) { fn(i); }, chunk);
 }
 
 }  // namespace detail

@@ -66,7 +66,8 @@ void PressureController::reset(const Configuration& q_hold, const Vector6& hold_
   // What the integrator must carry: the holding command minus the bias and minus the
   // feed-forward the caller adds at q_hold (the nominal holding pressure offset, if enabled).
   Vector6 carried = previous_ - Vector6::Constant(par_.pressure_bias_bar);
-  if (par_.holding_feedforward) carried -= holdingPressure(q_hold) - Vector6::Constant(par_.pressure_bias_bar);
+  if (par_.holding_feedforward)
+    carried -= holdingPressure(q_hold) - Vector6::Constant(par_.pressure_bias_bar);
   if (par_.gain_i_bar_per_m_s > 0.0) {
     integral_ = carried / par_.gain_i_bar_per_m_s;
   } else {

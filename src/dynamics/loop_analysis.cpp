@@ -62,8 +62,8 @@ LoopPoles analyseLoop(const ArmDynamics& plant, const ActuationParameters& contr
     Configuration plus = q, minus = q;
     plus[j] += options.difference_step_m;
     minus[j] -= options.difference_step_m;
-    stiffness.col(j) = (plant.holdingForce(plus) - plant.holdingForce(minus)) /
-                       (2.0 * options.difference_step_m);
+    stiffness.col(j) =
+        (plant.holdingForce(plus) - plant.holdingForce(minus)) / (2.0 * options.difference_step_m);
   }
   const Matrix6 stiffness_sym = 0.5 * (stiffness + stiffness.transpose());
   const Matrix6 mass = plant.massMatrix(q);
@@ -73,7 +73,8 @@ LoopPoles analyseLoop(const ArmDynamics& plant, const ActuationParameters& contr
   const double gain_c = plant.arm().parameters().actuation.force_per_bar_N;
   const double kp = options.gain_factor * controller.gain_p_bar_per_m;
   const double ki = options.gain_factor * controller.gain_i_bar_per_m_s;
-  const double delay = options.delay_factor * controller.feedback_delay_s + options.zero_order_hold_s;
+  const double delay =
+      options.delay_factor * controller.feedback_delay_s + options.zero_order_hold_s;
 
   const bool delayed = delay > 0.0;
   const PadeModel pade = delayed ? padeDelay(options.pade_order, delay) : PadeModel{};

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include "continuum/dynamics/controller.hpp"
 #include "continuum/common/error.hpp"
-#include "continuum/model/kinematics.hpp"
 #include "continuum/common/random.hpp"
+#include "continuum/dynamics/controller.hpp"
+#include "continuum/model/kinematics.hpp"
 
 namespace continuum {
 namespace {
@@ -140,10 +140,17 @@ class TrackingSimulation {
  public:
   TrackingSimulation(const ArmDynamics& nominal, const ArmDynamics& plant, const TimedPath& path,
                      double duration_s, const SimulationOptions& options)
-      : nominal_(nominal), plant_(plant), path_(path), o_(options), duration_s_(duration_s),
-        arm_(nominal.arm()), act_(arm_.parameters().actuation),
-        plant_act_(plant.arm().parameters().actuation), h_(options.step_s),
-        controller_(nominal, options.step_s), interp_(path, duration_s) {
+      : nominal_(nominal),
+        plant_(plant),
+        path_(path),
+        o_(options),
+        duration_s_(duration_s),
+        arm_(nominal.arm()),
+        act_(arm_.parameters().actuation),
+        plant_act_(plant.arm().parameters().actuation),
+        h_(options.step_s),
+        controller_(nominal, options.step_s),
+        interp_(path, duration_s) {
     steps_per_sample_ = std::max(1L, std::lround(options.sample_period_s / h_));
     const double end_s = duration_s * (1.0 + options.settle_fraction) + options.settle_time_s;
     total_steps_ = static_cast<long>(std::floor(end_s / h_ + 1e-9));
@@ -164,10 +171,10 @@ class TrackingSimulation {
     startAtRest();
     result_.duration_s = duration_s_;
     if (!o_.target.empty()) result_.max_target_deviation_m = 0.0;
-    const double abort_sum = o_.abort_above_rms_m > 0.0
-                                 ? o_.abort_above_rms_m * o_.abort_above_rms_m *
-                                       static_cast<double>(total_samples_)
-                                 : std::numeric_limits<double>::infinity();
+    const double abort_sum =
+        o_.abort_above_rms_m > 0.0
+            ? o_.abort_above_rms_m * o_.abort_above_rms_m * static_cast<double>(total_samples_)
+            : std::numeric_limits<double>::infinity();
     const double bound = o_.divergence_factor * arm_.lengthLimit();
     for (long n = 0; n <= total_steps_; ++n) {
       const double t = n * h_;
@@ -312,7 +319,11 @@ class DurationSearch {
  public:
   DurationSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
                  const ValidationOptions& options, ValidationResult& result)
-      : dynamics_(dynamics), plant_(plant), path_(path), o_(options), result_(result),
+      : dynamics_(dynamics),
+        plant_(plant),
+        path_(path),
+        o_(options),
+        result_(result),
         planned_(path.duration()) {
     sim_ = options.simulation;
     sim_.record = false;
@@ -339,8 +350,7 @@ class DurationSearch {
  private:
   // Simulates at @p scale x the planned duration; true when it passes.
   bool run(double scale, double& rms) {
-    const SimulationResult r =
-        simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
+    const SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
     const bool passed = !r.aborted && !r.diverged && r.rms_m < o_.rms_limit_m;
     result_.trials.push_back(
         {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});

@@ -13,9 +13,9 @@
 #include <optional>
 
 #include "common/parallel.hpp"
-#include "continuum/io/file_io.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
+#include "continuum/io/file_io.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/planning/timed_path.hpp"
 
@@ -116,9 +116,9 @@ void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& rea
     if (r.options.common_start) start = commonStart(arm, r.scenarios[s], r.start_notes[s]);
     for (int p = 0; p < kReproducePlannerCount; ++p) {
       for (int k = 0; k < seeds; ++k) {
-        ReproduceCell& cell = r.cells[(s * 3 + static_cast<std::size_t>(p)) *
-                                          static_cast<std::size_t>(seeds) +
-                                      static_cast<std::size_t>(k)];
+        ReproduceCell& cell =
+            r.cells[(s * 3 + static_cast<std::size_t>(p)) * static_cast<std::size_t>(seeds) +
+                    static_cast<std::size_t>(k)];
         cell.scenario = s;
         cell.planner = p;
         cell.run = k;
@@ -167,10 +167,11 @@ std::string validatedLine(const ReproduceResult& r, const ReproduceCell& cell, b
                      cellName(r, cell) + (robustness ? " mismatched plant" : "") + ": ";
   const ValidationResult& v = robustness ? cell.robust : cell.validation;
   if (!cell.trace.planned()) return line + "Failure (no path)";
-  return line + (v.passed ? formatFixed(v.duration_s, 2) + " s" : std::string("DSF")) + " (planned " +
-         formatFixed(cell.trace.plan.cost_s, 2) + " s, rms " + formatFixed(v.rms_m * 1000.0, 2) +
-         " mm, max deviation from the target " + formatFixed(v.max_target_deviation_m * 1000.0, 1) +
-         " mm, " + std::to_string(v.simulations) + " simulations)";
+  return line + (v.passed ? formatFixed(v.duration_s, 2) + " s" : std::string("DSF")) +
+         " (planned " + formatFixed(cell.trace.plan.cost_s, 2) + " s, rms " +
+         formatFixed(v.rms_m * 1000.0, 2) + " mm, max deviation from the target " +
+         formatFixed(v.max_target_deviation_m * 1000.0, 1) + " mm, " +
+         std::to_string(v.simulations) + " simulations)";
 }
 
 // Validates one cell against the nominal plant (and records the first run's simulated tip for
@@ -239,9 +240,12 @@ void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgres
 
 const char* toString(RunStatus status) {
   switch (status) {
-    case RunStatus::Pass: return "pass";
-    case RunStatus::Dsf: return "DSF";
-    case RunStatus::Failure: return "Failure";
+    case RunStatus::Pass:
+      return "pass";
+    case RunStatus::Dsf:
+      return "DSF";
+    case RunStatus::Failure:
+      return "Failure";
   }
   return "Failure";
 }
@@ -262,7 +266,8 @@ const char* reproduceColumnName(int column) {
 }
 
 ReproduceSettings resolveReproduceSettings(const ReproduceOptions& o) {
-  if (o.seeds < 1) throw InputError("reproduce: seeds must be >= 1, got " + std::to_string(o.seeds));
+  if (o.seeds < 1)
+    throw InputError("reproduce: seeds must be >= 1, got " + std::to_string(o.seeds));
   if (o.threads < 0) throw InputError("reproduce: threads must be >= 0 (0 = all cores)");
   if (o.lut_samples < 0 || o.per_cube < 0 || o.bf_neighbourhood < 0) {
     throw InputError("reproduce: lut_samples, per_cube and bf_neighbourhood must be >= 0");
@@ -287,7 +292,7 @@ std::vector<Scenario> selectScenarios(const std::vector<std::string>& ids) {
   const std::vector<Scenario> all = builtinScenarios();
   if (ids.empty()) return all;
   for (const std::string& id : ids) findScenario(id);  // throws InputError listing the ids
-  std::vector<Scenario> selected;  // in the table's order
+  std::vector<Scenario> selected;                      // in the table's order
   for (const auto& s : all) {
     if (std::find(ids.begin(), ids.end(), s.id) != ids.end()) selected.push_back(s);
   }

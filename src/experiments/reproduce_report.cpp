@@ -58,9 +58,12 @@ std::string layerMedian(const ReproduceCell& c) {
 
 const char* groupTitle(ScenarioGroup group) {
   switch (group) {
-    case ScenarioGroup::Small: return "Table I, small shapes";
-    case ScenarioGroup::Large: return "Table I, large shapes";
-    case ScenarioGroup::Obstacles: return "Table II, obstacle trials";
+    case ScenarioGroup::Small:
+      return "Table I, small shapes";
+    case ScenarioGroup::Large:
+      return "Table I, large shapes";
+    case ScenarioGroup::Obstacles:
+      return "Table II, obstacle trials";
   }
   return "";
 }
@@ -79,8 +82,8 @@ std::string header(const ReproduceResult& r) {
     << ", cube 0.01 m, time metric, RMS limit " << formatNumber(s.validation.rms_limit_m)
     << " m, validation resolution " << formatNumber(s.validation.resolution) << ", step "
     << formatNumber(s.validation.simulation.step_s) << " s, tail "
-    << formatNumber(s.validation.simulation.settle_fraction * 100.0)
-    << " % of the duration, cap " << formatNumber(s.validation.max_scale) << "x planned.\n"
+    << formatNumber(s.validation.simulation.settle_fraction * 100.0) << " % of the duration, cap "
+    << formatNumber(s.validation.max_scale) << "x planned.\n"
     << "Seeds: " << o.seeds << " (IK planners: seeds " << o.seed << ".."
     << o.seed + static_cast<std::uint64_t>(o.seeds) - 1 << "; BF: one run). Start: "
     << (o.common_start ? "one common start configuration per scenario (IK from the "
@@ -97,11 +100,11 @@ std::string header(const ReproduceResult& r) {
   for (std::size_t k = 0; k < r.scenarios.size(); ++k) {
     if (!r.start_notes[k].empty()) h << r.scenarios[k].id << ": " << r.start_notes[k] << ".\n";
   }
-  h << "Wall time " << formatFixed(i.total_s, 1) << " s on " << s.threads << " threads (reachability map "
-    << formatFixed(i.reachability_s, 1) << " s, BF table " << (i.table_built ? "build " : "load ")
-    << formatFixed(i.table_s, 1) << " s, planning phase " << formatFixed(i.planning_s, 1)
-    << " s, validation phase " << formatFixed(i.validation_s, 1) << " s, plots " << formatFixed(i.plots_s, 1)
-    << " s).\n";
+  h << "Wall time " << formatFixed(i.total_s, 1) << " s on " << s.threads
+    << " threads (reachability map " << formatFixed(i.reachability_s, 1) << " s, BF table "
+    << (i.table_built ? "build " : "load ") << formatFixed(i.table_s, 1) << " s, planning phase "
+    << formatFixed(i.planning_s, 1) << " s, validation phase " << formatFixed(i.validation_s, 1)
+    << " s, plots " << formatFixed(i.plots_s, 1) << " s).\n";
   return h.str();
 }
 
@@ -172,7 +175,8 @@ void robustnessTable(const ReproduceResult& r, TableWriter& w) {
     for (int p = 0; p < 3; ++p) {
       const ReproduceCell& c = r.cell(s, p, 0);
       std::string text = "Failure";
-      if (c.robust_done) text = c.robust.passed ? formatFixed(c.robust.duration_s, 2) : toString(RunStatus::Dsf);
+      if (c.robust_done)
+        text = c.robust.passed ? formatFixed(c.robust.duration_s, 2) : toString(RunStatus::Dsf);
       w.out() << " | " << text << " | " << cellText(c);
     }
     w.out() << " |\n";
@@ -189,7 +193,8 @@ void perCubeTable(const ReproduceResult& r, TableWriter& w) {
   for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
     ReproduceSummary m[3];
     for (int p = 0; p < 3; ++p) m[p] = r.summary(s, p);
-    w.out() << w.rowName(s) << " | " << formatFixed(m[0].cubes, 0) << "/" << formatFixed(m[2].cubes, 0);
+    w.out() << w.rowName(s) << " | " << formatFixed(m[0].cubes, 0) << "/"
+            << formatFixed(m[2].cubes, 0);
     for (int p = 0; p < 3; ++p) {
       if (m[p].passed) {
         w.out() << " | " << formatFixed(m[p].mean_s / m[p].cubes, 3) << " | "
@@ -238,10 +243,11 @@ void csvRow(const ReproduceResult& r, const ReproduceCell& c, std::ostringstream
       << numberOrEmpty(rms_finite, v.rms_m) << ',' << numberOrEmpty(planned, v.max_error_m) << ','
       << numberOrEmpty(planned, v.max_target_deviation_m) << ','
       << (planned ? std::to_string(v.simulations) : std::string()) << ','
-      << (c.robust_done ? std::string(toString(c.robust.passed ? RunStatus::Pass : RunStatus::Dsf)) : std::string()) << ','
-      << numberOrEmpty(c.robust_done && c.robust.passed, c.robust.duration_s) << ','
-      << formatNumber(c.trace.total_time_s) << ',' << c.trace.cube_path.size() << ','
-      << layerMin(c) << ',' << layerMedian(c) << ','
+      << (c.robust_done ? std::string(toString(c.robust.passed ? RunStatus::Pass : RunStatus::Dsf))
+                        : std::string())
+      << ',' << numberOrEmpty(c.robust_done && c.robust.passed, c.robust.duration_s) << ','
+      << formatNumber(c.trace.total_time_s) << ',' << c.trace.cube_path.size() << ',' << layerMin(c)
+      << ',' << layerMedian(c) << ','
       << (c.trace.plan.bf_neighbourhood > 0 ? std::to_string(c.trace.plan.bf_neighbourhood)
                                             : std::string())
       << ',' << c.trajectory_file << ',' << csvField(c.trace.reason) << '\n';

@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "continuum/common/random.hpp"
 
 namespace continuum {
 
@@ -15,8 +15,8 @@ namespace {
 
 constexpr double kStep = 0.005;  // waypoint spacing of every built-in shape [m]
 
-Scenario shape(const std::string& id, const std::string& name, ScenarioGroup group,
-               ShapeKind kind, const Vector3& centre, double size, const Matrix3& orientation,
+Scenario shape(const std::string& id, const std::string& name, ScenarioGroup group, ShapeKind kind,
+               const Vector3& centre, double size, const Matrix3& orientation,
                const std::string& description) {
   Scenario s;
   s.id = id;
@@ -67,9 +67,12 @@ const Vector3 kTrial2Start(0.10, -0.35, 0.66), kTrial2Goal(-0.25, -0.15, 0.70);
 
 const char* toString(ScenarioGroup group) {
   switch (group) {
-    case ScenarioGroup::Small: return "small";
-    case ScenarioGroup::Large: return "large";
-    case ScenarioGroup::Obstacles: return "obstacles";
+    case ScenarioGroup::Small:
+      return "small";
+    case ScenarioGroup::Large:
+      return "large";
+    case ScenarioGroup::Obstacles:
+      return "obstacles";
   }
   return "obstacles";
 }
@@ -89,8 +92,8 @@ std::vector<Scenario> builtinScenarios() {
   out.push_back(shape("small-figure-8", "Figure-8", ScenarioGroup::Small, ShapeKind::Figure8,
                       Vector3(0.0, 0.0, 0.75), 0.12, I,
                       "lemniscate 24 cm long about the base axis at z = 0.75 m"));
-  out.push_back(shape("small-rotated-cube", "Rotated Cube", ScenarioGroup::Small, ShapeKind::RotatedCube,
-                      Vector3(0.25, 0.0, 0.70), 0.06, tilted,
+  out.push_back(shape("small-rotated-cube", "Rotated Cube", ScenarioGroup::Small,
+                      ShapeKind::RotatedCube, Vector3(0.25, 0.0, 0.70), 0.06, tilted,
                       "cube of edge 6 cm, rotated (roll 0.6, pitch 0.4, yaw 0.3 rad)"));
   // Table I, large shapes: reaching the rim of the workspace, where redundancy is low.
   out.push_back(shape("large-circle-1", "Circle 1", ScenarioGroup::Large, ShapeKind::Circle,
@@ -105,8 +108,8 @@ std::vector<Scenario> builtinScenarios() {
   out.push_back(shape("large-figure-8", "Figure 8", ScenarioGroup::Large, ShapeKind::Figure8,
                       Vector3(0.0, 0.0, 0.70), 0.40, I,
                       "lemniscate 80 cm long at z = 0.70 m, its lobes out to the rim"));
-  out.push_back(shape("large-rotated-cube", "Rotated Cube", ScenarioGroup::Large, ShapeKind::RotatedCube,
-                      Vector3(0.50, 0.0, 0.40), 0.15, tilted,
+  out.push_back(shape("large-rotated-cube", "Rotated Cube", ScenarioGroup::Large,
+                      ShapeKind::RotatedCube, Vector3(0.50, 0.0, 0.40), 0.15, tilted,
                       "cube of edge 15 cm, rotated as the small one, out toward the rim"));
   // Table II: generateObstacleTrial(ArmModel(), start, goal, seed) with default options.
   out.push_back(trial("obstacle-trial-1", "Obstacle Trial 1", kTrial1Start, kTrial1Goal, 1,

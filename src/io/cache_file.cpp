@@ -41,7 +41,8 @@ void storeLe32(unsigned char* p, std::uint32_t v) {
 // Reverses the bytes of every element (host order <-> little-endian on a big-endian host).
 void swapElements(unsigned char* p, std::size_t element_size, std::size_t count) {
   if (element_size <= 1) return;
-  for (std::size_t e = 0; e < count; ++e) std::reverse(p + e * element_size, p + (e + 1) * element_size);
+  for (std::size_t e = 0; e < count; ++e)
+    std::reverse(p + e * element_size, p + (e + 1) * element_size);
 }
 
 std::string errnoText() { return std::strerror(errno); }
@@ -96,7 +97,8 @@ void StreamChecksum::update(const void* data, std::size_t size) {
 std::uint64_t StreamChecksum::finish() const {
   StreamChecksum copy = *this;
   std::uint64_t tail = 0;
-  for (std::size_t b = 0; b < copy.pending_size_; ++b) tail |= std::uint64_t{copy.pending_[b]} << (8 * b);
+  for (std::size_t b = 0; b < copy.pending_size_; ++b)
+    tail |= std::uint64_t{copy.pending_[b]} << (8 * b);
   copy.word(tail);
   copy.word(copy.length_);
   std::uint64_t h = copy.h_;
@@ -147,7 +149,8 @@ void checkReplaceableFile(const std::string& file, const std::string& what) {
   struct stat st {};
   const std::string prefix = what.empty() ? "" : what + " ";
   if (::lstat(file.c_str(), &st) != 0) return;  // missing (or unreachable: the write will say)
-  if (S_ISDIR(st.st_mode)) throw InputError("cannot write " + prefix + "'" + file + "': it is a directory");
+  if (S_ISDIR(st.st_mode))
+    throw InputError("cannot write " + prefix + "'" + file + "': it is a directory");
   if (S_ISLNK(st.st_mode)) {
     if (::stat(file.c_str(), &st) != 0) return;  // a dangling link is replaced like a missing file
   }
@@ -262,7 +265,8 @@ CacheFileReader::CacheFileReader(const std::string& file, const std::string& wha
   if (head < kCacheHeaderBytes) fail("truncated header (" + std::to_string(size) + " bytes)");
   const std::uint32_t file_version = loadLe32(header + 8);
   if (file_version != version) {
-    fail("format version " + std::to_string(file_version) + ", expected " + std::to_string(version));
+    fail("format version " + std::to_string(file_version) + ", expected " +
+         std::to_string(version));
   }
   if (loadLe32(header + 12) != kByteOrderMark) fail("wrong byte-order mark");
   const std::uint64_t param_bytes = loadLe64(header + 16);
@@ -274,7 +278,8 @@ CacheFileReader::CacheFileReader(const std::string& file, const std::string& wha
          std::to_string(kCacheHeaderBytes) + " + " + std::to_string(param_bytes) + " + " +
          std::to_string(payload_bytes_) + ")");
   }
-  if (param_bytes > 4096) fail("implausible parameter block (" + std::to_string(param_bytes) + " bytes)");
+  if (param_bytes > 4096)
+    fail("implausible parameter block (" + std::to_string(param_bytes) + " bytes)");
   params_.resize(param_bytes);
   if (!readAll(fd_, params_.data(), params_.size())) fail("truncated parameter block");
   checksum_.update(header, 32);

@@ -66,7 +66,8 @@ class ParamWriter {
 /// naming @p where.
 class ParamReader {
  public:
-  ParamReader(const std::string& bytes, std::string where) : bytes_(bytes), where_(std::move(where)) {}
+  ParamReader(const std::string& bytes, std::string where)
+      : bytes_(bytes), where_(std::move(where)) {}
   std::uint8_t u8();
   std::uint32_t u32();
   std::uint64_t u64();

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/cache_file.hpp"
 #include "continuum/common/error.hpp"
+#include "io/cache_file.hpp"
 
 namespace continuum {
 
@@ -99,8 +99,8 @@ std::vector<std::vector<double>> readNumericCsv(const std::string& file,
   std::ifstream in(file);
   if (!in) throw InputError("cannot open '" + file + "': " + std::strerror(errno));
   std::string line;
-  if (!std::getline(in, line)) throw InputError("'" + file + "' is empty (expected header '" +
-                                                expected_header + "')");
+  if (!std::getline(in, line))
+    throw InputError("'" + file + "' is empty (expected header '" + expected_header + "')");
   if (trim(line) != expected_header) {
     throw InputError("'" + file + "' line 1: header must be '" + expected_header + "' (got '" +
                      printable(trim(line)) + "')");

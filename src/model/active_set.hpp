@@ -12,7 +12,7 @@ namespace continuum {
 namespace detail {
 
 /// Outward normals n_k of the six edges of a section's polygon in (l2, l3).
-inline const Eigen::Vector2d kSectionEdgeNormals[6] = {{1, 0}, {0, 1},   {1, 1},
+inline const Eigen::Vector2d kSectionEdgeNormals[6] = {{1, 0},  {0, 1},  {1, 1},
                                                        {-1, 0}, {0, -1}, {-1, -1}};
 
 /// Bounds b_k of one section's polygon.

@@ -128,10 +128,9 @@ json readJsonObject(const std::string& path) {
 // @p actuation and @p dynamics once read).
 void readSpecialKeys(json& dynamics, json& actuation, ArmParameters& p) {
   ActuationParameters& a = p.actuation;
-  for (const auto& [key, flag] : {std::make_pair(std::string("holding_feedforward"),
-                                                 &a.holding_feedforward),
-                                  std::make_pair(std::string("damping_feedforward"),
-                                                 &a.damping_feedforward)}) {
+  for (const auto& [key, flag] :
+       {std::make_pair(std::string("holding_feedforward"), &a.holding_feedforward),
+        std::make_pair(std::string("damping_feedforward"), &a.damping_feedforward)}) {
     if (!actuation.is_object() || !actuation.contains(key)) continue;
     if (!actuation[key].is_boolean()) {
       throw InputError("arm file: 'actuation." + key + "' must be true or false");
@@ -197,31 +196,30 @@ ArmParameters loadArmParameters(const std::string& path) {
 std::string armParametersToJson(const ArmParameters& p) {
   const DynamicsParameters& d = p.dynamics;
   const ActuationParameters& a = p.actuation;
-  json root = {
-      {"section_length_m", p.section_length_m},
-      {"actuator_offset_m", p.actuator_offset_m},
-      {"length_limit_m", p.length_limit_m},
-      {"section_mass_kg", p.section_mass_kg},
-      {"body_radius_m", p.body_radius_m},
-      {"dynamics",
-       {{"gravity_mps2", {d.gravity_mps2.x(), d.gravity_mps2.y(), d.gravity_mps2.z()}},
-        {"damping_Nspm", d.damping_Nspm},
-        {"stiffness_Npm", d.stiffness_Npm},
-        {"barrier_stiffness_Npm", d.barrier_stiffness_Npm},
-        {"barrier_sharpness_per_m", d.barrier_sharpness_per_m},
-        {"barrier_margin_m", d.barrier_margin_m},
-        {"quadrature_nodes", d.quadrature_nodes}}},
-      {"actuation",
-       {{"pressure_min_bar", a.pressure_min_bar},
-        {"pressure_max_bar", a.pressure_max_bar},
-        {"pressure_bias_bar", a.pressure_bias_bar},
-        {"slew_rate_bar_per_s", a.slew_rate_bar_per_s},
-        {"feedback_delay_s", a.feedback_delay_s},
-        {"gain_p_bar_per_m", a.gain_p_bar_per_m},
-        {"gain_i_bar_per_m_s", a.gain_i_bar_per_m_s},
-        {"force_per_bar_N", a.force_per_bar_N},
-        {"holding_feedforward", a.holding_feedforward},
-        {"damping_feedforward", a.damping_feedforward}}}};
+  json root = {{"section_length_m", p.section_length_m},
+               {"actuator_offset_m", p.actuator_offset_m},
+               {"length_limit_m", p.length_limit_m},
+               {"section_mass_kg", p.section_mass_kg},
+               {"body_radius_m", p.body_radius_m},
+               {"dynamics",
+                {{"gravity_mps2", {d.gravity_mps2.x(), d.gravity_mps2.y(), d.gravity_mps2.z()}},
+                 {"damping_Nspm", d.damping_Nspm},
+                 {"stiffness_Npm", d.stiffness_Npm},
+                 {"barrier_stiffness_Npm", d.barrier_stiffness_Npm},
+                 {"barrier_sharpness_per_m", d.barrier_sharpness_per_m},
+                 {"barrier_margin_m", d.barrier_margin_m},
+                 {"quadrature_nodes", d.quadrature_nodes}}},
+               {"actuation",
+                {{"pressure_min_bar", a.pressure_min_bar},
+                 {"pressure_max_bar", a.pressure_max_bar},
+                 {"pressure_bias_bar", a.pressure_bias_bar},
+                 {"slew_rate_bar_per_s", a.slew_rate_bar_per_s},
+                 {"feedback_delay_s", a.feedback_delay_s},
+                 {"gain_p_bar_per_m", a.gain_p_bar_per_m},
+                 {"gain_i_bar_per_m_s", a.gain_i_bar_per_m_s},
+                 {"force_per_bar_N", a.force_per_bar_N},
+                 {"holding_feedforward", a.holding_feedforward},
+                 {"damping_feedforward", a.damping_feedforward}}}};
   return root.dump(2);
 }
 

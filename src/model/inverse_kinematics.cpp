@@ -6,9 +6,9 @@
 #include <optional>
 
 #include "continuum/common/error.hpp"
-#include "model/active_set.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "model/active_set.hpp"
 
 namespace continuum {
 

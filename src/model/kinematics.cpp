@@ -54,8 +54,8 @@ void localSection(const ArmModel& arm, double l2, double l3, double xi, Derivati
                   LocalSection& out) {
   const double r = arm.actuatorOffset();
   const double L = arm.sectionLength();
-  const double du_dl = 1.0 / r;                       // du/dl2 = du/dl3
-  const double dv_dl = 1.0 / (std::sqrt(3.0) * r);    // dv/dl3 = -dv/dl2
+  const double du_dl = 1.0 / r;                     // du/dl2 = du/dl3
+  const double dv_dl = 1.0 / (std::sqrt(3.0) * r);  // dv/dl3 = -dv/dl2
   const double u = (l2 + l3) * du_dl;
   const double v = (l3 - l2) * dv_dl;
   const double P = u * u + v * v;
@@ -204,8 +204,8 @@ PointJacobian tipJacobian(const ArmModel& arm, const Configuration& q, Vector3* 
   return chainJacobian(arm, q, kSectionCount - 1, 1.0, tip);
 }
 
-PointJacobian backboneJacobian(const ArmModel& arm, const Configuration& q, int section,
-                               double xi, Vector3* point) {
+PointJacobian backboneJacobian(const ArmModel& arm, const Configuration& q, int section, double xi,
+                               Vector3* point) {
   checkSection(section);
   return chainJacobian(arm, q, section, xi, point);
 }

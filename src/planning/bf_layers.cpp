@@ -34,9 +34,8 @@ class StopLatch {
 };
 
 // Layer k: the table's configurations in cube k that pass @p valid (table indices in order).
-void fillLayers(const LookupTable& table, const std::vector<Vector3>& centres,
-                double cube_size_m, const Validity& valid, int threads, StopLatch& stop,
-                BruteForceLayers& out) {
+void fillLayers(const LookupTable& table, const std::vector<Vector3>& centres, double cube_size_m,
+                const Validity& valid, int threads, StopLatch& stop, BruteForceLayers& out) {
   const WorkspaceGrid grid(cube_size_m);
   for (std::size_t k = 0; k < centres.size(); ++k) {
     if (!centres[k].allFinite()) {
@@ -49,10 +48,13 @@ void fillLayers(const LookupTable& table, const std::vector<Vector3>& centres,
     out.binned[k] = span.size;
     std::vector<char> keep(span.size, 1);
     if (valid) {
-      detail::parallelFor(span.size, threads, [&](std::size_t i) {
-        if (stop.fired() || (i % 64 == 0 && stop())) return;
-        keep[i] = valid(table.configuration(span.data[i])) ? 1 : 0;
-      }, 64);
+      detail::parallelFor(
+          span.size, threads,
+          [&](std::size_t i) {
+            if (stop.fired() || (i % 64 == 0 && stop())) return;
+            keep[i] = valid(table.configuration(span.data[i])) ? 1 : 0;
+          },
+          64);
     }
     for (std::size_t i = 0; i < span.size; ++i) {
       if (!keep[i]) continue;
@@ -86,7 +88,8 @@ std::vector<std::uint32_t> nearByOffsets(const LookupTable& table,
   d.fill(-w);
   for (;;) {
     GridCoordinates n;
-    for (std::size_t j = 0; j < static_cast<std::size_t>(kConfigurationSize); ++j) n[j] = g[j] + d[j];
+    for (std::size_t j = 0; j < static_cast<std::size_t>(kConfigurationSize); ++j)
+      n[j] = g[j] + d[j];
     const std::int64_t index = table.indexOf(n);
     if (index >= 0) {
       const auto it = std::lower_bound(prev.begin(), prev.end(), static_cast<std::uint32_t>(index));
@@ -134,11 +137,14 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
     auto& pred = out.graph.predecessors[k];
     pred.assign(cur.size(), {});
     const bool scan = prev.size() <= offsets;
-    detail::parallelFor(cur.size(), threads, [&](std::size_t v) {
-      if (stop()) return;
-      const GridCoordinates g = table.gridCoordinates(cur[v]);
-      pred[v] = scan ? nearByScan(prev_grid, g, w) : nearByOffsets(table, prev, g, w);
-    }, 16);
+    detail::parallelFor(
+        cur.size(), threads,
+        [&](std::size_t v) {
+          if (stop()) return;
+          const GridCoordinates g = table.gridCoordinates(cur[v]);
+          pred[v] = scan ? nearByScan(prev_grid, g, w) : nearByOffsets(table, prev, g, w);
+        },
+        16);
   }
   out.stopped = stop.fired();
   return out;

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "continuum/common/error.hpp"
-#include "model/active_set.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/layered_graph.hpp"
-#include "continuum/common/random.hpp"
+#include "model/active_set.hpp"
 
 namespace continuum {
 
@@ -209,8 +209,8 @@ IkResult solveIkInBox(const ArmModel& arm, const Configuration& start, const Vec
     throw InputError("box IK: the half-width must be non-negative");
   }
   checkIkOptions(options);
-  const Region region = makeRegion(centre, std::min(half_width_m, 4.0 * arm.lengthLimit()),
-                                   arm.lengthLimit());
+  const Region region =
+      makeRegion(centre, std::min(half_width_m, 4.0 * arm.lengthLimit()), arm.lengthLimit());
   return boxIk(arm, region, start, target_m, options);
 }
 
@@ -262,10 +262,9 @@ GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Config
     for (const Candidate& b : best) {
       if (linfDistance(b.q, c.q) < 1e-9) return true;
     }
-    best.insert(std::upper_bound(best.begin(), best.end(), c,
-                                 [](const Candidate& a, const Candidate& b) {
-                                   return a.distance < b.distance;
-                                 }),
+    best.insert(std::upper_bound(
+                    best.begin(), best.end(), c,
+                    [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; }),
                 c);
     if (static_cast<int>(best.size()) > options.keep_best) best.pop_back();
     return true;
@@ -305,8 +304,8 @@ GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Config
     // bracket is coarse; once it is finer than kFineBracket the best solutions' projections
     // (continuation) do the work and failures are final, so one random start is enough.
     constexpr double kFineBracket = 1e-4;
-    const int random_starts = t_hi - t_lo > kFineBracket ? options.box_starts
-                                                          : std::min(options.box_starts, 1);
+    const int random_starts =
+        t_hi - t_lo > kFineBracket ? options.box_starts : std::min(options.box_starts, 1);
     const int n_starts = static_cast<int>(seeds.size()) + 1 + random_starts;
     for (int k = 0; k < n_starts && !success && out.ik_solves < options.max_solves; ++k) {
       Configuration s;

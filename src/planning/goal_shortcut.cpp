@@ -131,12 +131,11 @@ GoalShortcutResult shortcutToGoal(const ArmModel& arm, const std::vector<Configu
   return result;
 }
 
-
 DetourResult searchDetours(const ArmModel& arm, const Configuration& start, const Vector3& goal_m,
                            const std::vector<Configuration>& goal_configurations,
                            const std::vector<Configuration>& initial_path,
-                           const ConfigurationPredicate& valid,
-                           const MotionPredicate& motion_valid, const DetourOptions& options) {
+                           const ConfigurationPredicate& valid, const MotionPredicate& motion_valid,
+                           const DetourOptions& options) {
   const double l_max = arm.lengthLimit();
   if (!isFeasible(start, l_max, 1e-12)) {
     throw InputError("detours: the start must be finite and feasible");
@@ -156,7 +155,8 @@ DetourResult searchDetours(const ArmModel& arm, const Configuration& start, cons
   }
   for (const Configuration& q : initial_path) {
     if (!isFeasible(q, l_max, 1e-12)) {
-      throw InputError("detours: every configuration of the initial path must be finite and feasible");
+      throw InputError(
+          "detours: every configuration of the initial path must be finite and feasible");
     }
   }
   if (!initial_path.empty() && (initial_path.front() - start).cwiseAbs().maxCoeff() > 1e-12) {
@@ -244,7 +244,8 @@ DetourResult searchDetours(const ArmModel& arm, const Configuration& start, cons
   if (!initial_path.empty()) {
     int u = 0;
     for (std::size_t k = 1; k < initial_path.size(); ++k) {
-      if (linf(initial_path[k], tree[static_cast<std::size_t>(u)].q) <= metric.zero_tolerance_m) continue;
+      if (linf(initial_path[k], tree[static_cast<std::size_t>(u)].q) <= metric.zero_tolerance_m)
+        continue;
       u = addNode(u, initial_path[k]);
     }
     if (isGoal(initial_path.back())) {
@@ -304,7 +305,8 @@ DetourResult searchDetours(const ArmModel& arm, const Configuration& start, cons
   // The straight motion to each goal configuration, fastest first.
   {
     std::vector<std::pair<double, std::size_t>> order;
-    for (std::size_t i = 0; i < goals.size(); ++i) order.emplace_back(linf(goals[i], start) / v_th, i);
+    for (std::size_t i = 0; i < goals.size(); ++i)
+      order.emplace_back(linf(goals[i], start) / v_th, i);
     std::sort(order.begin(), order.end());
     for (const auto& [t, i] : order) {
       if (t >= best - eps || exhausted()) break;
@@ -360,8 +362,10 @@ DetourResult searchDetours(const ArmModel& arm, const Configuration& start, cons
       if (c + h < best - eps) parents.emplace_back(c, static_cast<int>(u));
     }
     if (parents.empty()) continue;
-    const std::size_t k = std::min(parents.size(), static_cast<std::size_t>(options.parents_per_sample));
-    std::partial_sort(parents.begin(), parents.begin() + static_cast<std::ptrdiff_t>(k), parents.end());
+    const std::size_t k =
+        std::min(parents.size(), static_cast<std::size_t>(options.parents_per_sample));
+    std::partial_sort(parents.begin(), parents.begin() + static_cast<std::ptrdiff_t>(k),
+                      parents.end());
     int joined = -1;
     for (std::size_t p = 0; p < k && !exhausted(); ++p) {
       if (motionOk(tree[static_cast<std::size_t>(parents[p].second)].q, v)) {

@@ -5,8 +5,8 @@
 #include <limits>
 #include <string>
 
-#include "continuum/common/error.hpp"
 #include "common/parallel.hpp"
+#include "continuum/common/error.hpp"
 
 namespace continuum {
 
@@ -28,8 +28,8 @@ inline unsigned reversalMask(std::uint16_t previous, std::uint16_t current) {
 struct EdgeTimes {
   double a[kConfigurationSize];
   double b[kConfigurationSize];
-  double no_reversal;   // max_j a_j: the weight without any reversal
-  double lower_bound;   // max_j min(a_j, b_j): no weight of this edge is below it
+  double no_reversal;  // max_j a_j: the weight without any reversal
+  double lower_bound;  // max_j min(a_j, b_j): no weight of this edge is below it
   std::uint16_t code;
 
   EdgeTimes(const Configuration& delta, const TimeMetric& m, double inv_th, double inv_slow) {
@@ -68,9 +68,9 @@ struct State {
 
 constexpr double kMinParallelWork = 2.0e5;  // edge-state evaluations per layer
 
-constexpr int kTernary = 729;                      // 3^6
+constexpr int kTernary = 729;  // 3^6
 constexpr int kPow3[kConfigurationSize] = {1, 3, 9, 27, 81, 243};
-constexpr int kAllFree = 364;                      // every digit 1: no constraint
+constexpr int kAllFree = 364;  // every digit 1: no constraint
 
 /// Base-3 index of a sign pattern: digit j is 0 (dl_j < 0), 1 (zero) or 2 (dl_j > 0).
 inline int ternaryIndex(std::uint16_t code) {
@@ -103,32 +103,33 @@ struct CompatibilityTable {
     for (int j = 0; j < kConfigurationSize; ++j) {
       const int stride = kPow3[j];
       for (int high = 0; high < kTernary; high += 3 * stride) {
-       for (int low = 0; low < stride; ++low) {
-        const int m = high + low, z = m + stride, p = m + 2 * stride;
-        // Digit values before: 0 = negative, 1 = zero, 2 = positive (states).
-        // After: 0 = not positive {neg, zero}, 1 = free {all}, 2 = not negative {zero, pos}.
-        const double cm = cost[m], cz = cost[z], cp = cost[p];
-        const std::uint32_t sm = state[m], sz = state[z], sp = state[p];
-        auto pick = [](double a, std::uint32_t sa, double b, std::uint32_t sb, std::uint32_t& out) {
-          if (b < a || (b == a && sb < sa)) {
-            out = sb;
-            return b;
-          }
-          out = sa;
-          return a;
-        };
-        std::uint32_t s_neg, s_free, s_pos, s_tmp;
-        const double neg = pick(cm, sm, cz, sz, s_neg);
-        const double pos = pick(cz, sz, cp, sp, s_pos);
-        const double all = pick(neg, s_neg, cp, sp, s_tmp);
-        s_free = s_tmp;
-        cost[m] = neg;
-        state[m] = s_neg;
-        cost[z] = all;
-        state[z] = s_free;
-        cost[p] = pos;
-        state[p] = s_pos;
-       }
+        for (int low = 0; low < stride; ++low) {
+          const int m = high + low, z = m + stride, p = m + 2 * stride;
+          // Digit values before: 0 = negative, 1 = zero, 2 = positive (states).
+          // After: 0 = not positive {neg, zero}, 1 = free {all}, 2 = not negative {zero, pos}.
+          const double cm = cost[m], cz = cost[z], cp = cost[p];
+          const std::uint32_t sm = state[m], sz = state[z], sp = state[p];
+          auto pick = [](double a, std::uint32_t sa, double b, std::uint32_t sb,
+                         std::uint32_t& out) {
+            if (b < a || (b == a && sb < sa)) {
+              out = sb;
+              return b;
+            }
+            out = sa;
+            return a;
+          };
+          std::uint32_t s_neg, s_free, s_pos, s_tmp;
+          const double neg = pick(cm, sm, cz, sz, s_neg);
+          const double pos = pick(cz, sz, cp, sp, s_pos);
+          const double all = pick(neg, s_neg, cp, sp, s_tmp);
+          s_free = s_tmp;
+          cost[m] = neg;
+          state[m] = s_neg;
+          cost[z] = all;
+          state[z] = s_free;
+          cost[p] = pos;
+          state[p] = s_pos;
+        }
       }
     }
   }
@@ -177,12 +178,13 @@ TimeMetric defaultTimeMetric(const ArmModel& arm) {
 
 void validate(const TimeMetric& m) {
   if (!std::isfinite(m.v_th_mps) || !(m.v_th_mps > 0.0)) {
-    throw InputError("V_th must be a positive finite speed [m/s], got " + std::to_string(m.v_th_mps));
+    throw InputError("V_th must be a positive finite speed [m/s], got " +
+                     std::to_string(m.v_th_mps));
   }
   if (!std::isfinite(m.v_delta_mps) || !(m.v_delta_mps > m.v_th_mps)) {
-    throw InputError("V_delta must be finite and greater than V_th = " +
-                     std::to_string(m.v_th_mps) + " m/s (V_delta - V_th > 0), got " +
-                     std::to_string(m.v_delta_mps));
+    throw InputError(
+        "V_delta must be finite and greater than V_th = " + std::to_string(m.v_th_mps) +
+        " m/s (V_delta - V_th > 0), got " + std::to_string(m.v_delta_mps));
   }
   if (!std::isfinite(m.zero_tolerance_m) || m.zero_tolerance_m < 0.0) {
     throw InputError("the zero tolerance of the time metric must be >= 0 [m]");
@@ -191,7 +193,8 @@ void validate(const TimeMetric& m) {
 
 std::array<int, kConfigurationSize> stepSigns(const Configuration& delta, double tol) {
   std::array<int, kConfigurationSize> s{};
-  for (int j = 0; j < kConfigurationSize; ++j) s[j] = delta[j] > tol ? 1 : (delta[j] < -tol ? -1 : 0);
+  for (int j = 0; j < kConfigurationSize; ++j)
+    s[j] = delta[j] > tol ? 1 : (delta[j] < -tol ? -1 : 0);
   return s;
 }
 
@@ -238,7 +241,8 @@ LayeredPath finish(const LayeredGraph& graph, const std::optional<Configuration>
   path.vertex = vertex;
   path.cost = cost;
   if (start) path.q.push_back(*start);
-  for (std::size_t k = 0; k < graph.layers.size(); ++k) path.q.push_back(graph.layers[k][vertex[k]]);
+  for (std::size_t k = 0; k < graph.layers.size(); ++k)
+    path.q.push_back(graph.layers[k][vertex[k]]);
   path.step_time_s = pathStepTimes(path.q, options.time);
   for (double t : path.step_time_s) path.duration_s += t;
   return path;
@@ -272,11 +276,16 @@ class LayeredSearch {
  public:
   LayeredSearch(const LayeredGraph& graph, const std::optional<Configuration>& start,
                 const LayeredSearchOptions& options)
-      : graph_(graph), start_(start), o_(options), timed_(options.metric == EdgeMetric::Time),
-        shift_(start ? 1 : 0), layer_count_(graph.layers.size() + shift_),
+      : graph_(graph),
+        start_(start),
+        o_(options),
+        timed_(options.metric == EdgeMetric::Time),
+        shift_(start ? 1 : 0),
+        layer_count_(graph.layers.size() + shift_),
         threads_(detail::resolveThreads(options.threads)),
         slow_(options.time.v_delta_mps - options.time.v_th_mps),
-        kappa_(options.time.v_th_mps / slow_), inv_th_(1.0 / options.time.v_th_mps),
+        kappa_(options.time.v_th_mps / slow_),
+        inv_th_(1.0 / options.time.v_th_mps),
         inv_slow_(1.0 / slow_) {
     if (start) start_layer_.push_back(*start);
     all_.resize(layer_count_);
@@ -339,12 +348,15 @@ class LayeredSearch {
       }
     }
     tables_.resize(count);
-    detail::parallelFor(prev_size, threads_, [&](std::size_t u) {
-      if (table_of_[u] >= 0) {
-        tables_[static_cast<std::size_t>(table_of_[u])].build(ps.states, ps.offset[u],
-                                                              ps.offset[u + 1]);
-      }
-    }, 8);
+    detail::parallelFor(
+        prev_size, threads_,
+        [&](std::size_t u) {
+          if (table_of_[u] >= 0) {
+            tables_[static_cast<std::size_t>(table_of_[u])].build(ps.states, ps.offset[u],
+                                                                  ps.offset[u + 1]);
+          }
+        },
+        8);
   }
 
   // Actuators by decreasing |dl|: the weight of a state is max(A, kappa a_jr), j_r its first
@@ -427,24 +439,27 @@ class LayeredSearch {
                 : 1.0);
     const int layer_threads = work >= kMinParallelWork ? threads_ : 1;
     std::vector<std::vector<State>> per_vertex(cur.size());
-    detail::parallelForWorker(cur.size(), layer_threads, [&](std::size_t v, int w) {
-      Scratch& sc = scratch_[static_cast<std::size_t>(w)];
-      sc.touched.clear();
-      if (sparse) {
-        for (std::uint32_t u : graph_.predecessors[g][v]) relax(ps, cur[v], prev[u], u, sc);
-      } else {
-        for (std::uint32_t u = 0; u < prev.size(); ++u) relax(ps, cur[v], prev[u], u, sc);
-      }
-      auto& out = per_vertex[v];
-      out.reserve(sc.touched.size());
-      for (std::uint16_t code : sc.touched) {
-        out.push_back(sc.found[code]);
-        sc.best[code] = kInf;
-      }
-      std::sort(out.begin(), out.end(), [](const State& x, const State& y) {
-        return x.cost < y.cost || (x.cost == y.cost && x.code < y.code);
-      });
-    }, 4);
+    detail::parallelForWorker(
+        cur.size(), layer_threads,
+        [&](std::size_t v, int w) {
+          Scratch& sc = scratch_[static_cast<std::size_t>(w)];
+          sc.touched.clear();
+          if (sparse) {
+            for (std::uint32_t u : graph_.predecessors[g][v]) relax(ps, cur[v], prev[u], u, sc);
+          } else {
+            for (std::uint32_t u = 0; u < prev.size(); ++u) relax(ps, cur[v], prev[u], u, sc);
+          }
+          auto& out = per_vertex[v];
+          out.reserve(sc.touched.size());
+          for (std::uint16_t code : sc.touched) {
+            out.push_back(sc.found[code]);
+            sc.best[code] = kInf;
+          }
+          std::sort(out.begin(), out.end(), [](const State& x, const State& y) {
+            return x.cost < y.cost || (x.cost == y.cost && x.code < y.code);
+          });
+        },
+        4);
     return gather(per_vertex, all_[i]);
   }
 

@@ -9,10 +9,10 @@
 
 #include <sys/stat.h>
 
-#include "io/cache_file.hpp"
+#include "common/parallel.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "common/parallel.hpp"
+#include "io/cache_file.hpp"
 
 namespace continuum {
 
@@ -42,7 +42,8 @@ std::uint64_t armKinematicsHash(const ArmModel& arm) {
 void LookupTable::initGrid(const ArmModel& arm, int samples, double cube_size_m) {
   if (samples < 2 || samples > kMaxSamplesPerCoordinate) {
     throw InputError("look-up table samples per coordinate must be in [2, " +
-                     std::to_string(kMaxSamplesPerCoordinate) + "], got " + std::to_string(samples));
+                     std::to_string(kMaxSamplesPerCoordinate) + "], got " +
+                     std::to_string(samples));
   }
   if (!std::isfinite(cube_size_m) || !(cube_size_m > 0.0)) {
     throw InputError("look-up table cube size must be positive and finite [m], got " +
@@ -58,7 +59,8 @@ void LookupTable::initGrid(const ArmModel& arm, int samples, double cube_size_m)
     for (int b = 0; b < samples; ++b) {
       const int twice = 2 * (a + b);
       if (twice >= samples - 1 && twice <= 3 * (samples - 1)) {
-        state_of_[static_cast<std::size_t>(a) * samples + b] = static_cast<std::int32_t>(section_states_.size());
+        state_of_[static_cast<std::size_t>(a) * samples + b] =
+            static_cast<std::int32_t>(section_states_.size());
         section_states_.push_back({a, b});
       }
     }
@@ -86,7 +88,8 @@ void LookupTable::initGrid(const ArmModel& arm, int samples, double cube_size_m)
 std::size_t LookupTable::sectionStatesFor(int samples) {
   if (samples < 2 || samples > kMaxSamplesPerCoordinate) {
     throw InputError("look-up table samples per coordinate must be in [2, " +
-                     std::to_string(kMaxSamplesPerCoordinate) + "], got " + std::to_string(samples));
+                     std::to_string(kMaxSamplesPerCoordinate) + "], got " +
+                     std::to_string(samples));
   }
   std::size_t count = 0;
   for (int a = 0; a < samples; ++a) {
@@ -135,11 +138,15 @@ class TipKeys {
       const Matrix3 r01 = R_[s0] * R_[s1];
       for (std::size_t s2 = 0; s2 < S_; ++s2) {
         const Vector3 tip = p01 + r01 * P_[s2];
-        const auto i = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv_)) - lo_[0]);
-        const auto j = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv_)) - lo_[1]);
-        const auto k = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv_)) - lo_[2]);
-        fn(s01 * S_ + s2, (i * static_cast<std::uint32_t>(dims_[1]) + j) *
-                                  static_cast<std::uint32_t>(dims_[2]) + k);
+        const auto i =
+            static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv_)) - lo_[0]);
+        const auto j =
+            static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv_)) - lo_[1]);
+        const auto k =
+            static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv_)) - lo_[2]);
+        fn(s01 * S_ + s2,
+           (i * static_cast<std::uint32_t>(dims_[1]) + j) * static_cast<std::uint32_t>(dims_[2]) +
+               k);
       }
     }
   }
@@ -192,7 +199,8 @@ LookupTable LookupTable::build(const ArmModel& arm, int samples, double cube_siz
   detail::parallelFor(B, threads, [&](std::size_t b) {
     auto& hist = position[b];
     hist.assign(cells, 0);
-    keys.forRows(rows * b / B, rows * (b + 1) / B, [&](std::size_t, std::uint32_t key) { ++hist[key]; });
+    keys.forRows(rows * b / B, rows * (b + 1) / B,
+                 [&](std::size_t, std::uint32_t key) { ++hist[key]; });
   });
   t.assignOffsets(position, cells);
   t.indices_.resize(static_cast<std::size_t>(t.configuration_count_));
@@ -242,9 +250,11 @@ std::int64_t LookupTable::findCube(const CubeIndex& cube) const {
   for (int d = 0; d < 3; ++d) {
     const int r = c[d] - box_lo_[static_cast<std::size_t>(d)];
     if (r < 0 || r >= box_dims_[static_cast<std::size_t>(d)]) return -1;
-    key = key * static_cast<std::uint64_t>(box_dims_[static_cast<std::size_t>(d)]) + static_cast<std::uint64_t>(r);
+    key = key * static_cast<std::uint64_t>(box_dims_[static_cast<std::size_t>(d)]) +
+          static_cast<std::uint64_t>(r);
   }
-  const auto it = std::lower_bound(cube_keys_.begin(), cube_keys_.end(), static_cast<std::uint32_t>(key));
+  const auto it =
+      std::lower_bound(cube_keys_.begin(), cube_keys_.end(), static_cast<std::uint32_t>(key));
   if (it == cube_keys_.end() || *it != key) return -1;
   return it - cube_keys_.begin();
 }
@@ -273,7 +283,8 @@ CubeIndex LookupTable::cube(std::size_t c) const {
 }
 
 IndexSpan LookupTable::configurationsOfCube(std::size_t c) const {
-  return {indices_.data() + offsets_.at(c), static_cast<std::size_t>(offsets_.at(c + 1) - offsets_[c])};
+  return {indices_.data() + offsets_.at(c),
+          static_cast<std::size_t>(offsets_.at(c + 1) - offsets_[c])};
 }
 
 void LookupTable::save(const std::string& file) const {
@@ -316,7 +327,8 @@ LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
     throw InputError(where + e.what());
   }
   for (int d = 0; d < 3; ++d) {
-    if (lo[d] != t.box_lo_[static_cast<std::size_t>(d)] || dims[d] != t.box_dims_[static_cast<std::size_t>(d)]) {
+    if (lo[d] != t.box_lo_[static_cast<std::size_t>(d)] ||
+        dims[d] != t.box_dims_[static_cast<std::size_t>(d)]) {
       throw InputError(where + "inconsistent cube grid in the header");
     }
   }
@@ -324,7 +336,8 @@ LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
     throw InputError(where + "inconsistent configuration count in the header");
   }
   const std::uint64_t cells = static_cast<std::uint64_t>(dims[0]) * dims[1] * dims[2];
-  if (cubes > cells || cubes > count) throw InputError(where + "inconsistent cube count in the header");
+  if (cubes > cells || cubes > count)
+    throw InputError(where + "inconsistent cube count in the header");
   // The file's size was checked against the header: these arrays fit in what the file holds.
   if (cubes * 4 + (cubes + 1) * 8 + count * 4 != in.payloadBytes()) {
     throw InputError(where + "payload size disagrees with the header");
@@ -335,7 +348,8 @@ LookupTable LookupTable::load(const std::string& file, const ArmModel& arm) {
   in.readPayload({{t.cube_keys_.data(), sizeof(std::uint32_t), t.cube_keys_.size()},
                   {t.offsets_.data(), sizeof(std::uint64_t), t.offsets_.size()},
                   {t.indices_.data(), sizeof(std::uint32_t), t.indices_.size()}});
-  if (t.offsets_.front() != 0 || t.offsets_.back() != count) throw InputError(where + "corrupt cube offsets");
+  if (t.offsets_.front() != 0 || t.offsets_.back() != count)
+    throw InputError(where + "corrupt cube offsets");
   for (std::size_t c = 0; c < cubes; ++c) {
     if (t.offsets_[c + 1] <= t.offsets_[c]) throw InputError(where + "corrupt cube offsets");
     if (t.cube_keys_[c] >= cells || (c > 0 && t.cube_keys_[c] <= t.cube_keys_[c - 1])) {
@@ -359,7 +373,8 @@ LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
   if (warning) warning->clear();
   struct stat st {};
   if (!file.empty() && ::stat(file.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw InputError("look-up table '" + file + "' is a directory, not a file");
+    if (S_ISDIR(st.st_mode))
+      throw InputError("look-up table '" + file + "' is a directory, not a file");
     detail::checkReplaceableFile(file, "look-up table");
     std::string reason;
     try {
@@ -378,7 +393,8 @@ LookupTable loadOrBuildLookupTable(const std::string& file, const ArmModel& arm,
     }
     if (warning) *warning = reason + "; rebuilt and replaced";
   }
-  LookupTable t = LookupTable::build(arm, samples > 0 ? samples : kPaperSamplesPerCoordinate, cube_size_m, threads);
+  LookupTable t = LookupTable::build(arm, samples > 0 ? samples : kPaperSamplesPerCoordinate,
+                                     cube_size_m, threads);
   if (!file.empty()) t.save(file);
   if (built) *built = true;
   return t;

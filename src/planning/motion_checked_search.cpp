@@ -8,8 +8,8 @@
 #include <unordered_set>
 #include <vector>
 
-#include "continuum/common/error.hpp"
 #include "common/parallel.hpp"
+#include "continuum/common/error.hpp"
 
 namespace continuum {
 namespace {
@@ -47,7 +47,9 @@ bool checkPairCompletely(LayeredGraph& graph, std::size_t k, const MotionValidit
     }
     const Configuration& to = graph.layers[k][v];
     AdjacencyList candidates = lists[v];
-    auto step = [&](std::uint32_t u) { return (graph.layers[k - 1][u] - to).cwiseAbs().maxCoeff(); };
+    auto step = [&](std::uint32_t u) {
+      return (graph.layers[k - 1][u] - to).cwiseAbs().maxCoeff();
+    };
     std::stable_sort(candidates.begin(), candidates.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return step(a) < step(b); });
     if (per_vertex > 0 && candidates.size() > static_cast<std::size_t>(per_vertex)) {
@@ -101,12 +103,15 @@ LayeredPath searchWithMotionChecks(LayeredGraph& graph, const MotionValidity& mo
     ++stats.searches;
     auto t0 = std::chrono::steady_clock::now();
     LayeredPath best = searchLayeredGraph(graph, std::nullopt, options.search);
-    stats.search_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats.search_time_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     t0 = std::chrono::steady_clock::now();
     struct Timer {
       std::chrono::steady_clock::time_point t0;
       double& total;
-      ~Timer() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+      ~Timer() {
+        total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
     } timer{t0, stats.check_time_s};
     if (!best.found || !motion_valid) return best;
     bool clean = true;
@@ -122,8 +127,9 @@ LayeredPath searchWithMotionChecks(LayeredGraph& graph, const MotionValidity& mo
       clean = false;
       removeEdge(graph, k, u, v);
       if (++failures[k] >= options.full_check_after) {
-        if (!checkPairCompletely(graph, k, motion_valid, known_good[k], options.full_check_edges_per_vertex,
-                                 options.search.should_stop, options.search.threads, stats)) {
+        if (!checkPairCompletely(graph, k, motion_valid, known_good[k],
+                                 options.full_check_edges_per_vertex, options.search.should_stop,
+                                 options.search.threads, stats)) {
           LayeredPath stopped;
           stopped.stopped = true;
           return stopped;

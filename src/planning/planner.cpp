@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/parallel.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/planning/bf_layers.hpp"
-#include "common/parallel.hpp"
 
 namespace continuum {
 
@@ -19,7 +19,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 std::string describeCube(std::size_t k, const Vector3& c) {
   char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(), c.y(), c.z());
+  std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(),
+                c.y(), c.z());
   return buffer;
 }
 
@@ -27,9 +28,12 @@ std::string describeCube(std::size_t k, const Vector3& c) {
 
 std::string toString(PlannerKind kind) {
   switch (kind) {
-    case PlannerKind::IkSequential: return "ik-seq";
-    case PlannerKind::IkGlobal: return "ik-global";
-    case PlannerKind::BruteForce: return "bf";
+    case PlannerKind::IkSequential:
+      return "ik-seq";
+    case PlannerKind::IkGlobal:
+      return "ik-global";
+    case PlannerKind::BruteForce:
+      return "bf";
   }
   return "?";
 }
@@ -43,9 +47,12 @@ PlannerKind parsePlannerKind(const std::string& name) {
 
 std::string toString(EdgeMetric metric) {
   switch (metric) {
-    case EdgeMetric::Time: return "time";
-    case EdgeMetric::Euclidean: return "euclidean";
-    case EdgeMetric::TimeFirstOrder: return "time-first-order";
+    case EdgeMetric::Time:
+      return "time";
+    case EdgeMetric::Euclidean:
+      return "euclidean";
+    case EdgeMetric::TimeFirstOrder:
+      return "time-first-order";
   }
   return "?";
 }
@@ -59,10 +66,12 @@ EdgeMetric parseEdgeMetric(const std::string& name) {
 
 TimeMetric timeMetricOf(const ArmModel& arm, const PlannerOptions& o) {
   if (!std::isfinite(o.v_th_mps) || o.v_th_mps < 0.0) {
-    throw InputError("V_th must be a positive speed [m/s] (0 = default), got " + std::to_string(o.v_th_mps));
+    throw InputError("V_th must be a positive speed [m/s] (0 = default), got " +
+                     std::to_string(o.v_th_mps));
   }
   if (!std::isfinite(o.v_delta_mps) || o.v_delta_mps < 0.0) {
-    throw InputError("V_delta must be a positive speed [m/s] (0 = default), got " + std::to_string(o.v_delta_mps));
+    throw InputError("V_delta must be a positive speed [m/s] (0 = default), got " +
+                     std::to_string(o.v_delta_mps));
   }
   TimeMetric m = defaultTimeMetric(arm);
   if (o.v_th_mps > 0.0) m.v_th_mps = o.v_th_mps;
@@ -80,12 +89,14 @@ void checkInputs(const ArmModel& arm, const std::vector<Vector3>& centres, doubl
     throw InputError("cube size must be positive and finite [m], got " + std::to_string(size));
   }
   for (std::size_t k = 0; k < centres.size(); ++k) {
-    if (!centres[k].allFinite()) throw InputError("cube centre " + std::to_string(k) + " is not finite");
+    if (!centres[k].allFinite())
+      throw InputError("cube centre " + std::to_string(k) + " is not finite");
   }
   (void)timeMetricOf(arm, options);
   detail::resolveThreads(options.threads);
   if (options.start && !isFeasible(*options.start, arm.lengthLimit(), 1e-9)) {
-    throw InputError("the start configuration is outside the feasible set (|l| <= l_max per actuator)");
+    throw InputError(
+        "the start configuration is outside the feasible set (|l| <= l_max per actuator)");
   }
   if (options.kind == PlannerKind::BruteForce && options.table == nullptr) {
     throw InputError("planner bf needs a look-up table");
@@ -95,7 +106,8 @@ void checkInputs(const ArmModel& arm, const std::vector<Vector3>& centres, doubl
                      std::to_string(options.bf_neighbourhood));
   }
   if (options.full_check_after < 1) {
-    throw InputError("full_check_after must be >= 1, got " + std::to_string(options.full_check_after));
+    throw InputError("full_check_after must be >= 1, got " +
+                     std::to_string(options.full_check_after));
   }
 }
 
@@ -114,7 +126,8 @@ PlanResult planWithAutomaticNeighbourhood(const ArmModel& arm, const std::vector
     population_s += r.population_time_s;
     search_s += r.search_time_s;
     motion += r.motion;
-    if (r.planned() || r.layer_empty || r.stopped || r.failed_layer < 0) break;  // wider cannot help
+    if (r.planned() || r.layer_empty || r.stopped || r.failed_layer < 0)
+      break;  // wider cannot help
   }
   r.population_time_s = population_s;
   r.search_time_s = search_s;
@@ -130,8 +143,9 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
   const auto t0 = std::chrono::steady_clock::now();
   if (options.start) graph.layers.push_back({*options.start});
   if (options.kind == PlannerKind::BruteForce) {
-    BruteForceLayers bf = bruteForceLayers(*options.table, centres, size, valid, options.bf_neighbourhood,
-                                           options.threads, options.should_stop);
+    BruteForceLayers bf =
+        bruteForceLayers(*options.table, centres, size, valid, options.bf_neighbourhood,
+                         options.threads, options.should_stop);
     if (bf.stopped) {
       result.population_time_s = secondsSince(t0);
       result.stopped = true;
@@ -148,7 +162,8 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
     }
   } else {
     PopulationOptions p;
-    p.method = options.kind == PlannerKind::IkGlobal ? PopulationMethod::Global : PopulationMethod::Sequential;
+    p.method = options.kind == PlannerKind::IkGlobal ? PopulationMethod::Global
+                                                     : PopulationMethod::Sequential;
     p.per_cube = options.per_cube;
     p.min_per_cube = options.min_per_cube;
     p.max_extra_solves = options.max_extra_solves;
@@ -208,20 +223,21 @@ std::string emptyLayerReason(std::size_t k, const Vector3& centre, const Planner
 // Why no path reaches cube k of the path (k >= 0; k = 0 and a start: no motion leaves it).
 std::string blockedReason(std::size_t k, const std::vector<Vector3>& centres,
                           const PlannerOptions& options, bool motions_blocked) {
-  const std::string from = k == 0 ? std::string("the start configuration") : describeCube(k - 1, centres[k - 1]);
+  const std::string from =
+      k == 0 ? std::string("the start configuration") : describeCube(k - 1, centres[k - 1]);
   if (motions_blocked) {
     return "no collision-free motion joins " + from + " to " + describeCube(k, centres[k]) +
            " (every joining motion passes through an obstacle)";
   }
   const int w = options.bf_neighbourhood;
-  return "no path reaches " + describeCube(k, centres[k]) + ": no configuration of it is joined to " + from +
-         " (C-grid neighbours within " + std::to_string(w) + " step" + (w == 1 ? "" : "s") +
-         "; a wider BF neighbourhood may help)";
+  return "no path reaches " + describeCube(k, centres[k]) +
+         ": no configuration of it is joined to " + from + " (C-grid neighbours within " +
+         std::to_string(w) + " step" + (w == 1 ? "" : "s") + "; a wider BF neighbourhood may help)";
 }
 
 // Merges consecutive identical configurations (zero-time steps) and times the path by the rule.
-void timeChosenPath(const ArmModel& arm, const std::vector<Configuration>& path, const TimeMetric& metric,
-                    PlanResult& result) {
+void timeChosenPath(const ArmModel& arm, const std::vector<Configuration>& path,
+                    const TimeMetric& metric, PlanResult& result) {
   std::vector<Configuration> q;
   for (const auto& c : path) {
     if (q.empty() || (c - q.back()).cwiseAbs().maxCoeff() > metric.zero_tolerance_m) q.push_back(c);
@@ -262,10 +278,12 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     return result;
   }
   if (!options.goal_layer.empty() && graph.layers.back().empty()) {
-    result.reason = "all " + std::to_string(options.goal_layer.size()) + " goal configurations collide";
+    result.reason =
+        "all " + std::to_string(options.goal_layer.size()) + " goal configurations collide";
     return result;
   }
-  if (options.keep_layers) result.layers.assign(graph.layers.begin() + static_cast<long>(shift), graph.layers.end());
+  if (options.keep_layers)
+    result.layers.assign(graph.layers.begin() + static_cast<long>(shift), graph.layers.end());
 
   const auto t1 = std::chrono::steady_clock::now();
   MotionCheckedSearchOptions so;
@@ -282,7 +300,8 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     return result;
   }
   if (!best.found) {
-    const auto k = static_cast<std::size_t>(std::max(best.blocked_layer - static_cast<int>(shift), 0));
+    const auto k =
+        static_cast<std::size_t>(std::max(best.blocked_layer - static_cast<int>(shift), 0));
     result.motions_blocked = result.motion.edges_rejected > 0;
     if (k >= centres.size()) {  // the goal layer
       result.reason = "no collision-free motion joins " + describeCube(k - 1, centres[k - 1]) +
@@ -296,7 +315,8 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
 
   result.status = PlanStatus::Planned;
   result.metric_cost = best.cost;
-  for (std::size_t k = 0; k < centres.size(); ++k) result.chosen.push_back(graph.layers[k + shift][best.vertex[k + shift]]);
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    result.chosen.push_back(graph.layers[k + shift][best.vertex[k + shift]]);
   timeChosenPath(arm, best.q, so.search.time, result);
   return result;
 }

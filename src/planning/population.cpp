@@ -6,10 +6,10 @@
 #include <cmath>
 #include <string>
 
-#include "continuum/common/error.hpp"
-#include "continuum/model/feasible_set.hpp"
-#include "continuum/common/random.hpp"
 #include "common/parallel.hpp"
+#include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
+#include "continuum/model/feasible_set.hpp"
 
 namespace continuum {
 
@@ -121,17 +121,21 @@ void refill(const ArmModel& arm, const std::vector<Vector3>& centres, double siz
   std::vector<Configuration> neighbour_starts;
   for (std::size_t d = 1; d <= 2; ++d) {
     if (k >= d && usable[k - d]) {
-      neighbour_starts.insert(neighbour_starts.end(), pop.layers[k - d].begin(), pop.layers[k - d].end());
+      neighbour_starts.insert(neighbour_starts.end(), pop.layers[k - d].begin(),
+                              pop.layers[k - d].end());
     }
     if (k + d < centres.size() && usable[k + d]) {
-      neighbour_starts.insert(neighbour_starts.end(), pop.layers[k + d].begin(), pop.layers[k + d].end());
+      neighbour_starts.insert(neighbour_starts.end(), pop.layers[k + d].begin(),
+                              pop.layers[k + d].end());
     }
   }
   std::size_t next = 0;
   while (layer.size() < need && budget > 0 && next < neighbour_starts.size()) {
-    const std::size_t m = std::min({batch, static_cast<std::size_t>(budget), neighbour_starts.size() - next});
-    std::vector<Configuration> starts(neighbour_starts.begin() + static_cast<std::ptrdiff_t>(next),
-                                      neighbour_starts.begin() + static_cast<std::ptrdiff_t>(next + m));
+    const std::size_t m =
+        std::min({batch, static_cast<std::size_t>(budget), neighbour_starts.size() - next});
+    std::vector<Configuration> starts(
+        neighbour_starts.begin() + static_cast<std::ptrdiff_t>(next),
+        neighbour_starts.begin() + static_cast<std::ptrdiff_t>(next + m));
     appendGenerated(arm, centres[k], size, valid, starts, options, layer, stats);
     stats.refill_neighbour += static_cast<int>(m);
     next += m;
@@ -145,17 +149,19 @@ void checkPath(const std::vector<Vector3>& centres, double size) {
     throw InputError("cube size must be positive and finite [m], got " + std::to_string(size));
   }
   for (std::size_t k = 0; k < centres.size(); ++k) {
-    if (!centres[k].allFinite()) throw InputError("cube centre " + std::to_string(k) + " is not finite");
+    if (!centres[k].allFinite())
+      throw InputError("cube centre " + std::to_string(k) + " is not finite");
   }
 }
 
 }  // namespace
 
 void validate(const PopulationOptions& o) {
-  if (o.per_cube < 1) throw InputError("configurations per cube must be >= 1, got " + std::to_string(o.per_cube));
+  if (o.per_cube < 1)
+    throw InputError("configurations per cube must be >= 1, got " + std::to_string(o.per_cube));
   if (o.min_per_cube < 0 || o.min_per_cube > o.per_cube) {
-    throw InputError("minimum configurations per cube must be in [0, " + std::to_string(o.per_cube) +
-                     "], got " + std::to_string(o.min_per_cube));
+    throw InputError("minimum configurations per cube must be in [0, " +
+                     std::to_string(o.per_cube) + "], got " + std::to_string(o.min_per_cube));
   }
   if (o.max_extra_solves < 0) throw InputError("the refill cap (extra IK solves) must be >= 0");
   if (!std::isfinite(o.duplicate_tolerance_m) || o.duplicate_tolerance_m < 0.0) {
@@ -177,7 +183,8 @@ std::vector<Configuration> generateCubeConfigurations(const ArmModel& arm, const
   checkPath({centre_m}, cube_size_m);
   std::vector<Configuration> layer;
   LayerStats local;
-  appendGenerated(arm, centre_m, cube_size_m, valid, starts, options, layer, stats ? *stats : local);
+  appendGenerated(arm, centre_m, cube_size_m, valid, starts, options, layer,
+                  stats ? *stats : local);
   return layer;
 }
 
@@ -185,13 +192,11 @@ namespace {
 
 // The random starts of cube k (with the start configuration first in cube 0).
 std::vector<Configuration> initialStarts(const ArmModel& arm, const PopulationOptions& options,
-                                         std::size_t k,
-                                         const std::optional<Configuration>& start) {
+                                         std::size_t k, const std::optional<Configuration>& start) {
   Rng rng(childSeed(childSeed(options.seed, k), 0));
   std::vector<Configuration> s;
   if (k == 0 && start) s.push_back(projectToFeasible(*start, arm.lengthLimit()));
-  const auto more =
-      randomStarts(arm, rng, static_cast<std::size_t>(options.per_cube) - s.size());
+  const auto more = randomStarts(arm, rng, static_cast<std::size_t>(options.per_cube) - s.size());
   s.insert(s.end(), more.begin(), more.end());
   return s;
 }
@@ -220,14 +225,17 @@ Population populateGlobal(const ArmModel& arm, const std::vector<Vector3>& centr
   const IkOptions ik = cubeIkOptions(options, size);
   std::vector<Candidate> all(K * n);
   std::atomic<bool> stopped{false};
-  detail::parallelFor(K * n, options.threads, [&](std::size_t i) {
-    if (stopped.load(std::memory_order_relaxed)) return;
-    if (options.should_stop && options.should_stop()) {
-      stopped = true;
-      return;
-    }
-    all[i] = solveCandidate(arm, starts[i / n][i % n], centres[i / n], size, valid, ik);
-  }, 4);
+  detail::parallelFor(
+      K * n, options.threads,
+      [&](std::size_t i) {
+        if (stopped.load(std::memory_order_relaxed)) return;
+        if (options.should_stop && options.should_stop()) {
+          stopped = true;
+          return;
+        }
+        all[i] = solveCandidate(arm, starts[i / n][i % n], centres[i / n], size, valid, ik);
+      },
+      4);
   if (stopped) return stoppedPopulation(K);
   Population pop;
   pop.layers.resize(K);
@@ -251,8 +259,8 @@ Population populateGlobal(const ArmModel& arm, const std::vector<Vector3>& centr
 
 // Sequential-IK: cube k from the configurations of cube k - 1 (random starts for the first
 // cube and after an empty one); a stop keeps the complete layers before it.
-Population populateSequential(const ArmModel& arm, const std::vector<Vector3>& centres,
-                              double size, const Validity& valid, const PopulationOptions& options,
+Population populateSequential(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
+                              const Validity& valid, const PopulationOptions& options,
                               const std::optional<Configuration>& start) {
   const std::size_t K = centres.size();
   Population pop;

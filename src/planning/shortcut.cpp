@@ -88,7 +88,8 @@ class Work {
   bool tryPartial(std::size_t i, double u, std::size_t j, double v) {
     const Configuration a = p_[i] + u * (p_[i + 1] - p_[i]);
     const Configuration b = p_[j] + v * (p_[j + 1] - p_[j]);
-    std::vector<Configuration> candidate(p_.begin(), p_.begin() + static_cast<std::ptrdiff_t>(i + 1));
+    std::vector<Configuration> candidate(p_.begin(),
+                                         p_.begin() + static_cast<std::ptrdiff_t>(i + 1));
     candidate.push_back(a);
     candidate.push_back(b);
     candidate.insert(candidate.end(), p_.begin() + static_cast<std::ptrdiff_t>(j + 1), p_.end());
@@ -136,8 +137,7 @@ class Work {
 }  // namespace
 
 ShortcutResult shortcutPath(const std::vector<Configuration>& path,
-                            const MotionPredicate& motion_valid,
-                            const ShortcutOptions& options) {
+                            const MotionPredicate& motion_valid, const ShortcutOptions& options) {
   validate(options.time);
   if (options.max_checks < 0 || options.random_pairs < 0 || options.partial_pairs < 0 ||
       options.nudge_passes < 0) {

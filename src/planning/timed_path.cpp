@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "continuum/common/error.hpp"
-#include "continuum/model/feasible_set.hpp"
 #include "continuum/io/file_io.hpp"
+#include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 
 namespace continuum {

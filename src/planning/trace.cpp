@@ -1,17 +1,17 @@
 #include "continuum/planning/trace.hpp"
 
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
 
 #include "continuum/common/error.hpp"
+#include "continuum/model/kinematics.hpp"
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/shortcut.hpp"
-#include "continuum/model/kinematics.hpp"
 
 namespace continuum {
 namespace {
@@ -83,8 +83,7 @@ CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
   if (options.planner.kind == PlannerKind::BruteForce) {
     inner = [table, obstacles](const CubeIndex& c) {
       if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
-      return table->holdsConfigurations(c) ? CubeState::Usable
-                                                                        : CubeState::OutOfReach;
+      return table->holdsConfigurations(c) ? CubeState::Usable : CubeState::OutOfReach;
     };
   } else {
     inner = workspaceClassifier(*reach, obstacles);
@@ -186,7 +185,8 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
 }
 
 // Replaces the plan's trajectory by @p q, timed by the time rule.
-void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q, PlanResult& plan) {
+void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q,
+             PlanResult& plan) {
   std::vector<double> t{0.0};
   for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
   plan.cost_s = t.back();
@@ -195,8 +195,9 @@ void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configur
 }
 
 // A detour search (searchDetours) from the start to the goal, every motion checked.
-DetourResult detours(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
-                     const Checks& checks, const std::vector<Configuration>& goals,
+DetourResult detours(const ArmModel& arm, const TraceRequest& request,
+                     const PlannerOptions& planner, const Checks& checks,
+                     const std::vector<Configuration>& goals,
                      const std::vector<Configuration>& initial, bool first_only, int max_checks,
                      std::uint64_t seed) {
   DetourOptions o;
@@ -207,23 +208,25 @@ DetourResult detours(const ArmModel& arm, const TraceRequest& request, const Pla
   o.stop_at_first = first_only;
   o.seed = seed;
   o.should_stop = planner.should_stop;
-  return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial, checks.valid,
-                       checks.motion_valid, o);
+  return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial,
+                       checks.valid, checks.motion_valid, o);
 }
 
 // Whether a failed plan may be repaired by banning its failed cube and re-planning.
-bool repairable(const TraceRequest& request, const TraceResult& result, const std::set<CubeIndex>& banned) {
+bool repairable(const TraceRequest& request, const TraceResult& result,
+                const std::set<CubeIndex>& banned) {
   const PlanResult& p = result.plan;
   if (p.stopped || p.failed_layer < 0) return false;
-  if (!request.point_to_point && request.obstacles.empty()) return false;  // the seed's Table I as is
+  if (!request.point_to_point && request.obstacles.empty())
+    return false;  // the seed's Table I as is
   const CubeIndex& cube = result.cube_path.cubes[static_cast<std::size_t>(p.failed_layer)];
   return p.failed_layer > 0 && banned.count(cube) == 0;
 }
 
 // The polyline the cube path follows: with a start configuration, point to point starts at its
 // tip, and a trace starts there when the tip is not in the first waypoint's cube.
-std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid, const TraceRequest& request,
-                             const PlannerOptions& planner) {
+std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid,
+                             const TraceRequest& request, const PlannerOptions& planner) {
   std::vector<Vector3> route = request.waypoints_m;
   if (!planner.start) return route;
   const Vector3 tip = tipPosition(arm, *planner.start);
@@ -237,9 +240,8 @@ std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid, con
 
 }  // namespace
 
-TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
-                      const TraceOptions& options, const ReachabilityMap* reach,
-                      const LookupTable* table) {
+TraceResult planTrace(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
+                      const ReachabilityMap* reach, const LookupTable* table) {
   const auto started = std::chrono::steady_clock::now();
   checkRequest(request, options, reach, table);
   const bool bf = options.planner.kind == PlannerKind::BruteForce;
@@ -281,8 +283,8 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   DetourResult insurance;
   if (use_detours) {
     const auto detour_started = std::chrono::steady_clock::now();
-    insurance = detours(arm, request, planner, checks, detour_goals, {}, true, options.detour_first_checks,
-                        childSeed(planner.seed, 0xD1));
+    insurance = detours(arm, request, planner, checks, detour_goals, {}, true,
+                        options.detour_first_checks, childSeed(planner.seed, 0xD1));
     result.detour_checks += insurance.checks;
     result.detour_time_s += secondsSince(detour_started);
   }
@@ -309,14 +311,15 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     result.cube_path_time_s += secondsSince(path_started);
     if (!cube_path.ok()) {
       if (first_failure.empty()) result.cube_path = cube_path;  // no cube path at all
-      result.reason = first_failure.empty()
-                          ? cube_path.reason
-                          : first_failure + "; no way around it after " +
-                                std::to_string(result.cube_repairs) + " cube repairs (" + cube_path.reason + ")";
+      result.reason = first_failure.empty() ? cube_path.reason
+                                            : first_failure + "; no way around it after " +
+                                                  std::to_string(result.cube_repairs) +
+                                                  " cube repairs (" + cube_path.reason + ")";
       break;
     }
     result.cube_path = std::move(cube_path);
-    result.plan = planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, layered);
+    result.plan =
+        planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, layered);
     population_s += result.plan.population_time_s;
     search_s += result.plan.search_time_s;
     motion += result.plan.motion;
@@ -339,7 +342,8 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
   result.plan.search_time_s = search_s;
   result.layered_planned = result.planned();
   if (result.planned()) {
-    if (request.end_on_target && request.goal_configurations.empty()) endOnTarget(arm, request, planner, checks, result.plan);
+    if (request.end_on_target && request.goal_configurations.empty())
+      endOnTarget(arm, request, planner, checks, result.plan);
     result.seed_cost_s = result.plan.cost_s;
     const auto shortcut_started = std::chrono::steady_clock::now();
     if (refine && options.shortcut) shortcutPlan(arm, planner, checks, fast_goal, result.plan);
@@ -351,8 +355,9 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
     const TimeMetric metric = timeMetricOf(arm, planner);
     const bool motion_checks_needed = static_cast<bool>(checks.motion_valid);
     const bool layered_reaches =
-        result.planned() && (tipPosition(arm, result.plan.path.q.back()) - request.waypoints_m.back()).norm() <=
-                                0.5 * request.goal_tolerance_m;
+        result.planned() &&
+        (tipPosition(arm, result.plan.path.q.back()) - request.waypoints_m.back()).norm() <=
+            0.5 * request.goal_tolerance_m;
     std::vector<Configuration> initial;
     if (insurance.found) initial = insurance.path;
     if (layered_reaches && (!insurance.found || result.plan.cost_s <= insurance.cost_s)) {
@@ -381,8 +386,9 @@ TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
       if (planner.should_stop && planner.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
       const DetourResult better =
-          detours(arm, request, planner, checks, detour_goals, current.empty() ? initial : current, false,
-                  options.detour_checks / kRounds, childSeed(planner.seed, 0xD2 + static_cast<unsigned>(round)));
+          detours(arm, request, planner, checks, detour_goals, current.empty() ? initial : current,
+                  false, options.detour_checks / kRounds,
+                  childSeed(planner.seed, 0xD2 + static_cast<unsigned>(round)));
       result.detour_checks += better.checks;
       result.detour_time_s += secondsSince(detour_started);
       if (!better.found) break;

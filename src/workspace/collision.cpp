@@ -224,7 +224,8 @@ namespace {
 // Bound [m] on how far the points of capsule c (between backbone samples c and c + 1, N per
 // section) move along the motion by @p delta: the bound of its distal end, since the lever arm
 // int (s - sigma) dsigma over the proximal sections only grows with the arc length s.
-std::vector<double> capsuleDisplacementBounds(const ArmModel& arm, const Configuration& delta, int per_section) {
+std::vector<double> capsuleDisplacementBounds(const ArmModel& arm, const Configuration& delta,
+                                              int per_section) {
   const double L = arm.sectionLength();
   const double scale = 1.0 / L;
   double norm[kSectionCount];
@@ -236,7 +237,8 @@ std::vector<double> capsuleDisplacementBounds(const ArmModel& arm, const Configu
     for (int i = 0; i < kSectionCount; ++i) {
       const double start = i * L;
       if (s <= start) break;
-      const double lever = s >= start + L ? L * (s - start - 0.5 * L) : 0.5 * (s - start) * (s - start);
+      const double lever =
+          s >= start + L ? L * (s - start - 0.5 * L) : 0.5 * (s - start) * (s - start);
       sum += norm[i] * lever;
     }
     bounds[c] = scale * sum;
@@ -274,8 +276,9 @@ MotionCheck CollisionChecker::checkMotion(const Configuration& from, const Confi
     for (std::size_t c = 0; c + 1 < points.size(); ++c) {
       double gap = std::numeric_limits<double>::infinity();
       for (std::size_t o = 0; o < impl_->obstacles.size(); ++o) {
-        gap = std::min(gap, segmentPointDistance(points[c], points[c + 1], impl_->obstacles[o].centre_m) -
-                                impl_->grown_radius_m[o] - impl_->body_radius_m);
+        gap = std::min(
+            gap, segmentPointDistance(points[c], points[c + 1], impl_->obstacles[o].centre_m) -
+                     impl_->grown_radius_m[o] - impl_->body_radius_m);
       }
       if (!(gap > 0.0)) return -1.0;
       if (reach[c] > 0.0) cover = std::min(cover, gap / reach[c]);

@@ -308,8 +308,8 @@ class EuclideanHeuristic : public boost::astar_heuristic<CubeGraph, double> {
 std::vector<CubeIndex> aStarInBox(const CubeBox& box, const CubeIndex& a, const CubeIndex& b,
                                   Connectivity connectivity,
                                   const std::function<bool(const CubeIndex&)>& usable,
-                                  double cube_size, double weight_factor,
-                                  std::size_t max_examined, double* length, bool* capped) {
+                                  double cube_size, double weight_factor, std::size_t max_examined,
+                                  double* length, bool* capped) {
   *capped = false;
   const CubeGraph graph(box, connectivity, usable, cube_size);
   const std::size_t s = graph.idOf(a);

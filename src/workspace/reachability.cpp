@@ -12,13 +12,13 @@
 #include <sys/stat.h>
 
 #include "common/parallel.hpp"
-#include "io/cache_file.hpp"
 #include "continuum/common/error.hpp"
-#include "continuum/model/feasible_set.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/io/file_io.hpp"
+#include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "continuum/common/random.hpp"
+#include "io/cache_file.hpp"
 
 namespace continuum {
 
@@ -93,8 +93,8 @@ void checkOptions(const ReachabilityOptions& options, const ArmModel& arm,
 // Tips of options.samples random feasible configurations (and their symmetric images) counted
 // per cube of @p full, in chunks of seeded samples: the counts do not depend on the threads.
 std::vector<std::uint32_t> sampleTipCounts(const ArmModel& arm, const WorkspaceGrid& grid,
-                                           const CubeBox& full,
-                                           const ReachabilityOptions& options, int threads) {
+                                           const CubeBox& full, const ReachabilityOptions& options,
+                                           int threads) {
   // The 12 images of a tip: Rz(k 60 deg) and Rz(k 60 deg) * mirror(y); z is unchanged.
   const int images = options.use_symmetry ? 12 : 1;
   std::vector<Eigen::Matrix2d> transforms;
@@ -181,9 +181,8 @@ void ReachabilityMap::confirmBorderByIk(const ArmModel& arm, int threads) {
   }
   std::vector<std::uint8_t> confirmed(candidates.size(), 0);
   detail::parallelFor(candidates.size(), threads, [&](std::size_t item) {
-    confirmed[item] = confirmCubeByIk(arm, grid_, box_.fromLinear(candidates[item]),
-                                      options_.seed, options_.ik_attempts,
-                                      options_.ik_tolerance_fraction);
+    confirmed[item] = confirmCubeByIk(arm, grid_, box_.fromLinear(candidates[item]), options_.seed,
+                                      options_.ik_attempts, options_.ik_tolerance_fraction);
   });
   for (std::size_t item = 0; item < candidates.size(); ++item) {
     ik_flag_[candidates[item]] = confirmed[item];
@@ -297,7 +296,8 @@ ReachabilityMap ReachabilityMap::loadOrBuild(const std::string& file, const ArmM
   if (!file.empty()) {
     struct stat st {};
     if (::stat(file.c_str(), &st) == 0) {
-      if (S_ISDIR(st.st_mode)) throw InputError("reachability map '" + file + "' is a directory, not a file");
+      if (S_ISDIR(st.st_mode))
+        throw InputError("reachability map '" + file + "' is a directory, not a file");
       detail::checkReplaceableFile(file, "reachability map");
       std::string reason;
       try {

@@ -39,7 +39,8 @@ class HardeningCli : public ::testing::Test {
 };
 
 // A short line: a few cubes, planned in well under a second once the map exists.
-const char* kLine = "trace --shape line --line-start 0.1 0 0.7 --line-end 0.13 0 0.7 --per-cube 10 ";
+const char* kLine =
+    "trace --shape line --line-start 0.1 0 0.7 --line-end 0.13 0 0.7 --per-cube 10 ";
 
 TEST_F(HardeningCli, IkTargetOutOfReachSaysSoWithExitThree) {
   for (const char* target : {"1 0 0", "0 0 -0.9", "1e300 1e300 1e300", "5 5 5"}) {
@@ -72,9 +73,9 @@ TEST_F(HardeningCli, DirectoryGivenAsAFileIsReportedAsADirectory) {
   fs::create_directories(d);
   const std::string out = dir() + "/never.csv";
   for (const std::string& args :
-       {"trace --waypoints " + d + " --out " + out, std::string(kLine) + "--obstacles " + d +
-                                                        " --out " + out,
-        "validate " + d, std::string(kLine) + "--planner bf --lut " + d + " --out " + out,
+       {"trace --waypoints " + d + " --out " + out,
+        std::string(kLine) + "--obstacles " + d + " --out " + out, "validate " + d,
+        std::string(kLine) + "--planner bf --lut " + d + " --out " + out,
         std::string(kLine) + "--reach-cache " + d + " --out " + out}) {
     const auto r = runCli(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
@@ -99,7 +100,8 @@ TEST_F(HardeningCli, DamagedReachabilityCacheIsRebuiltWithAWarningAndTheSamePlan
   std::string flipped = good;
   flipped[good.size() / 3] ^= 0x10;
   const std::vector<std::pair<std::string, std::string>> damages{
-      {"zero-length", ""}, {"truncated", good.substr(0, good.size() - 7)},
+      {"zero-length", ""},
+      {"truncated", good.substr(0, good.size() - 7)},
       {"checksum mismatch", flipped}};  // (the library tests cover every other fault)
   for (const auto& [problem, bytes] : damages) {
     writeBytes(cache, bytes);
@@ -110,7 +112,7 @@ TEST_F(HardeningCli, DamagedReachabilityCacheIsRebuiltWithAWarningAndTheSamePlan
     EXPECT_NE(r.err.find(problem), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("rebuilt"), std::string::npos) << r.err;
     EXPECT_EQ(readAll(out), readAll(ref)) << problem;  // the same plan as with a good cache
-    EXPECT_EQ(readAll(cache), good) << problem;       // and the cache is whole again
+    EXPECT_EQ(readAll(cache), good) << problem;        // and the cache is whole again
   }
   EXPECT_EQ(filesStartingWith("reach.bin."), 0);
 }
@@ -125,8 +127,10 @@ TEST_F(HardeningCli, DamagedLookUpTableIsRebuiltWithAWarningAndTheSameAnswer) {
   ASSERT_GT(good.size(), 1000u);
   std::string flipped = good;
   flipped[good.size() - 5] ^= 0x01;
-  for (const auto& [problem, bytes] : std::vector<std::pair<std::string, std::string>>{
-           {"zero-length", ""}, {"truncated", good.substr(0, 100)}, {"checksum mismatch", flipped}}) {
+  for (const auto& [problem, bytes] :
+       std::vector<std::pair<std::string, std::string>>{{"zero-length", ""},
+                                                        {"truncated", good.substr(0, 100)},
+                                                        {"checksum mismatch", flipped}}) {
     writeBytes(lut, bytes);
     const std::string out = dir() + "/bf_damaged.csv";
     fs::remove(out);
@@ -143,8 +147,8 @@ TEST_F(HardeningCli, TwoProcessesWritingOneCacheLeaveAValidFile) {
   const std::string cache = dir() + "/shared.bin";
   const std::string a = dir() + "/a.csv", b = dir() + "/b.csv";
   const std::string cmd = std::string(CONTINUUM_CLI_PATH) + " " + kLine + "--reach-cache " + cache;
-  const std::string both = "(" + cmd + " --out " + a + " >/dev/null 2>&1 & " + cmd + " --out " +
-                           b + " >/dev/null 2>&1 & wait)";
+  const std::string both = "(" + cmd + " --out " + a + " >/dev/null 2>&1 & " + cmd + " --out " + b +
+                           " >/dev/null 2>&1 & wait)";
   ASSERT_EQ(std::system(both.c_str()), 0);
   EXPECT_FALSE(readAll(a).empty());
   EXPECT_EQ(readAll(a), readAll(b));
@@ -157,16 +161,17 @@ TEST_F(HardeningCli, TwoProcessesWritingOneCacheLeaveAValidFile) {
 
 TEST_F(HardeningCli, UnwritableCacheOrFullDiskIsBadInputAndLeavesNoPartialFile) {
   const std::string out = dir() + "/nowrite.csv";
-  const auto r = runCli(std::string(kLine) + "--reach-cache /proc/continuum_reach.bin --out " + out);
+  const auto r =
+      runCli(std::string(kLine) + "--reach-cache /proc/continuum_reach.bin --out " + out);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("cannot write reachability map"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // A full disk, as a file-size limit of 64 KiB (the map is several MB): exit 2, no cache file,
   // no temporary file, no trajectory.
   const std::string cache = dir() + "/full.bin";
-  const std::string limited = "sh -c 'ulimit -f 64; exec " + std::string(CONTINUUM_CLI_PATH) +
-                              " " + kLine + "--reach-cache " + cache + " --out " + out +
-                              "' 2>" + dir() + "/full.err";
+  const std::string limited = "sh -c 'ulimit -f 64; exec " + std::string(CONTINUUM_CLI_PATH) + " " +
+                              kLine + "--reach-cache " + cache + " --out " + out + "' 2>" + dir() +
+                              "/full.err";
   const int status = std::system(limited.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status;
   EXPECT_NE(readAll(dir() + "/full.err").find("cannot write reachability map"), std::string::npos)
@@ -183,9 +188,10 @@ TEST_F(HardeningCli, OutputOrCacheOnADeviceIsRefusedAndTheDeviceKept) {
   ASSERT_EQ(::stat("/dev/null", &before), 0);
   ASSERT_TRUE(S_ISCHR(before.st_mode));
   for (const std::string& args :
-       {std::string(kLine) + "--out /dev/null", std::string(kLine) + "--reach-cache /dev/null --out " +
-                                                    dir() + "/x.csv",
-        std::string(kLine) + "--planner bf --lut-samples 5 --lut /dev/null --out " + dir() + "/x.csv",
+       {std::string(kLine) + "--out /dev/null",
+        std::string(kLine) + "--reach-cache /dev/null --out " + dir() + "/x.csv",
+        std::string(kLine) + "--planner bf --lut-samples 5 --lut /dev/null --out " + dir() +
+            "/x.csv",
         std::string("scenarios --write-waypoints small-circle-1 /dev/null")}) {
     const auto r = runCli(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;

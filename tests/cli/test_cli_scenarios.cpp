@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "support/cli_runner.hpp"
 #include "continuum/experiments/scenarios.hpp"
 #include "continuum/io/target_files.hpp"
+#include "support/cli_runner.hpp"
 
 using continuum_test::runCli;
 

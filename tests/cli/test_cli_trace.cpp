@@ -7,9 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "support/cli_runner.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "support/cli_runner.hpp"
 
 namespace {
 
@@ -58,8 +58,10 @@ TEST_F(TraceCli, PlansAScenarioAndWritesAValidTrajectory) {
 TEST_F(TraceCli, BruteForceWithATinyTable) {
   const std::string out = dir() + "/bf.csv";
   const std::string lut = dir() + "/tiny.lut";
-  const auto r = runCli("trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
-                        "--lut-samples 15 --lut " + lut + " --out " + out + " --json");
+  const auto r = runCli(
+      "trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
+      "--lut-samples 15 --lut " +
+      lut + " --out " + out + " --json");
   // A coarse table may leave holes: either it plans, or it says why with exit 3.
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
   EXPECT_TRUE(exists(lut));
@@ -68,8 +70,8 @@ TEST_F(TraceCli, BruteForceWithATinyTable) {
 
 TEST_F(TraceCli, UnreachableWaypointIsExitThreeAndWritesNothing) {
   const std::string out = dir() + "/never.csv";
-  const auto r = runCli("trace --shape circle --centre 0 0 1.5 --size 0.05 " + cache() +
-                        "--out " + out);
+  const auto r =
+      runCli("trace --shape circle --centre 0 0 1.5 --size 0.05 " + cache() + "--out " + out);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("waypoint"), std::string::npos) << r.err;
   EXPECT_FALSE(exists(out));
@@ -81,14 +83,16 @@ TEST_F(TraceCli, BadInputIsExitTwoAndWritesNothing) {
   std::ofstream(empty) << "";
   const std::string nan_file = dir() + "/nan.csv";
   std::ofstream(nan_file) << "x,y,z\n0,0,nan\n";
-  for (const std::string& args : std::vector<std::string>{"--scenario small-circle-1 --planner rrt", "--scenario no-such-scenario",
-        "--shape circle --size -1", "--shape circle --size 0", "--shape blob",
-        "--shape circle --cube-size 0", "--shape circle --vth -1",
-        "--shape circle --vth 0.01 --vdelta 0.005", "--waypoints " + empty,
-        "--waypoints " + nan_file, "--waypoints /nonexistent.csv",
-        "--scenario small-circle-1 --shape circle", "--shape circle --centre 0 0 nan",
-        "--shape line", "--scenario small-circle-1 --start 0.03 0 0 0 0 0",
-        "--scenario small-circle-1 --obstacles /nonexistent.csv", "--shape circle --metric fast"}) {
+  for (const std::string& args : std::vector<std::string>{
+           "--scenario small-circle-1 --planner rrt", "--scenario no-such-scenario",
+           "--shape circle --size -1", "--shape circle --size 0", "--shape blob",
+           "--shape circle --cube-size 0", "--shape circle --vth -1",
+           "--shape circle --vth 0.01 --vdelta 0.005", "--waypoints " + empty,
+           "--waypoints " + nan_file, "--waypoints /nonexistent.csv",
+           "--scenario small-circle-1 --shape circle", "--shape circle --centre 0 0 nan",
+           "--shape line", "--scenario small-circle-1 --start 0.03 0 0 0 0 0",
+           "--scenario small-circle-1 --obstacles /nonexistent.csv",
+           "--shape circle --metric fast"}) {
     const auto r = runCli("trace " + args + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << args;

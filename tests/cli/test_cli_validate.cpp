@@ -5,9 +5,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "support/cli_runner.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "support/cli_runner.hpp"
 
 namespace {
 
@@ -135,8 +135,8 @@ TEST_F(CliValidate, BadInputExitsTwo) {
 TEST_F(CliValidate, NearZeroFeedbackGainsAreADsf) {
   const auto with_pi = runCli("validate " + good_ + " --json");
   ASSERT_EQ(with_pi.exit_code, 0) << with_pi.err;
-  const std::string arm =
-      write("zero.json", R"({"actuation": {"gain_p_bar_per_m": 1e-9, "gain_i_bar_per_m_s": 1e-9}})");
+  const std::string arm = write(
+      "zero.json", R"({"actuation": {"gain_p_bar_per_m": 1e-9, "gain_i_bar_per_m_s": 1e-9}})");
   const auto without = runCli("--arm " + arm + " validate " + good_ + " --json");
   EXPECT_EQ(without.exit_code, 4) << without.err;
   EXPECT_EQ(nlohmann::json::parse(without.out)["verdict"], "DSF");
@@ -146,7 +146,8 @@ TEST_F(CliValidate, PlantOptions) {
   const auto nominal = nlohmann::json::parse(runCli("validate " + good_ + " --json").out);
   // A plant file equal to the defaults, and a zero mismatch: the nominal result.
   const std::string same = write("same.json", "{}");
-  const auto a = nlohmann::json::parse(runCli("validate " + good_ + " --plant " + same + " --json").out);
+  const auto a =
+      nlohmann::json::parse(runCli("validate " + good_ + " --plant " + same + " --json").out);
   EXPECT_DOUBLE_EQ(a["duration_s"].get<double>(), nominal["duration_s"].get<double>());
   const auto b =
       nlohmann::json::parse(runCli("validate " + good_ + " --plant-mismatch 0 --json").out);

@@ -9,8 +9,8 @@
 #include <cstdio>
 
 #include "continuum/common/error.hpp"
-#include "continuum/model/feasible_set.hpp"
 #include "continuum/dynamics/loop_analysis.hpp"
+#include "continuum/model/feasible_set.hpp"
 
 namespace {
 
@@ -294,7 +294,8 @@ TEST(Calibration, LinearAnalysisDetectsUnstableLoops) {
   EXPECT_GT(analyseLoop(calibrated, hot.actuation, Configuration::Zero()).slowest_real, 0.0);
   // And the nonlinear loop agrees: released near the straight pose it does not settle.
   const Configuration start = releaseOffset(7);
-  const LoopRun run = closedLoop(calibrated, Configuration::Zero(), start, Configuration::Zero(), 3.0);
+  const LoopRun run =
+      closedLoop(calibrated, Configuration::Zero(), start, Configuration::Zero(), 3.0);
   double late = 0.0;
   for (std::size_t n = run.q.size() - 500; n < run.q.size(); ++n) {
     late = std::max(late, run.q[n].cwiseAbs().maxCoeff());

@@ -13,9 +13,9 @@
 #include <set>
 #include <sstream>
 
-#include "support/cli_runner.hpp"
 #include "continuum/experiments/scenarios.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "support/cli_runner.hpp"
 
 namespace {
 
@@ -163,8 +163,10 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
     for (int p = 0; p < 3; ++p) {
       if (cells[p]["status"] != "pass") continue;
       const double r = cells[p]["validated_over_planned"].get<double>();
-      EXPECT_NEAR(r, cells[p]["validated_duration_s"].get<double>() /
-                         cells[p]["planned_cost_s"].get<double>(), 1e-9);
+      EXPECT_NEAR(
+          r,
+          cells[p]["validated_duration_s"].get<double>() / cells[p]["planned_cost_s"].get<double>(),
+          1e-9);
       ratio_min = std::min(ratio_min, r);
       ratio_max = std::max(ratio_max, r);
       EXPECT_GE(cells[p]["max_target_deviation_m"].get<double>(), 0.0);
@@ -175,7 +177,9 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   // the per-scenario orderings above are what holds).
   const auto all = continuum::builtinScenarios();
   const auto large_in = [](const std::vector<continuum::Scenario>& v) {
-    return std::count_if(v.begin(), v.end(), [](const continuum::Scenario& s) { return s.group == continuum::ScenarioGroup::Large; });
+    return std::count_if(v.begin(), v.end(), [](const continuum::Scenario& s) {
+      return s.group == continuum::ScenarioGroup::Large;
+    });
   };
   if (large_in(scenarios) == large_in(all)) {
     EXPECT_GE(bf_large_lost, 1);
@@ -247,19 +251,17 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
   }
   EXPECT_TRUE(j["lut_built"].get<bool>());
 
-  // With --lut FILE a run saves the table there and the next run loads it, and the table is the same for another thread
-  // count (only wall times may differ).
+  // With --lut FILE a run saves the table there and the next run loads it, and the table is the
+  // same for another thread count (only wall times may differ).
   const std::string again_only =
       only.empty() ? "small-circle-1,obstacle-trial-1" : scenarios.front().id;
-  const auto again =
-      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --lut " +
-             lut + " --out " + out);
+  const auto again = runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only +
+                            " --lut " + lut + " --out " + out);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_TRUE(nlohmann::json::parse(again.out)["lut_built"].get<bool>());
   EXPECT_TRUE(fs::exists(lut));
-  const auto third =
-      runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only + " --lut " +
-             lut + " --out " + out);
+  const auto third = runCli("reproduce --quick --threads 1 --json --no-plots --only " + again_only +
+                            " --lut " + lut + " --out " + out);
   ASSERT_EQ(third.exit_code, 0) << third.err;
   const auto k = nlohmann::json::parse(third.out);
   EXPECT_FALSE(k["lut_built"].get<bool>());
@@ -286,8 +288,10 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
 // the first seed's trajectories are also validated against the mismatched plant.
 TEST(Reproduce, SeedsAndRobustnessColumn) {
   const std::string out = tempDir("seeds");
-  const auto r = runCli("reproduce --quick --threads 2 --json --no-plots --seeds 2 "
-                        "--plant-mismatch 0.1 --only small-circle-2 --out " + out);
+  const auto r = runCli(
+      "reproduce --quick --threads 2 --json --no-plots --seeds 2 "
+      "--plant-mismatch 0.1 --only small-circle-2 --out " +
+      out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["seeds"], 2);
@@ -339,8 +343,10 @@ TEST(Reproduce, BadInputInAWorkerThreadIsExitTwo) {
   fs::create_directories(out);
   const std::string arm = out + "/weak.json";
   { std::ofstream(arm) << R"({"actuation": {"force_per_bar_N": 100}})"; }
-  const auto r = runCli("--arm " + arm + " reproduce --quick --threads 2 --no-plots --only "
-                        "small-circle-2 --out " + out + "/run");
+  const auto r = runCli("--arm " + arm +
+                        " reproduce --quick --threads 2 --no-plots --only "
+                        "small-circle-2 --out " +
+                        out + "/run");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_NE(r.err.find("cannot be held"), std::string::npos) << r.err;
@@ -389,9 +395,9 @@ TEST(Reproduce, MissingGnuplotOnlyWarns) {
 TEST(Reproduce, HelpListsTheOptions) {
   const auto r = runCli("reproduce --help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* option : {"--out", "--quick", "--seed", "--threads", "--lut", "--lut-samples",
-                             "--per-cube", "--only", "--no-plots", "--json", "--seeds",
-                             "--plant-mismatch", "--no-common-start"}) {
+  for (const char* option :
+       {"--out", "--quick", "--seed", "--threads", "--lut", "--lut-samples", "--per-cube", "--only",
+        "--no-plots", "--json", "--seeds", "--plant-mismatch", "--no-common-start"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
   }
 }

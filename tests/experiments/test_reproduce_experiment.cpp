@@ -133,18 +133,18 @@ TEST(ReproduceExperiment, ProgressReportsEveryCellAndValidation) {
   o.seeds = 1;
   std::size_t planned = 0, validated = 0, last_total = 0;
   std::mutex m;
-  const ReproduceResult r = runReproduce(in.arm, o, in.reach, in.table,
-                                         [&](const ReproduceProgress& p) {
-    std::lock_guard<std::mutex> lock(m);
-    EXPECT_LE(p.done, p.total);
-    EXPECT_FALSE(p.line.empty());
-    if (p.phase == ReproduceProgress::Phase::Planning) {
-      ++planned;
-    } else {
-      ++validated;
-      last_total = p.total;
-    }
-  });
+  const ReproduceResult r =
+      runReproduce(in.arm, o, in.reach, in.table, [&](const ReproduceProgress& p) {
+        std::lock_guard<std::mutex> lock(m);
+        EXPECT_LE(p.done, p.total);
+        EXPECT_FALSE(p.line.empty());
+        if (p.phase == ReproduceProgress::Phase::Planning) {
+          ++planned;
+        } else {
+          ++validated;
+          last_total = p.total;
+        }
+      });
   EXPECT_EQ(planned, 3u);
   std::size_t paths = 0;
   for (const ReproduceCell& c : r.cells) paths += c.used && c.trace.planned();

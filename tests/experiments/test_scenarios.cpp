@@ -7,11 +7,11 @@
 #include <memory>
 #include <set>
 
-#include "continuum/workspace/cube_path.hpp"
 #include "continuum/common/error.hpp"
-#include "continuum/model/kinematics.hpp"
-#include "continuum/workspace/reachability.hpp"
 #include "continuum/experiments/scenarios.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/workspace/cube_path.hpp"
+#include "continuum/workspace/reachability.hpp"
 
 using namespace continuum;
 
@@ -24,8 +24,8 @@ class ScenarioTest : public ::testing::Test {
     options.threads = 2;
     // ctest runs every test in its own process: the first builds the map, the others load it.
     map_ = std::make_unique<ReachabilityMap>(ReachabilityMap::loadOrBuild(
-        ::testing::TempDir() + "continuum_test_scenarios_reach_1cm.bin", arm_,
-        WorkspaceGrid(0.01), options));
+        ::testing::TempDir() + "continuum_test_scenarios_reach_1cm.bin", arm_, WorkspaceGrid(0.01),
+        options));
     ASSERT_EQ(map_->reachableCubeCount(), 1143248u);  // the figure docs/scenarios.md quotes
   }
   static void TearDownTestSuite() { map_.reset(); }
@@ -60,7 +60,10 @@ TEST(Scenarios, NamesAndTablesOfTheSeed) {
   std::vector<std::string> small, large, obstacles;
   for (const Scenario& s : all) {
     EXPECT_TRUE(ids.insert(s.id).second) << s.id;
-    (s.group == ScenarioGroup::Small ? small : s.group == ScenarioGroup::Large ? large : obstacles).push_back(s.display_name);
+    (s.group == ScenarioGroup::Small   ? small
+     : s.group == ScenarioGroup::Large ? large
+                                       : obstacles)
+        .push_back(s.display_name);
     EXPECT_EQ(s.table, s.group == ScenarioGroup::Obstacles ? "II" : "I");
     EXPECT_EQ(findScenario(s.id).display_name, s.display_name);
     EXPECT_FALSE(s.description.empty());

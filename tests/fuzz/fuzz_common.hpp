@@ -66,7 +66,8 @@ inline std::vector<std::uint8_t> withChecksumFixed(const std::uint8_t* data, std
   sum.update(v.data(), 32);
   sum.update(v.data() + 40, size - 40);
   const std::uint64_t h = sum.finish();
-  for (int b = 0; b < 8; ++b) v[32 + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(h >> (8 * b));
+  for (int b = 0; b < 8; ++b)
+    v[32 + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(h >> (8 * b));
   return v;
 }
 

@@ -1,4 +1,5 @@
-// libFuzzer harness: continuum::ReachabilityMap::load (the --reach-cache file), 25 cm grid (small files).
+// libFuzzer harness: continuum::ReachabilityMap::load (the --reach-cache file), 25 cm grid (small
+// files).
 #include "continuum/workspace/reachability.hpp"
 #include "fuzz_common.hpp"
 

@@ -16,8 +16,8 @@ int main() {
   space->setup();
   ompl::base::ScopedState<> s(space);
   s.random();
-  const bool ok = std::abs(tip.z() - 3 * arm.sectionLength()) < 1e-12 && space->satisfiesBounds(s.get()) &&
-                  space->getDimension() == 6;
+  const bool ok = std::abs(tip.z() - 3 * arm.sectionLength()) < 1e-12 &&
+                  space->satisfiesBounds(s.get()) && space->getDimension() == 6;
   std::cout << "consumer: tip z = " << tip.z() << (ok ? " ok" : " WRONG") << "\n";
   return ok ? 0 : 1;
 }

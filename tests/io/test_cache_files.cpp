@@ -187,8 +187,9 @@ TEST_F(LutFaults, DirectoryIsAClearError) {
   const std::string dir = tempDir("lut_dir");
   EXPECT_NE(loadError([&] { LookupTable::load(dir, kArm); }).find("is a directory"),
             std::string::npos);
-  EXPECT_NE(loadError([&] { loadOrBuildLookupTable(dir, kArm, 5, 0.05, 1); }).find("is a directory"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError([&] { loadOrBuildLookupTable(dir, kArm, 5, 0.05, 1); }).find("is a directory"),
+      std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -214,8 +215,8 @@ TEST_F(LutFaults, UnwritableFolderLeavesNothing) {
   const std::string blocker = dir + "/plain-file";
   writeBytes(blocker, "x");
   // A folder that does not exist, a path through a regular file, and a read-only file system.
-  for (const std::string& file : {dir + "/missing/t.lut", blocker + "/t.lut",
-                                  std::string("/proc/continuum_t.lut")}) {
+  for (const std::string& file :
+       {dir + "/missing/t.lut", blocker + "/t.lut", std::string("/proc/continuum_t.lut")}) {
     const std::string error = loadError([&] { fresh_->save(file); });
     EXPECT_NE(error.find("cannot write look-up table"), std::string::npos) << error;
     EXPECT_FALSE(fs::exists(file));
@@ -376,8 +377,9 @@ TEST_F(ReachFaults, WrongVersionAndWrongParametersAreRebuilt) {
 TEST_F(ReachFaults, DirectoryConcurrencyUnwritableAndFullDisk) {
   const std::string dir = tempDir("reach_misc");
   EXPECT_NE(loadErrorOf(dir).find("is a directory"), std::string::npos);
-  EXPECT_NE(loadError([&] { ReachabilityMap::loadOrBuild(dir, kArm, grid_, smallOptions()); })
-                .find("is a directory"),
+  EXPECT_NE(loadError([&] {
+              ReachabilityMap::loadOrBuild(dir, kArm, grid_, smallOptions());
+            }).find("is a directory"),
             std::string::npos);
   // Concurrent writers of two different maps: the file is always one of them, whole.
   const std::string file = dir + "/race.bin";
@@ -386,15 +388,16 @@ TEST_F(ReachFaults, DirectoryConcurrencyUnwritableAndFullDisk) {
   const ReachabilityMap other = ReachabilityMap::build(kArm, grid_, more);
   for (int round = 0; round < 10; ++round) {
     std::vector<std::thread> writers;
-    for (int w = 0; w < 4; ++w) writers.emplace_back([&, w] { (w % 2 ? other : fresh_).save(file); });
+    for (int w = 0; w < 4; ++w)
+      writers.emplace_back([&, w] { (w % 2 ? other : fresh_).save(file); });
     for (auto& t : writers) t.join();
     const ReachabilityMap loaded = ReachabilityMap::load(file, kArm, grid_);
     EXPECT_TRUE(sameMap(loaded, fresh_) || sameMap(loaded, other));
     EXPECT_TRUE(otherFiles(dir, file).empty());
   }
   // Unwritable places.
-  for (const std::string& f : {dir + "/missing/m.bin", file + "/m.bin",
-                               std::string("/proc/continuum_m.bin")}) {
+  for (const std::string& f :
+       {dir + "/missing/m.bin", file + "/m.bin", std::string("/proc/continuum_m.bin")}) {
     EXPECT_NE(loadError([&] { fresh_.save(f); }).find("cannot write reachability map"),
               std::string::npos);
     EXPECT_FALSE(fs::exists(f));

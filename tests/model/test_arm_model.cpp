@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/error.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 namespace {
@@ -105,9 +105,9 @@ TEST(ArmModel, JsonCarriesTheDynamicsCalibrationFields) {
 
 TEST(ArmModel, JsonErrorsAreInputErrors) {
   EXPECT_THROW(loadArmParameters("/nonexistent/arm.json"), InputError);
-  for (const char* text : {"{", R"({"nonsense": 1})", R"({"section_length_m": "long"})",
-                           R"({"section_length_m": -2})", R"({"dynamics": {"gravity_mps2": [1]}})",
-                           "[1, 2]"}) {
+  for (const char* text :
+       {"{", R"({"nonsense": 1})", R"({"section_length_m": "long"})", R"({"section_length_m": -2})",
+        R"({"dynamics": {"gravity_mps2": [1]}})", "[1, 2]"}) {
     const std::string path = writeTemp(text);
     EXPECT_THROW(loadArmParameters(path), InputError) << text;
     std::remove(path.c_str());

@@ -101,8 +101,10 @@ TEST(ForwardKinematics, BackbonePointsMatchFramesAndTip) {
       EXPECT_NEAR((points[5 * (i + 1)] - frames[i + 1].position).norm(), 0.0, 1e-12);
       EXPECT_NEAR((backbonePoint(kArm, q, i, 0.4) - points[5 * i + 2]).norm(), 0.0, 1e-12);
       // Frames are rotations.
-      EXPECT_NEAR((frames[i + 1].rotation.transpose() * frames[i + 1].rotation -
-                   Matrix3::Identity()).norm(), 0.0, 1e-12);
+      EXPECT_NEAR(
+          (frames[i + 1].rotation.transpose() * frames[i + 1].rotation - Matrix3::Identity())
+              .norm(),
+          0.0, 1e-12);
       EXPECT_NEAR(frames[i + 1].rotation.determinant(), 1.0, 1e-12);
     }
     EXPECT_NEAR((points.back() - tipPosition(kArm, q)).norm(), 0.0, 1e-12);
@@ -115,8 +117,7 @@ TEST(ForwardKinematics, BackbonePointsMatchFramesAndTip) {
   }
 }
 
-PointJacobian centralDifferenceJacobian(const Configuration& q, int section, double xi,
-                                        double h) {
+PointJacobian centralDifferenceJacobian(const Configuration& q, int section, double xi, double h) {
   PointJacobian J;
   for (int m = 0; m < kConfigurationSize; ++m) {
     Configuration plus = q, minus = q;

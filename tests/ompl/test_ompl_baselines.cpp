@@ -72,7 +72,8 @@ void solveWith(double time_limit_s) {
   p.setup->setPlanner(planner);
   const auto t0 = std::chrono::steady_clock::now();
   const ob::PlannerStatus status = p.setup->solve(time_limit_s);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << planner->getName();
   expectValidSolution(p);
   // SimpleSetup's solve also simplifies; allow slack for that.
@@ -97,9 +98,9 @@ TEST_F(OmplBaselines, StartInsideAnObstacleIsReportedNotACrash) {
   Sphere s;
   s.centre_m = tip;
   s.radius_m = 0.05;
-  configureSpaceInformation(p.setup->getSpaceInformation(),
-                            std::make_shared<continuum::CollisionChecker>(continuum::ArmModel(),
-                                                                          std::vector<Sphere>{s}));
+  configureSpaceInformation(
+      p.setup->getSpaceInformation(),
+      std::make_shared<continuum::CollisionChecker>(continuum::ArmModel(), std::vector<Sphere>{s}));
   p.setup->setPlanner(std::make_shared<og::RRTConnect>(p.setup->getSpaceInformation()));
   const ob::PlannerStatus status = p.setup->solve(0.5);
   EXPECT_EQ(status, ob::PlannerStatus::INVALID_START);

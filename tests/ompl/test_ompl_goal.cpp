@@ -28,7 +28,8 @@ namespace {
 ob::SpaceInformationPtr makeSi(std::vector<Sphere> spheres) {
   const continuum::ArmModel arm;
   auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<LengthStateSpace>(arm));
-  configureSpaceInformation(si, std::make_shared<continuum::CollisionChecker>(arm, std::move(spheres)));
+  configureSpaceInformation(si,
+                            std::make_shared<continuum::CollisionChecker>(arm, std::move(spheres)));
   return si;
 }
 
@@ -50,12 +51,9 @@ TEST(OmplTipGoal, DistanceIsTheTipDistance) {
   for (int n = 0; n < 50; ++n) {
     const Configuration q = continuum::sampleFeasible(0.02, rng);
     fromConfiguration(q, s.get());
-    const double d = (continuum::tipPosition(si->getStateSpace()
-                                                 ->as<LengthStateSpace>()
-                                                 ->arm(),
-                                             q) -
-                      target)
-                         .norm();
+    const double d =
+        (continuum::tipPosition(si->getStateSpace()->as<LengthStateSpace>()->arm(), q) - target)
+            .norm();
     EXPECT_DOUBLE_EQ(goal.distanceGoal(s.get()), d);
     double reported = -1;
     EXPECT_EQ(goal.isSatisfied(s.get(), &reported), d <= 0.005);

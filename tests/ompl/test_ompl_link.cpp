@@ -4,8 +4,8 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
-#include <memory>
 #include <ompl/config.h>
+#include <memory>
 
 #include "continuum_ompl/length_state_space.hpp"
 

@@ -15,13 +15,13 @@
 #include <string>
 
 #include "continuum/common/error.hpp"
+#include "continuum/experiments/scenarios.hpp"
+#include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
-#include "continuum/experiments/scenarios.hpp"
 #include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
-#include "continuum/model/feasible_set.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
 #include "continuum_ompl/time_metric_objective.hpp"
@@ -111,7 +111,8 @@ std::shared_ptr<P> makePlanner(const ob::SpaceInformationPtr& si) {
 void expectValidPath(const og::PathGeometric& path, const ob::SpaceInformationPtr& si) {
   ASSERT_GE(path.getStateCount(), 2u);
   EXPECT_EQ(toConfiguration(path.getState(0)), startConfiguration());
-  for (std::size_t k = 0; k < path.getStateCount(); ++k) EXPECT_TRUE(si->isValid(path.getState(k))) << k;
+  for (std::size_t k = 0; k < path.getStateCount(); ++k)
+    EXPECT_TRUE(si->isValid(path.getState(k))) << k;
   for (std::size_t k = 0; k + 1 < path.getStateCount(); ++k) {
     EXPECT_TRUE(si->checkMotion(path.getState(k), path.getState(k + 1))) << k;
   }
@@ -149,10 +150,10 @@ void solvesObstacleProblem() {
   EXPECT_LE(run.tip_error_m, 0.005);
   EXPECT_EQ(run.invalid_motions, 0);
   // Every chosen configuration's tip stays out of the (grown) obstacle.
-  const Sphere s = std::dynamic_pointer_cast<const ContinuumValidityChecker>(
-                       p.setup->getStateValidityChecker())
-                       ->collisionChecker()
-                       .obstacles()[0];
+  const Sphere s =
+      std::dynamic_pointer_cast<const ContinuumValidityChecker>(p.setup->getStateValidityChecker())
+          ->collisionChecker()
+          .obstacles()[0];
   for (const auto& q : run.path_q) {
     EXPECT_GT((continuum::tipPosition(kArm, q) - s.centre_m).norm(), s.radius_m);
   }
@@ -174,7 +175,9 @@ void solvesObstacleProblem() {
 
 }  // namespace
 
-TEST_F(OmplCubePlanners, SequentialSolvesTheObstacleProblem) { solvesObstacleProblem<CubeIKSequential>(); }
+TEST_F(OmplCubePlanners, SequentialSolvesTheObstacleProblem) {
+  solvesObstacleProblem<CubeIKSequential>();
+}
 TEST_F(OmplCubePlanners, GlobalSolvesTheObstacleProblem) { solvesObstacleProblem<CubeIKGlobal>(); }
 TEST_F(OmplCubePlanners, BruteForceSolvesTheObstacleProblem) {
   solvesObstacleProblem<CubeBruteForce>();
@@ -205,8 +208,9 @@ TEST_F(OmplCubePlanners, SimpleSetupSolveAndPlannerDataExposeTheLayers) {
     const Vector3& centre = run.cube_centres_m[tag - 1];
     // The last layer also holds the time-optimal goal configuration: its tip is within half
     // the goal tolerance of the target, not necessarily in the cube.
-    const bool goal_configuration = static_cast<std::size_t>(tag) == run.layers.size() &&
-                                    (tip - p.goal->target()).norm() <= 0.5 * p.goal->tolerance() + 1e-9;
+    const bool goal_configuration =
+        static_cast<std::size_t>(tag) == run.layers.size() &&
+        (tip - p.goal->target()).norm() <= 0.5 * p.goal->tolerance() + 1e-9;
     if (tag > 1 && !goal_configuration) {
       EXPECT_LE((tip - centre).lpNorm<Eigen::Infinity>(), 0.005 + 1e-9);
     }
@@ -253,8 +257,9 @@ TEST_F(OmplCubePlanners, ParametersAreDeclaredAndValidated) {
   auto p = makeProblem();
   auto planner = std::make_shared<CubeBruteForce>(p.setup->getSpaceInformation());
   auto& params = planner->params();
-  for (const char* name : {"cube_size", "configurations_per_cube", "metric", "v_th", "v_delta", "seed",
-                           "threads", "bf_table_file", "bf_samples_per_coordinate", "bf_neighbourhood"}) {
+  for (const char* name :
+       {"cube_size", "configurations_per_cube", "metric", "v_th", "v_delta", "seed", "threads",
+        "bf_table_file", "bf_samples_per_coordinate", "bf_neighbourhood"}) {
     EXPECT_TRUE(params.hasParam(name)) << name;
   }
   EXPECT_TRUE(params.setParam("cube_size", "0.02"));
@@ -276,8 +281,9 @@ TEST_F(OmplCubePlanners, StartInCollisionIsInvalidStart) {
   Sphere s;
   s.centre_m = continuum::tipPosition(kArm, startConfiguration());
   s.radius_m = 0.03;
-  configureSpaceInformation(p.setup->getSpaceInformation(),
-                            std::make_shared<continuum::CollisionChecker>(kArm, std::vector<Sphere>{s}));
+  configureSpaceInformation(
+      p.setup->getSpaceInformation(),
+      std::make_shared<continuum::CollisionChecker>(kArm, std::vector<Sphere>{s}));
   auto planner = makePlanner<CubeIKSequential>(p.setup->getSpaceInformation());
   p.setup->setPlanner(planner);
   p.setup->setup();
@@ -401,7 +407,9 @@ TEST_F(OmplCubePlanners, WithATimeObjectiveSolveKeepsImprovingUntilTheLimit) {
   const double cost = best->cost(objective).value();
   double first_order = 0.0;
   for (std::size_t k = 1; k < best->getStateCount(); ++k) {
-    first_order += (toConfiguration(best->getState(k)) - toConfiguration(best->getState(k - 1))).cwiseAbs().maxCoeff() /
+    first_order += (toConfiguration(best->getState(k)) - toConfiguration(best->getState(k - 1)))
+                       .cwiseAbs()
+                       .maxCoeff() /
                    metric.v_th_mps;
   }
   EXPECT_NEAR(cost, first_order, 1e-9);
@@ -447,8 +455,11 @@ TEST_F(OmplCubePlanners, WaypointsAreTracedInOrder) {
     EXPECT_LE(best_distance, 0.5 * std::sqrt(3.0) * 0.01 + 1e-9);
     position = best;
   }
-  EXPECT_TRUE(p.goal->isSatisfied(
-      p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>()->getStates().back()));
+  EXPECT_TRUE(p.goal->isSatisfied(p.setup->getProblemDefinition()
+                                      ->getSolutionPath()
+                                      ->as<og::PathGeometric>()
+                                      ->getStates()
+                                      .back()));
 }
 
 TEST_F(OmplCubePlanners, WorksWithAnyValidityCheckerAndWithoutObstacles) {
@@ -457,13 +468,13 @@ TEST_F(OmplCubePlanners, WorksWithAnyValidityCheckerAndWithoutObstacles) {
   auto space = std::make_shared<LengthStateSpace>(kArm);
   og::SimpleSetup ss(space);
   const double l_max = kArm.lengthLimit();
-  ss.setStateValidityChecker([l_max](const ob::State* s) {
-    return continuum::isFeasible(toConfiguration(s), l_max);
-  });
+  ss.setStateValidityChecker(
+      [l_max](const ob::State* s) { return continuum::isFeasible(toConfiguration(s), l_max); });
   ob::ScopedState<> start(space);
   fromConfiguration(startConfiguration(), start.get());
   ss.setStartState(start);
-  auto goal = std::make_shared<TipPositionGoal>(ss.getSpaceInformation(), Vector3(-0.3, 0.1, 0.65), 0.005);
+  auto goal =
+      std::make_shared<TipPositionGoal>(ss.getSpaceInformation(), Vector3(-0.3, 0.1, 0.65), 0.005);
   ss.setGoal(goal);
   auto planner = makePlanner<CubeIKSequential>(ss.getSpaceInformation());
   ss.setPlanner(planner);
@@ -520,8 +531,8 @@ TEST_F(OmplCubePlanners, AllThreeSolveTheSeedObstacleTrialThroughSimpleSetup) {
     if (which == 2) planner = makePlanner<CubeBruteForce>(ss->getSpaceInformation());
     ss->setPlanner(planner);
     const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_EQ(ss->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << planner->getName() << ": "
-                                                                   << planner->lastRun().message;
+    ASSERT_EQ(ss->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION)
+        << planner->getName() << ": " << planner->lastRun().message;
     EXPECT_LT(seconds(t0), 5.5);
     const og::PathGeometric& path = ss->getSolutionPath();
     EXPECT_EQ(toConfiguration(path.getState(0)), trial.start);
@@ -542,8 +553,8 @@ TEST_F(OmplCubePlanners, SolveReturnsWithinItsTimeBudgetOnALongTrace) {
   const std::vector<Vector3> shape = continuum::findScenario("large-rotated-cube").waypoints();
   auto space = std::make_shared<LengthStateSpace>(kArm);
   og::SimpleSetup ss(space);
-  configureSpaceInformation(ss.getSpaceInformation(),
-                            std::make_shared<continuum::CollisionChecker>(kArm, std::vector<Sphere>{}));
+  configureSpaceInformation(ss.getSpaceInformation(), std::make_shared<continuum::CollisionChecker>(
+                                                          kArm, std::vector<Sphere>{}));
   continuum::Rng rng(7);
   const continuum::IkResult ik = continuum::solveIkRandomRestarts(kArm, shape.front(), rng, 50);
   ASSERT_TRUE(ik.converged());
@@ -566,7 +577,8 @@ TEST_F(OmplCubePlanners, SolveReturnsWithinItsTimeBudgetOnALongTrace) {
     // 0.1 s with load average 12).
     EXPECT_LE(elapsed, 1.1 * limit + 0.05) << status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-      EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+      EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
+                  status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
           << status.asString();
     }
     planner->clear();  // joins the abandoned population

@@ -13,9 +13,9 @@
 
 namespace ob = ompl::base;
 using continuum::Configuration;
+using continuum_ompl::fromConfiguration;
 using continuum_ompl::LengthStateSpace;
 using continuum_ompl::toConfiguration;
-using continuum_ompl::fromConfiguration;
 
 namespace {
 

@@ -56,9 +56,9 @@ TEST(OmplValidity, AgreesWithTheCheckerAndAcrossBackends) {
     const auto spheres = randomScene(rng);
     auto fcl = makeSi(arm, spheres, continuum::CollisionBackend::Fcl);
     auto analytic = makeSi(arm, spheres, continuum::CollisionBackend::Analytic);
-    const auto& checker = static_cast<const ContinuumValidityChecker&>(
-                              *analytic->getStateValidityChecker())
-                              .collisionChecker();
+    const auto& checker =
+        static_cast<const ContinuumValidityChecker&>(*analytic->getStateValidityChecker())
+            .collisionChecker();
     ob::ScopedState<> s(analytic->getStateSpace());
     for (int n = 0; n < 200; ++n) {
       const Configuration q = continuum::sampleFeasible(arm.lengthLimit(), rng);
@@ -156,9 +156,11 @@ TEST(OmplMotionValidator, DisplacementBoundHoldsAlongRandomMotions) {
   Configuration dq = Configuration::Zero();
   dq[0] = 1e-3;
   // dl_12 = 1 mm: du = 1e-3 / r, dv = -1e-3 / (sqrt(3) r), |dw| = sqrt(4 / 3) 1e-3 / r.
-  EXPECT_NEAR(backboneDisplacementBound(arm, dq), 0.278 * 2.5 * std::sqrt(4.0 / 3.0) * 1e-3 / 0.013, 1e-12);
+  EXPECT_NEAR(backboneDisplacementBound(arm, dq), 0.278 * 2.5 * std::sqrt(4.0 / 3.0) * 1e-3 / 0.013,
+              1e-12);
   dq << 1e-3, 1e-3, 0, 0, 0, 0;  // the worst direction: sqrt(2) |dq_0| / r
-  EXPECT_NEAR(backboneDisplacementBound(arm, dq), std::sqrt(2.0) * 0.278 / 0.013 * 2.5 * std::sqrt(2.0) * 1e-3, 1e-12);
+  EXPECT_NEAR(backboneDisplacementBound(arm, dq),
+              std::sqrt(2.0) * 0.278 / 0.013 * 2.5 * std::sqrt(2.0) * 1e-3, 1e-12);
   for (int n = 0; n < 100; ++n) {
     Configuration d;
     for (int k = 0; k < 6; ++k) d[k] = rng.uniform(-1, 1);

@@ -11,9 +11,9 @@
 
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
-#include "continuum/planning/goal_configuration.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/goal_configuration.hpp"
 
 namespace continuum {
 namespace {
@@ -116,9 +116,10 @@ TEST(GoalConfiguration, NoBruteForceSearchBeatsItByMoreThanATenthOfAMillimetre) 
         best_box = std::min(best_box, linf(r.q, c.start));
       }
     }
-    std::printf("case %zu: ours %.6f m (LB %.4f s, %d solves), plain-IK best %.6f m, "
-                "box hits below ours - 0.1 mm: %d (best %.6f)\n",
-                n, g.distance_m, g.lower_bound_s, g.ik_solves, best_plain, box_hits, best_box);
+    std::printf(
+        "case %zu: ours %.6f m (LB %.4f s, %d solves), plain-IK best %.6f m, "
+        "box hits below ours - 0.1 mm: %d (best %.6f)\n",
+        n, g.distance_m, g.lower_bound_s, g.ik_solves, best_plain, box_hits, best_box);
     EXPECT_GE(best_plain, g.distance_m - kSlack);
     EXPECT_EQ(box_hits, 0);
   }
@@ -197,9 +198,9 @@ TEST(GoalConfiguration, UnreachableGoalOrAllInvalidIsNotFound) {
   const GoalConfiguration far =
       timeOptimalGoalConfiguration(kArm, Configuration::Zero(), Vector3(2.0, 0.0, 0.0));
   EXPECT_FALSE(far.found);
-  const GoalConfiguration none = timeOptimalGoalConfiguration(
-      kArm, Configuration::Zero(), Vector3(0.1, 0.1, 0.75), {},
-      [](const Configuration&) { return false; });
+  const GoalConfiguration none =
+      timeOptimalGoalConfiguration(kArm, Configuration::Zero(), Vector3(0.1, 0.1, 0.75), {},
+                                   [](const Configuration&) { return false; });
   EXPECT_FALSE(none.found);
 }
 

@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
-#include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/layered_graph.hpp"
+#include "continuum/workspace/collision.hpp"
 #include "support/independent_distance.hpp"
 
 namespace continuum {
@@ -24,8 +24,8 @@ const ArmModel kArm;
 const double kLmax = kArm.lengthLimit();
 
 // A wandering path from a to b: biased random steps of 2 mm, each motion accepted by @p valid.
-bool wander(const Configuration& a, const Configuration& b, const MotionPredicate& valid,
-            Rng& rng, std::vector<Configuration>& path) {
+bool wander(const Configuration& a, const Configuration& b, const MotionPredicate& valid, Rng& rng,
+            std::vector<Configuration>& path) {
   path = {a};
   for (int k = 0; k < 800; ++k) {
     const Configuration& cur = path.back();
@@ -61,8 +61,8 @@ TEST(GoalShortcut, FreeSpaceGivesTheStraightMotionToTheNearestGoalConfigurationA
 }
 
 TEST(GoalShortcut, AmongSpheresReachesTheGoalNeverSlowerAndEveryMotionIsCollisionFree) {
-  const std::vector<Sphere> spheres{{{0.15, 0.0, 0.65}, 0.06}, {{-0.1, 0.12, 0.6}, 0.05},
-                                    {{0.0, -0.15, 0.7}, 0.07}};
+  const std::vector<Sphere> spheres{
+      {{0.15, 0.0, 0.65}, 0.06}, {{-0.1, 0.12, 0.6}, 0.05}, {{0.0, -0.15, 0.7}, 0.07}};
   CollisionOptions grown;
   grown.margin_m = 0.005;
   const CollisionChecker checker(kArm, spheres, grown);
@@ -115,8 +115,7 @@ TEST(GoalShortcut, AGoalWithNoValidConfigurationIsNotReached) {
   std::vector<Configuration> path;
   ASSERT_TRUE(wander(a, b, {}, rng, path));
   const ConfigurationPredicate none = [](const Configuration&) { return false; };
-  const GoalShortcutResult r =
-      shortcutToGoal(kArm, path, Vector3(0.1, 0.1, 0.75), none, {});
+  const GoalShortcutResult r = shortcutToGoal(kArm, path, Vector3(0.1, 0.1, 0.75), none, {});
   EXPECT_FALSE(r.reaches_goal);
   EXPECT_EQ(r.path.front(), path.front());
   EXPECT_EQ(r.path.back(), path.back());
@@ -158,7 +157,6 @@ TEST(GoalShortcut, BadInputThrows) {
   EXPECT_THROW(shortcutToGoal(kArm, {Configuration::Zero()}, goal, {}, {}, o), InputError);
 }
 
-
 // ---- searchDetours ----
 
 struct DetourScene {
@@ -181,9 +179,11 @@ std::vector<DetourScene> detourScenes(std::uint64_t seed, int count, double marg
     for (int k = 0; k < 3; ++k) {
       Sphere sp;
       sp.radius_m = rng.uniform(0.03, 0.1);
-      const Vector3 dir = Vector3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
-      sp.centre_m = body[1 + rng.below(body.size() - 1)] +
-                    (sp.radius_m + kArm.parameters().body_radius_m + rng.uniform(-0.01, 0.03)) * dir;
+      const Vector3 dir =
+          Vector3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+      sp.centre_m =
+          body[1 + rng.below(body.size() - 1)] +
+          (sp.radius_m + kArm.parameters().body_radius_m + rng.uniform(-0.01, 0.03)) * dir;
       s.spheres.push_back(sp);
     }
     const CollisionChecker checker(kArm, s.spheres, grown);
@@ -228,7 +228,9 @@ TEST(Detours, AmongSpheresEveryMotionIsCollisionFreeAndItBeatsTheGivenPath) {
       ++calls;
       return checker.motionValid(a, b);
     };
-    const ConfigurationPredicate valid = [&checker](const Configuration& q) { return checker.isValid(q); };
+    const ConfigurationPredicate valid = [&checker](const Configuration& q) {
+      return checker.isValid(q);
+    };
     const Vector3 goal = tipPosition(kArm, s.goal_configuration);
     // A slow collision-free path to compare with: the wandering one.
     Rng rng(100 + cases);
@@ -241,20 +243,24 @@ TEST(Detours, AmongSpheresEveryMotionIsCollisionFreeAndItBeatsTheGivenPath) {
     o.max_checks = 800;
     o.seed = 7 + cases;
     calls = 0;
-    const DetourResult r = searchDetours(kArm, s.start, goal, g.found ? std::vector<Configuration>{g.q}
-                                                                      : std::vector<Configuration>{},
-                                         have_slow ? slow : std::vector<Configuration>{}, valid, motion, o);
+    const DetourResult r =
+        searchDetours(kArm, s.start, goal,
+                      g.found ? std::vector<Configuration>{g.q} : std::vector<Configuration>{},
+                      have_slow ? slow : std::vector<Configuration>{}, valid, motion, o);
     EXPECT_LE(r.checks, o.max_checks);
     EXPECT_EQ(r.checks, calls);
     if (!r.found) continue;
     ++found;
     EXPECT_EQ(r.path.front(), s.start);
     EXPECT_LE((tipPosition(kArm, r.path.back()) - goal).norm(), o.goal.tolerance_m + 1e-12);
-    EXPECT_NEAR(r.cost_s, [&] {
-      double t = 0.0;
-      for (double x : pathStepTimes(r.path, metric)) t += x;
-      return t;
-    }(), 1e-12);
+    EXPECT_NEAR(
+        r.cost_s,
+        [&] {
+          double t = 0.0;
+          for (double x : pathStepTimes(r.path, metric)) t += x;
+          return t;
+        }(),
+        1e-12);
     // The independent check: exact backbone, bare spheres, no penetration and the margin kept
     // up to the chords' sagitta and the motion tolerance.
     EXPECT_GT(continuum_test::trajectoryGap(kArm, r.path, s.spheres), margin - 1.2e-3) << cases;
@@ -269,8 +275,9 @@ TEST(Detours, AmongSpheresEveryMotionIsCollisionFreeAndItBeatsTheGivenPath) {
       ratio += r.cost_s / g.lower_bound_s;
     }
   }
-  std::printf("%d of %d blocked scenes solved, %d faster than a wandering path, cost / LB %.3f (mean)\n",
-              found, cases, improved, ratio / std::max(found, 1));
+  std::printf(
+      "%d of %d blocked scenes solved, %d faster than a wandering path, cost / LB %.3f (mean)\n",
+      found, cases, improved, ratio / std::max(found, 1));
   EXPECT_GE(found, 10);
   EXPECT_GE(improved, 6);
 }
@@ -284,14 +291,18 @@ TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
   const MotionPredicate motion = [&](const Configuration& a, const Configuration& b) {
     return checker.motionValid(a, b);
   };
-  const ConfigurationPredicate valid = [&checker](const Configuration& q) { return checker.isValid(q); };
+  const ConfigurationPredicate valid = [&checker](const Configuration& q) {
+    return checker.isValid(q);
+  };
   const Vector3 goal = tipPosition(kArm, s.goal_configuration);
   DetourOptions o;
   o.time = defaultTimeMetric(kArm);
   o.max_checks = 600;
-  const DetourResult full = searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
+  const DetourResult full =
+      searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
   o.stop_at_first = true;
-  const DetourResult first = searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
+  const DetourResult first =
+      searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
   ASSERT_TRUE(full.found);
   ASSERT_TRUE(first.found);
   EXPECT_LE(first.checks, full.checks);
@@ -299,7 +310,8 @@ TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
   // Fixed goals: the path ends exactly on the given goal configuration.
   o.stop_at_first = false;
   o.sample_goal_configurations = false;
-  const DetourResult fixed = searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
+  const DetourResult fixed =
+      searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
   if (fixed.found) {
     EXPECT_EQ(fixed.path.back(), s.goal_configuration);
   }
@@ -321,8 +333,10 @@ TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
   EXPECT_FALSE(stopped.improved);
   // Deterministic.
   o.should_stop = {};
-  const DetourResult again = searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
-  const DetourResult again2 = searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
+  const DetourResult again =
+      searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
+  const DetourResult again2 =
+      searchDetours(kArm, s.start, goal, {s.goal_configuration}, {}, valid, motion, o);
   EXPECT_EQ(again.path, again2.path);
 }
 

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/planning/layered_graph.hpp"
-#include "continuum/common/random.hpp"
 #include "support/exhaustive_layered_search.hpp"
 
 namespace continuum {
@@ -93,7 +93,8 @@ LayeredGraph randomGraph(Rng& rng, bool sparse) {
     const int n = 3 + static_cast<int>(rng.below(3));
     for (int v = 0; v < n; ++v) {
       Configuration c;
-      for (int j = 0; j < kConfigurationSize; ++j) c[j] = 1e-3 * (static_cast<double>(rng.below(5)) - 2.0);
+      for (int j = 0; j < kConfigurationSize; ++j)
+        c[j] = 1e-3 * (static_cast<double>(rng.below(5)) - 2.0);
       layer.push_back(c);
     }
     g.layers.push_back(layer);
@@ -117,7 +118,8 @@ double recomputedCost(const LayeredPath& p, const LayeredSearchOptions& o) {
   if (o.metric == EdgeMetric::Euclidean) return pathEuclideanLength(p.q);
   if (o.metric == EdgeMetric::TimeFirstOrder) {
     double s = 0.0;
-    for (std::size_t k = 1; k < p.q.size(); ++k) s += (p.q[k] - p.q[k - 1]).cwiseAbs().maxCoeff() / o.time.v_th_mps;
+    for (std::size_t k = 1; k < p.q.size(); ++k)
+      s += (p.q[k] - p.q[k - 1]).cwiseAbs().maxCoeff() / o.time.v_th_mps;
     return s;
   }
   double s = 0.0;
@@ -134,7 +136,8 @@ void compareWithExhaustive(std::uint64_t seed, EdgeMetric metric, bool sparse, b
     std::optional<Configuration> start;
     if (with_start) {
       Configuration c;
-      for (int j = 0; j < kConfigurationSize; ++j) c[j] = 1e-3 * (static_cast<double>(rng.below(5)) - 2.0);
+      for (int j = 0; j < kConfigurationSize; ++j)
+        c[j] = 1e-3 * (static_cast<double>(rng.below(5)) - 2.0);
       start = c;
     }
     LayeredSearchOptions o;
@@ -166,14 +169,30 @@ void compareWithExhaustive(std::uint64_t seed, EdgeMetric metric, bool sparse, b
   EXPECT_GT(found, 50);
 }
 
-TEST(LayeredSearch, TimeMetricEqualsExhaustive) { compareWithExhaustive(1, EdgeMetric::Time, false, false, 1.5); }
-TEST(LayeredSearch, TimeMetricWithStartEqualsExhaustive) { compareWithExhaustive(2, EdgeMetric::Time, false, true, 1.5); }
-TEST(LayeredSearch, TimeMetricSparseEqualsExhaustive) { compareWithExhaustive(3, EdgeMetric::Time, true, true, 1.5); }
-TEST(LayeredSearch, TimeMetricFastReversalEqualsExhaustive) { compareWithExhaustive(4, EdgeMetric::Time, false, false, 2.7); }
-TEST(LayeredSearch, TimeMetricStrongPenaltyEqualsExhaustive) { compareWithExhaustive(5, EdgeMetric::Time, true, false, 1.1); }
-TEST(LayeredSearch, EuclideanEqualsExhaustive) { compareWithExhaustive(6, EdgeMetric::Euclidean, false, false, 1.5); }
-TEST(LayeredSearch, EuclideanSparseWithStartEqualsExhaustive) { compareWithExhaustive(7, EdgeMetric::Euclidean, true, true, 1.5); }
-TEST(LayeredSearch, FirstOrderTimeEqualsExhaustive) { compareWithExhaustive(8, EdgeMetric::TimeFirstOrder, true, true, 1.5); }
+TEST(LayeredSearch, TimeMetricEqualsExhaustive) {
+  compareWithExhaustive(1, EdgeMetric::Time, false, false, 1.5);
+}
+TEST(LayeredSearch, TimeMetricWithStartEqualsExhaustive) {
+  compareWithExhaustive(2, EdgeMetric::Time, false, true, 1.5);
+}
+TEST(LayeredSearch, TimeMetricSparseEqualsExhaustive) {
+  compareWithExhaustive(3, EdgeMetric::Time, true, true, 1.5);
+}
+TEST(LayeredSearch, TimeMetricFastReversalEqualsExhaustive) {
+  compareWithExhaustive(4, EdgeMetric::Time, false, false, 2.7);
+}
+TEST(LayeredSearch, TimeMetricStrongPenaltyEqualsExhaustive) {
+  compareWithExhaustive(5, EdgeMetric::Time, true, false, 1.1);
+}
+TEST(LayeredSearch, EuclideanEqualsExhaustive) {
+  compareWithExhaustive(6, EdgeMetric::Euclidean, false, false, 1.5);
+}
+TEST(LayeredSearch, EuclideanSparseWithStartEqualsExhaustive) {
+  compareWithExhaustive(7, EdgeMetric::Euclidean, true, true, 1.5);
+}
+TEST(LayeredSearch, FirstOrderTimeEqualsExhaustive) {
+  compareWithExhaustive(8, EdgeMetric::TimeFirstOrder, true, true, 1.5);
+}
 
 // The exact search is never slower than the first-order one (timed by the exact rule), which
 // is a lower bound on its own path's duration.
@@ -250,7 +269,8 @@ TEST(LayeredSearch, TablesAndScanAgreeOnLargeInstances) {
       std::vector<Configuration> layer;
       for (int v = 0; v < 40; ++v) {
         Configuration c;
-        for (int j = 0; j < kConfigurationSize; ++j) c[j] = 1e-3 * static_cast<double>(rng.below(7));
+        for (int j = 0; j < kConfigurationSize; ++j)
+          c[j] = 1e-3 * static_cast<double>(rng.below(7));
         layer.push_back(c);
       }
       g.layers.push_back(layer);

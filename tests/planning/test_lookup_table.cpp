@@ -2,11 +2,11 @@
 // errors, thread independence, and BF planning on a tiny grid equals exhaustive search.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
-#include <unistd.h>
 
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
@@ -64,7 +64,8 @@ TEST(LookupTable, EveryConfigurationIsBinnedOnceIntoTheCubeOfItsTip) {
       const Configuration q = t.configuration(index);
       EXPECT_TRUE(isFeasible(q, kArm.lengthLimit()));
       const Vector3 tip = tipPosition(kArm, q);
-      EXPECT_LE((tip - continuum::WorkspaceGrid(size).centre(cube)).cwiseAbs().maxCoeff(), size / 2 + 1e-12);
+      EXPECT_LE((tip - continuum::WorkspaceGrid(size).centre(cube)).cwiseAbs().maxCoeff(),
+                size / 2 + 1e-12);
       EXPECT_EQ(t.indexOf(t.gridCoordinates(index)), static_cast<std::int64_t>(index));
     }
     total += span.size;
@@ -81,7 +82,8 @@ TEST(LookupTable, GridCoordinatesOutsideTheHexagonHaveNoIndex) {
   EXPECT_EQ(t.indexOf({0, 0, 2, 2, 2, 2}), -1);  // l2 = l3 = -l_max: |l2 + l3| = 2 l_max
   EXPECT_EQ(t.indexOf({2, 2, 2, 2, 2, 5}), -1);  // out of range
   EXPECT_GE(t.indexOf({2, 2, 2, 2, 0, 4}), 0);
-  const Configuration straight = t.configuration(static_cast<std::uint32_t>(t.indexOf({2, 2, 2, 2, 2, 2})));
+  const Configuration straight =
+      t.configuration(static_cast<std::uint32_t>(t.indexOf({2, 2, 2, 2, 2, 2})));
   EXPECT_EQ(straight, Configuration::Zero());
 }
 
@@ -195,8 +197,8 @@ TEST(LookupTable, BadParametersThrow) {
 // ---- BF planning on a tiny grid equals exhaustive search ------------------------------------
 
 /// A walk of @p length distinct face/edge/corner-adjacent non-empty cubes with small layers.
-std::vector<CubeIndex> smallCubeWalk(const LookupTable& t, std::size_t length, std::size_t max_layer,
-                                           Rng& rng) {
+std::vector<CubeIndex> smallCubeWalk(const LookupTable& t, std::size_t length,
+                                     std::size_t max_layer, Rng& rng) {
   for (int attempt = 0; attempt < 2000; ++attempt) {
     std::vector<CubeIndex> walk{t.cube(rng.below(t.cubeCount()))};
     if (t.configurationsIn(walk[0]).size > max_layer) continue;
@@ -206,7 +208,8 @@ std::vector<CubeIndex> smallCubeWalk(const LookupTable& t, std::size_t length, s
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
             const CubeIndex c{walk.back().i + dx, walk.back().j + dy, walk.back().k + dz};
-            if ((dx || dy || dz) && t.holdsConfigurations(c) && t.configurationsIn(c).size <= max_layer &&
+            if ((dx || dy || dz) && t.holdsConfigurations(c) &&
+                t.configurationsIn(c).size <= max_layer &&
                 std::find(walk.begin(), walk.end(), c) == walk.end()) {
               next.push_back(c);
             }
@@ -221,14 +224,16 @@ std::vector<CubeIndex> smallCubeWalk(const LookupTable& t, std::size_t length, s
 
 /// Cubes visited by a random walk of one-step moves on the C-space grid (consecutive distinct
 /// cubes), so that BF paths exist; every cube holds at most @p max_layer configurations.
-std::vector<CubeIndex> gridWalkCubes(const LookupTable& t, std::size_t length, std::size_t max_layer,
-                                           Rng& rng) {
+std::vector<CubeIndex> gridWalkCubes(const LookupTable& t, std::size_t length,
+                                     std::size_t max_layer, Rng& rng) {
   for (int attempt = 0; attempt < 5000; ++attempt) {
     auto g = t.gridCoordinates(static_cast<std::uint32_t>(rng.below(t.configurationCount())));
     std::vector<CubeIndex> walk;
     for (int step = 0; step < 200 && walk.size() < length; ++step) {
       const std::int64_t index = t.indexOf(g);
-      const CubeIndex c = continuum::WorkspaceGrid(t.cubeSize()).cubeOf(tipPosition(kArm, t.configuration(static_cast<std::uint32_t>(index))));
+      const CubeIndex c =
+          continuum::WorkspaceGrid(t.cubeSize())
+              .cubeOf(tipPosition(kArm, t.configuration(static_cast<std::uint32_t>(index))));
       if (t.configurationsIn(c).size > max_layer) break;
       if (walk.empty() || walk.back() != c) walk.push_back(c);
       for (int tries = 0; tries < 50; ++tries) {
@@ -261,7 +266,8 @@ TEST(BruteForce, TinyGridEqualsExhaustiveSearch) {
   std::function<void(int)> rec = [&](int j) {
     if (j == 6) {
       Configuration q;
-      for (int i = 0; i < 6; ++i) q[i] = -kArm.lengthLimit() + g[static_cast<std::size_t>(i)] * step;
+      for (int i = 0; i < 6; ++i)
+        q[i] = -kArm.lengthLimit() + g[static_cast<std::size_t>(i)] * step;
       q = q.unaryExpr([](double x) { return std::round(x * 1e6) * 1e-6; });  // exact grid values
       if (!isFeasible(q, kArm.lengthLimit(), 1e-12)) return;
       all.push_back({q, g, continuum::WorkspaceGrid(size).cubeOf(tipPosition(kArm, q))});
@@ -282,7 +288,8 @@ TEST(BruteForce, TinyGridEqualsExhaustiveSearch) {
   const Validity valid = [&](const Configuration& q) {
     const Vector3 r = tipPosition(kArm, q) / size;
     const Vector3 frac = r - r.array().floor().matrix();
-    const bool near_face = (frac.array() < 1e-9 / size).any() || (frac.array() > 1 - 1e-9 / size).any();
+    const bool near_face =
+        (frac.array() < 1e-9 / size).any() || (frac.array() > 1 - 1e-9 / size).any();
     return q[4] > -0.015 && !near_face;
   };
   int compared = 0, found = 0;
@@ -302,7 +309,8 @@ TEST(BruteForce, TinyGridEqualsExhaustiveSearch) {
       o.metric = em;
       o.time = metric;
       const BruteForceLayers bf = bruteForceLayers(t, centres, size, valid, 1, 1 + trial % 2);
-      for (std::size_t k = 0; k < walk.size(); ++k) ASSERT_EQ(bf.graph.layers[k].size(), layers[k].size());
+      for (std::size_t k = 0; k < walk.size(); ++k)
+        ASSERT_EQ(bf.graph.layers[k].size(), layers[k].size());
       const LayeredPath p = searchLayeredGraph(bf.graph, std::nullopt, o);
       // Exhaustive over the reference layers.
       double best = std::numeric_limits<double>::infinity();
@@ -390,8 +398,10 @@ TEST(BruteForce, StopHookStopsTheLayersAndANeverFiringOneChangesNothing) {
   const BruteForceLayers plain = bruteForceLayers(t, centres, size, valid, 1, 2);
   EXPECT_FALSE(plain.stopped);
   std::atomic<int> polls{0};  // polled from both worker threads
-  const BruteForceLayers never =
-      bruteForceLayers(t, centres, size, valid, 1, 2, [&polls] { ++polls; return false; });
+  const BruteForceLayers never = bruteForceLayers(t, centres, size, valid, 1, 2, [&polls] {
+    ++polls;
+    return false;
+  });
   EXPECT_FALSE(never.stopped);
   EXPECT_GT(polls.load(), 0);
   EXPECT_EQ(never.graph.layers, plain.graph.layers);

@@ -2,8 +2,8 @@
 // cube; the trajectory satisfies the time metric; thread-count independence; failures named.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <unistd.h>
+#include <cmath>
 
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
@@ -16,11 +16,13 @@ namespace {
 const ArmModel kArm;
 constexpr double kSize = 0.01;
 
-std::vector<Vector3> circlePath(double radius, double z, std::size_t max_cubes, double size = kSize) {
+std::vector<Vector3> circlePath(double radius, double z, std::size_t max_cubes,
+                                double size = kSize) {
   std::vector<Vector3> out;
   for (int s = 0; s <= 20000 && out.size() < max_cubes; ++s) {
     const double a = 2 * M_PI * s / 20000.0;
-    const Vector3 c = continuum::WorkspaceGrid(size).centre(continuum::WorkspaceGrid(size).cubeOf(Vector3(radius * std::cos(a), radius * std::sin(a), z)));
+    const Vector3 c = continuum::WorkspaceGrid(size).centre(continuum::WorkspaceGrid(size).cubeOf(
+        Vector3(radius * std::cos(a), radius * std::sin(a), z)));
     if (out.empty() || (c - out.back()).norm() > 1e-9) out.push_back(c);
   }
   return out;
@@ -121,7 +123,8 @@ TEST(Planner, StartConfigurationLeadsThePath) {
   const Vector3 tip = tipPosition(kArm, start);
   std::vector<Vector3> path;
   for (int k = 0; k < 10; ++k) {
-    path.push_back(continuum::WorkspaceGrid(kSize).centre(continuum::WorkspaceGrid(kSize).cubeOf(tip + Vector3(0.01 * k, 0, 0))));
+    path.push_back(continuum::WorkspaceGrid(kSize).centre(
+        continuum::WorkspaceGrid(kSize).cubeOf(tip + Vector3(0.01 * k, 0, 0))));
   }
   PlannerOptions o;
   o.per_cube = 20;
@@ -173,11 +176,13 @@ TEST(Planner, BruteForcePlansThroughTableCubes) {
   const PlanResult r = planOnCubePath(kArm, path, size, {}, o);
   checkPlan(r, path, {}, o, size);
   for (std::size_t k = 0; k < path.size(); ++k) {
-    EXPECT_EQ(static_cast<std::size_t>(r.layer_counts[k]), table.configurationsIn(continuum::WorkspaceGrid(size).cubeOf(path[k])).size);
+    EXPECT_EQ(static_cast<std::size_t>(r.layer_counts[k]),
+              table.configurationsIn(continuum::WorkspaceGrid(size).cubeOf(path[k])).size);
   }
   // Consecutive chosen configurations are C-grid neighbours (within bf_neighbourhood steps).
   for (std::size_t k = 1; k < r.chosen.size(); ++k) {
-    EXPECT_LE((r.chosen[k] - r.chosen[k - 1]).cwiseAbs().maxCoeff(), 2 * table.gridStep() * (1 + 1e-9));
+    EXPECT_LE((r.chosen[k] - r.chosen[k - 1]).cwiseAbs().maxCoeff(),
+              2 * table.gridStep() * (1 + 1e-9));
   }
   // With one step only, the same path either plans or names the layer no path reaches.
   o.bf_neighbourhood = 1;

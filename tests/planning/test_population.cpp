@@ -34,8 +34,8 @@ std::vector<Vector3> circlePath(double radius, double z, std::size_t max_cubes) 
   return out;
 }
 
-void checkLayers(const Population& pop, const std::vector<Vector3>& path, const PopulationOptions& o,
-                 const Validity& valid) {
+void checkLayers(const Population& pop, const std::vector<Vector3>& path,
+                 const PopulationOptions& o, const Validity& valid) {
   ASSERT_EQ(pop.layers.size(), path.size());
   ASSERT_EQ(pop.stats.size(), path.size());
   for (std::size_t k = 0; k < path.size(); ++k) {
@@ -62,7 +62,8 @@ TEST(Population, SequentialLayersAreValidAndNeverExceedN) {
   o.seed = 3;
   const Population pop = populateCubes(kArm, path, kSize, {}, o);
   checkLayers(pop, path, o, {});
-  for (const auto& layer : pop.layers) EXPECT_GE(layer.size(), static_cast<std::size_t>(o.min_per_cube));
+  for (const auto& layer : pop.layers)
+    EXPECT_GE(layer.size(), static_cast<std::size_t>(o.min_per_cube));
   // Sequential-IK: every layer after the first used at most |previous layer| primary starts.
   for (std::size_t k = 1; k < path.size(); ++k) {
     const auto& st = pop.stats[k];
@@ -99,7 +100,8 @@ TEST(Population, IdenticalForOneAndTwoThreads) {
     ASSERT_EQ(a.layers.size(), b.layers.size());
     for (std::size_t k = 0; k < a.layers.size(); ++k) {
       ASSERT_EQ(a.layers[k].size(), b.layers[k].size()) << "layer " << k;
-      for (std::size_t i = 0; i < a.layers[k].size(); ++i) EXPECT_EQ(a.layers[k][i], b.layers[k][i]);
+      for (std::size_t i = 0; i < a.layers[k].size(); ++i)
+        EXPECT_EQ(a.layers[k][i], b.layers[k][i]);
       EXPECT_EQ(a.stats[k].solves, b.stats[k].solves);
     }
     checkLayers(a, path, o, valid);

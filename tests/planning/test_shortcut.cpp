@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/shortcut.hpp"
+#include "continuum/workspace/collision.hpp"
 
 namespace continuum {
 namespace {
@@ -141,8 +141,8 @@ TEST(Shortcut, AmongCSpaceBallsNeverSlowerEndsKeptAndEveryMotionValid) {
 }
 
 TEST(Shortcut, AmongWorkspaceSpheresEveryOutputMotionIsCollisionFreeWhenCheckedDensely) {
-  const std::vector<Sphere> spheres{{{0.15, 0.0, 0.65}, 0.06}, {{-0.1, 0.12, 0.6}, 0.05},
-                                    {{0.0, -0.15, 0.7}, 0.07}};
+  const std::vector<Sphere> spheres{
+      {{0.15, 0.0, 0.65}, 0.06}, {{-0.1, 0.12, 0.6}, 0.05}, {{0.0, -0.15, 0.7}, 0.07}};
   // Planning checks with a 5 mm margin every 0.2 mm; the independent check without margin
   // every 0.05 mm.
   CollisionOptions grown;
@@ -151,8 +151,7 @@ TEST(Shortcut, AmongWorkspaceSpheresEveryOutputMotionIsCollisionFreeWhenCheckedD
   const CollisionChecker exact_checker(kArm, spheres);
   auto motion = [&](const CollisionChecker& checker, double resolution) -> MotionPredicate {
     return [&checker, resolution](const Configuration& a, const Configuration& b) {
-      const int steps =
-          1 + static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / resolution));
+      const int steps = 1 + static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / resolution));
       for (int s = 0; s <= steps; ++s) {
         if (!checker.isValid(a + (b - a) * (static_cast<double>(s) / steps))) return false;
       }

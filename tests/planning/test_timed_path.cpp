@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <fstream>
 
-#include "support/cli_runner.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "support/cli_runner.hpp"
 
 namespace continuum {
 namespace {

@@ -11,14 +11,14 @@
 #include <memory>
 #include <sstream>
 
-#include "support/cli_runner.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/lookup_table.hpp"
-#include "continuum/common/random.hpp"
-#include "continuum/workspace/reachability.hpp"
 #include "continuum/planning/timed_path.hpp"
 #include "continuum/planning/trace.hpp"
+#include "continuum/workspace/reachability.hpp"
+#include "support/cli_runner.hpp"
 #include "support/independent_distance.hpp"
 
 using continuum::Configuration;
@@ -101,7 +101,8 @@ Scene randomScene(std::uint64_t seed) {
     c.margin_m = kMargin;
     for (int tries = 0; s.spheres.size() < 3 && tries < 50; ++tries) {
       const std::size_t k = 1 + static_cast<std::size_t>(rng.uniform(0.0, q.size() - 2.001));
-      const Configuration mid = q[k] + rng.uniform(0.0, 1.0) * (q[k + 1 < q.size() ? k + 1 : k] - q[k]);
+      const Configuration mid =
+          q[k] + rng.uniform(0.0, 1.0) * (q[k + 1 < q.size() ? k + 1 : k] - q[k]);
       const auto body = continuum::backbonePoints(kArm, mid, 8);
       Sphere sphere;
       sphere.centre_m = body[static_cast<std::size_t>(rng.uniform(10.0, 24.99))];
@@ -118,7 +119,8 @@ Scene randomScene(std::uint64_t seed) {
 
 TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
   int planned[3] = {0, 0, 0}, rejected_edges = 0;
-  const PlannerKind kinds[3] = {PlannerKind::IkSequential, PlannerKind::IkGlobal, PlannerKind::BruteForce};
+  const PlannerKind kinds[3] = {PlannerKind::IkSequential, PlannerKind::IkGlobal,
+                                PlannerKind::BruteForce};
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     const Scene s = randomScene(seed);
     for (int p = 0; p < 3; ++p) {
@@ -128,8 +130,9 @@ TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
       rejected_edges += static_cast<int>(r.plan.motion.edges_rejected);
       EXPECT_EQ(r.plan.path.q.front(), s.start);
       const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
-      EXPECT_GT(gap, 0.0) << "seed " << seed << " planner " << p;          // no penetration
-      EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed << " planner " << p;  // the margin, up to chords
+      EXPECT_GT(gap, 0.0) << "seed " << seed << " planner " << p;  // no penetration
+      EXPECT_GT(gap, kMargin - 1.2e-3)
+          << "seed " << seed << " planner " << p;  // the margin, up to chords
     }
   }
   std::printf("planned ik-seq %d ik-global %d bf %d of 16 scenes; edges rejected %d\n", planned[0],
@@ -171,7 +174,8 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
       EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed << (starve ? " starved" : "");
     }
   }
-  std::printf("detour paths returned: %d of 20 plans; %d plans by the insurance alone\n", detour_paths, insured);
+  std::printf("detour paths returned: %d of 20 plans; %d plans by the insurance alone\n",
+              detour_paths, insured);
   EXPECT_GE(detour_paths, 5);
   EXPECT_GE(insured, 5);
 }
@@ -198,8 +202,10 @@ TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
     if (gap < 0.0) ++inside;
     deepest = std::min(deepest, gap);
   }
-  std::printf("vertex-only road: %d of 16 trajectories break the margin, %d enter a sphere (deepest %.1f mm)\n",
-              penetrating, inside, -1e3 * deepest);
+  std::printf(
+      "vertex-only road: %d of 16 trajectories break the margin, %d enter a sphere (deepest %.1f "
+      "mm)\n",
+      penetrating, inside, -1e3 * deepest);
   EXPECT_GT(penetrating, 0);
 }
 
@@ -228,14 +234,17 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
   int planned = 0;
   for (std::uint64_t seed = 21; seed <= 26; ++seed) {
     const Scene s = randomScene(seed);
-    std::ofstream(dir + "/wp.csv") << "x,y,z\n"
-                                   << continuum::tipPosition(kArm, s.start).transpose().format(Eigen::IOFormat(17, 0, ",")) << "\n"
-                                   << s.goal.transpose().format(Eigen::IOFormat(17, 0, ",")) << "\n";
+    std::ofstream(dir + "/wp.csv")
+        << "x,y,z\n"
+        << continuum::tipPosition(kArm, s.start).transpose().format(Eigen::IOFormat(17, 0, ","))
+        << "\n"
+        << s.goal.transpose().format(Eigen::IOFormat(17, 0, ",")) << "\n";
     std::ofstream obstacles(dir + "/obstacles.csv");
     obstacles.precision(17);
     obstacles << "x,y,z,radius\n";
     for (const auto& sp : s.spheres) {
-      obstacles << sp.centre_m.x() << "," << sp.centre_m.y() << "," << sp.centre_m.z() << "," << sp.radius_m << "\n";
+      obstacles << sp.centre_m.x() << "," << sp.centre_m.y() << "," << sp.centre_m.z() << ","
+                << sp.radius_m << "\n";
     }
     obstacles.close();
     std::ostringstream start;
@@ -252,7 +261,8 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
       ASSERT_EQ(res.exit_code, 0) << res.err;
       ++planned;
       const continuum::TimedPath path = continuum::readTimedPathCsv(out, kArm);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - 1.2e-3) << seed << planner;
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - 1.2e-3)
+          << seed << planner;
     }
   }
   EXPECT_GE(planned, 8);

@@ -7,10 +7,10 @@
 #include <limits>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
-#include "continuum/workspace/collision.hpp"
-#include "continuum/model/kinematics.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/model/kinematics.hpp"
+#include "continuum/workspace/collision.hpp"
 
 namespace continuum_test {
 
@@ -28,7 +28,8 @@ inline double bodyGap(const continuum::ArmModel& arm, const continuum::Configura
 
 /// Smallest gap [m] over the rows of @p q and @p per_motion - 1 linearly interpolated states
 /// between each pair of consecutive rows.
-inline double trajectoryGap(const continuum::ArmModel& arm, const std::vector<continuum::Configuration>& q,
+inline double trajectoryGap(const continuum::ArmModel& arm,
+                            const std::vector<continuum::Configuration>& q,
                             const std::vector<continuum::Sphere>& spheres, int per_motion = 24) {
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < q.size(); ++k) {

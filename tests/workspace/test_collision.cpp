@@ -3,16 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <thread>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/workspace/collision.hpp"
 
 using namespace continuum;
 

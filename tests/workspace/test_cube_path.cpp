@@ -8,9 +8,9 @@
 #include <set>
 #include <vector>
 
-#include "continuum/workspace/cube_path.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
+#include "continuum/workspace/cube_path.hpp"
 
 using namespace continuum;
 

@@ -9,12 +9,12 @@
 #include <limits>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/error.hpp"
+#include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/motion_checked_search.hpp"
-#include "continuum/common/random.hpp"
+#include "continuum/workspace/collision.hpp"
 #include "support/independent_distance.hpp"
 
 using continuum::CollisionChecker;
@@ -31,18 +31,21 @@ const continuum::ArmModel kArm;
 double denseClearance(const CollisionChecker& c, const Configuration& a, const Configuration& b,
                       int steps = 400) {
   double worst = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= steps; ++i) worst = std::min(worst, c.clearance(a + (double(i) / steps) * (b - a)));
+  for (int i = 0; i <= steps; ++i)
+    worst = std::min(worst, c.clearance(a + (double(i) / steps) * (b - a)));
   return worst;
 }
 
 // Three spheres placed on the body of the motion's middle, so that many motions cut them.
-std::vector<Sphere> spheresNear(const Configuration& a, const Configuration& b, continuum::Rng& rng) {
+std::vector<Sphere> spheresNear(const Configuration& a, const Configuration& b,
+                                continuum::Rng& rng) {
   std::vector<Sphere> spheres;
   for (int s = 0; s < 3; ++s) {
     const auto body = continuum::backbonePoints(kArm, a + rng.uniform(0.2, 0.8) * (b - a), 8);
     Sphere sphere;
-    sphere.centre_m = body[static_cast<std::size_t>(rng.uniform(8.0, 24.99))] +
-                      Vector3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
+    sphere.centre_m =
+        body[static_cast<std::size_t>(rng.uniform(8.0, 24.99))] +
+        Vector3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
     sphere.radius_m = rng.uniform(0.02, 0.05);
     spheres.push_back(sphere);
   }
@@ -54,7 +57,8 @@ TEST(MotionCheck, AcceptsOnlyMotionsThatStayClearAndRejectsThoseThatCut) {
   int accepted = 0, rejected = 0, cut_between_valid_ends = 0;
   for (int n = 0; n < 300; ++n) {
     const Configuration a = continuum::sampleFeasible(kArm.lengthLimit(), rng);
-    const Configuration b = a + rng.uniform(0.05, 0.5) * (continuum::sampleFeasible(kArm.lengthLimit(), rng) - a);
+    const Configuration b =
+        a + rng.uniform(0.05, 0.5) * (continuum::sampleFeasible(kArm.lengthLimit(), rng) - a);
     CollisionOptions o;
     o.margin_m = 0.01;
     const CollisionChecker c(kArm, spheresNear(a, b, rng), o);
@@ -67,7 +71,8 @@ TEST(MotionCheck, AcceptsOnlyMotionsThatStayClearAndRejectsThoseThatCut) {
       ++accepted;
       EXPECT_GT(dense, -tolerance) << n;  // never deeper than the tolerance into a grown sphere
       // The real body (dense exact backbone) keeps the margin up to chord error and tolerance.
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, {a, b}, c.obstacles(), 100), 0.01 - 1.2e-3) << n;
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, {a, b}, c.obstacles(), 100), 0.01 - 1.2e-3)
+          << n;
     } else {
       ++rejected;
       EXPECT_LT(dense, 1e-9) << n;  // a rejection names a real collision
@@ -82,7 +87,8 @@ TEST(MotionCheck, AcceptsOnlyMotionsThatStayClearAndRejectsThoseThatCut) {
     }
   }
   // Not vacuous: both outcomes occur, and some motions cut a sphere between two valid ends.
-  std::printf("accepted %d rejected %d cut between valid ends %d\n", accepted, rejected, cut_between_valid_ends);
+  std::printf("accepted %d rejected %d cut between valid ends %d\n", accepted, rejected,
+              cut_between_valid_ends);
   EXPECT_GT(accepted, 30);
   EXPECT_GT(rejected, 30);
   EXPECT_GT(cut_between_valid_ends, 10);
@@ -90,10 +96,12 @@ TEST(MotionCheck, AcceptsOnlyMotionsThatStayClearAndRejectsThoseThatCut) {
 
 TEST(MotionCheck, FreeSpaceIsFreeAndSpendsNothing) {
   const CollisionChecker none(kArm, {});
-  const continuum::MotionCheck m = none.checkMotion(Configuration::Zero(), Configuration::Constant(0.005));
+  const continuum::MotionCheck m =
+      none.checkMotion(Configuration::Zero(), Configuration::Constant(0.005));
   EXPECT_TRUE(m.valid);
   EXPECT_EQ(m.evaluations, 0);
-  EXPECT_THROW(none.checkMotion(Configuration::Zero(), Configuration::Zero(), 0.0), continuum::InputError);
+  EXPECT_THROW(none.checkMotion(Configuration::Zero(), Configuration::Zero(), 0.0),
+               continuum::InputError);
 }
 
 TEST(MotionCheck, FarObstaclesCostFewEvaluations) {
@@ -176,7 +184,8 @@ TEST(MotionCheckedSearch, EqualsBruteForceOverFreeMotionsAndConverges) {
     const std::size_t layers = c.graph.layers.size();
     const continuum::LayeredPath got = continuum::searchWithMotionChecks(c.graph, c.free, o, stats);
     ASSERT_EQ(got.found, expected_found) << seed;
-    EXPECT_LE(stats.searches, o.full_check_after * static_cast<int>(layers - 1) + 1) << seed;  // the stated bound
+    EXPECT_LE(stats.searches, o.full_check_after * static_cast<int>(layers - 1) + 1)
+        << seed;  // the stated bound
     if (!expected_found) {
       ++blocked_cases;
       EXPECT_GE(got.blocked_layer, 1) << seed;
@@ -184,7 +193,8 @@ TEST(MotionCheckedSearch, EqualsBruteForceOverFreeMotionsAndConverges) {
     }
     ++found_cases;
     EXPECT_NEAR(got.cost, expected, 1e-12) << seed;
-    for (std::size_t k = 1; k < got.q.size(); ++k) EXPECT_TRUE(c.free(got.q[k - 1], got.q[k])) << seed;
+    for (std::size_t k = 1; k < got.q.size(); ++k)
+      EXPECT_TRUE(c.free(got.q[k - 1], got.q[k])) << seed;
   }
   EXPECT_GT(found_cases, 50);
   EXPECT_GT(blocked_cases, 20);
@@ -225,7 +235,9 @@ TEST(MotionCheckedSearch, AWallOfBlockedMotionsIsProvenInBoundedSearches) {
   EXPECT_LE(stats3.searches, 3);
   EXPECT_LE(stats3.edges_checked, 40u * 30u);
   // Without the one free edge: proven unsolvable, naming layer 20.
-  const auto none = [&](const Configuration& x, const Configuration& y) { return free(x, y) && !(x == a && y == b); };
+  const auto none = [&](const Configuration& x, const Configuration& y) {
+    return free(x, y) && !(x == a && y == b);
+  };
   continuum::MotionCheckStats stats2;
   const continuum::LayeredPath q = continuum::searchWithMotionChecks(g, none, o, stats2);
   EXPECT_FALSE(q.found);

@@ -15,8 +15,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 

@@ -28,8 +28,8 @@ struct LoopAnalysisOptions {
 
 /// The linear loop at one pose.
 struct LoopPoles {
-  Eigen::VectorXcd poles;     ///< eigenvalues of the closed-loop state matrix [1/s]
-  double slowest_real = 0.0;  ///< largest real part of the poles [1/s] (< 0: stable)
+  Eigen::VectorXcd poles;                ///< eigenvalues of the closed-loop state matrix [1/s]
+  double slowest_real = 0.0;             ///< largest real part of the poles [1/s] (< 0: stable)
   double min_stiffness_eigen_Npm = 0.0;  ///< smallest eigenvalue of dG/dq + d(Kq)/dq [N/m]
   double max_effective_mass_kg = 0.0;    ///< largest eigenvalue of M(q) [kg]
 };

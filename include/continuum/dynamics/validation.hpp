@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/dynamics/dynamics.hpp"
+#include "continuum/model/arm_model.hpp"
 #include "continuum/planning/timed_path.hpp"
 
 namespace continuum {
@@ -57,10 +57,10 @@ struct SimulationResult {
   double max_error_m = 0.0;  ///< largest sampled tip error, simulated vs planned tip [m]
   /// Largest distance of the simulated tip from the target polyline [m] (-1 without a target).
   double max_target_deviation_m = -1.0;
-  int sample_count = 0;      ///< samples in the RMS
-  long steps = 0;            ///< integration steps taken
-  bool aborted = false;      ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
-  bool diverged = false;     ///< the state left the divergence bound or became non-finite
+  int sample_count = 0;   ///< samples in the RMS
+  long steps = 0;         ///< integration steps taken
+  bool aborted = false;   ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
+  bool diverged = false;  ///< the state left the divergence bound or became non-finite
   std::vector<SimulationSample> samples;  ///< with `record`
 };
 
@@ -112,7 +112,7 @@ struct ValidationOptions {
   double initial_scale = 1.0;
   /// The bracket grows by this factor per trial (> 1; 2 = halving / doubling).
   double bracket_factor = 2.0;
-  SimulationOptions simulation;   ///< per simulation (abort_above_rms_m is set to the limit)
+  SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set to the limit)
 };
 
 /// One simulation of a search.
@@ -126,10 +126,10 @@ struct ValidationTrial {
 
 /// The outcome of a duration search.
 struct ValidationResult {
-  bool passed = false;      ///< a passing duration <= cap was found (else: DSF)
-  double duration_s = 0.0;  ///< the shortest passing duration found [s] (the cap if DSF)
-  double scale = 0.0;       ///< duration_s / planned duration
-  double rms_m = 0.0;       ///< RMS at duration_s [m] (lower bound at the cap if DSF)
+  bool passed = false;       ///< a passing duration <= cap was found (else: DSF)
+  double duration_s = 0.0;   ///< the shortest passing duration found [s] (the cap if DSF)
+  double scale = 0.0;        ///< duration_s / planned duration
+  double rms_m = 0.0;        ///< RMS at duration_s [m] (lower bound at the cap if DSF)
   double max_error_m = 0.0;  ///< largest tip error at duration_s, simulated vs planned [m]
   /// Largest distance of the simulated tip from the target shape at duration_s [m] (-1 without
   /// a target in the simulation options).

@@ -40,17 +40,17 @@ const char* reproduceColumnName(int column);
 /// What to run. Zero / negative values mean "the mode's default" where said.
 struct ReproduceOptions {
   std::vector<std::string> scenario_ids;  ///< built-in scenario ids; empty = every one
-  bool quick = false;         ///< smaller table and populations, coarser validation search
-  std::uint64_t seed = 1;     ///< IK planners: seeds seed .. seed + seeds - 1
-  int seeds = 1;              ///< runs per IK planner (BF draws nothing at random: one run)
-  int threads = 0;            ///< worker threads; 0 = all cores
-  int lut_samples = 0;        ///< BF table samples per coordinate; 0: 31 (--quick: 21)
-  int per_cube = 0;           ///< IK configurations per cube; 0: 100 (--quick: 20)
-  int bf_neighbourhood = 0;   ///< 0: automatic (the smallest of 1, 2, 3 that plans)
+  bool quick = false;        ///< smaller table and populations, coarser validation search
+  std::uint64_t seed = 1;    ///< IK planners: seeds seed .. seed + seeds - 1
+  int seeds = 1;             ///< runs per IK planner (BF draws nothing at random: one run)
+  int threads = 0;           ///< worker threads; 0 = all cores
+  int lut_samples = 0;       ///< BF table samples per coordinate; 0: 31 (--quick: 21)
+  int per_cube = 0;          ///< IK configurations per cube; 0: 100 (--quick: 20)
+  int bf_neighbourhood = 0;  ///< 0: automatic (the smallest of 1, 2, 3 that plans)
   /// Robustness column: every plant factor off by this fraction; 0 = none; < 0: 0.1 (quick: 0).
   double plant_mismatch = -1.0;
-  bool common_start = true;   ///< one start configuration for the three planners of a scenario
-  bool record_tips = true;    ///< keep the simulated tip of each first run (for plots)
+  bool common_start = true;  ///< one start configuration for the three planners of a scenario
+  bool record_tips = true;   ///< keep the simulated tip of each first run (for plots)
   /// Folder into which trajectories/<scenario>_<planner>[_seedN].csv are written; empty: none.
   std::string out_dir;
   double cube_size_m = kSeedCubeSize_m;  ///< the seed's 1 cm cubes
@@ -78,7 +78,7 @@ struct ReproduceCell {
   int planner = 0;           ///< column: 0 BF, 1 IK-Global, 2 IK-Seq
   int run = 0;               ///< seed index (0 .. seeds - 1)
   std::uint64_t seed = 1;
-  bool used = false;         ///< false: a BF slot for run > 0
+  bool used = false;  ///< false: a BF slot for run > 0
   TraceResult trace;
   ValidationResult validation;
   std::vector<Vector3> simulated_tip_m;  ///< first run, at the validated duration [m]

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "continuum/common/types.hpp"
+#include "continuum/experiments/shapes.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/workspace/collision.hpp"
-#include "continuum/experiments/shapes.hpp"
-#include "continuum/common/types.hpp"
 
 namespace continuum {
 

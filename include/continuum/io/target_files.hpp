@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/workspace/collision.hpp"
 
 namespace continuum {
 

@@ -7,17 +7,17 @@
 #include <cstdint>
 #include <string>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 
 /// Options of solveIk.
 struct IkOptions {
-  double tolerance_m = 1e-3;       ///< converged when |tip - target| <= tolerance [m]
-  int max_iterations = 100;        ///< cap on Jacobian evaluations
-  double initial_damping = 1e-3;   ///< initial LM damping, relative to the largest diag(J J^T)
+  double tolerance_m = 1e-3;      ///< converged when |tip - target| <= tolerance [m]
+  int max_iterations = 100;       ///< cap on Jacobian evaluations
+  double initial_damping = 1e-3;  ///< initial LM damping, relative to the largest diag(J J^T)
   /// Restarts from a random feasible configuration (stream seeded by the start, so solves stay
   /// deterministic) when stuck in a constrained local minimum; 0 for pure local descent.
   int max_restarts = 3;

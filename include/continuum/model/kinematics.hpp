@@ -11,8 +11,8 @@
 #include <array>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 
@@ -50,7 +50,7 @@ PointJacobian tipJacobian(const ArmModel& arm, const Configuration& q, Vector3* 
 
 /// Analytic Jacobian of the backbone point at (@p section, @p xi); columns of later sections are
 /// zero. If @p point is not null it receives the point [m].
-PointJacobian backboneJacobian(const ArmModel& arm, const Configuration& q, int section,
-                               double xi, Vector3* point = nullptr);
+PointJacobian backboneJacobian(const ArmModel& arm, const Configuration& q, int section, double xi,
+                               Vector3* point = nullptr);
 
 }  // namespace continuum

@@ -29,8 +29,9 @@ struct BruteForceLayers {
 /// the table's. Throws InputError for a size mismatch, an empty path or neighbourhood < 1.
 /// Deterministic (independent of @p threads). @p should_stop (optional) is polled per cube and
 /// per vertex; when it fires the result is incomplete and says so (stopped).
-BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Vector3>& cube_centres_m,
-                                  double cube_size_m, const Validity& valid, int neighbourhood = 1,
-                                  int threads = 0, const std::function<bool()>& should_stop = {});
+BruteForceLayers bruteForceLayers(const LookupTable& table,
+                                  const std::vector<Vector3>& cube_centres_m, double cube_size_m,
+                                  const Validity& valid, int neighbourhood = 1, int threads = 0,
+                                  const std::function<bool()>& should_stop = {});
 
 }  // namespace continuum

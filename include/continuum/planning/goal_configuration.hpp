@@ -25,9 +25,9 @@
 #include <cstdint>
 #include <functional>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
-#include "continuum/common/types.hpp"
 
 namespace continuum {
 
@@ -57,21 +57,21 @@ struct GoalConfigurationOptions {
   int keep_best = 8;
   /// The bisection stops when its bracket is narrower than this [m], > 0.
   double distance_tolerance_m = 2e-6;
-  int max_iterations = 60;    ///< Jacobian evaluations per IK solve, >= 1
-  int max_solves = 600;       ///< cap on IK solves per call (bounds the time), >= 1
-  std::uint64_t seed = 1;     ///< seed of the random starts (the result is deterministic)
+  int max_iterations = 60;  ///< Jacobian evaluations per IK solve, >= 1
+  int max_solves = 600;     ///< cap on IK solves per call (bounds the time), >= 1
+  std::uint64_t seed = 1;   ///< seed of the random starts (the result is deterministic)
 };
 
 /// Outcome of timeOptimalGoalConfiguration.
 struct GoalConfiguration {
-  bool found = false;             ///< a (valid) configuration reaching the goal was found
+  bool found = false;                       ///< a (valid) configuration reaching the goal was found
   Configuration q = Configuration::Zero();  ///< the goal configuration q' [m] (if found)
-  Vector3 tip = Vector3::Zero();  ///< its tip [m]
-  double tip_error_m = 0.0;       ///< |tip - goal| [m], <= tolerance_m when found
-  double distance_m = 0.0;        ///< max_j |q'_j - q0_j| [m] (L-infinity distance)
-  double lower_bound_s = 0.0;     ///< distance_m / V_th [s]: the duration lower bound LB
-  int ik_solves = 0;              ///< IK solves used
-  int bisection_steps = 0;        ///< bisection steps done
+  Vector3 tip = Vector3::Zero();            ///< its tip [m]
+  double tip_error_m = 0.0;                 ///< |tip - goal| [m], <= tolerance_m when found
+  double distance_m = 0.0;                  ///< max_j |q'_j - q0_j| [m] (L-infinity distance)
+  double lower_bound_s = 0.0;               ///< distance_m / V_th [s]: the duration lower bound LB
+  int ik_solves = 0;                        ///< IK solves used
+  int bisection_steps = 0;                  ///< bisection steps done
 };
 
 /// The L-infinity-nearest feasible configuration to @p start whose tip is within

@@ -28,18 +28,18 @@
 #include <functional>
 #include <vector>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/shortcut.hpp"
-#include "continuum/common/types.hpp"
 
 namespace continuum {
 
 /// Options of shortcutToGoal.
 struct GoalShortcutOptions {
-  ShortcutOptions shortcut;        ///< each shortcutPath call (its budget applies per call)
-  GoalConfigurationOptions goal;   ///< goal tolerance and the goal-configuration searches
-  bool goal_jumps = true;          ///< step 2 (one goal-configuration search per vertex)
+  ShortcutOptions shortcut;       ///< each shortcutPath call (its budget applies per call)
+  GoalConfigurationOptions goal;  ///< goal tolerance and the goal-configuration searches
+  bool goal_jumps = true;         ///< step 2 (one goal-configuration search per vertex)
   /// Step 2 tries at most this many vertices (evenly spread over the path when it has more),
   /// >= 1; bounds the work at about 1.5 ms per vertex.
   int max_goal_jumps = 32;
@@ -47,14 +47,15 @@ struct GoalShortcutOptions {
 
 /// Outcome of shortcutToGoal.
 struct GoalShortcutResult {
-  std::vector<Configuration> path;  ///< the finished path [m]; its first configuration is the input's
-  bool reaches_goal = false;        ///< |tip(path.back()) - goal| <= goal.tolerance_m
-  double cost_before_s = 0.0;       ///< total of pathStepTimes of the input [s]
-  double cost_after_s = 0.0;        ///< total of pathStepTimes of path [s]
-  double lower_bound_s = 0.0;       ///< LB from the start (0 if no goal configuration was found)
-  int goal_searches = 0;            ///< timeOptimalGoalConfiguration calls
-  int checks = 0;                   ///< motion-predicate calls (shortcuts and the ends' motions)
-  bool stopped = false;             ///< options.shortcut.should_stop fired
+  std::vector<Configuration>
+      path;                    ///< the finished path [m]; its first configuration is the input's
+  bool reaches_goal = false;   ///< |tip(path.back()) - goal| <= goal.tolerance_m
+  double cost_before_s = 0.0;  ///< total of pathStepTimes of the input [s]
+  double cost_after_s = 0.0;   ///< total of pathStepTimes of path [s]
+  double lower_bound_s = 0.0;  ///< LB from the start (0 if no goal configuration was found)
+  int goal_searches = 0;       ///< timeOptimalGoalConfiguration calls
+  int checks = 0;              ///< motion-predicate calls (shortcuts and the ends' motions)
+  bool stopped = false;        ///< options.shortcut.should_stop fired
 };
 
 /// Finishes @p path (>= 1 configuration, all finite and feasible) towards @p goal_m as described
@@ -68,24 +69,23 @@ GoalShortcutResult shortcutToGoal(const ArmModel& arm, const std::vector<Configu
                                   const MotionPredicate& motion_valid,
                                   const GoalShortcutOptions& options = {});
 
-
 /// Options of searchDetours.
 struct DetourOptions {
-  TimeMetric time;                 ///< the time rule that is minimised
-  GoalConfigurationOptions goal;   ///< goal tolerance (tolerance_m) and the IK settings
+  TimeMetric time;                ///< the time rule that is minimised
+  GoalConfigurationOptions goal;  ///< goal tolerance (tolerance_m) and the IK settings
   /// Sample further goal configurations (box IK from random starts around the start, and the
   /// local IK solution from every tree node); false: the path must end on one of the given
   /// goal configurations (e.g. an OMPL GoalState).
   bool sample_goal_configurations = true;
-  int goal_samples = 24;           ///< box-IK goal samples drawn up front, >= 0
-  int max_checks = 1500;           ///< motion-predicate calls over the call, >= 0
-  int max_samples = 20000;         ///< via samples drawn (most are pruned unchecked), >= 0
+  int goal_samples = 24;    ///< box-IK goal samples drawn up front, >= 0
+  int max_checks = 1500;    ///< motion-predicate calls over the call, >= 0
+  int max_samples = 20000;  ///< via samples drawn (most are pruned unchecked), >= 0
   /// Stop at the first path that reaches a goal configuration (the insurance before the
   /// layered stage); false: keep improving until a budget or should_stop ends the call.
   bool stop_at_first = false;
-  int parents_per_sample = 3;      ///< tree nodes tried as the parent of a sample, >= 1
-  double min_improvement_s = 1e-6; ///< only paths faster by more than this count [s], >= 0
-  std::uint64_t seed = 1;          ///< seed of the samples (the result is deterministic)
+  int parents_per_sample = 3;       ///< tree nodes tried as the parent of a sample, >= 1
+  double min_improvement_s = 1e-6;  ///< only paths faster by more than this count [s], >= 0
+  std::uint64_t seed = 1;           ///< seed of the samples (the result is deterministic)
   /// Polled before every motion check; once true the best path so far is returned. Empty =
   /// never.
   std::function<bool()> should_stop;
@@ -123,7 +123,7 @@ struct DetourResult {
 DetourResult searchDetours(const ArmModel& arm, const Configuration& start, const Vector3& goal_m,
                            const std::vector<Configuration>& goal_configurations,
                            const std::vector<Configuration>& initial_path,
-                           const ConfigurationPredicate& valid,
-                           const MotionPredicate& motion_valid, const DetourOptions& options = {});
+                           const ConfigurationPredicate& valid, const MotionPredicate& motion_valid,
+                           const DetourOptions& options = {});
 
 }  // namespace continuum

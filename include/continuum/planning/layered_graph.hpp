@@ -32,8 +32,8 @@
 #include <optional>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 
@@ -57,7 +57,7 @@ struct TimeMetric {
   double v_th_mps = ArmParameters().length_limit_m / kDefaultHalfStrokeTime_s;
   /// V_delta [m/s], > V_th; a reversing actuator moves at V_delta - V_th
   double v_delta_mps = kDefaultVdeltaPerVth * v_th_mps;
-  double zero_tolerance_m = 1e-12;        ///< |dl| <= this is no motion (sign 0) [m], >= 0
+  double zero_tolerance_m = 1e-12;  ///< |dl| <= this is no motion (sign 0) [m], >= 0
 };
 
 /// The default time metric of @p arm: V_th = l_max / 3 per second (a full half-stroke in 3 s,
@@ -109,9 +109,9 @@ struct LayeredSearchOptions {
 
 /// The optimum path of a layered graph.
 struct LayeredPath {
-  bool found = false;               ///< false when no source-to-last-layer path exists
-  bool stopped = false;             ///< the search was stopped by should_stop (found = false)
-  int blocked_layer = -1;           ///< if !found: first layer no path reaches
+  bool found = false;                 ///< false when no source-to-last-layer path exists
+  bool stopped = false;               ///< the search was stopped by should_stop (found = false)
+  int blocked_layer = -1;             ///< if !found: first layer no path reaches
   std::vector<std::uint32_t> vertex;  ///< chosen vertex index per layer (layers.size())
   /// The path's configurations [m]: the start (if given) then one per layer.
   std::vector<Configuration> q;

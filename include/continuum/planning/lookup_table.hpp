@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
 
 namespace continuum {
@@ -118,11 +118,11 @@ class LookupTable {
   std::uint64_t configuration_count_ = 0;
   std::vector<std::array<int, 2>> section_states_;  // (a, b) per section state
   std::vector<std::int32_t> state_of_;              // m x m -> section state or -1
-  std::array<int, 3> box_lo_{};                        // bounding box of cube coordinates
+  std::array<int, 3> box_lo_{};                     // bounding box of cube coordinates
   std::array<int, 3> box_dims_{};
-  std::vector<std::uint32_t> cube_keys_;            // linear keys in the box, ascending
-  std::vector<std::uint64_t> offsets_;              // cubeCount() + 1
-  std::vector<std::uint32_t> indices_;              // configurationCount()
+  std::vector<std::uint32_t> cube_keys_;  // linear keys in the box, ascending
+  std::vector<std::uint64_t> offsets_;    // cubeCount() + 1
+  std::vector<std::uint32_t> indices_;    // configurationCount()
 };
 
 /// Samples per coordinate of the paper-scale table: 31 (721 states per section, 374,805,361

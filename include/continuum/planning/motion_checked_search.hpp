@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <functional>
 
-#include "continuum/planning/layered_graph.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/planning/layered_graph.hpp"
 
 namespace continuum {
 
@@ -27,12 +27,12 @@ using MotionValidity = std::function<bool(const Configuration&, const Configurat
 
 /// What the motion checks of one planning call did.
 struct MotionCheckStats {
-  int searches = 0;             ///< layered-graph searches run
+  int searches = 0;                  ///< layered-graph searches run
   std::uint64_t edges_checked = 0;   ///< motions checked
   std::uint64_t edges_rejected = 0;  ///< of them in collision (removed from the graph)
-  int pairs_checked_fully = 0;  ///< layer pairs whose every edge was checked
-  double search_time_s = 0.0;   ///< wall time of the layered searches [s]
-  double check_time_s = 0.0;    ///< wall time of the motion checks [s]
+  int pairs_checked_fully = 0;       ///< layer pairs whose every edge was checked
+  double search_time_s = 0.0;        ///< wall time of the layered searches [s]
+  double check_time_s = 0.0;         ///< wall time of the motion checks [s]
 
   /// Adds @p other's counts and times (several searches of one plan).
   MotionCheckStats& operator+=(const MotionCheckStats& other) {

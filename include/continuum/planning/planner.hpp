@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/planning/layered_graph.hpp"
@@ -19,7 +20,6 @@
 #include "continuum/planning/motion_checked_search.hpp"
 #include "continuum/planning/population.hpp"
 #include "continuum/planning/timed_path.hpp"
-#include "continuum/common/types.hpp"
 
 namespace continuum {
 
@@ -43,11 +43,11 @@ EdgeMetric parseEdgeMetric(const std::string& name);
 /// and V_delta = 1.5 V_th.
 struct PlannerOptions {
   PlannerKind kind = PlannerKind::IkSequential;
-  int per_cube = kDefaultPerCube;             ///< n (IK planners)
-  int min_per_cube = kDefaultMinPerCube;      ///< richness threshold (IK planners), <= n
+  int per_cube = kDefaultPerCube;                 ///< n (IK planners)
+  int min_per_cube = kDefaultMinPerCube;          ///< richness threshold (IK planners), <= n
   int max_extra_solves = kDefaultMaxExtraSolves;  ///< refill cap per layer (IK planners)
   double duplicate_tolerance_m = kDefaultDuplicateTolerance_m;  ///< inf-norm [m]
-  IkOptions ik;                         ///< IK settings (IK planners)
+  IkOptions ik;                                                 ///< IK settings (IK planners)
   EdgeMetric metric = EdgeMetric::Time;
   double v_th_mps = 0.0;     ///< V_th [m/s]; 0 = l_max / 3 per second of the arm
   double v_delta_mps = 0.0;  ///< V_delta [m/s]; 0 = 1.5 V_th; must exceed V_th
@@ -87,27 +87,27 @@ enum class PlanStatus { Planned, Failed };
 /// Outcome of planOnCubePath. A failure is a status with a reason, never an exception.
 struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
-  std::string reason;            ///< why it failed (empty when planned)
-  int failed_layer = -1;         ///< the layer (cube index in the path) that failed, or -1
-  bool stopped = false;           ///< should_stop fired
-  bool layer_empty = false;      ///< the failure is an empty layer (else: layers not joined)
+  std::string reason;        ///< why it failed (empty when planned)
+  int failed_layer = -1;     ///< the layer (cube index in the path) that failed, or -1
+  bool stopped = false;      ///< should_stop fired
+  bool layer_empty = false;  ///< the failure is an empty layer (else: layers not joined)
   /// The failure is that no collision-free motion joins layer failed_layer - 1 to failed_layer
   /// (the layers are joined only through motions in collision).
   bool motions_blocked = false;
-  int bf_neighbourhood = 0;      ///< BF: the neighbourhood used (0 for IK planners)
-  std::vector<int> layer_counts;           ///< configurations per layer (after validity)
-  std::vector<LayerStats> layer_stats;     ///< IK planners: per-layer details
-  double population_time_s = 0.0;          ///< wall time filling the layers [s] (BF auto: all tries)
-  double search_time_s = 0.0;              ///< wall time of the layered search [s] (all tries)
-  MotionCheckStats motion;                 ///< lazy motion checks: searches, edges checked, rejected
+  int bf_neighbourhood = 0;             ///< BF: the neighbourhood used (0 for IK planners)
+  std::vector<int> layer_counts;        ///< configurations per layer (after validity)
+  std::vector<LayerStats> layer_stats;  ///< IK planners: per-layer details
+  double population_time_s = 0.0;       ///< wall time filling the layers [s] (BF auto: all tries)
+  double search_time_s = 0.0;           ///< wall time of the layered search [s] (all tries)
+  MotionCheckStats motion;              ///< lazy motion checks: searches, edges checked, rejected
   /// With keep_layers: the configurations of every cube's layer [m] (then the goal layer).
   std::vector<std::vector<Configuration>> layers;
-  std::vector<Configuration> chosen;       ///< the chosen configuration per layer [m]
+  std::vector<Configuration> chosen;  ///< the chosen configuration per layer [m]
   /// The trajectory: the start (if given), then the chosen configurations, timed by the time
   /// rule (consecutive identical configurations are merged so that times strictly increase).
   TimedPath path;
-  double cost_s = 0.0;       ///< duration of the path by the time rule [s]
-  double metric_cost = 0.0;  ///< the optimised total weight: s (time) or m (Euclidean)
+  double cost_s = 0.0;              ///< duration of the path by the time rule [s]
+  double metric_cost = 0.0;         ///< the optimised total weight: s (time) or m (Euclidean)
   double euclidean_length_m = 0.0;  ///< sum of |dq|_2 along the path [m]
   bool planned() const { return status == PlanStatus::Planned; }
 };

@@ -23,9 +23,9 @@
 #include <optional>
 #include <vector>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
-#include "continuum/common/types.hpp"
 
 namespace continuum {
 
@@ -39,9 +39,9 @@ enum class PopulationMethod { Sequential, Global };
 
 /// Defaults of the IK layers, in one place: PopulationOptions, PlannerOptions, the CLI and the
 /// OMPL planners use these.
-inline constexpr int kDefaultPerCube = 100;                 ///< n, the seed's
-inline constexpr int kDefaultMinPerCube = 10;               ///< richness threshold
-inline constexpr int kDefaultMaxExtraSolves = 400;          ///< refill cap per layer
+inline constexpr int kDefaultPerCube = 100;                   ///< n, the seed's
+inline constexpr int kDefaultMinPerCube = 10;                 ///< richness threshold
+inline constexpr int kDefaultMaxExtraSolves = 400;            ///< refill cap per layer
 inline constexpr double kDefaultDuplicateTolerance_m = 1e-4;  ///< near-duplicate, inf-norm [m]
 
 /// Options of populateCubes.
@@ -55,9 +55,9 @@ struct PopulationOptions {
   /// it, then starts from the neighbouring layers); >= 0.
   int max_extra_solves = kDefaultMaxExtraSolves;
   double duplicate_tolerance_m = kDefaultDuplicateTolerance_m;  ///< inf-norm [m], >= 0
-  IkOptions ik;                          ///< IK settings (tolerance capped at cube size / 4)
-  std::uint64_t seed = 1;                ///< seed of all random starts
-  int threads = 0;                       ///< worker threads, 0 = all cores
+  IkOptions ik;            ///< IK settings (tolerance capped at cube size / 4)
+  std::uint64_t seed = 1;  ///< seed of all random starts
+  int threads = 0;         ///< worker threads, 0 = all cores
   /// Polled (from any worker thread, so it must be thread-safe) between IK solves; once it
   /// returns true the population stops early and Population::stopped is set. Empty = never.
   std::function<bool()> should_stop;
@@ -65,13 +65,13 @@ struct PopulationOptions {
 
 /// What happened in one layer.
 struct LayerStats {
-  int solves = 0;          ///< IK solves spent (including refills)
-  int converged = 0;       ///< of them converged with the tip in the cube
-  int invalid = 0;         ///< rejected by the validity predicate
-  int duplicates = 0;      ///< dropped as near-duplicates (or beyond the cap n)
-  int refill_random = 0;   ///< extra random starts used by the refill
+  int solves = 0;            ///< IK solves spent (including refills)
+  int converged = 0;         ///< of them converged with the tip in the cube
+  int invalid = 0;           ///< rejected by the validity predicate
+  int duplicates = 0;        ///< dropped as near-duplicates (or beyond the cap n)
+  int refill_random = 0;     ///< extra random starts used by the refill
   int refill_neighbour = 0;  ///< extra starts taken from neighbouring layers
-  int count = 0;           ///< configurations kept
+  int count = 0;             ///< configurations kept
 };
 
 /// The layers of a cube path.
@@ -95,9 +95,10 @@ std::vector<Configuration> generateCubeConfigurations(const ArmModel& arm, const
 /// Populates every cube of the path @p cube_centres_m [m] (cube size @p cube_size_m [m]) by
 /// Global-IK or Sequential-IK (options.method) with richness on the fly. If @p start is given
 /// it is the first start of the first cube (the others random). Sequential-IK falls back to
-/// random starts for a cube whose previous layer is empty. Thread-safe if @p valid is. Throws InputError for an empty
-/// path, non-finite centres, a non-positive size or invalid options. Layers can come out empty
-/// (e.g. an unreachable cube): that is reported by a zero count, not an exception.
+/// random starts for a cube whose previous layer is empty. Thread-safe if @p valid is. Throws
+/// InputError for an empty path, non-finite centres, a non-positive size or invalid options. Layers
+/// can come out empty (e.g. an unreachable cube): that is reported by a zero count, not an
+/// exception.
 Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& cube_centres_m,
                          double cube_size_m, const Validity& valid,
                          const PopulationOptions& options,

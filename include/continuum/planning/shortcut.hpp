@@ -27,8 +27,8 @@
 #include <functional>
 #include <vector>
 
-#include "continuum/planning/layered_graph.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/planning/layered_graph.hpp"
 
 namespace continuum {
 
@@ -38,15 +38,15 @@ using MotionPredicate = std::function<bool(const Configuration&, const Configura
 
 /// Options of shortcutPath.
 struct ShortcutOptions {
-  TimeMetric time;             ///< the time rule that is minimised
+  TimeMetric time;  ///< the time rule that is minimised
   /// Cap on motion-predicate calls over the whole call (bounds the work), >= 0.
   int max_checks = 2000;
-  int random_pairs = 200;      ///< random vertex-pair attempts in pass 2, >= 0
-  int partial_pairs = 200;     ///< random partial-shortcut attempts in pass 2b, >= 0
-  int nudge_passes = 2;        ///< sweeps of pass 3 (stops early when a sweep changes nothing), >= 0
+  int random_pairs = 200;   ///< random vertex-pair attempts in pass 2, >= 0
+  int partial_pairs = 200;  ///< random partial-shortcut attempts in pass 2b, >= 0
+  int nudge_passes = 2;     ///< sweeps of pass 3 (stops early when a sweep changes nothing), >= 0
   /// Only changes that reduce the duration by more than this are taken [s], >= 0.
   double min_improvement_s = 1e-9;
-  std::uint64_t seed = 1;      ///< seed of pass 2's pairs (the result is deterministic)
+  std::uint64_t seed = 1;  ///< seed of pass 2's pairs (the result is deterministic)
   /// Polled before every predicate call; once it returns true the best path so far is returned
   /// with stopped = true. Empty = never.
   std::function<bool()> should_stop;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 

@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "continuum/model/arm_model.hpp"
-#include "continuum/workspace/collision.hpp"
-#include "continuum/workspace/cube_path.hpp"
 #include "continuum/planning/lookup_table.hpp"
 #include "continuum/planning/planner.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/workspace/cube_path.hpp"
 #include "continuum/workspace/reachability.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
 
@@ -56,7 +56,7 @@ struct TraceOptions {
   double safety_margin_m = 0.01;
   int body_samples_per_section = 8;  ///< backbone samples (capsules) per section for collisions
   Connectivity connectivity = Connectivity::Full26;
-  PlannerOptions planner;           ///< which planner and its settings
+  PlannerOptions planner;  ///< which planner and its settings
   /// Motion checks: an accepted motion's capsules come at most this much nearer an obstacle
   /// than the margin (CollisionChecker::checkMotion) [m], > 0.
   double motion_tolerance_m = 1e-4;
@@ -106,19 +106,20 @@ enum class TraceStatus { Planned, NoPath };
 /// Outcome of planTrace. Planning failures are a status with a reason; never an exception.
 struct TraceResult {
   TraceStatus status = TraceStatus::NoPath;
-  std::string reason;            ///< why there is no path (empty when planned)
-  CubePath cube_path;            ///< the cube path (its status says whether it was found)
-  PlanResult plan;               ///< layers, search and trajectory (when a cube path exists)
-  int cube_repairs = 0;          ///< cubes banned and the cube path re-planned
-  double seed_cost_s = 0.0;      ///< the layered path's duration before shortcutting [s]
-  double lower_bound_s = 0.0;    ///< point to point with a start: LB, the time-optimal goal's [s] (0: unknown)
-  bool on_target = false;        ///< the final tip is within goal_tolerance_m of the last target
-  double tip_error_m = 0.0;      ///< |final tip - last target| [m] (when planned)
-  double cube_path_time_s = 0.0; ///< wall time of the cube-path searches [s]
-  double goal_time_s = 0.0;      ///< wall time of the time-optimal goal configuration [s]
-  double detour_time_s = 0.0;    ///< wall time of the detour searches [s]
-  double shortcut_time_s = 0.0;  ///< wall time of the shortcutting [s]
-  int detour_checks = 0;         ///< motion checks of the detour searches
+  std::string reason;        ///< why there is no path (empty when planned)
+  CubePath cube_path;        ///< the cube path (its status says whether it was found)
+  PlanResult plan;           ///< layers, search and trajectory (when a cube path exists)
+  int cube_repairs = 0;      ///< cubes banned and the cube path re-planned
+  double seed_cost_s = 0.0;  ///< the layered path's duration before shortcutting [s]
+  double lower_bound_s =
+      0.0;  ///< point to point with a start: LB, the time-optimal goal's [s] (0: unknown)
+  bool on_target = false;         ///< the final tip is within goal_tolerance_m of the last target
+  double tip_error_m = 0.0;       ///< |final tip - last target| [m] (when planned)
+  double cube_path_time_s = 0.0;  ///< wall time of the cube-path searches [s]
+  double goal_time_s = 0.0;       ///< wall time of the time-optimal goal configuration [s]
+  double detour_time_s = 0.0;     ///< wall time of the detour searches [s]
+  double shortcut_time_s = 0.0;   ///< wall time of the shortcutting [s]
+  int detour_checks = 0;          ///< motion checks of the detour searches
   /// The returned path is the detour searches' (the layered stage's path was slower, or it
   /// found none in time).
   bool detour_path = false;
@@ -135,8 +136,7 @@ struct TraceResult {
 /// waypoint's cube); options.planner.should_stop stops the call (status NoPath, plan.stopped).
 /// Throws InputError for bad input (no waypoints, non-finite values, a missing map or table,
 /// mismatched cube sizes, non-positive tolerances).
-TraceResult planTrace(const ArmModel& arm, const TraceRequest& request,
-                      const TraceOptions& options, const ReachabilityMap* reach,
-                      const LookupTable* table);
+TraceResult planTrace(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
+                      const ReachabilityMap* reach, const LookupTable* table);
 
 }  // namespace continuum

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 
 namespace continuum {
 
@@ -46,18 +46,19 @@ struct CollisionOptions {
 /// with du_i = (dl_i2 + dl_i3) / r, dv_i = (dl_i3 - dl_i2) / (sqrt(3) r): a change of section
 /// i's curvature (dw_i / L) turns the distal body about each backbone point, and integrating
 /// the lever arm (s - sigma) over section i for the tip gives L^2 (2.5, 1.5, 0.5); points nearer
-/// the base get smaller factors. |dw_i| <= sqrt(2) |dq_i| / r (the largest singular value). Along a straight motion the bound is linear in the travelled fraction, so
-/// the part t0 -> t1 of the motion moves no point more than B((t1 - t0) dq). Default arm: at most
-/// 89.4 m/m times |dq|_2. Derivation in docs/ompl.md; tested against sampled motions.
+/// the base get smaller factors. |dw_i| <= sqrt(2) |dq_i| / r (the largest singular value). Along a
+/// straight motion the bound is linear in the travelled fraction, so the part t0 -> t1 of the
+/// motion moves no point more than B((t1 - t0) dq). Default arm: at most 89.4 m/m times |dq|_2.
+/// Derivation in docs/ompl.md; tested against sampled motions.
 double backboneDisplacementBound(const ArmModel& arm, const Configuration& dq);
 
 /// A straight C-space motion checked against the (margin-grown) obstacles.
 struct MotionCheck {
-  bool valid = true;        ///< no interpolated state's body penetrates a grown obstacle
+  bool valid = true;  ///< no interpolated state's body penetrates a grown obstacle
   /// Fraction in [0, 1] of the motion known collision-free from its start (1 when valid; the
   /// last checked free fraction before the first collision otherwise).
   double last_valid_fraction = 1.0;
-  int evaluations = 0;      ///< clearance evaluations spent
+  int evaluations = 0;  ///< clearance evaluations spent
 };
 
 /// Distance [m] from point @p p to the segment [@p a, @p b] (all in metres); a == b is allowed.

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/workspace/reachability.hpp"
-#include "continuum/common/types.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
 
 namespace continuum {

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "continuum/model/arm_model.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
 
 namespace continuum {

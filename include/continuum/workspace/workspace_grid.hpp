@@ -10,8 +10,8 @@
 #include <functional>
 #include <vector>
 
-#include "continuum/workspace/collision.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/workspace/collision.hpp"
 
 namespace continuum {
 

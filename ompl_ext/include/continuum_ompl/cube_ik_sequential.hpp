@@ -6,8 +6,8 @@
 
 namespace continuum_ompl {
 
-/// Sequential-IK (seed Algorithm 2): random starts for the first cube, then every configuration of the
-/// previous layer as an IK start for the next cube; richness on the fly refills sparse layers;
+/// Sequential-IK (seed Algorithm 2): random starts for the first cube, then every configuration of
+/// the previous layer as an IK start for the next cube; richness on the fly refills sparse layers;
 /// then the layered-graph search (see CubePlannerBase for solve(), the parameters and the
 /// outputs, and CubeIKPlanner for the refill parameters).
 ///

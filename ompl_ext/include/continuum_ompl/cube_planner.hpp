@@ -14,38 +14,38 @@
 
 #include <ompl/base/Planner.h>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
-#include "continuum/workspace/collision.hpp"
-#include "continuum/workspace/cube_path.hpp"
 #include "continuum/planning/layered_graph.hpp"
 #include "continuum/planning/lookup_table.hpp"
-#include "continuum/workspace/reachability.hpp"
 #include "continuum/planning/timed_path.hpp"
 #include "continuum/planning/trace.hpp"
-#include "continuum/common/types.hpp"
+#include "continuum/workspace/collision.hpp"
+#include "continuum/workspace/cube_path.hpp"
+#include "continuum/workspace/reachability.hpp"
 
 namespace continuum_ompl {
 
 /// What one solve() produced, kept for the caller (lastRun()) and for getPlannerData().
 struct CubeRunInfo {
-  bool solved = false;                 ///< the road planned a complete path
-  bool exact = false;                  ///< the final state satisfies the goal
-  std::string message;                 ///< why it failed, or "ok"
+  bool solved = false;                             ///< the road planned a complete path
+  bool exact = false;                              ///< the final state satisfies the goal
+  std::string message;                             ///< why it failed, or "ok"
   std::vector<continuum::Vector3> cube_centres_m;  ///< the cube path [m]
   std::vector<std::vector<continuum::Configuration>> layers;  ///< one per cube [m]
-  std::vector<continuum::Configuration> path_q;  ///< the solution's configurations [m]
-  std::uint64_t configurations_generated = 0;    ///< configurations in the layers
-  std::uint64_t ik_solves = 0;                   ///< IK solves spent (0 for the table)
-  double time_metric_cost_s = 0.0;     ///< duration of path_q under the time rule [s]
-  double euclidean_length_m = 0.0;     ///< sum of |dq|_2 along path_q [m]
-  double tip_error_m = 0.0;            ///< |tip(last) - final target| [m]
-  int invalid_motions = 0;             ///< motions of path_q the space's motion validator rejects
-  int lazy_rounds = 0;                 ///< layered-graph searches run (lazy motion checking)
-  int cube_repairs = 0;                ///< cube paths re-planned around an unusable cube
-  std::uint64_t motions_checked = 0;   ///< motions checked by the road
-  std::uint64_t removed_edges = 0;     ///< graph edges removed as colliding motions
-  double planning_time_s = 0.0;        ///< wall time of solve() [s]
-  int improvements = 0;                ///< faster solutions found after the first (anytime)
+  std::vector<continuum::Configuration> path_q;               ///< the solution's configurations [m]
+  std::uint64_t configurations_generated = 0;                 ///< configurations in the layers
+  std::uint64_t ik_solves = 0;                                ///< IK solves spent (0 for the table)
+  double time_metric_cost_s = 0.0;    ///< duration of path_q under the time rule [s]
+  double euclidean_length_m = 0.0;    ///< sum of |dq|_2 along path_q [m]
+  double tip_error_m = 0.0;           ///< |tip(last) - final target| [m]
+  int invalid_motions = 0;            ///< motions of path_q the space's motion validator rejects
+  int lazy_rounds = 0;                ///< layered-graph searches run (lazy motion checking)
+  int cube_repairs = 0;               ///< cube paths re-planned around an unusable cube
+  std::uint64_t motions_checked = 0;  ///< motions checked by the road
+  std::uint64_t removed_edges = 0;    ///< graph edges removed as colliding motions
+  double planning_time_s = 0.0;       ///< wall time of solve() [s]
+  int improvements = 0;               ///< faster solutions found after the first (anytime)
 };
 
 /// Base class of CubeIKSequential, CubeIKGlobal and CubeBruteForce.
@@ -153,7 +153,10 @@ class CubePlannerBase : public ompl::base::Planner {
   void setReachabilitySamples(unsigned int samples);
   unsigned int getReachabilitySamples() const { return reachability_samples_; }
   /// Cache file of the reachability map ("" = none).
-  void setReachabilityFile(const std::string& file) { reachability_file_ = file; reach_.reset(); }
+  void setReachabilityFile(const std::string& file) {
+    reachability_file_ = file;
+    reach_.reset();
+  }
   std::string getReachabilityFile() const { return reachability_file_; }
 
   /// The time metric used (V_th, V_delta resolved against the arm).

@@ -12,10 +12,10 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
-#include "continuum/model/arm_model.hpp"
-#include "continuum/workspace/collision.hpp"
-#include "continuum/planning/layered_graph.hpp"
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/planning/layered_graph.hpp"
+#include "continuum/workspace/collision.hpp"
 
 namespace continuum_ompl {
 
@@ -26,14 +26,14 @@ struct PointToPointProblem {
   continuum::Vector3 target_m;               ///< tip target [m]
   std::vector<continuum::Sphere> obstacles;  ///< sphere obstacles
   double tolerance_m = 0.005;                ///< goal tolerance on the tip [m]
-  double safety_margin_m = 0.0;  ///< obstacle growth for every collision check [m]
+  double safety_margin_m = 0.0;              ///< obstacle growth for every collision check [m]
 };
 
 /// Options of randomObstacleScenes.
 struct RandomSceneOptions {
-  int spheres = 3;                 ///< obstacles per scene
-  double radius_min_m = 0.04;      ///< smallest radius [m]
-  double radius_max_m = 0.15;      ///< largest radius [m]
+  int spheres = 3;             ///< obstacles per scene
+  double radius_min_m = 0.04;  ///< smallest radius [m]
+  double radius_max_m = 0.15;  ///< largest radius [m]
   /// The first sphere is centred within this distance of the midpoint of the start tip and
   /// the target (so that it is in the way); the others anywhere in the box below [m].
   double midpoint_offset_m = 0.05;
@@ -58,7 +58,8 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
 /// its last the target, the scenario's safety margin is kept. The start configuration is the
 /// first collision-free IK solution at the start tip from random starts of stream @p seed
 /// (tolerance 0.5 mm). Throws InputError if none of 200 solves is collision-free.
-std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& arm, std::uint64_t seed = 1);
+std::vector<PointToPointProblem> seedObstacleTrials(const continuum::ArmModel& arm,
+                                                    std::uint64_t seed = 1);
 
 /// A SimpleSetup over LengthStateSpace with a ContinuumValidityChecker over @p problem's
 /// obstacles (grown by problem.safety_margin_m unless @p collision sets a larger margin), a
@@ -71,7 +72,8 @@ std::shared_ptr<ompl::geometric::SimpleSetup> makeSimpleSetup(
 
 /// Duration [s] of the straight C-space motions of @p path under the time rule
 /// (continuum::pathStepTimes; consecutive equal states are skipped).
-double timeMetricCost(const ompl::geometric::PathGeometric& path, const continuum::TimeMetric& metric);
+double timeMetricCost(const ompl::geometric::PathGeometric& path,
+                      const continuum::TimeMetric& metric);
 
 /// Installs the project's Benchmark events on @p benchmark (whose SimpleSetup must hold a
 /// TipPositionGoal):

@@ -20,10 +20,12 @@ namespace continuum_ompl {
 class TimeMetricObjective : public ompl::base::OptimizationObjective {
  public:
   /// @p metric: V_th [m/s] (> 0) of the time metric.
-  TimeMetricObjective(const ompl::base::SpaceInformationPtr& si, const continuum::TimeMetric& metric);
+  TimeMetricObjective(const ompl::base::SpaceInformationPtr& si,
+                      const continuum::TimeMetric& metric);
 
   ompl::base::Cost stateCost(const ompl::base::State* s) const override;
-  ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  ompl::base::Cost motionCost(const ompl::base::State* s1,
+                              const ompl::base::State* s2) const override;
 
   const continuum::TimeMetric& metric() const { return metric_; }
 

@@ -11,9 +11,9 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 
+#include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/workspace/collision.hpp"
-#include "continuum/common/types.hpp"
 
 namespace continuum_ompl {
 
