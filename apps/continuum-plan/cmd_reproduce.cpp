@@ -227,7 +227,6 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   o.run.out_dir = o.out;
   o.run.record_tips = !o.no_plots;
   const continuum::ReproduceSettings settings = continuum::resolveReproduceSettings(o.run);
-  continuum::selectScenarios(o.run.scenario_ids);
   checkLutFile(o.lut_file);
   prepareOutputDirectory(o.out);
   const ReproduceInputs in = buildInputs(arm, o, settings, log);
