@@ -9,6 +9,7 @@
 
 #include "continuum/common/error.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/detour_search.hpp"
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/shortcut.hpp"
@@ -238,187 +239,235 @@ std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid,
   return route;
 }
 
+// One planTrace call: the layered road with its cube repairs, then (point to point with a
+// start) the shortcut and the detour searches. Inputs are checked (checkRequest) before it is
+// made; it is used once and never moved (the classifier and the checks point into it).
+class TraceRun {
+ public:
+  TraceRun(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
+           const ReachabilityMap* reach, const LookupTable* table)
+      : arm_(arm),
+        request_(request),
+        options_(options),
+        started_(std::chrono::steady_clock::now()),
+        bf_(options.planner.kind == PlannerKind::BruteForce),
+        grid_(bf_ ? WorkspaceGrid(options.cube_size_m) : reach->grid()),
+        cube_obstacles_(cubeObstaclesForArm(
+            grid_, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m)),
+        planner_(options.planner),
+        refine_(request.point_to_point && options.planner.start.has_value()),
+        use_detours_(refine_ && options.shortcut && options.detours) {
+    path_options_.connectivity = options.connectivity;
+    classify_ = makeClassifier(arm, grid_, request.obstacles.empty() ? nullptr : &cube_obstacles_,
+                               options, reach, table, &banned_, path_options_);
+    makeChecks(arm, request, options, checks_);
+    if (bf_) planner_.table = table;
+    planner_.motion_valid = checks_.motion_valid;
+    planner_.goal_layer = request.goal_configurations;
+    if (refine_ && (options.time_optimal_goal || options.shortcut)) {
+      path_options_.heuristic_weight = options.refined_cube_path_weight;
+    }
+    if (refine_ && options.shortcut && planner_.metric == EdgeMetric::Time) {
+      // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
+      // its first-order form, one state per vertex instead of up to 729 sign patterns.
+      planner_.metric = EdgeMetric::TimeFirstOrder;
+    }
+    detour_goals_ = request.goal_configurations;
+  }
+
+  TraceResult run() {
+    if (refine_ && options_.time_optimal_goal && request_.goal_configurations.empty()) {
+      const auto goal_started = std::chrono::steady_clock::now();
+      fast_goal_ = addTimeOptimalGoal(arm_, request_, checks_, planner_, result_);
+      result_.goal_time_s = secondsSince(goal_started);
+      if (fast_goal_) detour_goals_.push_back(*fast_goal_);
+    }
+    if (use_detours_) {  // the insurance path
+      const auto detour_started = std::chrono::steady_clock::now();
+      insurance_ = detours(arm_, request_, planner_, checks_, detour_goals_, {}, true,
+                           options_.detour_first_checks, childSeed(planner_.seed, 0xD1));
+      result_.detour_checks += insurance_.checks;
+      result_.detour_time_s += secondsSince(detour_started);
+    }
+    runLayeredStage(layeredOptions());
+    result_.layered_planned = result_.planned();
+    if (result_.planned()) {
+      if (request_.end_on_target && request_.goal_configurations.empty())
+        endOnTarget(arm_, request_, planner_, checks_, result_.plan);
+      result_.seed_cost_s = result_.plan.cost_s;
+      const auto shortcut_started = std::chrono::steady_clock::now();
+      if (refine_ && options_.shortcut) {
+        shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
+      }
+      result_.shortcut_time_s += secondsSince(shortcut_started);
+    }
+    if (use_detours_) refineWithDetours();
+    if (result_.planned()) {
+      result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
+      result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+    }
+    result_.total_time_s = secondsSince(started_);
+    return std::move(result_);
+  }
+
+ private:
+  // The layered stage's own stop: the caller's, and with detours its time budget.
+  PlannerOptions layeredOptions() const {
+    PlannerOptions layered = planner_;
+    if (use_detours_ && insurance_.found && options_.layered_budget_s > 0.0 &&
+        planner_.should_stop) {
+      const auto deadline =
+          started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(options_.layered_budget_s));
+      layered.should_stop = [user = planner_.should_stop, deadline] {
+        return (user && user()) || std::chrono::steady_clock::now() >= deadline;
+      };
+    }
+    return layered;
+  }
+
+  // Cube path, layers and search; on a failed layer the cube is banned and the cube path
+  // re-planned around it (repairable, max_cube_repairs).
+  void runLayeredStage(const PlannerOptions& layered) {
+    const std::vector<Vector3> route = routeOf(arm_, grid_, request_, planner_);
+    std::string first_failure;
+    MotionCheckStats motion;  // over every attempt
+    double population_s = 0.0, search_s = 0.0;
+    for (;;) {
+      const auto path_started = std::chrono::steady_clock::now();
+      CubePath cube_path =
+          request_.point_to_point
+              ? pointToPointCubePath(grid_, route.front(), route.back(), classify_, path_options_)
+              : traceCubePath(grid_, route, classify_, path_options_);
+      result_.cube_path_time_s += secondsSince(path_started);
+      if (!cube_path.ok()) {
+        if (first_failure.empty()) result_.cube_path = cube_path;  // no cube path at all
+        result_.reason = first_failure.empty() ? cube_path.reason
+                                               : first_failure + "; no way around it after " +
+                                                     std::to_string(result_.cube_repairs) +
+                                                     " cube repairs (" + cube_path.reason + ")";
+        break;
+      }
+      result_.cube_path = std::move(cube_path);
+      result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m, options_.cube_size_m,
+                                    checks_.valid, layered);
+      population_s += result_.plan.population_time_s;
+      search_s += result_.plan.search_time_s;
+      motion += result_.plan.motion;
+      if (result_.plan.planned()) {
+        result_.status = TraceStatus::Planned;
+        result_.reason.clear();
+        break;
+      }
+      if (first_failure.empty()) first_failure = result_.plan.reason;
+      result_.reason = result_.plan.reason;
+      if (!repairable(request_, result_, banned_) ||
+          result_.cube_repairs >= options_.max_cube_repairs ||
+          (layered.should_stop && layered.should_stop())) {
+        break;
+      }
+      banned_.insert(result_.cube_path.cubes[static_cast<std::size_t>(result_.plan.failed_layer)]);
+      ++result_.cube_repairs;
+    }
+    result_.plan.motion = motion;
+    result_.plan.population_time_s = population_s;
+    result_.plan.search_time_s = search_s;
+  }
+
+  // Improves the faster of the layered path and the insurance (the other one's end is one more
+  // goal configuration); a stopped or failed layered stage leaves the insurance.
+  void refineWithDetours() {
+    const bool layered_reaches =
+        result_.planned() &&
+        (tipPosition(arm_, result_.plan.path.q.back()) - request_.waypoints_m.back()).norm() <=
+            0.5 * request_.goal_tolerance_m;
+    std::vector<Configuration> initial;
+    if (insurance_.found) initial = insurance_.path;
+    if (layered_reaches && (!insurance_.found || result_.plan.cost_s <= insurance_.cost_s)) {
+      if (insurance_.found) detour_goals_.push_back(insurance_.path.back());
+      initial = result_.plan.path.q;
+    } else if (layered_reaches) {
+      detour_goals_.push_back(result_.plan.path.q.back());
+    }
+    double cost = std::numeric_limits<double>::infinity();
+    std::vector<Configuration> path = detourRounds(initial, cost);
+    if (!path.empty() && (!layered_reaches || cost < result_.plan.cost_s)) {
+      setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
+      result_.detour_path = true;
+      result_.status = TraceStatus::Planned;
+      result_.plan.status = PlanStatus::Planned;
+      result_.reason.clear();
+      result_.plan.reason.clear();
+      result_.plan.failed_layer = -1;
+    }
+    result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
+  }
+
+  // Rounds of detour search then shortcut, each round starting from the last one's path (the
+  // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
+  // path (empty: none) and its cost in @p cost.
+  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost) {
+    MotionPredicate counted;
+    if (checks_.motion_valid) {
+      counted = [this](const Configuration& a, const Configuration& b) {
+        ++result_.detour_checks;
+        return checks_.motion_valid(a, b);
+      };
+    }
+    ShortcutOptions so;
+    so.time = timeMetricOf(arm_, planner_);
+    so.seed = planner_.seed;
+    so.should_stop = planner_.should_stop;
+    std::vector<Configuration> current;
+    constexpr int kRounds = 2;
+    for (int round = 0; round < kRounds; ++round) {
+      if (planner_.should_stop && planner_.should_stop()) break;
+      const auto detour_started = std::chrono::steady_clock::now();
+      const DetourResult better =
+          detours(arm_, request_, planner_, checks_, detour_goals_,
+                  current.empty() ? initial : current, false, options_.detour_checks / kRounds,
+                  childSeed(planner_.seed, 0xD2 + static_cast<unsigned>(round)));
+      result_.detour_checks += better.checks;
+      result_.detour_time_s += secondsSince(detour_started);
+      if (!better.found) break;
+      const auto shortcut_started = std::chrono::steady_clock::now();
+      ShortcutResult r = shortcutPath(better.path, counted, so);
+      result_.shortcut_time_s += secondsSince(shortcut_started);
+      const bool shorter = r.cost_after_s < better.cost_s;
+      const double c = shorter ? r.cost_after_s : better.cost_s;
+      if (!(c < cost - 1e-9)) break;  // no progress
+      current = shorter ? std::move(r.path) : better.path;
+      cost = c;
+      if (!checks_.motion_valid) break;  // free space: the straight motion is final
+    }
+    return current;
+  }
+
+  const ArmModel& arm_;
+  const TraceRequest& request_;
+  const TraceOptions& options_;
+  const std::chrono::steady_clock::time_point started_;
+  const bool bf_;
+  const WorkspaceGrid grid_;
+  const CubeObstacles cube_obstacles_;
+  PlannerOptions planner_;
+  const bool refine_, use_detours_;
+  std::set<CubeIndex> banned_;
+  CubePathOptions path_options_;
+  CubeClassifier classify_;
+  Checks checks_;
+  std::optional<Configuration> fast_goal_;
+  std::vector<Configuration> detour_goals_;  // the detour searches' goal configurations
+  DetourResult insurance_;
+  TraceResult result_;
+};
+
 }  // namespace
 
 TraceResult planTrace(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
                       const ReachabilityMap* reach, const LookupTable* table) {
-  const auto started = std::chrono::steady_clock::now();
   checkRequest(request, options, reach, table);
-  const bool bf = options.planner.kind == PlannerKind::BruteForce;
-  const WorkspaceGrid grid = bf ? WorkspaceGrid(options.cube_size_m) : reach->grid();
-  const CubeObstacles cube_obstacles = cubeObstaclesForArm(
-      grid, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m);
-  const CubeObstacles* obstacles = request.obstacles.empty() ? nullptr : &cube_obstacles;
-  std::set<CubeIndex> banned;
-  CubePathOptions path_options;
-  path_options.connectivity = options.connectivity;
-  const CubeClassifier classify =
-      makeClassifier(arm, grid, obstacles, options, reach, table, &banned, path_options);
-  Checks checks;
-  makeChecks(arm, request, options, checks);
-  PlannerOptions planner = options.planner;
-  if (bf) planner.table = table;
-  planner.motion_valid = checks.motion_valid;
-  planner.goal_layer = request.goal_configurations;
-  const bool refine = request.point_to_point && planner.start.has_value();
-  if (refine && (options.time_optimal_goal || options.shortcut)) {
-    path_options.heuristic_weight = options.refined_cube_path_weight;
-  }
-  if (refine && options.shortcut && planner.metric == EdgeMetric::Time) {
-    // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
-    // its first-order form, one state per vertex instead of up to 729 sign patterns.
-    planner.metric = EdgeMetric::TimeFirstOrder;
-  }
-  TraceResult result;
-  std::optional<Configuration> fast_goal;
-  if (refine && options.time_optimal_goal && request.goal_configurations.empty()) {
-    const auto goal_started = std::chrono::steady_clock::now();
-    fast_goal = addTimeOptimalGoal(arm, request, checks, planner, result);
-    result.goal_time_s = secondsSince(goal_started);
-  }
-  // The detour searches' goal configurations and the insurance path.
-  const bool use_detours = refine && options.shortcut && options.detours;
-  std::vector<Configuration> detour_goals = request.goal_configurations;
-  if (fast_goal) detour_goals.push_back(*fast_goal);
-  DetourResult insurance;
-  if (use_detours) {
-    const auto detour_started = std::chrono::steady_clock::now();
-    insurance = detours(arm, request, planner, checks, detour_goals, {}, true,
-                        options.detour_first_checks, childSeed(planner.seed, 0xD1));
-    result.detour_checks += insurance.checks;
-    result.detour_time_s += secondsSince(detour_started);
-  }
-
-  // The layered stage's own stop: the caller's, and with detours its time budget.
-  PlannerOptions layered = planner;
-  if (use_detours && insurance.found && options.layered_budget_s > 0.0 && planner.should_stop) {
-    const auto deadline = started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                        std::chrono::duration<double>(options.layered_budget_s));
-    layered.should_stop = [user = planner.should_stop, deadline] {
-      return (user && user()) || std::chrono::steady_clock::now() >= deadline;
-    };
-  }
-  const std::vector<Vector3> route = routeOf(arm, grid, request, planner);
-  std::string first_failure;
-  MotionCheckStats motion;  // over every attempt
-  double population_s = 0.0, search_s = 0.0;
-  for (;;) {
-    const auto path_started = std::chrono::steady_clock::now();
-    CubePath cube_path =
-        request.point_to_point
-            ? pointToPointCubePath(grid, route.front(), route.back(), classify, path_options)
-            : traceCubePath(grid, route, classify, path_options);
-    result.cube_path_time_s += secondsSince(path_started);
-    if (!cube_path.ok()) {
-      if (first_failure.empty()) result.cube_path = cube_path;  // no cube path at all
-      result.reason = first_failure.empty() ? cube_path.reason
-                                            : first_failure + "; no way around it after " +
-                                                  std::to_string(result.cube_repairs) +
-                                                  " cube repairs (" + cube_path.reason + ")";
-      break;
-    }
-    result.cube_path = std::move(cube_path);
-    result.plan =
-        planOnCubePath(arm, result.cube_path.centres_m, options.cube_size_m, checks.valid, layered);
-    population_s += result.plan.population_time_s;
-    search_s += result.plan.search_time_s;
-    motion += result.plan.motion;
-    if (result.plan.planned()) {
-      result.status = TraceStatus::Planned;
-      result.reason.clear();
-      break;
-    }
-    if (first_failure.empty()) first_failure = result.plan.reason;
-    result.reason = result.plan.reason;
-    if (!repairable(request, result, banned) || result.cube_repairs >= options.max_cube_repairs ||
-        (layered.should_stop && layered.should_stop())) {
-      break;
-    }
-    banned.insert(result.cube_path.cubes[static_cast<std::size_t>(result.plan.failed_layer)]);
-    ++result.cube_repairs;
-  }
-  result.plan.motion = motion;
-  result.plan.population_time_s = population_s;
-  result.plan.search_time_s = search_s;
-  result.layered_planned = result.planned();
-  if (result.planned()) {
-    if (request.end_on_target && request.goal_configurations.empty())
-      endOnTarget(arm, request, planner, checks, result.plan);
-    result.seed_cost_s = result.plan.cost_s;
-    const auto shortcut_started = std::chrono::steady_clock::now();
-    if (refine && options.shortcut) shortcutPlan(arm, planner, checks, fast_goal, result.plan);
-    result.shortcut_time_s += secondsSince(shortcut_started);
-  }
-  if (use_detours) {
-    // Improve the faster of the layered path and the insurance; the other one's end is one
-    // more goal configuration. A stopped or failed layered stage leaves the insurance.
-    const TimeMetric metric = timeMetricOf(arm, planner);
-    const bool motion_checks_needed = static_cast<bool>(checks.motion_valid);
-    const bool layered_reaches =
-        result.planned() &&
-        (tipPosition(arm, result.plan.path.q.back()) - request.waypoints_m.back()).norm() <=
-            0.5 * request.goal_tolerance_m;
-    std::vector<Configuration> initial;
-    if (insurance.found) initial = insurance.path;
-    if (layered_reaches && (!insurance.found || result.plan.cost_s <= insurance.cost_s)) {
-      if (insurance.found) detour_goals.push_back(insurance.path.back());
-      initial = result.plan.path.q;
-    } else if (layered_reaches) {
-      detour_goals.push_back(result.plan.path.q.back());
-    }
-    // Rounds of detour search then shortcut, each round starting from the last one's path
-    // (the shortcut's nudges and partial shortcuts move it off the tree's vertices).
-    MotionPredicate counted;
-    if (checks.motion_valid) {
-      counted = [&](const Configuration& a, const Configuration& b) {
-        ++result.detour_checks;
-        return checks.motion_valid(a, b);
-      };
-    }
-    ShortcutOptions so;
-    so.time = metric;
-    so.seed = planner.seed;
-    so.should_stop = planner.should_stop;
-    std::vector<Configuration> current;
-    double current_cost = std::numeric_limits<double>::infinity();
-    constexpr int kRounds = 2;
-    for (int round = 0; round < kRounds; ++round) {
-      if (planner.should_stop && planner.should_stop()) break;
-      const auto detour_started = std::chrono::steady_clock::now();
-      const DetourResult better =
-          detours(arm, request, planner, checks, detour_goals, current.empty() ? initial : current,
-                  false, options.detour_checks / kRounds,
-                  childSeed(planner.seed, 0xD2 + static_cast<unsigned>(round)));
-      result.detour_checks += better.checks;
-      result.detour_time_s += secondsSince(detour_started);
-      if (!better.found) break;
-      const auto shortcut_started = std::chrono::steady_clock::now();
-      ShortcutResult r = shortcutPath(better.path, counted, so);
-      result.shortcut_time_s += secondsSince(shortcut_started);
-      const bool shorter = r.cost_after_s < better.cost_s;
-      const double cost = shorter ? r.cost_after_s : better.cost_s;
-      if (!(cost < current_cost - 1e-9)) break;  // no progress
-      current = shorter ? std::move(r.path) : better.path;
-      current_cost = cost;
-      if (!motion_checks_needed) break;  // free space: the straight motion is final
-    }
-    if (!current.empty() && (!layered_reaches || current_cost < result.plan.cost_s)) {
-      setPath(arm, metric, std::move(current), result.plan);
-      result.detour_path = true;
-      result.status = TraceStatus::Planned;
-      result.plan.status = PlanStatus::Planned;
-      result.reason.clear();
-      result.plan.reason.clear();
-      result.plan.failed_layer = -1;
-    }
-    result.plan.motion.edges_checked += static_cast<std::uint64_t>(result.detour_checks);
-  }
-  if (result.planned()) {
-    result.tip_error_m = (result.plan.path.tip_m.back() - request.waypoints_m.back()).norm();
-    result.on_target = result.tip_error_m <= request.goal_tolerance_m;
-  }
-  result.total_time_s = secondsSince(started);
-  return result;
+  return TraceRun(arm, request, options, reach, table).run();
 }
 
 }  // namespace continuum

@@ -77,7 +77,7 @@ struct TraceOptions {
   /// the shortcut replaces most of the path anyway.
   double refined_cube_path_weight = 2.0;
   /// Point to point with a start, with shortcut on: detour searches (searchDetours,
-  /// goal_shortcut.hpp), every motion checked like the layered graph's. Before the layered
+  /// detour_search.hpp), every motion checked like the layered graph's. Before the layered
   /// stage a first one, which stops at its first path (at most detour_first_checks motion
   /// checks), insures against the layered stage running out of time: when that stage is
   /// stopped or finds no path, its path is returned. After the layered stage and the shortcut,
