@@ -214,12 +214,11 @@ IkResult solveIkInBox(const ArmModel& arm, const Configuration& start, const Vec
   return boxIk(arm, region, start, target_m, options);
 }
 
-GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Configuration& start,
-                                               const Vector3& goal_m,
-                                               const GoalConfigurationOptions& options,
-                                               const ConfigurationPredicate& valid) {
-  const double l_max = arm.lengthLimit();
-  if (!start.allFinite() || !isFeasible(start, l_max, 1e-12)) {
+namespace {
+
+void checkGoalOptions(const ArmModel& arm, const Configuration& start, const Vector3& goal_m,
+                      const GoalConfigurationOptions& options) {
+  if (!start.allFinite() || !isFeasible(start, arm.lengthLimit(), 1e-12)) {
     throw InputError("goal configuration: the start configuration must be finite and feasible");
   }
   if (!goal_m.allFinite()) throw InputError("goal configuration: the goal must be finite");
@@ -238,68 +237,63 @@ GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Config
   if (!(options.distance_tolerance_m > 0.0) || !std::isfinite(options.distance_tolerance_m)) {
     throw InputError("goal configuration: distance_tolerance_m must be positive and finite");
   }
-  const double v_th = options.v_th_mps > 0.0 ? options.v_th_mps : l_max / kDefaultHalfStrokeTime_s;
-  const Configuration q0 = projectToFeasible(start, l_max);
+}
 
-  IkOptions ik;
-  ik.tolerance_m = options.tolerance_m;
-  ik.max_iterations = options.max_iterations;
-  ik.max_restarts = 0;
+// A valid IK solution of the goal and its L-infinity distance from the start.
+struct Candidate {
+  Configuration q;
+  Vector3 tip;
+  double error;
+  double distance;
+};
 
-  GoalConfiguration out;
-  // The best distinct solutions so far, ascending by distance.
-  struct Candidate {
-    Configuration q;
-    Vector3 tip;
-    double error;
-    double distance;
-  };
-  std::vector<Candidate> best;
-  auto accept = [&](const IkResult& r) {
+// The best distinct valid solutions so far, ascending by distance from q0.
+class Candidates {
+ public:
+  Candidates(const Configuration& q0, int keep, const ConfigurationPredicate& valid)
+      : q0_(q0), keep_(keep), valid_(valid) {}
+
+  // Whether @p r is a converged valid solution (kept unless it is a duplicate or too far).
+  bool accept(const IkResult& r) {
     if (!r.converged()) return false;
-    if (valid && !valid(r.q)) return false;
-    const Candidate c{r.q, r.tip, r.error_m, linfDistance(r.q, q0)};
-    for (const Candidate& b : best) {
+    if (valid_ && !valid_(r.q)) return false;
+    const Candidate c{r.q, r.tip, r.error_m, linfDistance(r.q, q0_)};
+    for (const Candidate& b : best_) {
       if (linfDistance(b.q, c.q) < 1e-9) return true;
     }
-    best.insert(std::upper_bound(
-                    best.begin(), best.end(), c,
-                    [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; }),
-                c);
-    if (static_cast<int>(best.size()) > options.keep_best) best.pop_back();
+    best_.insert(std::upper_bound(best_.begin(), best_.end(), c,
+                                  [](const Candidate& a, const Candidate& b) {
+                                    return a.distance < b.distance;
+                                  }),
+                 c);
+    if (static_cast<int>(best_.size()) > keep_) best_.pop_back();
     return true;
-  };
-
-  Rng rng(childSeed(options.seed, 0x60A1));
-  const Region whole = makeRegion(q0, 2.0 * l_max, l_max);  // the feasible set itself
-  // The start itself may already be at the goal.
-  {
-    IkResult r;
-    r.q = q0;
-    r.tip = tipPosition(arm, q0);
-    r.error_m = (r.tip - goal_m).norm();
-    r.status = r.error_m <= options.tolerance_m ? IkStatus::Converged : IkStatus::NotConverged;
-    accept(r);
   }
-  if (best.empty()) {
-    // Unconstrained search: from q0 and random feasible starts.
-    for (int k = 0; k <= options.initial_starts && out.ik_solves < options.max_solves; ++k) {
-      const Configuration s = k == 0 ? q0 : sampleFeasible(l_max, rng);
-      accept(boxIk(arm, whole, s, goal_m, ik));
-      ++out.ik_solves;
-    }
-  }
-  if (best.empty()) return out;
+  bool empty() const { return best_.empty(); }
+  const std::vector<Candidate>& all() const { return best_; }
+  const Candidate& nearest() const { return best_.front(); }
 
-  // Bisection on the box half-width.
+ private:
+  const Configuration q0_;
+  const int keep_;
+  const ConfigurationPredicate& valid_;
+  std::vector<Candidate> best_;
+};
+
+// Bisection on the box half-width t around q0: a box holding a valid solution lowers the upper
+// end to that solution's distance, one without lifts the lower end.
+void bisect(const ArmModel& arm, const Configuration& q0, const Vector3& goal_m,
+            const GoalConfigurationOptions& options, const IkOptions& ik, Candidates& best,
+            Rng& rng, GoalConfiguration& out) {
+  const double l_max = arm.lengthLimit();
   double t_lo = 0.0;
-  double t_hi = best.front().distance;
+  double t_hi = best.nearest().distance;
   while (t_hi - t_lo > options.distance_tolerance_m && out.ik_solves < options.max_solves) {
     const double t = 0.5 * (t_lo + t_hi);
     ++out.bisection_steps;
     const Region region = makeRegion(q0, t, l_max);
     bool success = false;
-    const std::vector<Candidate> seeds = best;
+    const std::vector<Candidate> seeds = best.all();
     // Random starts find other branches of the solution manifold, which matters while the
     // bracket is coarse; once it is finer than kFineBracket the best solutions' projections
     // (continuation) do the work and failures are final, so one random start is enough.
@@ -318,15 +312,54 @@ GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Config
       }
       const IkResult r = boxIk(arm, region, s, goal_m, ik);
       ++out.ik_solves;
-      if (accept(r)) {
+      if (best.accept(r)) {
         success = true;
         t_hi = std::min(t_hi, linfDistance(r.q, q0));
       }
     }
     if (!success) t_lo = t;
   }
+}
 
-  const Candidate& c = best.front();
+}  // namespace
+
+GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Configuration& start,
+                                               const Vector3& goal_m,
+                                               const GoalConfigurationOptions& options,
+                                               const ConfigurationPredicate& valid) {
+  checkGoalOptions(arm, start, goal_m, options);
+  const double l_max = arm.lengthLimit();
+  const double v_th = options.v_th_mps > 0.0 ? options.v_th_mps : l_max / kDefaultHalfStrokeTime_s;
+  const Configuration q0 = projectToFeasible(start, l_max);
+  IkOptions ik;
+  ik.tolerance_m = options.tolerance_m;
+  ik.max_iterations = options.max_iterations;
+  ik.max_restarts = 0;
+
+  GoalConfiguration out;
+  Candidates best(q0, options.keep_best, valid);
+  Rng rng(childSeed(options.seed, 0x60A1));
+  {  // the start itself may already be at the goal
+    IkResult r;
+    r.q = q0;
+    r.tip = tipPosition(arm, q0);
+    r.error_m = (r.tip - goal_m).norm();
+    r.status = r.error_m <= options.tolerance_m ? IkStatus::Converged : IkStatus::NotConverged;
+    best.accept(r);
+  }
+  if (best.empty()) {
+    // Unconstrained search (the box is the feasible set itself): from q0 and random starts.
+    const Region whole = makeRegion(q0, 2.0 * l_max, l_max);
+    for (int k = 0; k <= options.initial_starts && out.ik_solves < options.max_solves; ++k) {
+      const Configuration s = k == 0 ? q0 : sampleFeasible(l_max, rng);
+      best.accept(boxIk(arm, whole, s, goal_m, ik));
+      ++out.ik_solves;
+    }
+  }
+  if (best.empty()) return out;
+  bisect(arm, q0, goal_m, options, ik, best, rng, out);
+
+  const Candidate& c = best.nearest();
   out.found = true;
   out.q = c.q;
   out.tip = c.tip;

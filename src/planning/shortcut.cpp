@@ -134,10 +134,64 @@ class Work {
   bool out_of_checks_ = false;
 };
 
-}  // namespace
+// Pass 1: from every vertex the farthest valid jump, trying geometrically shrinking spans.
+int greedyJumps(Work& work) {
+  int shortcuts = 0;
+  for (std::size_t i = 0; i + 2 <= work.last() && !work.exhausted(); ++i) {
+    std::size_t span = work.last() - i;
+    while (span >= 2 && !work.exhausted()) {
+      if (work.tryJump(i, i + span)) {
+        ++shortcuts;
+        break;
+      }
+      span = std::min(span - 1, static_cast<std::size_t>(0.7 * static_cast<double>(span)));
+    }
+  }
+  return shortcuts;
+}
 
-ShortcutResult shortcutPath(const std::vector<Configuration>& path,
-                            const MotionPredicate& motion_valid, const ShortcutOptions& options) {
+// Pass 2: random vertex pairs, then random partial shortcuts between points inside two
+// different segments.
+int randomShortcuts(Work& work, const ShortcutOptions& options, Rng& rng) {
+  int shortcuts = 0;
+  for (int r = 0; r < options.random_pairs && work.last() >= 2 && !work.exhausted(); ++r) {
+    const std::size_t i = rng.below(work.last() - 1);
+    const std::size_t j = i + 2 + rng.below(work.last() - i - 1);
+    if (work.tryJump(i, j)) ++shortcuts;
+  }
+  for (int r = 0; r < options.partial_pairs && work.last() >= 2 && !work.exhausted(); ++r) {
+    const std::size_t segments = work.last();
+    const std::size_t i = rng.below(segments - 1);
+    const std::size_t j = i + 1 + rng.below(segments - i - 1);
+    const double u = rng.uniform01();
+    const double v = rng.uniform01();
+    if (work.tryPartial(i, u, j, v)) ++shortcuts;
+  }
+  return shortcuts;
+}
+
+// Pass 3: vertex nudges towards the neighbours' midpoint, until a pass changes nothing.
+int nudgeVertices(Work& work, const ShortcutOptions& options) {
+  int nudges = 0;
+  for (int pass = 0; pass < options.nudge_passes && !work.exhausted(); ++pass) {
+    bool changed = false;
+    for (std::size_t k = 1; k < work.last() && !work.exhausted(); ++k) {
+      const Configuration q = work.path()[k];
+      const Configuration mid = 0.5 * (work.path()[k - 1] + work.path()[k + 1]);
+      for (double alpha : {0.5, 0.25, 0.125}) {
+        if (work.tryNudge(k, q + alpha * (mid - q))) {
+          ++nudges;
+          changed = true;
+          break;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  return nudges;
+}
+
+void checkShortcutInputs(const std::vector<Configuration>& path, const ShortcutOptions& options) {
   validate(options.time);
   if (options.max_checks < 0 || options.random_pairs < 0 || options.partial_pairs < 0 ||
       options.nudge_passes < 0) {
@@ -150,6 +204,13 @@ ShortcutResult shortcutPath(const std::vector<Configuration>& path,
   for (const Configuration& q : path) {
     if (!q.allFinite()) throw InputError("shortcut: every configuration must be finite");
   }
+}
+
+}  // namespace
+
+ShortcutResult shortcutPath(const std::vector<Configuration>& path,
+                            const MotionPredicate& motion_valid, const ShortcutOptions& options) {
+  checkShortcutInputs(path, options);
   ShortcutResult result;
   const std::vector<double> before = pathStepTimes(path, options.time);
   result.cost_before_s = std::accumulate(before.begin(), before.end(), 0.0);
@@ -158,49 +219,10 @@ ShortcutResult shortcutPath(const std::vector<Configuration>& path,
   if (path.size() < 3) return result;
 
   Work work(path, options, motion_valid);
-  // Pass 1: greedy farthest jump, geometrically shrinking spans.
-  for (std::size_t i = 0; i + 2 <= work.last() && !work.exhausted(); ++i) {
-    std::size_t span = work.last() - i;
-    while (span >= 2 && !work.exhausted()) {
-      if (work.tryJump(i, i + span)) {
-        ++result.shortcuts;
-        break;
-      }
-      span = std::min(span - 1, static_cast<std::size_t>(0.7 * static_cast<double>(span)));
-    }
-  }
-  // Pass 2: random pairs.
+  result.shortcuts = greedyJumps(work);
   Rng rng(childSeed(options.seed, 0x5C07));
-  for (int r = 0; r < options.random_pairs && work.last() >= 2 && !work.exhausted(); ++r) {
-    const std::size_t i = rng.below(work.last() - 1);
-    const std::size_t j = i + 2 + rng.below(work.last() - i - 1);
-    if (work.tryJump(i, j)) ++result.shortcuts;
-  }
-  // Pass 2b: random partial shortcuts between points inside two different segments.
-  for (int r = 0; r < options.partial_pairs && work.last() >= 2 && !work.exhausted(); ++r) {
-    const std::size_t segments = work.last();
-    const std::size_t i = rng.below(segments - 1);
-    const std::size_t j = i + 1 + rng.below(segments - i - 1);
-    const double u = rng.uniform01();
-    const double v = rng.uniform01();
-    if (work.tryPartial(i, u, j, v)) ++result.shortcuts;
-  }
-  // Pass 3: vertex nudges towards the neighbours' midpoint.
-  for (int pass = 0; pass < options.nudge_passes && !work.exhausted(); ++pass) {
-    bool changed = false;
-    for (std::size_t k = 1; k < work.last() && !work.exhausted(); ++k) {
-      const Configuration q = work.path()[k];
-      const Configuration mid = 0.5 * (work.path()[k - 1] + work.path()[k + 1]);
-      for (double alpha : {0.5, 0.25, 0.125}) {
-        if (work.tryNudge(k, q + alpha * (mid - q))) {
-          ++result.nudges;
-          changed = true;
-          break;
-        }
-      }
-    }
-    if (!changed) break;
-  }
+  result.shortcuts += randomShortcuts(work, options, rng);
+  result.nudges = nudgeVertices(work, options);
 
   result.checks = work.checks();
   result.stopped = work.stopped();
