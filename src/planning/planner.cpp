@@ -8,6 +8,7 @@
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/planning/bf_layers.hpp"
+#include "continuum/workspace/cube_path.hpp"
 
 namespace continuum {
 
@@ -84,14 +85,7 @@ namespace {
 
 void checkInputs(const ArmModel& arm, const std::vector<Vector3>& centres, double size,
                  const PlannerOptions& options) {
-  if (centres.empty()) throw InputError("the cube path is empty");
-  if (!std::isfinite(size) || !(size > 0.0)) {
-    throw InputError("cube size must be positive and finite [m], got " + std::to_string(size));
-  }
-  for (std::size_t k = 0; k < centres.size(); ++k) {
-    if (!centres[k].allFinite())
-      throw InputError("cube centre " + std::to_string(k) + " is not finite");
-  }
+  checkCubeCentres(centres, size);
   (void)timeMetricOf(arm, options);
   detail::resolveThreads(options.threads);
   if (options.start && !isFeasible(*options.start, arm.lengthLimit(), 1e-9)) {

@@ -10,6 +10,7 @@
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
+#include "continuum/workspace/cube_path.hpp"
 
 namespace continuum {
 
@@ -143,17 +144,6 @@ void refill(const ArmModel& arm, const std::vector<Vector3>& centres, double siz
   }
 }
 
-void checkPath(const std::vector<Vector3>& centres, double size) {
-  if (centres.empty()) throw InputError("the cube path is empty");
-  if (!std::isfinite(size) || !(size > 0.0)) {
-    throw InputError("cube size must be positive and finite [m], got " + std::to_string(size));
-  }
-  for (std::size_t k = 0; k < centres.size(); ++k) {
-    if (!centres[k].allFinite())
-      throw InputError("cube centre " + std::to_string(k) + " is not finite");
-  }
-}
-
 }  // namespace
 
 void validate(const PopulationOptions& o) {
@@ -180,7 +170,7 @@ std::vector<Configuration> generateCubeConfigurations(const ArmModel& arm, const
                                                       const PopulationOptions& options,
                                                       LayerStats* stats) {
   validate(options);
-  checkPath({centre_m}, cube_size_m);
+  checkCubeCentres({centre_m}, cube_size_m);
   std::vector<Configuration> layer;
   LayerStats local;
   appendGenerated(arm, centre_m, cube_size_m, valid, starts, options, layer,
@@ -296,7 +286,7 @@ Population populateCubes(const ArmModel& arm, const std::vector<Vector3>& centre
                          const Validity& valid, const PopulationOptions& options,
                          const std::optional<Configuration>& start) {
   validate(options);
-  checkPath(centres, size);
+  checkCubeCentres(centres, size);
   if (start && !isFeasible(*start, arm.lengthLimit(), 1e-9)) {
     throw InputError("the start configuration is outside the feasible set");
   }

@@ -569,4 +569,16 @@ CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& wa
   return out;
 }
 
+void checkCubeCentres(const std::vector<Vector3>& centres_m, double size_m) {
+  if (centres_m.empty()) throw InputError("the cube path is empty");
+  if (!std::isfinite(size_m) || !(size_m > 0.0)) {
+    throw InputError("cube size must be positive and finite [m], got " + std::to_string(size_m));
+  }
+  for (std::size_t k = 0; k < centres_m.size(); ++k) {
+    if (!centres_m[k].allFinite()) {
+      throw InputError("cube centre " + std::to_string(k) + " is not finite");
+    }
+  }
+}
+
 }  // namespace continuum

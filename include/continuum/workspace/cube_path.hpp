@@ -139,6 +139,10 @@ CubePath pointToPointCubePath(const WorkspaceGrid& grid, const Vector3& start_m,
 CubePath traceCubePath(const WorkspaceGrid& grid, const std::vector<Vector3>& waypoints_m,
                        const CubeClassifier& classify, const CubePathOptions& options = {});
 
+/// Checks the centres of a cube path [m] (>= 1, all finite) and its cube edge @p size_m [m]
+/// (positive, finite), as the layer builders take them; throws InputError naming what is wrong.
+void checkCubeCentres(const std::vector<Vector3>& centres_m, double size_m);
+
 /// The cubes the segment [@p a_m, @p b_m] [m] passes through, in order from a's cube to b's
 /// (Amanatides-Woo traversal; consecutive cubes share a face). Finite points only.
 std::vector<CubeIndex> segmentCubes(const WorkspaceGrid& grid, const Vector3& a_m,
