@@ -28,6 +28,7 @@
 #include "continuum_ompl/cube_ik_global.hpp"
 #include "continuum_ompl/cube_ik_sequential.hpp"
 #include "continuum_ompl/problems.hpp"
+#include "continuum_ompl/time_metric_objective.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -52,11 +53,15 @@ struct Settings {
   std::string reachability_file;
   std::string bf_table_file;
   bool quiet = false;
+  std::string objective = "none";  // "time": TimeMetricObjective on every problem
 };
 
 int run(const Settings& s) {
   const continuum::ArmModel arm;
   if (s.runs < 1) throw continuum::InputError("--runs must be >= 1");
+  if (s.objective != "none" && s.objective != "time") {
+    throw continuum::InputError("--objective must be none or time, got \"" + s.objective + "\"");
+  }
   if (!(s.time_limit_s > 0.0)) throw continuum::InputError("--time-limit must be positive");
   for (const auto& name : s.planners) {
     if (name != "CubeIKSequential" && name != "CubeIKGlobal" && name != "CubeBruteForce" &&
@@ -110,6 +115,12 @@ int run(const Settings& s) {
   for (std::size_t n = 0; n < problems.size(); ++n) {
     const PointToPointProblem& problem = problems[n];
     auto ss = makeSimpleSetup(arm, problem, s.motion_resolution_m, s.seed);
+    if (s.objective == "time") {
+      // The cube planners then keep improving until the limit (anytime solve); RRTConnect and
+      // RRT ignore it, PRM optimizes it until the limit.
+      ss->setOptimizationObjective(
+          std::make_shared<continuum_ompl::TimeMetricObjective>(ss->getSpaceInformation(), metric));
+    }
     ompl::tools::Benchmark benchmark(*ss, problem.name);
     benchmark.addExperimentParameter("obstacles", "INTEGER",
                                      std::to_string(problem.obstacles.size()));
@@ -188,6 +199,10 @@ int main(int argc, char** argv) {
                  "largest backbone displacement between motion checks [m]")
       ->capture_default_str();
   app.add_flag("--quiet", s.quiet, "no OMPL progress output");
+  app.add_option("--objective", s.objective,
+                 "optimization objective of every problem: none, or time (the time metric; "
+                 "the cube planners then improve until the limit)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

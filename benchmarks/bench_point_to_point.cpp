@@ -88,6 +88,7 @@ struct Settings {
   bool goal_jumps = true;          // +sc: the goal-aware pass
   int detour_checks = -1;          // TraceOptions::detour_checks (-1: the default)
   double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
+  int trace_goal_jumps = -1;       // TraceOptions::goal_jumps (-1: the default)
   bool detours = true;             // TraceOptions::detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
   int first_case = 0;              // run cases first_case .. cases - 1
@@ -450,6 +451,7 @@ int run(const Settings& s) {
           options.planner.bf_neighbourhood = 0;
           if (s.detour_checks >= 0) options.detour_checks = s.detour_checks;
           if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
+          if (s.trace_goal_jumps >= 0) options.goal_jumps = s.trace_goal_jumps;
           options.detours = s.detours;
           if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
           const auto deadline = std::chrono::steady_clock::now() +
@@ -686,6 +688,8 @@ int main(int argc, char** argv) {
   app.add_option("--layered-budget", s.layered_budget_s,
                  "our planners: time budget of the layered stage once insured [s] (-1: default)")
       ->capture_default_str();
+  app.add_option("--goal-jumps", s.trace_goal_jumps,
+                 "our planners: goal jumps per detour round (-1: default, 0: plain shortcut)");
   app.add_flag("!--no-detours", s.detours, "our planners: no detour searches");
   app.add_flag("--pure-seed", s.pure_seed, "our planners: the seed's method alone");
   app.add_option(

@@ -8,10 +8,15 @@
 # leaves out the tests' wall-clock bounds (instrumented code is several times slower). OMPL, FCL and Boost are
 # Debian's uninstrumented binaries: errors inside them are not seen.
 #
-# By default the build holds the core and CLI tests, the core install-consumer test and the
-# continuum-soak program (run with a small count at the end), built with CONTINUUM_WITH_OMPL=OFF
-# (neither the OMPL adapter nor its tests nor the examples), to keep .ci/run within its time;
-# SANITIZE_ALL=1 builds and runs everything.
+# By default (what .ci/run runs) the build holds the core and CLI tests, the core
+# install-consumer test and the continuum-soak program (run with a small count at the end),
+# built with CONTINUUM_WITH_OMPL=OFF (neither the OMPL adapter nor its tests nor the examples),
+# and leaves out the four test programs that spend their time in long numeric runs, not in
+# memory handling: test_reproduce (the quick reproduce run), test_validation and
+# test_cli_validate (dynamic tracking simulations), test_trace_guarantee (hundreds of plans, each
+# checked densely). Under ASan they took 2,728 of the 4,002 s of test time of a whole run
+# (259 tests, all passed, no report; README "Hardening"); the soak covers planTrace here.
+# SANITIZE_ALL=1 builds and runs everything, OMPL adapter and examples included.
 #
 #   scripts/sanitize.sh [ctest arguments...]      e.g. scripts/sanitize.sh -R 'Lookup|Cli'
 #   SANITIZE_ALL=1 SOAK_PROBLEMS=300 ASAN_BUILD_DIR=build-asan JOBS=2 scripts/sanitize.sh
@@ -22,16 +27,17 @@ jobs=${JOBS:-2}
 soak_problems=${SOAK_PROBLEMS:-200}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ "${SANITIZE_ALL:-0}" = 1 ]; then
-  with_ompl=ON examples=ON
+  with_ompl=ON examples=ON exclude=""
 else
   with_ompl=OFF examples=OFF
+  exclude='^test_(reproduce|validation|cli_validate|trace_guarantee)$'
 fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCONTINUUM_BUILD_BENCHMARKS=OFF -DCONTINUUM_BUILD_EXAMPLES="$examples" \
-  -DCONTINUUM_WITH_OMPL="$with_ompl" -DCONTINUUM_TEST_EXCLUDE="" \
+  -DCONTINUUM_WITH_OMPL="$with_ompl" -DCONTINUUM_TEST_EXCLUDE="$exclude" \
   -DCONTINUUM_REPRODUCE_TEST_ONLY=small-circle-2 -DCONTINUUM_TEST_TIMEOUT=1800 \
   -DCONTINUUM_SANITIZED_BUILD=ON > /dev/null
 cmake --build "$dir" -j"$jobs"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <set>
 
@@ -34,6 +35,7 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
     throw InputError("the motion tolerance must be positive and finite [m]");
   }
   if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
+  if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
   const bool bf = options.planner.kind == PlannerKind::BruteForce;
   if (bf && table == nullptr) throw InputError("the bf planner needs a look-up table");
   if (!bf && reach == nullptr) throw InputError("the IK planners need a reachability map");
@@ -431,16 +433,50 @@ class TraceRun {
       result_.detour_time_s += secondsSince(detour_started);
       if (!better.found) break;
       const auto shortcut_started = std::chrono::steady_clock::now();
-      ShortcutResult r = shortcutPath(better.path, counted, so);
+      std::vector<Configuration> finished;
+      const double finished_cost = finish(better.path, counted, so, finished);
       result_.shortcut_time_s += secondsSince(shortcut_started);
-      const bool shorter = r.cost_after_s < better.cost_s;
-      const double c = shorter ? r.cost_after_s : better.cost_s;
+      const bool shorter = finished_cost < better.cost_s;
+      const double c = shorter ? finished_cost : better.cost_s;
       if (!(c < cost - 1e-9)) break;  // no progress
-      current = shorter ? std::move(r.path) : better.path;
+      current = shorter ? std::move(finished) : better.path;
       cost = c;
       if (!checks_.motion_valid) break;  // free space: the straight motion is final
     }
     return current;
+  }
+
+  // Shortcuts a detour path into @p out and returns its cost. With a free end (no given goal
+  // configurations) and goal_jumps > 0 through shortcutToGoal: also the jumps from its vertices
+  // to their own time-optimal goal configurations (goal configuration searches stop-aware).
+  double finish(const std::vector<Configuration>& path, const MotionPredicate& counted,
+                const ShortcutOptions& so, std::vector<Configuration>& out) {
+    if (!request_.goal_configurations.empty() || options_.goal_jumps <= 0) {
+      ShortcutResult r = shortcutPath(path, counted, so);
+      out = std::move(r.path);
+      return r.cost_after_s;
+    }
+    GoalShortcutOptions go;
+    go.shortcut = so;
+    go.goal.tolerance_m = 0.5 * request_.goal_tolerance_m;
+    go.goal.v_th_mps = so.time.v_th_mps;
+    go.goal.seed = planner_.seed;
+    go.max_goal_jumps = options_.goal_jumps;
+    ConfigurationPredicate valid = checks_.valid;
+    if (planner_.should_stop) {
+      valid = [this](const Configuration& q) {
+        return !planner_.should_stop() && (!checks_.valid || checks_.valid(q));
+      };
+    }
+    GoalShortcutResult r =
+        shortcutToGoal(arm_, path, request_.waypoints_m.back(), valid, counted, go);
+    if (!r.reaches_goal) {  // cannot happen for a detour path (it ends within the tolerance)
+      out = path;
+      const std::vector<double> t = pathStepTimes(path, so.time);
+      return std::accumulate(t.begin(), t.end(), 0.0);
+    }
+    out = std::move(r.path);
+    return r.cost_after_s;
   }
 
   const ArmModel& arm_;

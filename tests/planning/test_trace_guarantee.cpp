@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
@@ -178,6 +179,51 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
               detour_paths, insured);
   EXPECT_GE(detour_paths, 5);
   EXPECT_GE(insured, 5);
+}
+
+TEST(TraceGuarantee, GoalJumpsKeepIt) {
+  // Each detour round finished by shortcutToGoal (goal_jumps > 0) or by a plain shortcut (the
+  // default); on these scenes neither is faster overall (printed).
+  double with_jumps = 0.0, plain = 0.0;
+  int faster = 0, slower = 0, cases = 0;
+  for (std::uint64_t seed = 51; seed <= 58; ++seed) {
+    const Scene s = randomScene(seed);
+    double cost[2] = {0.0, 0.0};
+    bool planned = true;
+    for (int jumps : {16, 0}) {
+      continuum::TraceRequest r;
+      r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
+      r.point_to_point = true;
+      r.end_on_target = true;
+      r.obstacles = s.spheres;
+      continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+      o.planner.start = s.start;
+      o.goal_jumps = jumps;
+      const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
+      planned = planned && res.planned();
+      if (!res.planned()) continue;
+      EXPECT_TRUE(res.on_target);
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
+          << "seed " << seed << ", goal jumps " << jumps;
+      cost[jumps == 0] = res.plan.cost_s;
+    }
+    if (!planned) continue;
+    ++cases;
+    with_jumps += cost[0];
+    plain += cost[1];
+    faster += cost[0] < cost[1] - 1e-9;
+    slower += cost[0] > cost[1] + 1e-9;
+  }
+  std::printf(
+      "%d scenes: total %.3f s with goal jumps, %.3f s without; faster in %d, slower in %d\n",
+      cases, with_jumps, plain, faster, slower);
+  EXPECT_GE(cases, 6);
+  continuum::TraceRequest r;
+  r.waypoints_m = {Vector3(0.1, 0.1, 0.7), Vector3(0.1, -0.1, 0.7)};
+  r.point_to_point = true;
+  continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+  o.goal_jumps = -1;
+  EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 
 TEST(TraceGuarantee, ThePureSeedRoadRunsNoDetourSearch) {

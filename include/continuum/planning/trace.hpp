@@ -90,6 +90,13 @@ struct TraceOptions {
   /// (e.g. reproduce) the layered stage always runs to its end, so results do not depend on
   /// the machine's speed.
   bool detours = true;
+  /// With detours and a free end (no request.goal_configurations), > 0: each detour round's
+  /// path is finished by shortcutToGoal (goal_shortcut.hpp) with at most this many goal jumps
+  /// (the straight motion from a vertex to its own time-optimal goal configuration) instead of
+  /// the plain shortcut (0, the default). Measured (continuum-bench-p2p, 100 sphere cases, 1 s,
+  /// ik-seq) with 16: cost/LB mean 1.188 against 1.195, p90 1.47 both, median planning time 0.72
+  /// s against 0.57 s; on the 8 scenes of TraceGuarantee.GoalJumpsKeepIt 0.3 % slower in total.
+  int goal_jumps = 0;
   int detour_first_checks = 300;
   int detour_checks = 3000;
   double layered_budget_s = 0.5;
