@@ -67,6 +67,11 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
       ->check(CLI::Range(0, 8));
   c.add_option("--reach-cache", o.reach_cache,
                "reachability map cache file (loaded if it matches, else built and saved)");
+  c.add_option("--reach-samples", o.reach_samples,
+               "FK samples of the reachability map of the IK planners (default 4000000, about "
+               "2 s on one core; fewer: faster, with more unsampled cubes near the workspace's "
+               "boundary, confirmed by IK when a waypoint lies in one)")
+      ->check(CLI::Range(std::uint64_t{1000}, std::uint64_t{1'000'000'000}));
 }
 
 namespace {
@@ -91,11 +96,14 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuum::ArmModel& arm,
                                                                   double cube_size_m,
-                                                                  const std::string& cache_file) {
+                                                                  const std::string& cache_file,
+                                                                  std::uint64_t samples) {
   const continuum::WorkspaceGrid grid(cube_size_m);
+  continuum::ReachabilityOptions options;
+  options.samples = samples;
   std::string warning;
   auto map = std::make_shared<const continuum::ReachabilityMap>(
-      continuum::ReachabilityMap::loadOrBuild(cache_file, arm, grid, {}, &warning));
+      continuum::ReachabilityMap::loadOrBuild(cache_file, arm, grid, options, &warning));
   if (!warning.empty()) std::cerr << "warning: " << warning << '\n';
   return map;
 }
@@ -209,7 +217,7 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   if (t.planner.kind == continuum::PlannerKind::BruteForce) {
     setup.table = lookupTableFor(arm, t.cube_size_m, o.lut_samples, o.lut_file, o.threads);
   } else {
-    setup.reach = reachabilityFor(arm, t.cube_size_m, o.reach_cache);
+    setup.reach = reachabilityFor(arm, t.cube_size_m, o.reach_cache, o.reach_samples);
   }
   setup.setup_time_s = secondsSince(t0);
   return setup;

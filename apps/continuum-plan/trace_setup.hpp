@@ -41,6 +41,7 @@ struct TraceCliOptions {
   int bf_neighbourhood = 0;   ///< 0: the smallest of 1, 2, 3 that plans
   std::string safety_margin;  ///< empty: 0.01 m or the scenario's
   std::string reach_cache;
+  std::uint64_t reach_samples = continuum::ReachabilityOptions{}.samples;  ///< FK samples
   std::string out;
   bool json = false;
 };
@@ -64,10 +65,11 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
 /// The reachability map for cube size @p cube_size_m: loaded from @p cache_file when it exists
 /// and matches, else built (and saved there when @p cache_file is non-empty). A cache file that
 /// exists but cannot be used (zero-length, truncated, corrupt, other version or parameters) is
-/// rebuilt and replaced with a "warning: ..." line on stderr.
-std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(const continuum::ArmModel& arm,
-                                                                  double cube_size_m,
-                                                                  const std::string& cache_file);
+/// rebuilt and replaced with a "warning: ..." line on stderr. @p samples: FK samples of a map
+/// to build (a cache built with other samples is rebuilt).
+std::shared_ptr<const continuum::ReachabilityMap> reachabilityFor(
+    const continuum::ArmModel& arm, double cube_size_m, const std::string& cache_file,
+    std::uint64_t samples = continuum::ReachabilityOptions{}.samples);
 
 /// The BF table: loaded from @p file when it exists and fits (its cube size; with
 /// @p any_samples false also its m), else built with @p samples per coordinate (and saved to

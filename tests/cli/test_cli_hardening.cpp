@@ -38,9 +38,11 @@ class HardeningCli : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(dir()); }
 };
 
-// A short line: a few cubes, planned in well under a second once the map exists.
+// A short line: a few cubes, planned in well under a second once the map exists (a map of
+// 500,000 samples: a few seconds under the sanitizers, not a minute).
 const char* kLine =
-    "trace --shape line --line-start 0.1 0 0.7 --line-end 0.13 0 0.7 --per-cube 10 ";
+    "trace --shape line --line-start 0.1 0 0.7 --line-end 0.13 0 0.7 --per-cube 10 "
+    "--reach-samples 500000 ";
 
 TEST_F(HardeningCli, IkTargetOutOfReachSaysSoWithExitThree) {
   for (const char* target : {"1 0 0", "0 0 -0.9", "1e300 1e300 1e300", "5 5 5"}) {
