@@ -21,8 +21,10 @@
 #include <vector>
 
 #include "continuum/common/error.hpp"
+#include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/layered_graph.hpp"
 #include "continuum/planning/lookup_table.hpp"
+#include "continuum/workspace/collision.hpp"
 #include "continuum/workspace/reachability.hpp"
 #include "continuum_ompl/cube_brute_force.hpp"
 #include "continuum_ompl/cube_ik_global.hpp"
@@ -55,6 +57,25 @@ struct Settings {
   bool quiet = false;
   std::string objective = "none";  // "time": TimeMetricObjective on every problem
 };
+
+// The problem's time lower bound [s]: the L-infinity-nearest goal configuration that is
+// collision-free with the problem's margin, from 64 + 64 IK starts, over V_th (0 if none).
+double lowerBound(const continuum::ArmModel& arm, const PointToPointProblem& problem,
+                  const continuum::TimeMetric& metric) {
+  continuum::CollisionOptions collision;
+  collision.margin_m = problem.safety_margin_m;
+  const continuum::CollisionChecker checker(arm, problem.obstacles, collision);
+  continuum::GoalConfigurationOptions o;
+  o.tolerance_m = problem.tolerance_m;
+  o.initial_starts = 64;
+  o.box_starts = 64;
+  o.max_solves = 5000;
+  o.v_th_mps = metric.v_th_mps;
+  const continuum::GoalConfiguration g = continuum::timeOptimalGoalConfiguration(
+      arm, problem.start, problem.target_m, o,
+      [&checker](const continuum::Configuration& q) { return checker.isValid(q); });
+  return g.found ? g.lower_bound_s : 0.0;
+}
 
 int run(const Settings& s) {
   const continuum::ArmModel arm;
@@ -161,6 +182,7 @@ int run(const Settings& s) {
                                             true);
     benchmark.benchmark(request);
     const std::string file = s.output_dir + "/" + problem.name + ".log";
+    std::cout << problem.name << ": LB " << lowerBound(arm, problem, metric) << " s\n";
     if (!benchmark.saveResultsToFile(file.c_str())) {
       throw continuum::InputError("cannot write " + file);
     }
