@@ -86,6 +86,10 @@ class DetourSearch {
     seedTree(initial_path);
     for (const Configuration& g : goals_) d0_ = std::min(d0_, linf(g, start_));
     sampleGoals();
+    // No valid goal configuration yet (a goal among obstacles, where most IK solutions
+    // collide): up to kExtraGoalRounds more rounds of samples before giving up.
+    constexpr int kExtraGoalRounds = 8;
+    for (int k = 0; k < kExtraGoalRounds && goals_.empty() && !stop(); ++k) sampleGoals();
     if (goals_.empty() && best_path_.empty()) {
       result_.tree_size = static_cast<int>(tree_.size());
       return result_;

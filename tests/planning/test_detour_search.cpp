@@ -207,6 +207,40 @@ TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
   EXPECT_EQ(again.path, again2.path);
 }
 
+TEST(Detours, KeepsSamplingGoalConfigurationsUntilOneIsValid) {
+  // No goal configuration given and one box-IK sample per round: a round often yields no valid
+  // goal configuration (no convergence, or a colliding one); the search draws more rounds
+  // before giving up, so it still finds its goal configurations and a path.
+  const double margin = 0.005;
+  CollisionOptions grown;
+  grown.margin_m = margin;
+  int found = 0, cases = 0;
+  for (const DetourScene& s : detourScenes(41, 12, margin)) {
+    const CollisionChecker checker(kArm, s.spheres, grown);
+    const MotionPredicate motion = [&](const Configuration& a, const Configuration& b) {
+      return checker.motionValid(a, b);
+    };
+    const ConfigurationPredicate valid = [&checker](const Configuration& q) {
+      return checker.isValid(q);
+    };
+    const Vector3 goal = tipPosition(kArm, s.goal_configuration);
+    DetourOptions o;
+    o.time = defaultTimeMetric(kArm);
+    o.goal_samples = 1;
+    o.max_checks = 400;
+    o.stop_at_first = true;
+    o.seed = 100 + static_cast<std::uint64_t>(cases++);
+    const DetourResult r = searchDetours(kArm, s.start, goal, {}, {}, valid, motion, o);
+    if (r.found) {
+      ++found;
+      EXPECT_LE((tipPosition(kArm, r.path.back()) - goal).norm(), o.goal.tolerance_m + 1e-12);
+      EXPECT_TRUE(checker.isValid(r.path.back()));
+    }
+  }
+  std::printf("%d of %d scenes solved with one goal sample per round\n", found, cases);
+  EXPECT_GE(found, 10);
+}
+
 TEST(Detours, BadInputThrows) {
   const Vector3 goal(0.1, 0.1, 0.75);
   const Configuration z = Configuration::Zero();
