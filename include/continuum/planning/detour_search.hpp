@@ -26,7 +26,9 @@ struct DetourOptions {
   /// local IK solution from every tree node); false: the path must end on one of the given
   /// goal configurations (e.g. an OMPL GoalState).
   bool sample_goal_configurations = true;
-  int goal_samples = 24;    ///< box-IK goal samples drawn up front, >= 0
+  /// Box-IK goal samples drawn up front, >= 0; when they give no valid goal configuration (and
+  /// none is given), up to 8 more rounds of as many are drawn before the search gives up.
+  int goal_samples = 24;
   int max_checks = 1500;    ///< motion-predicate calls over the call, >= 0
   int max_samples = 20000;  ///< via samples drawn (most are pruned unchecked), >= 0
   /// Stop at the first path that reaches a goal configuration (the insurance before the
