@@ -13,6 +13,7 @@
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/workspace/collision.hpp"
+#include "support/wander.hpp"
 
 namespace continuum {
 namespace {
@@ -56,20 +57,7 @@ MotionPredicate ballPredicate(const std::vector<CBall>& balls) {
 // A valid wandering path from a to b: biased random steps of 3 mm, each motion checked.
 bool randomWalk(const Configuration& a, const Configuration& b, const MotionPredicate& valid,
                 Rng& rng, std::vector<Configuration>& path) {
-  path = {a};
-  for (int k = 0; k < 600; ++k) {
-    const Configuration& cur = path.back();
-    if ((b - cur).norm() < 0.004 && (!valid || valid(cur, b))) {
-      path.push_back(b);
-      return true;
-    }
-    Configuration r;
-    for (int m = 0; m < kConfigurationSize; ++m) r[m] = rng.uniform(-1.0, 1.0);
-    const Configuration dir = 0.6 * (b - cur).normalized() + r.normalized();
-    const Configuration next = projectToFeasible(cur + 0.003 * dir.normalized(), kLmax);
-    if (!valid || valid(cur, next)) path.push_back(next);
-  }
-  return false;
+  return continuum_test::wander(a, b, valid, rng, path, kLmax, 0.003, 600, 0.004);
 }
 
 void expectOutputMotionsValid(const ShortcutResult& r, const MotionPredicate& valid) {
