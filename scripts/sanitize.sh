@@ -32,6 +32,17 @@ else
   with_ompl=OFF examples=OFF
   exclude='^test_(reproduce|validation|cli_validate|trace_guarantee)$'
 fi
+# The runtime must work here (LeakSanitizer needs ptrace, some kernels refuse ASan's mappings):
+# a tiny program first; exit 77 (skipped) when it cannot run, so that CI can tell "found
+# something" from "cannot run here".
+probe=$(mktemp -d)
+trap 'rm -rf "$probe"' EXIT
+printf 'int main() { int* p = new int[4]; p[0] = 1; const int r = p[0] - 1; delete[] p; return r; }\n' > "$probe/p.cpp"
+if ! c++ $flags -fsanitize=address,undefined -o "$probe/p" "$probe/p.cpp" ||
+   ! ASAN_OPTIONS=detect_leaks=1 "$probe/p"; then
+  echo "sanitize.sh: the ASan/UBSan/LSan runtime does not work on this machine (above); skipped" >&2
+  exit 77
+fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \

@@ -5,6 +5,15 @@
 set -eu
 cd "$(dirname "$0")/.."
 dir=${TSAN_BUILD_DIR:-build-tsan}
+# The runtime must work here (some kernels' address-space layouts refuse TSan's mappings): a
+# tiny program first; exit 77 (skipped) when it cannot run.
+probe=$(mktemp -d)
+trap 'rm -rf "$probe"' EXIT
+printf '#include <thread>\nint main() { int x = 0; std::thread t([&] { x = 1; }); t.join(); return x - 1; }\n' > "$probe/p.cpp"
+if ! c++ -fsanitize=thread -pthread -o "$probe/p" "$probe/p.cpp" || ! "$probe/p"; then
+  echo "tsan_ompl.sh: the ThreadSanitizer runtime does not work on this machine (above); skipped" >&2
+  exit 77
+fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS=-fsanitize=thread -DCONTINUUM_SANITIZED_BUILD=ON \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCONTINUUM_BUILD_BENCHMARKS=OFF \
