@@ -149,18 +149,32 @@ TEST(Detours, AmongSpheresEveryMotionIsCollisionFreeAndItBeatsTheGivenPath) {
   EXPECT_GE(improved, 6);
 }
 
-TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
-  const double margin = 0.005;
-  CollisionOptions grown;
-  grown.margin_m = margin;
-  const DetourScene s = detourScenes(31, 1, margin).front();
-  const CollisionChecker checker(kArm, s.spheres, grown);
-  const MotionPredicate motion = [&](const Configuration& a, const Configuration& b) {
+// A scene's collision checks with the margin, as the search takes them. Not copied or moved
+// (the predicates point to its checker).
+struct SceneChecks {
+  SceneChecks(const DetourScene& s, double margin)
+      : checker(kArm, s.spheres, [margin] {
+          CollisionOptions grown;
+          grown.margin_m = margin;
+          return grown;
+        }()) {}
+  SceneChecks(const SceneChecks&) = delete;
+  SceneChecks& operator=(const SceneChecks&) = delete;
+  const CollisionChecker checker;
+  const MotionPredicate motion = [this](const Configuration& a, const Configuration& b) {
     return checker.motionValid(a, b);
   };
-  const ConfigurationPredicate valid = [&checker](const Configuration& q) {
+  const ConfigurationPredicate valid = [this](const Configuration& q) {
     return checker.isValid(q);
   };
+};
+
+TEST(Detours, StopsAtTheFirstPathOrOnTheHookAndHonoursFixedGoals) {
+  const double margin = 0.005;
+  const DetourScene s = detourScenes(31, 1, margin).front();
+  const SceneChecks checks(s, margin);
+  const MotionPredicate& motion = checks.motion;
+  const ConfigurationPredicate& valid = checks.valid;
   const Vector3 goal = tipPosition(kArm, s.goal_configuration);
   DetourOptions o;
   o.time = defaultTimeMetric(kArm);
@@ -212,17 +226,10 @@ TEST(Detours, KeepsSamplingGoalConfigurationsUntilOneIsValid) {
   // goal configuration (no convergence, or a colliding one); the search draws more rounds
   // before giving up, so it still finds its goal configurations and a path.
   const double margin = 0.005;
-  CollisionOptions grown;
-  grown.margin_m = margin;
   int found = 0, cases = 0;
   for (const DetourScene& s : detourScenes(41, 12, margin)) {
-    const CollisionChecker checker(kArm, s.spheres, grown);
-    const MotionPredicate motion = [&](const Configuration& a, const Configuration& b) {
-      return checker.motionValid(a, b);
-    };
-    const ConfigurationPredicate valid = [&checker](const Configuration& q) {
-      return checker.isValid(q);
-    };
+    const SceneChecks checks(s, margin);
+    const CollisionChecker& checker = checks.checker;
     const Vector3 goal = tipPosition(kArm, s.goal_configuration);
     DetourOptions o;
     o.time = defaultTimeMetric(kArm);
@@ -230,7 +237,8 @@ TEST(Detours, KeepsSamplingGoalConfigurationsUntilOneIsValid) {
     o.max_checks = 400;
     o.stop_at_first = true;
     o.seed = 100 + static_cast<std::uint64_t>(cases++);
-    const DetourResult r = searchDetours(kArm, s.start, goal, {}, {}, valid, motion, o);
+    const DetourResult r =
+        searchDetours(kArm, s.start, goal, {}, {}, checks.valid, checks.motion, o);
     if (r.found) {
       ++found;
       EXPECT_LE((tipPosition(kArm, r.path.back()) - goal).norm(), o.goal.tolerance_m + 1e-12);

@@ -65,13 +65,19 @@ continuum::TraceOptions optionsFor(PlannerKind kind) {
   return o;
 }
 
-continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks = true,
-                            bool pure_seed = false) {
+// Point to point from the start's tip to the goal among the scene's spheres, ending on the goal.
+continuum::TraceRequest requestFor(const Scene& s) {
   continuum::TraceRequest r;
   r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
   r.point_to_point = true;
   r.end_on_target = true;
   r.obstacles = s.spheres;
+  return r;
+}
+
+continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks = true,
+                            bool pure_seed = false) {
+  const continuum::TraceRequest r = requestFor(s);
   continuum::TraceOptions o = optionsFor(kind);
   o.planner.start = s.start;
   o.time_optimal_goal = o.shortcut = !pure_seed;
@@ -151,11 +157,7 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
   for (std::uint64_t seed = 31; seed <= 40; ++seed) {
     const Scene s = randomScene(seed);
     for (bool starve : {false, true}) {
-      continuum::TraceRequest r;
-      r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
-      r.point_to_point = true;
-      r.end_on_target = true;
-      r.obstacles = s.spheres;
+      const continuum::TraceRequest r = requestFor(s);
       continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
       o.planner.start = s.start;
       if (starve) {  // the budget applies under a caller's stop hook (a time limit)
@@ -191,11 +193,7 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
     double cost[2] = {0.0, 0.0};
     bool planned = true;
     for (int jumps : {16, 0}) {
-      continuum::TraceRequest r;
-      r.waypoints_m = {continuum::tipPosition(kArm, s.start), s.goal};
-      r.point_to_point = true;
-      r.end_on_target = true;
-      r.obstacles = s.spheres;
+      const continuum::TraceRequest r = requestFor(s);
       continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
       o.planner.start = s.start;
       o.goal_jumps = jumps;
