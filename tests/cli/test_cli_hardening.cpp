@@ -217,6 +217,8 @@ TEST_F(HardeningCli, AbsurdSizesAndCountsAreBadInputNotHangs) {
       {"trace --shape circle --cube-size 1e-7 --out " + out, "too small"},
       {"trace --shape circle --cube-size 1e-300 --out " + out, "too small"},
       {"trace --shape circle --per-cube 100000 --out " + out, "--per-cube"},
+      {"trace --shape circle --reach-samples 0 --out " + out, "--reach-samples"},
+      {"trace --shape circle --reach-samples 1e12 --out " + out, "--reach-samples"},
       {"trace --shape circle --step 1e-12 --out " + out, "waypoints"},
       {"trace --shape circle --size 1e300 --out " + out, "waypoints"},
       {"trace --shape circle --size nan --out " + out, "finite"},
