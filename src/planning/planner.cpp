@@ -156,13 +156,9 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
     }
   } else {
     PopulationOptions p;
+    static_cast<LayerFillOptions&>(p) = options;
     p.method = options.kind == PlannerKind::IkGlobal ? PopulationMethod::Global
                                                      : PopulationMethod::Sequential;
-    p.per_cube = options.per_cube;
-    p.min_per_cube = options.min_per_cube;
-    p.max_extra_solves = options.max_extra_solves;
-    p.duplicate_tolerance_m = options.duplicate_tolerance_m;
-    p.ik = options.ik;
     p.seed = options.seed;
     p.threads = options.threads;
     p.should_stop = options.should_stop;

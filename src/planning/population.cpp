@@ -146,7 +146,7 @@ void refill(const ArmModel& arm, const std::vector<Vector3>& centres, double siz
 
 }  // namespace
 
-void validate(const PopulationOptions& o) {
+void validate(const LayerFillOptions& o) {
   if (o.per_cube < 1)
     throw InputError("configurations per cube must be >= 1, got " + std::to_string(o.per_cube));
   if (o.min_per_cube < 0 || o.min_per_cube > o.per_cube) {
@@ -161,6 +161,10 @@ void validate(const PopulationOptions& o) {
     throw InputError("the IK tolerance must be positive [m]");
   }
   if (o.ik.max_iterations < 1) throw InputError("the IK iteration cap must be >= 1");
+}
+
+void validate(const PopulationOptions& o) {
+  validate(static_cast<const LayerFillOptions&>(o));
   detail::resolveThreads(o.threads);
 }
 

@@ -41,13 +41,9 @@ EdgeMetric parseEdgeMetric(const std::string& name);
 
 /// Options of planOnCubePath. Defaults: n = 100, time metric with V_th = l_max / 3 per second
 /// and V_delta = 1.5 V_th.
-struct PlannerOptions {
+/// The LayerFillOptions base (n, refill, near-duplicates, IK) is used by the IK planners only.
+struct PlannerOptions : LayerFillOptions {
   PlannerKind kind = PlannerKind::IkSequential;
-  int per_cube = kDefaultPerCube;                 ///< n (IK planners)
-  int min_per_cube = kDefaultMinPerCube;          ///< richness threshold (IK planners), <= n
-  int max_extra_solves = kDefaultMaxExtraSolves;  ///< refill cap per layer (IK planners)
-  double duplicate_tolerance_m = kDefaultDuplicateTolerance_m;  ///< inf-norm [m]
-  IkOptions ik;                                                 ///< IK settings (IK planners)
   EdgeMetric metric = EdgeMetric::Time;
   double v_th_mps = 0.0;     ///< V_th [m/s]; 0 = l_max / 3 per second of the arm
   double v_delta_mps = 0.0;  ///< V_delta [m/s]; 0 = 1.5 V_th; must exceed V_th

@@ -45,8 +45,9 @@ inline constexpr int kDefaultMaxExtraSolves = 400;            ///< refill cap pe
 inline constexpr double kDefaultDuplicateTolerance_m = 1e-4;  ///< near-duplicate, inf-norm [m]
 
 /// Options of populateCubes.
-struct PopulationOptions {
-  PopulationMethod method = PopulationMethod::Sequential;
+/// How one layer is filled by IK: the settings Sequential-IK and Global-IK share, written once
+/// (PopulationOptions and PlannerOptions both carry them).
+struct LayerFillOptions {
   int per_cube = kDefaultPerCube;  ///< n: random starts per cube, and the layer cap (>= 1)
   /// Richness on the fly: a layer with fewer configurations than this is refilled (0 = never;
   /// at most per_cube).
@@ -55,7 +56,14 @@ struct PopulationOptions {
   /// it, then starts from the neighbouring layers); >= 0.
   int max_extra_solves = kDefaultMaxExtraSolves;
   double duplicate_tolerance_m = kDefaultDuplicateTolerance_m;  ///< inf-norm [m], >= 0
-  IkOptions ik;            ///< IK settings (tolerance capped at cube size / 4)
+  IkOptions ik;  ///< IK settings (tolerance capped at cube size / 4)
+};
+
+/// Throws InputError naming the first bad field of @p o.
+void validate(const LayerFillOptions& o);
+
+struct PopulationOptions : LayerFillOptions {
+  PopulationMethod method = PopulationMethod::Sequential;
   std::uint64_t seed = 1;  ///< seed of all random starts
   int threads = 0;         ///< worker threads, 0 = all cores
   /// Polled (from any worker thread, so it must be thread-safe) between IK solves; once it
