@@ -38,6 +38,11 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   if(name MATCHES "^test_ompl")
     target_link_libraries(${name} PRIVATE continuum_ompl fcl)
   endif()
+  if(name STREQUAL "test_reproduce")
+    # Checks the plots with the CLI's own PNG test (apps/continuum-plan/plots.hpp).
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/continuum-plan/plots.cpp)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/continuum-plan)
+  endif()
   target_compile_definitions(${name} PRIVATE
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
     CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

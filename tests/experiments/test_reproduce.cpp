@@ -15,6 +15,7 @@
 
 #include "continuum/experiments/scenarios.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "plots.hpp"
 #include "support/cli_runner.hpp"
 
 namespace {
@@ -28,16 +29,8 @@ std::string tempDir(const std::string& name) {
   return d;
 }
 
-bool isPng(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  char header[8] = {};
-  if (!in.read(header, 8)) return false;
-  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  for (int k = 0; k < 8; ++k) {
-    if (static_cast<unsigned char>(header[k]) != signature[k]) return false;
-  }
-  return fs::file_size(file) > 1000;
-}
+// A PNG (the CLI's own signature check) with more than a header in it.
+bool isPng(const std::string& file) { return cli::isPngFile(file) && fs::file_size(file) > 1000; }
 
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> fields;
