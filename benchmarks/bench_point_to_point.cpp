@@ -91,6 +91,7 @@ struct Settings {
   int trace_goal_jumps = -1;       // TraceOptions::goal_jumps (-1: the default)
   bool detours = true;             // TraceOptions::detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
+  bool anytime = true;             // our planners: improve until the time limit
   int first_case = 0;              // run cases first_case .. cases - 1
   int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
 };
@@ -453,6 +454,8 @@ int run(const Settings& s) {
           if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
           if (s.trace_goal_jumps >= 0) options.goal_jumps = s.trace_goal_jumps;
           options.detours = s.detours;
+          options.improve_until_stopped = s.anytime;
+          options.detour_threads = s.threads;
           if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
           const auto deadline = std::chrono::steady_clock::now() +
                                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -692,6 +695,9 @@ int main(int argc, char** argv) {
                  "our planners: goal jumps per detour round (-1: default, 0: plain shortcut)");
   app.add_flag("!--no-detours", s.detours, "our planners: no detour searches");
   app.add_flag("--pure-seed", s.pure_seed, "our planners: the seed's method alone");
+  app.add_flag("!--no-anytime", s.anytime,
+               "our planners: stop improving after the two detour rounds instead of at the time "
+               "limit (TraceOptions::improve_until_stopped)");
   app.add_option(
          "--lb-starts", s.lb_starts,
          "LB search: random IK starts, initially and per bisection step (16 in the planners)")

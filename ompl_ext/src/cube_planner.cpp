@@ -250,7 +250,7 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
   return true;
 }
 
-void CubePlannerBase::roadValidity(continuum::TraceRequest& request,
+bool CubePlannerBase::roadValidity(continuum::TraceRequest& request,
                                    continuum::TraceOptions& options) const {
   const auto* ours =
       dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
@@ -268,7 +268,7 @@ void CubePlannerBase::roadValidity(continuum::TraceRequest& request,
     options.motion_valid = [collision, tolerance](const Configuration& a, const Configuration& b) {
       return collision->checkMotion(a, b, tolerance).valid;
     };
-    return;
+    return true;
   }
   const ob::SpaceInformationPtr si = si_;
   options.valid = [si](const Configuration& q) {
@@ -282,6 +282,30 @@ void CubePlannerBase::roadValidity(continuum::TraceRequest& request,
     fromConfiguration(b, sb.get());
     return si->checkMotion(sa.get(), sb.get());
   };
+  return false;
+}
+
+continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
+                                                    const ob::PlannerTerminationCondition& ptc,
+                                                    continuum::TraceRequest& request) const {
+  continuum::TraceOptions options;
+  options.cube_size_m = cube_size_m_;
+  options.max_cube_repairs = max_cube_repairs_;
+  options.planner.per_cube = configurations_per_cube_;
+  options.planner.metric = continuum::parseEdgeMetric(metric_);
+  options.planner.v_th_mps = v_th_mps_;
+  options.planner.v_delta_mps = v_delta_mps_;
+  options.planner.seed = seed_;
+  options.planner.threads = threads_;
+  options.planner.start = start;
+  options.planner.keep_layers = true;
+  options.planner.should_stop = [&ptc] { return ptc.eval(); };
+  const bool own_checks = roadValidity(request, options);
+  // With an optimization objective: improve until ptc (one detour search per thread when the
+  // checks are ours, which are thread-safe), then re-plan with further seeds below.
+  options.improve_until_stopped = pdef_->hasOptimizationObjective();
+  if (own_checks) options.detour_threads = threads_;
+  return options;
 }
 
 ob::PlannerStatus CubePlannerBase::addSolution(const continuum::TraceResult& result,
@@ -336,19 +360,7 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   ob::PlannerStatus status = ob::PlannerStatus::UNKNOWN;
   std::string message;
   if (!goalRequest(start, request, status, message)) return finish(status, message);
-  continuum::TraceOptions options;
-  options.cube_size_m = cube_size_m_;
-  options.max_cube_repairs = max_cube_repairs_;
-  options.planner.per_cube = configurations_per_cube_;
-  options.planner.metric = continuum::parseEdgeMetric(metric_);
-  options.planner.v_th_mps = v_th_mps_;
-  options.planner.v_delta_mps = v_delta_mps_;
-  options.planner.seed = seed_;
-  options.planner.threads = threads_;
-  options.planner.start = start;
-  options.planner.keep_layers = true;
-  options.planner.should_stop = [&ptc] { return ptc.eval(); };
-  roadValidity(request, options);
+  continuum::TraceOptions options = roadOptions(start, ptc, request);
   std::shared_ptr<const continuum::ReachabilityMap> reach;
   std::shared_ptr<const continuum::LookupTable> table;
   configureRoad(options, reach, table);

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "continuum/common/error.hpp"
+#include "common/parallel.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/detour_search.hpp"
 #include "continuum/planning/goal_configuration.hpp"
@@ -36,6 +37,14 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   }
   if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
   if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
+  if (options.improve_until_stopped && options.max_detour_rounds < 2) {
+    throw InputError("max_detour_rounds must be >= 2, got " +
+                     std::to_string(options.max_detour_rounds));
+  }
+  if (options.detour_threads < 0) {
+    throw InputError("detour_threads must be >= 0 (0 = all cores), got " +
+                     std::to_string(options.detour_threads));
+  }
   const bool bf = options.planner.kind == PlannerKind::BruteForce;
   if (bf && table == nullptr) throw InputError("the bf planner needs a look-up table");
   if (!bf && reach == nullptr) throw InputError("the IK planners need a reachability map");
@@ -418,32 +427,54 @@ class TraceRun {
     }
     ShortcutOptions so;
     so.time = timeMetricOf(arm_, planner_);
-    so.seed = planner_.seed;
     so.should_stop = planner_.should_stop;
     std::vector<Configuration> current;
     constexpr int kRounds = 2;
-    for (int round = 0; round < kRounds; ++round) {
+    const bool anytime = options_.improve_until_stopped && planner_.should_stop;
+    const int rounds = anytime ? options_.max_detour_rounds : kRounds;
+    for (int round = 0; round < rounds; ++round) {
       if (planner_.should_stop && planner_.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
-      const DetourResult better =
-          detours(arm_, request_, planner_, checks_, detour_goals_,
-                  current.empty() ? initial : current, false, options_.detour_checks / kRounds,
-                  childSeed(planner_.seed, 0xD2 + static_cast<unsigned>(round)));
-      result_.detour_checks += better.checks;
+      const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
       result_.detour_time_s += secondsSince(detour_started);
       if (!better.found) break;
       const auto shortcut_started = std::chrono::steady_clock::now();
       std::vector<Configuration> finished;
+      // Anytime rounds shortcut with fresh random draws; the first two as always.
+      so.seed = round < kRounds ? planner_.seed
+                                : childSeed(planner_.seed, 0x5C00 + static_cast<unsigned>(round));
       const double finished_cost = finish(better.path, counted, so, finished);
       result_.shortcut_time_s += secondsSince(shortcut_started);
       const bool shorter = finished_cost < better.cost_s;
       const double c = shorter ? finished_cost : better.cost_s;
-      if (!(c < cost - 1e-9)) break;  // no progress
+      if (!(c < cost - 1e-9)) {  // no progress
+        if (anytime) continue;
+        break;
+      }
       current = shorter ? std::move(finished) : better.path;
       cost = c;
       if (!checks_.motion_valid) break;  // free space: the straight motion is final
     }
     return current;
+  }
+
+  // One round's detour search from @p from. Anytime rounds run one search per planner thread
+  // (each with its own seed; the fastest path wins, the first on a tie); else one search.
+  DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
+    const int checks = options_.detour_checks / 2;
+    const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
+    std::vector<DetourResult> found(static_cast<std::size_t>(searches));
+    detail::parallelFor(found.size(), searches, [&](std::size_t i) {
+      const unsigned tag = 0xD2 + static_cast<unsigned>(round) + 0x100 * static_cast<unsigned>(i);
+      found[i] = detours(arm_, request_, planner_, checks_, detour_goals_, from, false, checks,
+                         childSeed(planner_.seed, tag));
+    });
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      result_.detour_checks += found[i].checks;
+      if (found[i].found && (!found[best].found || found[i].cost_s < found[best].cost_s)) best = i;
+    }
+    return std::move(found[best]);
   }
 
   // Shortcuts a detour path into @p out and returns its cost. With a free end (no given goal

@@ -6,7 +6,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <functional>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -221,6 +224,81 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
   r.point_to_point = true;
   continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
   o.goal_jumps = -1;
+  EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
+}
+
+// The stop hook of the anytime tests: fires after @p polls calls (deterministic, unlike a clock).
+std::function<bool()> stopAfterPolls(long polls) {
+  auto count = std::make_shared<std::atomic<long>>(0);
+  return [count, polls] { return ++*count > polls; };
+}
+
+TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
+  // improve_until_stopped: the two rounds, then further ones (here at most 6 in all); a round
+  // is kept only when faster, so the path is never slower than without, and still clear.
+  // (Rounds also end when a search finds no path: then both runs spend the same checks.)
+  int faster = 0, cases = 0, more_checks = 0;
+  double total[2] = {0.0, 0.0};
+  for (std::uint64_t seed = 61; seed <= 67; ++seed) {
+    const Scene s = randomScene(seed);
+    continuum::TraceResult res[2];
+    for (int anytime : {0, 1}) {
+      continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+      o.planner.start = s.start;
+      o.planner.threads = 1;  // the poll count, and so the stop, is then deterministic
+      o.planner.should_stop = stopAfterPolls(2000000);
+      o.layered_budget_s = 0.0;  // no clock: only the hook stops
+      o.improve_until_stopped = anytime == 1;
+      o.max_detour_rounds = 6;
+      res[anytime] = continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
+    }
+    if (!res[0].planned()) continue;
+    ASSERT_TRUE(res[1].planned()) << "seed " << seed;
+    ++cases;
+    EXPECT_TRUE(res[1].on_target);
+    EXPECT_LE(res[1].plan.cost_s, res[0].plan.cost_s + 1e-9) << "seed " << seed;
+    EXPECT_GT(continuum_test::trajectoryGap(kArm, res[1].plan.path.q, s.spheres), kMargin - 1.2e-3)
+        << "seed " << seed;
+    faster += res[1].plan.cost_s < res[0].plan.cost_s - 1e-9;
+    EXPECT_GE(res[1].detour_checks, res[0].detour_checks) << "seed " << seed;
+    more_checks += res[1].detour_checks > res[0].detour_checks;
+    total[0] += res[0].plan.cost_s;
+    total[1] += res[1].plan.cost_s;
+  }
+  std::printf("%d scenes: total %.3f s with two rounds, %.3f s with up to 6; faster in %d\n", cases,
+              total[0], total[1], faster);
+  EXPECT_GE(cases, 5);
+  EXPECT_GE(faster, 2);
+  EXPECT_GE(2 * more_checks, cases);  // the others end at once (e.g. a straight motion)
+}
+
+TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
+  // Two detour searches per round on two threads until a 0.4 s limit.
+  for (std::uint64_t seed = 71; seed <= 74; ++seed) {
+    const Scene s = randomScene(seed);
+    continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+    o.planner.start = s.start;
+    o.improve_until_stopped = true;
+    o.detour_threads = 2;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
+    o.planner.should_stop = [deadline] { return std::chrono::steady_clock::now() >= deadline; };
+    const continuum::TraceResult res = continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
+    ASSERT_TRUE(res.planned()) << "seed " << seed;
+    EXPECT_TRUE(res.on_target);
+    EXPECT_GT(res.detour_checks, 0);
+    EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
+        << "seed " << seed;
+    if (!CONTINUUM_SANITIZED_BUILD) {
+      EXPECT_LT(res.total_time_s, 0.4 + 0.2) << "seed " << seed;
+    }
+  }
+  continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+  o.improve_until_stopped = true;
+  o.max_detour_rounds = 1;
+  const continuum::TraceRequest r = requestFor(randomScene(71));
+  EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
+  o.max_detour_rounds = 8;
+  o.detour_threads = -1;
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 

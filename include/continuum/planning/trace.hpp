@@ -98,7 +98,20 @@ struct TraceOptions {
   /// s against 0.57 s; on the 8 scenes of TraceGuarantee.GoalJumpsKeepIt 0.3 % slower in total.
   int goal_jumps = 0;
   int detour_first_checks = 300;
+  /// Motion checks of the improving detour search: two rounds of detour_checks / 2 each (a
+  /// round searches from the last one's shortcut path); a round that brings no progress ends
+  /// them.
   int detour_checks = 3000;
+  /// Anytime improvement, with detours and a caller's should_stop (a time limit): the rounds
+  /// go on, each with a fresh seed and from the best path so far, until should_stop fires or
+  /// max_detour_rounds have run, whether or not a round brings progress. The result then
+  /// depends on the machine's speed. false (default): the two rounds above.
+  bool improve_until_stopped = false;
+  int max_detour_rounds = 64;  ///< rounds at most with improve_until_stopped, >= 2
+  /// With improve_until_stopped: independent detour searches per round (seeds of their own),
+  /// each on its own thread, the fastest path kept; 0 = one per core. More than 1 needs
+  /// thread-safe valid and motion_valid (ours are; OMPL's DiscreteMotionValidator is not).
+  int detour_threads = 1;
   double layered_budget_s = 0.5;
   /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
   /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both

@@ -63,9 +63,12 @@ struct CubeRunInfo {
 ///     isValid / checkMotion;
 ///  4. planTrace: cube path, layers, lazily motion-checked layered search, cube repair, the
 ///     final step; ptc is its stop hook (polled between IK solves and searches);
-///  5. with an optimization objective on the problem (e.g. TimeMetricObjective), the road is
-///     run again with further seeds while ptc allows, each faster path added as a solution
-///     (anytime; without an objective solve returns after the first solution);
+///  5. with an optimization objective on the problem (e.g. TimeMetricObjective), the road
+///     keeps improving its path until ptc fires (TraceOptions::improve_until_stopped: detour
+///     rounds, one search per thread with a ContinuumValidityChecker, one with another
+///     checker), and when it returns early it is run again with further seeds while ptc allows,
+///     each faster path added as a solution (anytime; without an objective solve returns after
+///     the first solution);
 ///  6. a planned path becomes a PathGeometric added with addSolutionPath (exact when the goal
 ///     is satisfied; approximate, with the tip distance, otherwise). A road that finds no path
 ///     adds nothing: TIMEOUT when ptc fired, INVALID_GOAL when no cube path exists, ABORT
@@ -203,11 +206,17 @@ class CubePlannerBase : public ompl::base::Planner {
   /// the goal cannot be used.
   bool goalRequest(const continuum::Configuration& start, continuum::TraceRequest& request,
                    ompl::base::PlannerStatus& status, std::string& message);
-  /// The road's validity from the space's checker.
-  void roadValidity(continuum::TraceRequest& request, continuum::TraceOptions& options) const;
-  /// Adds the planned path as a solution; the status.
+  /// The planTrace options of one solve from @p start: the parameters, the stop by @p ptc (kept
+  /// by reference) and the space's validity (also the obstacles of @p request).
+  continuum::TraceOptions roadOptions(const continuum::Configuration& start,
+                                      const ompl::base::PlannerTerminationCondition& ptc,
+                                      continuum::TraceRequest& request) const;
+  /// The road's validity from the space's checker; true when it is a ContinuumValidityChecker
+  /// (thread-safe checks, ours), false for another (through the SpaceInformation).
+  bool roadValidity(continuum::TraceRequest& request, continuum::TraceOptions& options) const;
   /// Copies what the road did into last_run_.
   void recordRun(const continuum::TraceResult& result);
+  /// Adds the planned path as a solution; the status.
   ompl::base::PlannerStatus addSolution(const continuum::TraceResult& result,
                                         const continuum::TraceRequest& request);
 
