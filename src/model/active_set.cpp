@@ -1,5 +1,10 @@
 #include "model/active_set.hpp"
 
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "continuum/common/error.hpp"
+
 namespace continuum {
 namespace detail {
 
@@ -48,6 +53,43 @@ int activeSetBasis(const SectionBounds (&sections)[kSectionCount], const Configu
     for (int c = 0; c < free; ++c) N.block<2, 1>(2 * i, columns++) = basis.col(c);
   }
   return columns;
+}
+
+Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
+                                    const PointJacobian& J, const Vector3& error,
+                                    const Configuration& q, double lambda) {
+  const Matrix3 damping = lambda * Matrix3::Identity();
+  const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
+  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
+  bool constrained = false;
+  const int columns = activeSetBasis(sections, q, free_step, N, constrained);
+  if (!constrained) return free_step;
+  if (columns == 0) return Configuration::Zero();
+  // Fixed-capacity matrices: no heap allocation in the inner loop.
+  using Reduced = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kConfigurationSize>;
+  using ReducedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kConfigurationSize, 1>;
+  const Reduced Jn = J * N.leftCols(columns);
+  const Matrix3 JJ = Jn * Jn.transpose() + damping;
+  const ReducedVector reduced = Jn.transpose() * JJ.llt().solve(error);
+  return N.leftCols(columns) * reduced;
+}
+
+void checkIkOptions(const IkOptions& options) {
+  if (!(options.tolerance_m > 0.0) || !std::isfinite(options.tolerance_m)) {
+    throw InputError("IK tolerance must be positive and finite");
+  }
+  if (options.max_iterations < 1) throw InputError("IK iteration cap must be at least 1");
+  if (options.max_restarts < 0) throw InputError("IK restart count must be non-negative");
+  if (!(options.initial_damping > 0.0) || !std::isfinite(options.initial_damping)) {
+    throw InputError("IK initial damping must be positive and finite");
+  }
+}
+
+LmProgress lmStart(const ArmModel& arm, const Vector3& target_m, double initial_damping,
+                   IkResult& result) {
+  result.tip = tipPosition(arm, result.q);
+  const Vector3 error = target_m - result.tip;
+  return LmProgress{error, error.norm(), initial_damping};
 }
 
 }  // namespace detail

@@ -1,12 +1,16 @@
-// Internal: the active set of the section hexagons, shared by solveIk and the box-constrained
-// IK of the goal configuration. A section's feasible region is the convex polygon
+// Internal: the active set of the section hexagons and the Levenberg-Marquardt iteration over
+// it, shared by solveIk and the box-constrained IK of the goal configuration. A section's feasible region is the convex polygon
 // {l : n_k . l <= b_k, k = 0..5} over the edge normals below (the hexagon: b_k = l_max; cut by a
 // box: smaller b_k).
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 
 #include "continuum/common/types.hpp"
+#include "continuum/model/arm_model.hpp"
+#include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/model/kinematics.hpp"
 
 namespace continuum {
 namespace detail {
@@ -33,6 +37,58 @@ int activeSetBasis(const SectionBounds (&sections)[kSectionCount], const Configu
                    const Configuration& free_step,
                    Eigen::Matrix<double, kConfigurationSize, kConfigurationSize>& N,
                    bool& constrained);
+
+/// The damped least-squares step dq = N (JN)^T (JN (JN)^T + lambda I)^-1 e over the free
+/// directions N of the sections' polygons at @p q (the plain damped step when none binds).
+Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
+                                    const PointJacobian& J, const Vector3& error,
+                                    const Configuration& q, double lambda);
+
+/// Throws InputError for a non-positive or non-finite tolerance or damping, an iteration cap
+/// below 1 or a negative restart count.
+void checkIkOptions(const IkOptions& options);
+
+/// What a Levenberg-Marquardt solve carries between iterations besides its IkResult.
+struct LmProgress {
+  Vector3 error;       ///< target - tip [m]
+  double error_norm;   ///< |error| [m]
+  double lambda_scale; ///< damping, relative to the largest squared row norm of J
+};
+
+/// Starts (or restarts) a solve at result.q: its tip, the error and the initial damping.
+LmProgress lmStart(const ArmModel& arm, const Vector3& target_m, double initial_damping,
+                   IkResult& result);
+
+/// One LM iteration on the tip error: damped steps over the free directions, each projected by
+/// @p project (Configuration -> Configuration, onto the sections' set), the damping growing x4
+/// per rejected trial until one reduces the error (accepted, damping x0.3). False when none
+/// does before the damping reaches 1e6: a (constrained) local minimum.
+template <class Project>
+bool lmIteration(const ArmModel& arm, const Vector3& target_m,
+                 const SectionBounds (&sections)[kSectionCount], const Project& project,
+                 IkResult& result, LmProgress& p) {
+  constexpr double kMaxLambdaScale = 1e6;
+  const PointJacobian J = tipJacobian(arm, result.q);
+  ++result.iterations;
+  const double scale = J.rowwise().squaredNorm().maxCoeff();
+  while (p.lambda_scale < kMaxLambdaScale) {
+    const Configuration step =
+        constrainedDampedStep(sections, J, p.error, result.q, p.lambda_scale * scale);
+    const Configuration trial = project(result.q + step);
+    const Vector3 trial_tip = tipPosition(arm, trial);
+    const double trial_norm = (target_m - trial_tip).norm();
+    if (trial_norm < p.error_norm) {
+      result.q = trial;
+      result.tip = trial_tip;
+      p.error = target_m - trial_tip;
+      p.error_norm = trial_norm;
+      p.lambda_scale = std::max(p.lambda_scale * 0.3, 1e-9);
+      return true;
+    }
+    p.lambda_scale *= 4.0;
+  }
+  return false;
+}
 
 }  // namespace detail
 }  // namespace continuum

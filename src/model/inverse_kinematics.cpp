@@ -1,6 +1,5 @@
 #include "continuum/model/inverse_kinematics.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -18,25 +17,6 @@ std::string toString(IkStatus status) {
 
 namespace {
 
-// The damped least-squares step dq = N (JN)^T (JN (JN)^T + lambda I)^-1 e over the free
-// directions N of each section's hexagon.
-Configuration dampedStep(const PointJacobian& J, const Vector3& error, const Configuration& q,
-                         double lambda, double l_max) {
-  const Matrix3 damping = lambda * Matrix3::Identity();
-  const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
-  const detail::SectionBounds hexagon{{l_max, l_max, l_max, l_max, l_max, l_max}};
-  const detail::SectionBounds sections[kSectionCount] = {hexagon, hexagon, hexagon};
-  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
-  bool constrained = false;
-  const int columns = detail::activeSetBasis(sections, q, free_step, N, constrained);
-  if (!constrained) return free_step;
-  if (columns == 0) return Configuration::Zero();
-  const Eigen::MatrixXd Jn = J * N.leftCols(columns);
-  const Eigen::VectorXd reduced =
-      Jn.transpose() * (Jn * Jn.transpose() + damping).llt().solve(error);
-  return N.leftCols(columns) * reduced;
-}
-
 // Seed of the restart stream: a hash of the start configuration's bits.
 std::uint64_t startSeed(const Configuration& start) {
   std::uint64_t seed = 0x51ED270B27D1A3ULL;
@@ -51,14 +31,7 @@ std::uint64_t startSeed(const Configuration& start) {
 void checkIkInput(const Configuration& start, const Vector3& target_m, const IkOptions& options) {
   if (!start.allFinite()) throw InputError("IK start configuration must be finite");
   if (!target_m.allFinite()) throw InputError("IK target must be finite");
-  if (!(options.tolerance_m > 0.0) || !std::isfinite(options.tolerance_m)) {
-    throw InputError("IK tolerance must be positive and finite");
-  }
-  if (options.max_iterations < 1) throw InputError("IK iteration cap must be at least 1");
-  if (options.max_restarts < 0) throw InputError("IK restart count must be non-negative");
-  if (!(options.initial_damping > 0.0) || !std::isfinite(options.initial_damping)) {
-    throw InputError("IK initial damping must be positive and finite");
-  }
+  detail::checkIkOptions(options);
 }
 
 }  // namespace
@@ -67,48 +40,25 @@ IkResult solveIk(const ArmModel& arm, const Configuration& start, const Vector3&
                  const IkOptions& options) {
   checkIkInput(start, target_m, options);
   const double l_max = arm.lengthLimit();
-  IkResult result;
-  result.q = projectToFeasible(start, l_max);
-  result.tip = tipPosition(arm, result.q);
-  Vector3 error = target_m - result.tip;
-  double error_norm = error.norm();
-
   // Levenberg-Marquardt on the 3-D tip error with the minimum-norm damped step (a 3x3 solve),
   // restricted to the directions the hexagon constraints leave free (active set), then projected
-  // onto the feasible set. A trial is accepted only if it reduces the error; the damping shrinks
-  // on success and grows on failure.
-  double lambda_scale = options.initial_damping;
-  constexpr double kMaxLambdaScale = 1e6;
+  // onto the feasible set (detail::lmIteration).
+  const detail::SectionBounds hexagon{{l_max, l_max, l_max, l_max, l_max, l_max}};
+  const detail::SectionBounds sections[kSectionCount] = {hexagon, hexagon, hexagon};
+  const auto project = [l_max](const Configuration& q) { return projectToFeasible(q, l_max); };
+  IkResult result;
+  result.q = project(start);
+  detail::LmProgress progress = detail::lmStart(arm, target_m, options.initial_damping, result);
   int restarts_left = options.max_restarts;
   std::optional<Rng> restart_rng;
-  Configuration best_q = result.q;
-  Vector3 best_tip = result.tip;
-  double best_error = error_norm;
-  while (error_norm > options.tolerance_m && result.iterations < options.max_iterations) {
-    const PointJacobian J = tipJacobian(arm, result.q);
-    ++result.iterations;
-    const double scale = J.rowwise().squaredNorm().maxCoeff();
-    bool improved = false;
-    while (!improved && lambda_scale < kMaxLambdaScale) {
-      const Configuration step = dampedStep(J, error, result.q, lambda_scale * scale, l_max);
-      const Configuration trial = projectToFeasible(result.q + step, l_max);
-      const Vector3 trial_tip = tipPosition(arm, trial);
-      const double trial_norm = (target_m - trial_tip).norm();
-      if (trial_norm < error_norm) {
-        result.q = trial;
-        result.tip = trial_tip;
-        error = target_m - trial_tip;
-        error_norm = trial_norm;
-        lambda_scale = std::max(lambda_scale * 0.3, 1e-9);
-        improved = true;
-      } else {
-        lambda_scale *= 4.0;
-      }
-    }
-    if (error_norm < best_error) {
-      best_q = result.q;
-      best_tip = result.tip;
-      best_error = error_norm;
+  IkResult best = result;
+  double best_error = progress.error_norm;
+  while (progress.error_norm > options.tolerance_m && result.iterations < options.max_iterations) {
+    const bool improved = detail::lmIteration(arm, target_m, sections, project, result, progress);
+    if (progress.error_norm < best_error) {
+      best.q = result.q;
+      best.tip = result.tip;
+      best_error = progress.error_norm;
     }
     if (!improved) {
       // A (constrained) local minimum: no damped step helps. Restart from a random feasible
@@ -116,20 +66,18 @@ IkResult solveIk(const ArmModel& arm, const Configuration& start, const Vector3&
       if (restarts_left-- <= 0) break;
       if (!restart_rng) restart_rng.emplace(startSeed(start));
       result.q = sampleFeasible(l_max, *restart_rng);
-      result.tip = tipPosition(arm, result.q);
-      error = target_m - result.tip;
-      error_norm = error.norm();
-      lambda_scale = options.initial_damping;
+      progress = detail::lmStart(arm, target_m, options.initial_damping, result);
       ++result.restarts;
     }
   }
-  if (best_error < error_norm) {
-    result.q = best_q;
-    result.tip = best_tip;
-    error_norm = best_error;
+  if (best_error < progress.error_norm) {
+    result.q = best.q;
+    result.tip = best.tip;
+    progress.error_norm = best_error;
   }
-  result.error_m = error_norm;
-  result.status = error_norm <= options.tolerance_m ? IkStatus::Converged : IkStatus::NotConverged;
+  result.error_m = progress.error_norm;
+  result.status =
+      progress.error_norm <= options.tolerance_m ? IkStatus::Converged : IkStatus::NotConverged;
   return result;
 }
 

@@ -1,6 +1,5 @@
 #include "continuum/planning/goal_configuration.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -98,79 +97,30 @@ Configuration projectRegion(const Region& r, const Configuration& q) {
   return out;
 }
 
-Configuration dampedStep(const Region& r, const PointJacobian& J, const Vector3& error,
-                         const Configuration& q, double lambda) {
-  const Matrix3 damping = lambda * Matrix3::Identity();
-  const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
-  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
-  bool constrained = false;
-  const int columns = detail::activeSetBasis(r.section, q, free_step, N, constrained);
-  if (!constrained) return free_step;
-  if (columns == 0) return Configuration::Zero();
-  // Fixed-capacity matrices: no heap allocation in the inner loop.
-  using Reduced = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kConfigurationSize>;
-  using ReducedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kConfigurationSize, 1>;
-  const Reduced Jn = J * N.leftCols(columns);
-  const Matrix3 JJ = Jn * Jn.transpose() + damping;
-  const ReducedVector reduced = Jn.transpose() * JJ.llt().solve(error);
-  return N.leftCols(columns) * reduced;
-}
-
-void checkIkOptions(const IkOptions& options) {
-  if (!(options.tolerance_m > 0.0) || !std::isfinite(options.tolerance_m)) {
-    throw InputError("IK tolerance must be positive and finite");
-  }
-  if (options.max_iterations < 1) throw InputError("IK iteration cap must be at least 1");
-  if (!(options.initial_damping > 0.0) || !std::isfinite(options.initial_damping)) {
-    throw InputError("IK initial damping must be positive and finite");
-  }
-}
-
 // Levenberg-Marquardt within the region (validated input).
 IkResult boxIk(const ArmModel& arm, const Region& region, const Configuration& start,
                const Vector3& target, const IkOptions& options) {
+  const auto project = [&region](const Configuration& q) { return projectRegion(region, q); };
   IkResult result;
-  result.q = projectRegion(region, start);
-  result.tip = tipPosition(arm, result.q);
-  Vector3 error = target - result.tip;
-  double error_norm = error.norm();
-  double lambda_scale = options.initial_damping;
-  constexpr double kMaxLambdaScale = 1e6;
+  result.q = project(start);
+  detail::LmProgress progress = detail::lmStart(arm, target, options.initial_damping, result);
   // Errors of the last iterations: a solve that has not halved its error over the last
   // kStallWindow iterations is crawling along the box's faces and is given up (the caller tries
   // other starts), which keeps infeasible boxes cheap.
   constexpr int kStallWindow = 4;
   double history[kStallWindow];
-  while (error_norm > options.tolerance_m && result.iterations < options.max_iterations) {
+  while (progress.error_norm > options.tolerance_m && result.iterations < options.max_iterations) {
     if (result.iterations >= 2 * kStallWindow &&
-        error_norm > 0.5 * history[result.iterations % kStallWindow]) {
+        progress.error_norm > 0.5 * history[result.iterations % kStallWindow]) {
       break;
     }
-    history[result.iterations % kStallWindow] = error_norm;
-    const PointJacobian J = tipJacobian(arm, result.q);
-    ++result.iterations;
-    const double scale = J.rowwise().squaredNorm().maxCoeff();
-    bool improved = false;
-    while (!improved && lambda_scale < kMaxLambdaScale) {
-      const Configuration step = dampedStep(region, J, error, result.q, lambda_scale * scale);
-      const Configuration trial = projectRegion(region, result.q + step);
-      const Vector3 trial_tip = tipPosition(arm, trial);
-      const double trial_norm = (target - trial_tip).norm();
-      if (trial_norm < error_norm) {
-        result.q = trial;
-        result.tip = trial_tip;
-        error = target - trial_tip;
-        error_norm = trial_norm;
-        lambda_scale = std::max(lambda_scale * 0.3, 1e-9);
-        improved = true;
-      } else {
-        lambda_scale *= 4.0;
-      }
-    }
-    if (!improved) break;  // a constrained local minimum
+    history[result.iterations % kStallWindow] = progress.error_norm;
+    // A constrained local minimum ends the solve.
+    if (!detail::lmIteration(arm, target, region.section, project, result, progress)) break;
   }
-  result.error_m = error_norm;
-  result.status = error_norm <= options.tolerance_m ? IkStatus::Converged : IkStatus::NotConverged;
+  result.error_m = progress.error_norm;
+  result.status =
+      progress.error_norm <= options.tolerance_m ? IkStatus::Converged : IkStatus::NotConverged;
   return result;
 }
 
@@ -208,7 +158,7 @@ IkResult solveIkInBox(const ArmModel& arm, const Configuration& start, const Vec
   if (!(half_width_m >= 0.0) || std::isnan(half_width_m)) {
     throw InputError("box IK: the half-width must be non-negative");
   }
-  checkIkOptions(options);
+  detail::checkIkOptions(options);
   const Region region =
       makeRegion(centre, std::min(half_width_m, 4.0 * arm.lengthLimit()), arm.lengthLimit());
   return boxIk(arm, region, start, target_m, options);
