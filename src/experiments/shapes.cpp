@@ -30,6 +30,16 @@ void requireRotation(const Matrix3& r) {
   }
 }
 
+// The arguments every closed shape takes: @p shape names it in the messages ("circle"), @p size
+// names its size ("radius").
+void requireShape(const std::string& shape, const Vector3& centre_m, const std::string& size,
+                  double size_m, const Matrix3& orientation, double step_m) {
+  requireFinite(centre_m, shape + " centre");
+  requirePositive(size_m, shape + " " + size);
+  requirePositive(step_m, "waypoint step");
+  requireRotation(orientation);
+}
+
 int segmentsFor(double length_m, double step_m, int minimum) {
   const double n = std::ceil(length_m / step_m);
   if (n > kMaxWaypoints) {
@@ -72,10 +82,7 @@ Matrix3 rotationFromRollPitchYaw(double roll_rad, double pitch_rad, double yaw_r
 
 std::vector<Vector3> circleWaypoints(const Vector3& centre_m, double radius_m,
                                      const Matrix3& orientation, double step_m) {
-  requireFinite(centre_m, "circle centre");
-  requirePositive(radius_m, "circle radius");
-  requirePositive(step_m, "waypoint step");
-  requireRotation(orientation);
+  requireShape("circle", centre_m, "radius", radius_m, orientation, step_m);
   // The chord 2 r sin(pi / n) is shorter than the arc 2 pi r / n <= step.
   const int n = segmentsFor(2.0 * M_PI * radius_m, step_m, 8);
   std::vector<Vector3> out;
@@ -91,10 +98,7 @@ std::vector<Vector3> circleWaypoints(const Vector3& centre_m, double radius_m,
 
 std::vector<Vector3> figure8Waypoints(const Vector3& centre_m, double half_length_m,
                                       const Matrix3& orientation, double step_m) {
-  requireFinite(centre_m, "figure-8 centre");
-  requirePositive(half_length_m, "figure-8 half-length");
-  requirePositive(step_m, "waypoint step");
-  requireRotation(orientation);
+  requireShape("figure-8", centre_m, "half-length", half_length_m, orientation, step_m);
   const double a = half_length_m;
   auto local = [a](double t) {
     const double s = std::sin(t), c = std::cos(t), d = 1.0 + s * s;
@@ -129,10 +133,7 @@ std::vector<Vector3> figure8Waypoints(const Vector3& centre_m, double half_lengt
 
 std::vector<Vector3> rotatedCubeWaypoints(const Vector3& centre_m, double edge_m,
                                           const Matrix3& orientation, double step_m) {
-  requireFinite(centre_m, "cube centre");
-  requirePositive(edge_m, "cube edge");
-  requirePositive(step_m, "waypoint step");
-  requireRotation(orientation);
+  requireShape("cube", centre_m, "edge", edge_m, orientation, step_m);
   // Vertices by bits (x, y, z); two loops from 000 that together cover every edge, the four
   // z-parallel edges twice.
   static const int circuit[] = {0b000, 0b100, 0b101, 0b111, 0b110, 0b010, 0b011, 0b001, 0b000,
