@@ -32,6 +32,7 @@ void registerTrace(CLI::App& app, Context& context) {
       const continuum::ArmModel arm = context.arm();
       continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
       TraceSetup setup = makeTraceSetup(arm, *options);
+      startTheClock(setup);
       const continuum::TraceResult result = continuum::planTrace(
           arm, setup.request, setup.options, setup.reach.get(), setup.table.get());
       if (result.planned()) continuum::writeTimedPathCsv(options->out, result.plan.path);

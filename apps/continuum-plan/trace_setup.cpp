@@ -40,6 +40,11 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
   c.add_flag("--pure-seed", o.pure_seed,
              "point to point with --start: the seed's method only (no time-optimal goal "
              "configuration in the last layer, no time-metric shortcutting)");
+  c.add_option("--time-limit", o.time_limit,
+               "stop planning after this many seconds (0 < S <= 3600; default: no limit, and the "
+               "result does not depend on the machine's speed); point to point with --start: "
+               "keep improving the path until then (anytime detour rounds, one search per "
+               "--threads)");
   c.add_option("--planner", o.planner, "ik-seq | ik-global | bf (default ik-seq)");
   c.add_option("--cube-size", o.cube_size, "cube edge [m] (default 0.01)");
   c.add_option("--per-cube", o.per_cube,
@@ -198,6 +203,10 @@ continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const Trace
   t.planner.bf_neighbourhood = o.bf_neighbourhood;
   t.planner.seed = o.seed;
   t.planner.threads = o.threads;
+  if (!o.time_limit.empty()) {
+    t.improve_until_stopped = true;
+    t.detour_threads = o.threads;  // our collision checker is thread-safe
+  }
   if (!o.start.empty()) {
     const continuum::Configuration start = parseConfiguration(o.start, "--start");
     requireFeasible(arm, start, "--start");
@@ -212,6 +221,10 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   TraceSetup setup;
   const double safety_margin = readTarget(o, setup);
   setup.options = traceOptions(arm, o, safety_margin);
+  if (!o.time_limit.empty()) {
+    setup.time_limit_s = parsePositive(o.time_limit, "--time-limit");
+    if (setup.time_limit_s > 3600.0) throw InputError("--time-limit must be at most 3600 s");
+  }
   const continuum::TraceOptions& t = setup.options;
   const auto t0 = std::chrono::steady_clock::now();
   if (t.planner.kind == continuum::PlannerKind::BruteForce) {
@@ -221,6 +234,16 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   }
   setup.setup_time_s = secondsSince(t0);
   return setup;
+}
+
+void startTheClock(TraceSetup& setup) {
+  if (!(setup.time_limit_s > 0.0)) return;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(setup.time_limit_s));
+  setup.options.planner.should_stop = [deadline] {
+    return std::chrono::steady_clock::now() >= deadline;
+  };
 }
 
 nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResult& result) {
@@ -248,6 +271,7 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
   j["population_time_s"] = result.plan.population_time_s;
   j["search_time_s"] = result.plan.search_time_s;
   j["planning_time_s"] = result.total_time_s;
+  if (setup.time_limit_s > 0.0) j["time_limit_s"] = setup.time_limit_s;
   j["cube_repairs"] = result.cube_repairs;
   j["motions"] = {{"searches", result.plan.motion.searches},
                   {"checked", result.plan.motion.edges_checked},

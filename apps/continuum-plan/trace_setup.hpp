@@ -27,6 +27,7 @@ struct TraceCliOptions {
   std::vector<std::string> line_end;
   bool point_to_point = false;
   bool pure_seed = false;
+  std::string time_limit;  ///< empty: no limit
   std::vector<std::string> start;
   std::string planner = "ik-seq";
   std::string cube_size = "0.01";
@@ -57,7 +58,12 @@ struct TraceSetup {
   std::shared_ptr<const continuum::ReachabilityMap> reach;  ///< IK planners
   std::shared_ptr<const continuum::LookupTable> table;      ///< BF
   double setup_time_s = 0.0;  ///< building/loading the map or table [s]
+  double time_limit_s = 0.0;  ///< --time-limit [s]; 0 = none
 };
+
+/// Sets setup.options.planner.should_stop to fire @p setup's time limit from now (nothing
+/// without a limit). Call it right before planTrace.
+void startTheClock(TraceSetup& setup);
 
 /// Validates @p cli and builds the problem; throws continuum::InputError naming the option.
 TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& cli);

@@ -92,7 +92,9 @@ TEST_F(TraceCli, BadInputIsExitTwoAndWritesNothing) {
            "--scenario small-circle-1 --shape circle", "--shape circle --centre 0 0 nan",
            "--shape line", "--scenario small-circle-1 --start 0.03 0 0 0 0 0",
            "--scenario small-circle-1 --obstacles /nonexistent.csv",
-           "--shape circle --metric fast"}) {
+           "--shape circle --metric fast", "--shape circle --time-limit 0",
+           "--shape circle --time-limit -1", "--shape circle --time-limit 4000",
+           "--shape circle --time-limit soon"}) {
     const auto r = runCli("trace " + args + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << args;

@@ -12,6 +12,7 @@
 #include <functional>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "continuum/common/error.hpp"
@@ -273,14 +274,16 @@ TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
 }
 
 TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
-  // Two detour searches per round on two threads until a 0.4 s limit.
+  // Two detour searches per round on two threads until a 0.4 s limit (4 s in a sanitizer
+  // build, so that rounds still run there: scripts/tsan_ompl.sh runs this test).
+  const auto limit = std::chrono::milliseconds(CONTINUUM_SANITIZED_BUILD ? 4000 : 400);
   for (std::uint64_t seed = 71; seed <= 74; ++seed) {
     const Scene s = randomScene(seed);
     continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
     o.planner.start = s.start;
     o.improve_until_stopped = true;
     o.detour_threads = 2;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
+    const auto deadline = std::chrono::steady_clock::now() + limit;
     o.planner.should_stop = [deadline] { return std::chrono::steady_clock::now() >= deadline; };
     const continuum::TraceResult res = continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
     ASSERT_TRUE(res.planned()) << "seed " << seed;
@@ -372,7 +375,8 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
     std::ostringstream start;
     start.precision(17);
     for (int k = 0; k < 6; ++k) start << s.start[k] << " ";
-    for (const char* planner : {"ik-seq", "ik-global"}) {
+    // ik-seq, ik-global, and ik-seq improving its path until a time limit (anytime).
+    for (const char* planner : {"ik-seq", "ik-global", "ik-seq --time-limit 0.6 --json"}) {
       const std::string out = dir + "/t.csv";
       std::remove(out.c_str());
       const auto res = continuum_test::runCli(
@@ -385,9 +389,17 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
       const continuum::TimedPath path = continuum::readTimedPathCsv(out, kArm);
       EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - 1.2e-3)
           << seed << planner;
+      if (std::string(planner).find("--time-limit") != std::string::npos) {
+        const auto j = nlohmann::json::parse(res.out);
+        EXPECT_DOUBLE_EQ(j["time_limit_s"].get<double>(), 0.6);
+        EXPECT_NEAR(path.duration(), j["cost_s"].get<double>(), 1e-9);
+        if (!CONTINUUM_SANITIZED_BUILD) {
+          EXPECT_LT(j["planning_time_s"].get<double>(), 0.6 + 0.3) << seed;
+        }
+      }
     }
   }
-  EXPECT_GE(planned, 8);
+  EXPECT_GE(planned, 12);
 }
 
 }  // namespace
