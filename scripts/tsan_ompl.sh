@@ -1,6 +1,7 @@
 #!/bin/sh
 # ThreadSanitizer build of the OMPL adapter's concurrency tests (concurrent isValid/clearance,
-# concurrent goal sampling) in build-tsan/, then runs them. OMPL and FCL themselves are not
+# concurrent goal sampling) and of the anytime detour rounds' parallel searches in build-tsan/,
+# then runs them. OMPL and FCL themselves are not
 # instrumented (Debian binaries): races inside them are not seen.
 set -eu
 cd "$(dirname "$0")/.."
@@ -18,6 +19,9 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITH
   -DCMAKE_CXX_FLAGS=-fsanitize=thread -DCONTINUUM_SANITIZED_BUILD=ON \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCONTINUUM_BUILD_BENCHMARKS=OFF \
   -DCONTINUUM_BUILD_EXAMPLES=OFF > /dev/null
-cmake --build "$dir" -j2 --target test_ompl_validity test_ompl_goal
+cmake --build "$dir" -j2 --target test_ompl_validity test_ompl_goal test_trace_guarantee
 TSAN_OPTIONS="halt_on_error=1 ${TSAN_OPTIONS:-}" "$dir/tests/test_ompl_validity"
 TSAN_OPTIONS="halt_on_error=1 ${TSAN_OPTIONS:-}" "$dir/tests/test_ompl_goal"
+# The anytime detour rounds: two searches at once on the shared collision checker.
+TSAN_OPTIONS="halt_on_error=1 ${TSAN_OPTIONS:-}" "$dir/tests/test_trace_guarantee" \
+  --gtest_filter=TraceGuarantee.ParallelAnytimeRoundsStopAtTheLimitAndKeepIt
