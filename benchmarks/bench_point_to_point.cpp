@@ -93,6 +93,7 @@ struct Settings {
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
   bool anytime = true;             // our planners: improve until the time limit
   int first_case = 0;              // run cases first_case .. cases - 1
+  std::vector<int> only_cases;     // non-empty: run these case indices only (each < cases)
   int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
 };
 
@@ -367,6 +368,10 @@ int run(const Settings& s) {
   const auto bench_started = std::chrono::steady_clock::now();
   int cases_done = 0;
   for (int n = s.first_case; n < s.cases; ++n) {
+    if (!s.only_cases.empty() &&
+        std::find(s.only_cases.begin(), s.only_cases.end(), n) == s.only_cases.end()) {
+      continue;
+    }
     continuum::Rng rng(continuum::childSeed(s.seed, static_cast<std::uint64_t>(n)));
     Case base;
     base.start = continuum::sampleFeasible(arm.lengthLimit(), rng);
@@ -547,7 +552,7 @@ int run(const Settings& s) {
         rows.push_back(row);
       }
     }
-    cases_done = n + 1 - s.first_case;
+    ++cases_done;
     if ((n + 1) % 50 == 0 || n + 1 == s.cases) {
       std::fprintf(stderr, "%d / %d cases, %.0f s\n", n + 1, s.cases, seconds(bench_started));
     }
@@ -704,6 +709,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--first-case", s.first_case, "first case index (cases first-case .. cases - 1)")
       ->capture_default_str();
+  app.add_option("--only-cases", s.only_cases,
+                 "run only these case indices of first-case .. cases - 1 (e.g. to rerun a "
+                 "CSV's worst cases with another time limit)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--max-seconds", s.max_seconds,
                  "start no new case after this wall time [s] (0 = run all cases)")
       ->capture_default_str();
