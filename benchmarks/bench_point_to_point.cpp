@@ -71,6 +71,9 @@ struct Settings {
   std::vector<std::string> planners{"ik-seq", "ik-global", "bf",           "RRTConnect",
                                     "PRM",    "ik-seq+sc", "RRTConnect+sc"};
   double time_limit_s = 1.0;
+  // Our planners' stop hook fires this long before the limit, so that they return by it (the
+  // stop is polled between motion checks, IK solves and layers: a few ms).
+  double stop_margin_s = 0.01;
   double simplify_time_s = 0.2;
   double goal_tolerance_m = 0.001;
   double safety_margin_m = 0.01;
@@ -320,6 +323,9 @@ int run(const Settings& s) {
   if (!(s.time_limit_s > 0.0) || !(s.goal_tolerance_m > 0.0) || !(s.safety_margin_m >= 0.0)) {
     throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
   }
+  if (!(s.stop_margin_s >= 0.0) || !(s.stop_margin_s < s.time_limit_s)) {
+    throw continuum::InputError("--stop-margin must be in [0, --time-limit)");
+  }
   for (const std::string& name : s.planners) {
     auto strip = [](const std::string& x, const char* suffix) {
       return x.size() > 3 && x.compare(x.size() - 3, 3, suffix) == 0 ? x.substr(0, x.size() - 3)
@@ -464,7 +470,8 @@ int run(const Settings& s) {
           if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
           const auto deadline = std::chrono::steady_clock::now() +
                                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(s.time_limit_s));
+                                    std::chrono::duration<double>(s.time_limit_s -
+                                                                  s.stop_margin_s));
           options.planner.should_stop = [deadline] {
             return std::chrono::steady_clock::now() >= deadline;
           };
@@ -582,10 +589,11 @@ int run(const Settings& s) {
   }
 
   std::printf(
-      "Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s, goal "
-      "tolerance %.4f m, safety margin %.3f m, %d planner thread(s)\n",
-      cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s, s.goal_tolerance_m,
-      s.safety_margin_m, s.threads);
+      "Deng 2019 point-to-point test: %d cases, seed %llu, time limit %.2f s (our planners "
+      "stopped %.3f s before it), goal tolerance %.4f m, safety margin %.3f m, %d planner "
+      "thread(s)\n",
+      cases_done, static_cast<unsigned long long>(s.seed), s.time_limit_s, s.stop_margin_s,
+      s.goal_tolerance_m, s.safety_margin_m, s.threads);
   std::printf(
       "LB (goal configuration search): median %.2f ms, p90 %.2f ms, max %.2f ms; LB "
       "median %.2f s, p90 %.2f s; %d cases without a goal configuration\n",
@@ -666,6 +674,10 @@ int main(int argc, char** argv) {
                  "not a planner); ik-seq+gc ik-global+gc bf+gc: ending on the time-optimal goal "
                  "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
                  "appended, then shortcut")
+      ->capture_default_str();
+  app.add_option("--stop-margin", s.stop_margin_s,
+                 "our planners' stop fires this long before the time limit, so that they return "
+                 "by it [s]")
       ->capture_default_str();
   app.add_option("--time-limit", s.time_limit_s, "time limit per planner and case [s]")
       ->capture_default_str();

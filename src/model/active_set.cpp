@@ -1,6 +1,5 @@
 #include "model/active_set.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "continuum/common/error.hpp"
@@ -53,25 +52,6 @@ int activeSetBasis(const SectionBounds (&sections)[kSectionCount], const Configu
     for (int c = 0; c < free; ++c) N.block<2, 1>(2 * i, columns++) = basis.col(c);
   }
   return columns;
-}
-
-Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
-                                    const PointJacobian& J, const Vector3& error,
-                                    const Configuration& q, double lambda) {
-  const Matrix3 damping = lambda * Matrix3::Identity();
-  const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
-  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
-  bool constrained = false;
-  const int columns = activeSetBasis(sections, q, free_step, N, constrained);
-  if (!constrained) return free_step;
-  if (columns == 0) return Configuration::Zero();
-  // Fixed-capacity matrices: no heap allocation in the inner loop.
-  using Reduced = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kConfigurationSize>;
-  using ReducedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kConfigurationSize, 1>;
-  const Reduced Jn = J * N.leftCols(columns);
-  const Matrix3 JJ = Jn * Jn.transpose() + damping;
-  const ReducedVector reduced = Jn.transpose() * JJ.llt().solve(error);
-  return N.leftCols(columns) * reduced;
 }
 
 void checkIkOptions(const IkOptions& options) {

@@ -4,8 +4,10 @@
 // box: smaller b_k).
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <type_traits>
 
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
@@ -40,9 +42,32 @@ int activeSetBasis(const SectionBounds (&sections)[kSectionCount], const Configu
 
 /// The damped least-squares step dq = N (JN)^T (JN (JN)^T + lambda I)^-1 e over the free
 /// directions N of the sections' polygons at @p q (the plain damped step when none binds).
+/// The reduced problem is solved in the matrix types given: heap-free fixed-capacity ones
+/// (kFixedCapacity) or dynamic ones. They round differently in the last bits; solveIk keeps
+/// the dynamic ones it always had, so its results (and every table built on them) stay the same.
+template <bool kFixedCapacity>
 Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
                                     const PointJacobian& J, const Vector3& error,
-                                    const Configuration& q, double lambda);
+                                    const Configuration& q, double lambda) {
+  const Matrix3 damping = lambda * Matrix3::Identity();
+  const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
+  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
+  bool constrained = false;
+  const int columns = activeSetBasis(sections, q, free_step, N, constrained);
+  if (!constrained) return free_step;
+  if (columns == 0) return Configuration::Zero();
+  using Reduced = std::conditional_t<
+      kFixedCapacity, Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kConfigurationSize>,
+      Eigen::MatrixXd>;
+  using ReducedVector = std::conditional_t<
+      kFixedCapacity, Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kConfigurationSize, 1>,
+      Eigen::VectorXd>;
+  using Gram = std::conditional_t<kFixedCapacity, Matrix3, Eigen::MatrixXd>;
+  const Reduced Jn = J * N.leftCols(columns);
+  const Gram JJ = Jn * Jn.transpose() + damping;
+  const ReducedVector reduced = Jn.transpose() * JJ.llt().solve(error);
+  return N.leftCols(columns) * reduced;
+}
 
 /// Throws InputError for a non-positive or non-finite tolerance or damping, an iteration cap
 /// below 1 or a negative restart count.
@@ -59,11 +84,12 @@ struct LmProgress {
 LmProgress lmStart(const ArmModel& arm, const Vector3& target_m, double initial_damping,
                    IkResult& result);
 
-/// One LM iteration on the tip error: damped steps over the free directions, each projected by
+/// One LM iteration on the tip error: damped steps over the free directions
+/// (constrainedDampedStep<kFixedCapacity>), each projected by
 /// @p project (Configuration -> Configuration, onto the sections' set), the damping growing x4
 /// per rejected trial until one reduces the error (accepted, damping x0.3). False when none
 /// does before the damping reaches 1e6: a (constrained) local minimum.
-template <class Project>
+template <bool kFixedCapacity, class Project>
 bool lmIteration(const ArmModel& arm, const Vector3& target_m,
                  const SectionBounds (&sections)[kSectionCount], const Project& project,
                  IkResult& result, LmProgress& p) {
@@ -73,7 +99,8 @@ bool lmIteration(const ArmModel& arm, const Vector3& target_m,
   const double scale = J.rowwise().squaredNorm().maxCoeff();
   while (p.lambda_scale < kMaxLambdaScale) {
     const Configuration step =
-        constrainedDampedStep(sections, J, p.error, result.q, p.lambda_scale * scale);
+        constrainedDampedStep<kFixedCapacity>(sections, J, p.error, result.q,
+                                              p.lambda_scale * scale);
     const Configuration trial = project(result.q + step);
     const Vector3 trial_tip = tipPosition(arm, trial);
     const double trial_norm = (target_m - trial_tip).norm();

@@ -116,7 +116,7 @@ IkResult boxIk(const ArmModel& arm, const Region& region, const Configuration& s
     }
     history[result.iterations % kStallWindow] = progress.error_norm;
     // A constrained local minimum ends the solve.
-    if (!detail::lmIteration(arm, target, region.section, project, result, progress)) break;
+    if (!detail::lmIteration<true>(arm, target, region.section, project, result, progress)) break;
   }
   result.error_m = progress.error_norm;
   result.status =
