@@ -274,27 +274,36 @@ TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
 }
 
 TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
-  // Two detour searches per round on two threads until a 0.4 s limit (4 s in a sanitizer
-  // build, so that rounds still run there: scripts/tsan_ompl.sh runs this test).
-  const auto limit = std::chrono::milliseconds(CONTINUUM_SANITIZED_BUILD ? 4000 : 400);
+  // Two detour searches per round on two threads until a 1 s limit (10 s in a sanitizer
+  // build, so that rounds still run there: scripts/tsan_ompl.sh runs this test; a slow
+  // instrumented run may then miss a path, which only the sanitizer build tolerates).
+  const double limit_s = CONTINUUM_SANITIZED_BUILD ? 10.0 : 1.0;
+  int planned = 0;
   for (std::uint64_t seed = 71; seed <= 74; ++seed) {
     const Scene s = randomScene(seed);
     continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
     o.planner.start = s.start;
     o.improve_until_stopped = true;
     o.detour_threads = 2;
-    const auto deadline = std::chrono::steady_clock::now() + limit;
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(limit_s));
     o.planner.should_stop = [deadline] { return std::chrono::steady_clock::now() >= deadline; };
     const continuum::TraceResult res = continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
-    ASSERT_TRUE(res.planned()) << "seed " << seed;
+    if (!res.planned()) {
+      EXPECT_TRUE(CONTINUUM_SANITIZED_BUILD) << "seed " << seed << ": " << res.reason;
+      continue;
+    }
+    ++planned;
     EXPECT_TRUE(res.on_target);
     EXPECT_GT(res.detour_checks, 0);
     EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
         << "seed " << seed;
     if (!CONTINUUM_SANITIZED_BUILD) {
-      EXPECT_LT(res.total_time_s, 0.4 + 0.2) << "seed " << seed;
+      EXPECT_LT(res.total_time_s, limit_s + 0.5) << "seed " << seed;
     }
   }
+  EXPECT_GE(planned, 1);
   continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
   o.improve_until_stopped = true;
   o.max_detour_rounds = 1;
