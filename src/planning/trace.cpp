@@ -414,6 +414,8 @@ class TraceRun {
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
   }
 
+  static constexpr int kRounds = 2;  // the improving rounds without improve_until_stopped
+
   // Rounds of detour search then shortcut, each round starting from the last one's path (the
   // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
   // path (empty: none) and its cost in @p cost.
@@ -429,7 +431,6 @@ class TraceRun {
     so.time = timeMetricOf(arm_, planner_);
     so.should_stop = planner_.should_stop;
     std::vector<Configuration> current;
-    constexpr int kRounds = 2;
     const bool anytime = options_.improve_until_stopped && planner_.should_stop;
     const int rounds = anytime ? options_.max_detour_rounds : kRounds;
     for (int round = 0; round < rounds; ++round) {
@@ -461,7 +462,7 @@ class TraceRun {
   // One round's detour search from @p from. Anytime rounds run one search per planner thread
   // (each with its own seed; the fastest path wins, the first on a tie); else one search.
   DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
-    const int checks = options_.detour_checks / 2;
+    const int checks = options_.detour_checks / kRounds;
     const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
     std::vector<DetourResult> found(static_cast<std::size_t>(searches));
     detail::parallelFor(found.size(), searches, [&](std::size_t i) {
