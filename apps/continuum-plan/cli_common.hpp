@@ -54,6 +54,7 @@ void registerIk(CLI::App& app, Context& context);
 void registerDemo(CLI::App& app, Context& context);
 void registerTrace(CLI::App& app, Context& context);
 void registerValidate(CLI::App& app, Context& context);
+void registerRetime(CLI::App& app, Context& context);
 void registerScenarios(CLI::App& app, Context& context);
 void registerReproduce(CLI::App& app, Context& context);
 

@@ -7,16 +7,38 @@
 
 #include "cli_common.hpp"
 #include "continuum/common/error.hpp"
+#include "continuum/execution/retime.hpp"
 #include "continuum/experiments/shapes.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/planning/timed_path.hpp"
 #include "continuum/planning/trace.hpp"
+#include "retime_report.hpp"
 #include "trace_setup.hpp"
 
 namespace cli {
 
+namespace {
+
+// Writes the planned path, or with @p retime its retiming (nothing if that fails: DSF).
+int writeTrajectory(const continuum::ArmModel& arm, const continuum::TraceResult& result,
+                    bool retime, const std::string& out, nlohmann::json& summary) {
+  if (!retime) {
+    continuum::writeTimedPathCsv(out, result.plan.path);
+    return kExitOk;
+  }
+  const continuum::RetimeOptions options;
+  const continuum::RetimeResult r = continuum::retimeTrajectory(arm, result.plan.path, options);
+  summary["retime"] = retimeJson(r, options);
+  if (!r.passed) return kExitDsf;
+  continuum::writeTimedPathCsv(out, r.path);
+  return kExitOk;
+}
+
+}  // namespace
+
 void registerTrace(CLI::App& app, Context& context) {
   auto options = std::make_shared<TraceCliOptions>();
+  auto retime = std::make_shared<bool>(false);
   CLI::App* trace = app.add_subcommand(
       "trace",
       "Plan a trajectory along a target (--scenario, --shape or --waypoints) and write it as CSV "
@@ -27,28 +49,37 @@ void registerTrace(CLI::App& app, Context& context) {
   trace->add_flag(
       "--json", options->json,
       "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
-  trace->callback([&context, options] {
-    context.action = [&context, options]() -> int {
+  trace->add_flag("--retime", *retime,
+                  "write the trajectory retimed for the controller (as `retime` with its "
+                  "defaults; the summary gains \"retime\"; nothing written and exit 4 if no "
+                  "timing passes)");
+  trace->callback([&context, options, retime] {
+    context.action = [&context, options, retime]() -> int {
       const continuum::ArmModel arm = context.arm();
       continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
       TraceSetup setup = makeTraceSetup(arm, *options);
       startTheClock(setup);
       const continuum::TraceResult result = continuum::planTrace(
           arm, setup.request, setup.options, setup.reach.get(), setup.table.get());
-      if (result.planned()) continuum::writeTimedPathCsv(options->out, result.plan.path);
-      const nlohmann::json summary = traceSummary(setup, result);
+      nlohmann::json summary = traceSummary(setup, result);
+      const int written =
+          result.planned() ? writeTrajectory(arm, result, *retime, options->out, summary) : kExitOk;
       std::ostringstream out;
       if (options->json) {
         out << summary.dump() << '\n';
       } else {
         out << formatTraceSummary(summary);
+        if (summary.contains("retime")) out << "retime:\n" << retimeText(summary["retime"]);
       }
       std::cout << out.str();
       if (!result.planned()) {
         std::cerr << "continuum-plan: no path: " << result.reason << '\n';
         return kExitNotConverged;
       }
-      return kExitOk;
+      if (written == kExitDsf) {
+        std::cerr << "continuum-plan: retime: no timing passes the validation (DSF)\n";
+      }
+      return written;
     };
   });
 }

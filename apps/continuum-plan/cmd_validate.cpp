@@ -11,6 +11,7 @@
 #include "continuum/io/file_io.hpp"
 #include "continuum/io/target_files.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "plant_options.hpp"
 
 namespace cli {
 
@@ -46,9 +47,7 @@ struct ValidateOptions {
   std::string rms_limit = "0.01";
   std::string at_duration;
   std::string sim_out;
-  std::string plant;
-  std::string plant_mismatch;
-  std::string plant_seed = "1";
+  PlantOptions plant;
   std::string target;
   bool json = false;
 };
@@ -65,22 +64,6 @@ double atDuration(const ValidateOptions& o) {
     throw continuum::InputError("--at-duration must be at most 3600 s (got " + o.at_duration + ")");
   }
   return at_duration;
-}
-
-// The simulated plant: --plant's arm, the --arm model with --plant-mismatch, or @p arm itself.
-continuum::ArmModel plantFor(const continuum::ArmModel& arm, const ValidateOptions& o) {
-  if (!o.plant.empty() && !o.plant_mismatch.empty()) {
-    throw continuum::InputError("--plant and --plant-mismatch exclude each other");
-  }
-  if (!o.plant.empty()) return continuum::ArmModel(continuum::loadArmParameters(o.plant));
-  if (o.plant_mismatch.empty()) return arm;
-  const double f = parseNumber(o.plant_mismatch, "--plant-mismatch");
-  const double seed = parseNumber(o.plant_seed, "--plant-seed");
-  if (seed < 0.0 || seed != std::floor(seed)) {
-    throw continuum::InputError("--plant-seed must be a non-negative integer");
-  }
-  return continuum::ArmModel(continuum::scaledPlant(
-      arm.parameters(), continuum::mismatchScale(f, static_cast<std::uint64_t>(seed))));
 }
 
 /// What validate works on, read and checked before any simulation.
@@ -100,8 +83,8 @@ ValidateJob makeJob(const continuum::ArmModel& arm, const ValidateOptions& o) {
   const double at_duration_s = atDuration(o);
   ValidateJob job;
   job.arm = arm;
-  job.plant = plantFor(arm, o);
-  job.separate_plant = !o.plant.empty() || !o.plant_mismatch.empty();
+  job.plant = plantFor(arm, o.plant);
+  job.separate_plant = o.plant.separate();
   job.limit_m = limit_m;
   job.at_duration_s = at_duration_s;
   if (!o.target.empty()) job.target = continuum::readWaypointsCsv(o.target);
@@ -208,13 +191,7 @@ void registerValidate(CLI::App& app, Context& context) {
   cmd->add_option("--sim-out", options->sim_out,
                   "write the simulated time series (t, q, tip, planned tip, pressures) as CSV; "
                   "after a search, of the shortest passing duration (the cap if DSF)");
-  cmd->add_option("--plant", options->plant,
-                  "simulate this arm (JSON, keys of ArmParameters over the defaults) as the plant; "
-                  "the controller keeps the --arm model");
-  cmd->add_option("--plant-mismatch", options->plant_mismatch,
-                  "plant = the --arm model with stiffness, damping, mass, gravity and actuator "
-                  "gain each off by this fraction (0 <= F < 1), signs drawn from --plant-seed");
-  cmd->add_option("--plant-seed", options->plant_seed, "seed of the mismatch signs (default 1)");
+  addPlantOptions(*cmd, options->plant);
   cmd->add_option("--target", options->target,
                   "target shape, waypoints CSV x,y,z: also report the largest distance of the "
                   "simulated tip from it (max_target_deviation_m)");

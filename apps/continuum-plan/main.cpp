@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cli::registerDemo(app, context);
   cli::registerTrace(app, context);
   cli::registerValidate(app, context);
+  cli::registerRetime(app, context);
   cli::registerScenarios(app, context);
   cli::registerReproduce(app, context);
 
