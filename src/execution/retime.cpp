@@ -46,6 +46,10 @@ std::vector<double> pieceDurations(const TimedPath& path) {
 // Reshaping rounds against the lag model (cheap; they stop improving after a few).
 constexpr int kModelRounds = 8;
 
+// The longest timing considered, as a multiple of the input's duration (the validation's cap
+// is 8 x).
+constexpr double kCapScale = 16.0;
+
 // A timing that passed: the shape at its validated duration.
 struct Candidate {
   TimedPath shape;
@@ -76,8 +80,10 @@ class Retimer {
     demand_ = pathDemand(dynamics_, pieces, o_.allocation);
     for (const PieceDemand& d : demand_.pieces) lags_.push_back(d.lag_s);
     const double limit = o_.validation.rms_limit_m;
-    const Candidate model = modelShape(
-        withPieceDurations(pieces, equalLagDurations(demand_, limit, o_.allocation)), limit);
+    cap_s_ = kCapScale * input_.duration();
+    TimedPath first = withPieceDurations(pieces, equalLagDurations(demand_, limit, o_.allocation));
+    if (first.duration() > cap_s_) first = scaled(first, cap_s_ / first.duration());
+    const Candidate model = modelShape(first, limit);
     result_.estimate_s = model.duration_s;
     Candidate best = searchScale(model.shape, model.duration_s / model.shape.duration(), 1.15);
     refine(best);
@@ -108,7 +114,7 @@ class Retimer {
     ValidationOptions v = o_.validation;
     v.rms_limit_m = (1.0 - o_.rms_margin) * o_.validation.rms_limit_m;
     v.min_scale = 1.0 / 16.0;
-    v.max_scale = 16.0;
+    v.max_scale = std::max(1.0, cap_s_ / shape.duration());
     v.initial_scale = std::clamp(initial, v.min_scale, v.max_scale);
     v.bracket_factor = bracket;
     const ValidationResult r = validate(shape, v);
@@ -142,10 +148,14 @@ class Retimer {
 
   // The duration at which the lag model's RMS of @p shape is at most @p limit_m: RMS falls
   // about as 1 / duration, so a few fixed-point steps, then small steps up until it holds.
+  // Clamped to the cap (the lag model's cost grows with the duration).
   double modelDuration(const TimedPath& shape, double limit_m) const {
-    double t = shape.duration();
-    for (int it = 0; it < 4; ++it) t *= modelErrors(shape, t).rms_m / limit_m;
-    for (int it = 0; it < 50 && modelErrors(shape, t).rms_m > limit_m; ++it) t *= 1.005;
+    double t = std::min(shape.duration(), cap_s_);
+    auto step = [&](double x) { return std::clamp(x, 1e-3 * cap_s_, cap_s_); };
+    for (int it = 0; it < 4; ++it) t = step(t * modelErrors(shape, t).rms_m / limit_m);
+    for (int it = 0; it < 50 && t < cap_s_ && modelErrors(shape, t).rms_m > limit_m; ++it) {
+      t = step(t * 1.005);
+    }
     return t;
   }
 
@@ -252,6 +262,7 @@ class Retimer {
   RetimeOptions o_;
   PathDemand demand_;
   std::vector<Matrix6> lags_;
+  double cap_s_ = 0.0;  // the longest timing considered [s]
   Candidate uniform_;
   RetimeResult result_;
 };

@@ -18,12 +18,13 @@ namespace continuum {
 
 /// How the pieces are cut and timed.
 struct AllocationOptions {
-  /// Rows are added along a segment so that no piece moves the tip (chord) more than this [m]
+  /// Rows are added along a segment, equally spaced in C-space, so that its pieces move the tip
+  /// about this far at most [m] (the segment's tip travel through its midpoint divided evenly)
   double max_piece_tip_m = 0.005;
   /// ... nor any coordinate more than this [m].
   double max_piece_length_m = 0.0005;
   /// The steady command change of a piece may use at most this fraction of the slew rate.
-  double slew_fraction = 0.7;
+  double slew_fraction = 1.0;
   /// Shortest piece duration [s] (a piece that moves nothing still needs increasing times).
   double min_piece_s = 1e-4;
   /// The simulation's tail as a fraction of the duration (SimulationOptions::settle_fraction):
