@@ -82,6 +82,26 @@ void prepareOutputDirectory(const std::string& dir) {
   }
 }
 
+// The retimed trajectory of a cell: its duration (null if no timing passed), the lag model's
+// estimate, and on the mismatched plant the nominal-tuned timing's RMS and the robust duration.
+nlohmann::json retimedJson(const continuum::ReproduceCell& c) {
+  const continuum::RetimeResult& r = c.retimed;
+  nlohmann::json j{
+      {"status", r.passed ? "pass" : "DSF"},
+      {"duration_s", r.passed ? nlohmann::json(r.duration_s) : nlohmann::json(nullptr)},
+      {"estimate_s", r.estimate_s},
+      {"simulations", r.simulations},
+      {"trajectory", c.retimed_file}};
+  if (c.retimed_robust_done) {
+    j["mismatch_rms_m"] = std::isfinite(c.retimed_on_mismatch.rms_m)
+                              ? nlohmann::json(c.retimed_on_mismatch.rms_m)
+                              : nlohmann::json(nullptr);
+    j["robust_duration_s"] = c.retimed_robust.passed ? nlohmann::json(c.retimed_robust.duration_s)
+                                                     : nlohmann::json(nullptr);
+  }
+  return j;
+}
+
 nlohmann::json cellJson(const continuum::ReproduceCell& c) {
   nlohmann::json j;
   j["planner"] = continuum::toString(continuum::reproducePlanner(c.planner));
@@ -112,6 +132,7 @@ nlohmann::json cellJson(const continuum::ReproduceCell& c) {
         c.robust.passed ? nlohmann::json(c.robust.duration_s) : nlohmann::json(nullptr);
   }
   j["trajectory"] = c.trajectory_file;
+  if (c.retimed_done) j["retimed"] = retimedJson(c);
   return j;
 }
 
@@ -157,6 +178,8 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
   j["lut_built"] = i.table_built;
   j["planning_phase_s"] = i.planning_s;
   j["validation_phase_s"] = i.validation_s;
+  j["retime"] = s.retime;
+  j["retime_phase_s"] = i.retime_s;
   j["plot_phase_s"] = i.plots_s;
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < r.scenarios.size(); ++k) {
@@ -232,8 +255,11 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   const ReproduceInputs in = buildInputs(arm, o, settings, log);
   continuum::ReproduceResult result = continuum::runReproduce(
       arm, o.run, *in.reach, *in.table, [&](const continuum::ReproduceProgress& p) {
-        const bool planning = p.phase == continuum::ReproduceProgress::Phase::Planning;
-        log.bar(planning ? "planning  " : "validating", p.done, p.total);
+        using Phase = continuum::ReproduceProgress::Phase;
+        log.bar(p.phase == Phase::Planning     ? "planning  "
+                : p.phase == Phase::Validating ? "validating"
+                                               : "retiming  ",
+                p.done, p.total);
         log.line(p.line);
       });
   log.bar("", 0, 0);  // no bar from here on
@@ -316,6 +342,9 @@ void registerReproduce(CLI::App& app, Context& context) {
                   "plant whose stiffness, damping, mass, gravity and actuator gain are each off "
                   "by this fraction, signs drawn from --seed (default 0.1; --quick: 0 = no column)")
       ->check(CLI::Range(0.0, 0.9));
+  cmd->add_flag("--retime{1},--no-retime{0}", options->run.retime,
+                "retimed columns: retime every planned trajectory for the controller and "
+                "validate it (docs/retime.md; default on, --quick: off unless --retime)");
   cmd->add_flag("!--no-common-start", options->run.common_start,
                 "let each planner pick its own start (default: one common start configuration "
                 "per scenario, IK from the straight arm to the first waypoint)");

@@ -74,7 +74,7 @@ class Retimer {
   }
 
   RetimeResult run() {
-    if (o_.validate_input) validateInput();
+    if (o_.validate_input || o_.known_input_validation) validateInput();
     const TimedPath pieces = subdividePath(nominal_, input_, o_.allocation);
     result_.added_rows = pieces.size() - input_.size();
     demand_ = pathDemand(dynamics_, pieces, o_.allocation);
@@ -100,7 +100,8 @@ class Retimer {
   }
 
   void validateInput() {
-    result_.input_validation = validate(input_, o_.validation);
+    result_.input_validation =
+        o_.known_input_validation ? *o_.known_input_validation : validate(input_, o_.validation);
     result_.input_validated = true;
     if (result_.input_validation.passed) {
       uniform_.shape = input_;

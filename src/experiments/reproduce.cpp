@@ -18,6 +18,7 @@
 #include "continuum/io/file_io.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "experiments/reproduce_retime.hpp"
 
 namespace continuum {
 
@@ -285,6 +286,7 @@ ReproduceSettings resolveReproduceSettings(const ReproduceOptions& o) {
   }
   s.plant_mismatch = o.plant_mismatch >= 0.0 ? o.plant_mismatch : (o.quick ? 0.0 : 0.1);
   s.mismatch = mismatchScale(s.plant_mismatch, childSeed(o.seed, 0x9A47));
+  s.retime = o.retime > 0 || (o.retime < 0 && !o.quick);
   return s;
 }
 
@@ -329,6 +331,11 @@ ReproduceResult runReproduce(const ArmModel& arm, const ReproduceOptions& option
   phase = std::chrono::steady_clock::now();
   validateAll(arm, r, progress);
   r.info.validation_s = secondsSince(phase);
+  if (r.settings.retime) {
+    phase = std::chrono::steady_clock::now();
+    detail::retimeAll(arm, r, progress);
+    r.info.retime_s = secondsSince(phase);
+  }
   return r;
 }
 

@@ -104,7 +104,9 @@ std::string header(const ReproduceResult& r) {
     << " threads (reachability map " << formatFixed(i.reachability_s, 1) << " s, BF table "
     << (i.table_built ? "build " : "load ") << formatFixed(i.table_s, 1) << " s, planning phase "
     << formatFixed(i.planning_s, 1) << " s, validation phase " << formatFixed(i.validation_s, 1)
-    << " s, plots " << formatFixed(i.plots_s, 1) << " s).\n";
+    << " s, "
+    << (s.retime ? "retiming phase " + formatFixed(i.retime_s, 1) + " s, " : std::string())
+    << "plots " << formatFixed(i.plots_s, 1) << " s).\n";
   return h.str();
 }
 
@@ -229,6 +231,116 @@ std::string numberOrEmpty(bool present, double value) {
   return present ? formatNumber(value) : std::string();
 }
 
+/// The retimed runs of one scenario x planner: mean and sd of the retimed duration over the
+/// passing runs, and the means of retimed / uniform (runs where both passed), retimed / planned
+/// and retimed / estimate.
+struct RetimedSummary {
+  int runs = 0, passed = 0, compared = 0;
+  double mean_s = 0.0, sd_s = 0.0, over_uniform = 0.0, over_planned = 0.0, over_estimate = 0.0;
+};
+
+RetimedSummary retimedSummary(const ReproduceResult& r, std::size_t s, int p) {
+  RetimedSummary m;
+  std::vector<double> d;
+  for (const ReproduceCell* c : r.runs(s, p)) {
+    if (!c->retimed_done) continue;
+    ++m.runs;
+    if (!c->retimed.passed) continue;
+    ++m.passed;
+    d.push_back(c->retimed.duration_s);
+    m.over_planned += c->retimed.duration_s / c->trace.plan.cost_s;
+    m.over_estimate += c->retimed.duration_s / c->retimed.estimate_s;
+    if (c->status == RunStatus::Pass) {
+      ++m.compared;
+      m.over_uniform += c->retimed.duration_s / c->validation.duration_s;
+    }
+  }
+  ReproduceSummary spreadOf;
+  spread(d, spreadOf);
+  m.mean_s = spreadOf.mean_s;
+  m.sd_s = spreadOf.sd_s;
+  if (m.passed) {
+    m.over_planned /= m.passed;
+    m.over_estimate /= m.passed;
+  }
+  if (m.compared) m.over_uniform /= m.compared;
+  return m;
+}
+
+void retimedTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nRetimed (docs/retime.md): the same paths with a new time allocation for the "
+             "controller, validated the same way (mean ± sd over the passing seeds); beside it the "
+             "uniform stretch's validated duration (the first table), retimed / uniform, retimed "
+             "/ planned and retimed / the lag model's estimate of the shortest duration (means "
+             "over the runs).\n\n"
+          << "| Scenario | BF retimed | BF uniform | BF ret/uni | BF ret/plan | BF ret/est "
+             "| IK-Global retimed | IK-Global uniform | IK-Global ret/uni | IK-Global ret/plan | "
+             "IK-Global ret/est | IK-Seq retimed | IK-Seq uniform | IK-Seq ret/uni | IK-Seq "
+             "ret/plan | IK-Seq ret/est |\n"
+          << "| --- |";
+  for (int k = 0; k < 15; ++k) w.out() << " ---: |";
+  w.out() << "\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) {
+      const RetimedSummary m = retimedSummary(r, s, p);
+      std::string t = m.passed ? formatFixed(m.mean_s, 2) : std::string(m.runs ? "DSF" : "-");
+      if (m.passed && m.runs > 1) t += " ± " + formatFixed(m.sd_s, 2);
+      if (m.passed && m.passed < m.runs)
+        t += " (" + std::to_string(m.passed) + "/" + std::to_string(m.runs) + ")";
+      w.out() << " | " << t << " | " << summaryText(r.summary(s, p)) << " | "
+              << (m.compared ? formatFixed(m.over_uniform, 2) : std::string("-")) << " | "
+              << (m.passed ? formatFixed(m.over_planned, 2) : std::string("-")) << " | "
+              << (m.passed ? formatFixed(m.over_estimate, 2) : std::string("-"));
+    }
+    w.out() << " |\n";
+  }
+}
+
+void retimedRobustnessTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nRetimed on the mismatched plant (first seed): the RMS (mm) of the nominal-tuned "
+             "retimed timing run as it is (pass if under the limit), and the robust timing: the "
+             "retimed shape stretched uniformly until it passes there (s, and the stretch).\n\n"
+          << "| Scenario | BF as tuned | BF robust | IK-Global as tuned | IK-Global robust | "
+             "IK-Seq as tuned | IK-Seq robust |\n"
+          << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  const double limit = r.settings.validation.rms_limit_m;
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) {
+      const ReproduceCell& c = r.cell(s, p, 0);
+      if (!c.retimed_robust_done) {
+        w.out() << " | - | -";
+        continue;
+      }
+      const double rms = c.retimed_on_mismatch.rms_m;
+      w.out() << " | " << formatFixed(rms * 1000.0, 2) << (rms < limit ? " pass" : " fail") << " | "
+              << (c.retimed_robust.passed
+                      ? formatFixed(c.retimed_robust.duration_s, 2) + " (x" +
+                            formatFixed(c.retimed_robust.duration_s / c.retimed.duration_s, 2) + ")"
+                      : std::string("DSF"));
+    }
+    w.out() << " |\n";
+  }
+}
+
+// The retimed columns of a CSV row.
+std::string retimedCsv(const ReproduceCell& c) {
+  const bool pass = c.retimed_done && c.retimed.passed;
+  std::ostringstream out;
+  out << (c.retimed_done ? (pass ? "pass" : "DSF") : "") << ','
+      << numberOrEmpty(pass, c.retimed.duration_s) << ','
+      << numberOrEmpty(pass && c.status == RunStatus::Pass,
+                       c.retimed.duration_s / c.validation.duration_s)
+      << ',' << numberOrEmpty(c.retimed_done, c.retimed.estimate_s) << ',' << c.retimed_file << ','
+      << numberOrEmpty(c.retimed_robust_done && std::isfinite(c.retimed_on_mismatch.rms_m),
+                       c.retimed_on_mismatch.rms_m)
+      << ','
+      << numberOrEmpty(c.retimed_robust_done && c.retimed_robust.passed,
+                       c.retimed_robust.duration_s);
+  return out.str();
+}
+
 void csvRow(const ReproduceResult& r, const ReproduceCell& c, std::ostringstream& out) {
   const Scenario& sc = r.scenarios[c.scenario];
   const bool planned = c.trace.planned();
@@ -250,7 +362,8 @@ void csvRow(const ReproduceResult& r, const ReproduceCell& c, std::ostringstream
       << ',' << layerMedian(c) << ','
       << (c.trace.plan.bf_neighbourhood > 0 ? std::to_string(c.trace.plan.bf_neighbourhood)
                                             : std::string())
-      << ',' << c.trajectory_file << ',' << csvField(c.trace.reason) << '\n';
+      << ',' << c.trajectory_file << ',' << csvField(c.trace.reason) << ',' << retimedCsv(c)
+      << '\n';
 }
 
 }  // namespace
@@ -298,6 +411,8 @@ std::string reproduceMarkdown(const ReproduceResult& r) {
   timesTable(r, w);
   ratioTable(r, w);
   if (r.settings.plant_mismatch > 0.0) robustnessTable(r, w);
+  if (r.settings.retime) retimedTable(r, w);
+  if (r.settings.retime && r.settings.plant_mismatch > 0.0) retimedRobustnessTable(r, w);
   perCubeTable(r, w);
   planningTable(r, w);
   return w.out().str();
@@ -308,7 +423,9 @@ std::string reproduceCsv(const ReproduceResult& r) {
   out << "scenario,display_name,table,group,planner,seed,status,planned_cost_s,"
          "validated_duration_s,validated_over_planned,rms_m,max_error_m,max_target_deviation_m,"
          "simulations,robust_status,robust_duration_s,planning_time_s,cubes,layer_min,"
-         "layer_median,bf_neighbourhood,trajectory,reason\n";
+         "layer_median,bf_neighbourhood,trajectory,reason,retimed_status,retimed_duration_s,"
+         "retimed_over_validated,retime_estimate_s,retimed_trajectory,retimed_mismatch_rms_m,"
+         "retimed_robust_duration_s\n";
   for (const ReproduceCell& c : r.cells) {
     if (c.used) csvRow(r, c, out);
   }

@@ -9,6 +9,8 @@
 /// or none is returned. Pure and thread-safe.
 #pragma once
 
+#include <optional>
+
 #include "continuum/dynamics/validation.hpp"
 #include "continuum/execution/time_allocation.hpp"
 #include "continuum/model/arm_model.hpp"
@@ -37,6 +39,9 @@ struct RetimeOptions {
   /// Also validate the input as given (the uniform stretch), for the report, and return the
   /// uniformly stretched input if it validates shorter than every retimed shape.
   bool validate_input = true;
+  /// The input's validation if it was already run with these validation options (e.g. by the
+  /// caller's own table): used instead of validating the input again.
+  std::optional<ValidationResult> known_input_validation;
 };
 
 /// The outcome of a retiming.

@@ -17,6 +17,7 @@
 
 #include "continuum/common/types.hpp"
 #include "continuum/dynamics/validation.hpp"
+#include "continuum/execution/retime.hpp"
 #include "continuum/experiments/scenarios.hpp"
 #include "continuum/planning/trace.hpp"
 
@@ -54,6 +55,10 @@ struct ReproduceOptions {
   /// Folder into which trajectories/<scenario>_<planner>[_seedN].csv are written; empty: none.
   std::string out_dir;
   double cube_size_m = kSeedCubeSize_m;  ///< the seed's 1 cm cubes
+  /// Also retime every planned trajectory (retimeTrajectory, docs/retime.md) and validate the
+  /// first seed's retimed trajectory against the mismatched plant: the "retimed" columns.
+  /// 1 on, 0 off, < 0: on in the full mode, off with quick.
+  int retime = -1;
 };
 
 /// The options after the mode's defaults are applied.
@@ -63,6 +68,7 @@ struct ReproduceSettings {
   int threads = 1;
   double plant_mismatch = 0.0;  ///< 0: no robustness column
   PlantScale mismatch;          ///< the mismatched plant's factors (signs from the seed)
+  bool retime = false;          ///< the retiming phase runs
   ValidationOptions validation;
 };
 /// Resolves the defaults of @p options; throws InputError for a bad value.
@@ -86,6 +92,15 @@ struct ReproduceCell {
   std::string trajectory_file;  ///< relative to out_dir; empty without a path or out_dir
   bool robust_done = false;     ///< validated against the mismatched plant (run 0)
   ValidationResult robust;
+  bool retimed_done = false;  ///< retimed (with ReproduceOptions::retime, a path planned)
+  RetimeResult retimed;       ///< its path is kept only for the written file
+  std::string retimed_file;   ///< relative to out_dir; empty without a retimed path or out_dir
+  /// The first seed's retimed trajectory on the mismatched plant: once at its nominal-tuned
+  /// duration (does the timing carry over?) and the duration search (the robust timing: the
+  /// retimed shape stretched until it passes there).
+  bool retimed_robust_done = false;
+  SimulationResult retimed_on_mismatch;
+  ValidationResult retimed_robust;
 };
 
 /// Mean and sample standard deviation over the passing runs of one scenario x planner.
@@ -104,6 +119,7 @@ struct ReproduceSummary {
 struct ReproduceRunInfo {
   double reachability_s = 0.0, table_s = 0.0, planning_s = 0.0, validation_s = 0.0;
   double plots_s = 0.0, total_s = 0.0;
+  double retime_s = 0.0;  ///< the retiming phase (with ReproduceOptions::retime)
   bool table_built = false;
   int table_samples = 0;
   std::size_t table_configurations = 0;
@@ -127,7 +143,7 @@ struct ReproduceResult {
 
 /// One step of progress: a cell planned or a validation finished, with a line for a log.
 struct ReproduceProgress {
-  enum class Phase { Planning, Validating } phase = Phase::Planning;
+  enum class Phase { Planning, Validating, Retiming } phase = Phase::Planning;
   std::size_t done = 0, total = 0;
   std::string line;
 };
