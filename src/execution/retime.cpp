@@ -78,7 +78,6 @@ class Retimer {
     const TimedPath pieces = subdividePath(nominal_, input_, o_.allocation);
     result_.added_rows = pieces.size() - input_.size();
     demand_ = pathDemand(dynamics_, pieces, o_.allocation);
-    for (const PieceDemand& d : demand_.pieces) lags_.push_back(d.lag_s);
     const double limit = o_.validation.rms_limit_m;
     cap_s_ = kCapScale * input_.duration();
     TimedPath first = withPieceDurations(pieces, equalLagDurations(demand_, limit, o_.allocation));
@@ -142,8 +141,8 @@ class Retimer {
   }
 
   ErrorSamples modelErrors(const TimedPath& shape, double duration_s) const {
-    return lagModelErrors(nominal_, lags_, shape, duration_s,
-                          o_.validation.simulation.sample_period_s,
+    return lagModelErrors(nominal_, nominal_.parameters().actuation, demand_.pieces, shape,
+                          duration_s, o_.validation.simulation.sample_period_s,
                           o_.validation.simulation.settle_fraction, o_.allocation.period_s);
   }
 
@@ -262,7 +261,6 @@ class Retimer {
   const TimedPath& input_;
   RetimeOptions o_;
   PathDemand demand_;
-  std::vector<Matrix6> lags_;
   double cap_s_ = 0.0;  // the longest timing considered [s]
   Candidate uniform_;
   RetimeResult result_;

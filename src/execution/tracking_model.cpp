@@ -48,6 +48,7 @@ PieceDemand pieceDemand(const ArmDynamics& dynamics, const Configuration& a, con
   const Matrix6 lag = lagOf(ks, act, period_s);
   PieceDemand d;
   d.lag_s = lag;
+  d.stiffness_Npm = ks;
   d.tip_lag_m_s = (tipJacobian(dynamics.arm(), mid) * (lag * dq)).norm();
   d.pressure_change_bar = (ks * dq).cwiseAbs().maxCoeff() / act.force_per_bar_N;
   return d;
@@ -57,15 +58,22 @@ PieceDemand pieceDemand(const ArmDynamics& dynamics, const Configuration& a, con
 
 namespace continuum {
 
-ErrorSamples lagModelErrors(const ArmModel& arm, const std::vector<Matrix6>& lags,
-                            const TimedPath& path, double duration_s, double sample_period_s,
-                            double settle_fraction, double step_s) {
-  if (lags.size() + 1 != path.size() || !(duration_s > 0.0) || !(step_s > 0.0) ||
+ErrorSamples lagModelErrors(const ArmModel& arm, const ActuationParameters& actuation,
+                            const std::vector<PieceDemand>& pieces, const TimedPath& path,
+                            double duration_s, double sample_period_s, double settle_fraction,
+                            double step_s) {
+  if (pieces.size() + 1 != path.size() || !(duration_s > 0.0) || !(step_s > 0.0) ||
       !(sample_period_s > 0.0)) {
-    throw InputError("lagModelErrors: one lag per piece, positive duration, step and period");
+    throw InputError("lagModelErrors: one demand per piece, positive duration, step and period");
   }
-  std::vector<Matrix6> inverse;
-  for (const Matrix6& l : lags) inverse.push_back(l.inverse());
+  // Per piece: Lambda^-1, K_s / c [bar/m] and its inverse.
+  std::vector<Matrix6> inverse, to_bar, from_bar;
+  for (const PieceDemand& p : pieces) {
+    inverse.push_back(p.lag_s.inverse());
+    to_bar.push_back(p.stiffness_Npm / actuation.force_per_bar_N);
+    from_bar.push_back(to_bar.back().inverse());
+  }
+  const double slew = actuation.slew_rate_bar_per_s;
   const double scale = duration_s / path.duration();
   const long steps = static_cast<long>(std::floor(duration_s * (1.0 + settle_fraction) / step_s));
   const long per_sample = std::max(1L, std::lround(sample_period_s / step_s));
@@ -89,7 +97,12 @@ ErrorSamples lagModelErrors(const ArmModel& arm, const std::vector<Matrix6>& lag
         moving
             ? Vector6((path.q[k + 1] - path.q[k]) / ((path.time_s[k + 1] - path.time_s[k]) * scale))
             : Vector6::Zero();
-    d += step_s * (rate - inverse[k] * d);
+    Vector6 follow = inverse[k] * d;
+    const Vector6 pressure_rate = to_bar[k] * follow;
+    if (pressure_rate.cwiseAbs().maxCoeff() > slew) {
+      follow = from_bar[k] * pressure_rate.cwiseMax(-slew).cwiseMin(slew);
+    }
+    d += step_s * (rate - follow);
   }
   out.rms_m = std::sqrt(sum / static_cast<double>(out.t_s.size()));
   return out;

@@ -86,11 +86,25 @@ TEST(TrackingModel, LagModelSettlesAtTheSteadyLag) {
   const Configuration b = a + pose(0.002, 0.0, 0.0, 0.001, 0.0, -0.001);
   const TimedPath path = makeTimedPath(arm, {a, b}, {0.0, 4.0});
   const PieceDemand d = pieceDemand(dynamics, a, b, 1e-3);
-  const ErrorSamples e = lagModelErrors(arm, {d.lag_s}, path, 4.0, 0.01, 0.1);
+  const ActuationParameters& act = arm.parameters().actuation;
+  const ErrorSamples e = lagModelErrors(arm, act, {d}, path, 4.0, 0.01, 0.1);
   ASSERT_EQ(e.t_s.size(), 441u);
   EXPECT_NEAR(e.error_m[200], d.tip_lag_m_s / 4.0, 0.02 * d.tip_lag_m_s / 4.0);
   EXPECT_LT(e.error_m.back(), 0.1 * e.error_m[200]);
-  EXPECT_THROW(lagModelErrors(arm, {}, path, 4.0, 0.01, 0.1), InputError);
+  EXPECT_THROW(lagModelErrors(arm, act, {}, path, 4.0, 0.01, 0.1), InputError);
+  // A base-coordinate step of 2 mm in 0.2 s needs more than the slew rate: the model lags more
+  // than without the limit (the simulation does too).
+  const Configuration c = a + pose(0.002, 0.0, 0.0, 0.0, 0.0, 0.0);
+  const TimedPath step = makeTimedPath(arm, {a, c}, {0.0, 0.2});
+  const PieceDemand dc = pieceDemand(dynamics, a, c, 1e-3);
+  ASSERT_GT(dc.pressure_change_bar / 0.2, act.slew_rate_bar_per_s);
+  ActuationParameters unlimited = act;
+  unlimited.slew_rate_bar_per_s = 1e9;
+  const ErrorSamples fast = lagModelErrors(arm, act, {dc}, step, 0.2, 0.01, 0.1);
+  const ErrorSamples free = lagModelErrors(arm, unlimited, {dc}, step, 0.2, 0.01, 0.1);
+  EXPECT_GT(fast.error_m[20], 1.05 * free.error_m[20]);
+  EXPECT_GT(fast.error_m[22], 1.05 * free.error_m[22]);
+  EXPECT_GT(fast.rms_m, free.rms_m);
 }
 
 TEST(TimeAllocation, SubdivisionKeepsEveryRowAndMeetsTheLimits) {

@@ -38,6 +38,8 @@ struct PieceDemand {
   double pressure_change_bar = 0.0;
   /// The lag matrix Lambda at the piece's midpoint [s].
   Matrix6 lag_s = Matrix6::Zero();
+  /// The static stiffness K_s at the piece's midpoint [N/m].
+  Matrix6 stiffness_Npm = Matrix6::Zero();
 };
 
 /// The demand of the piece from @p a to @p b [m].
@@ -55,14 +57,17 @@ struct ErrorSamples {
   double rms_m = 0.0;           ///< RMS over every sample [m]
 };
 
-/// The first-order lag model of the loop: the lag d = q_ref - q obeys d' = qd_ref - Lambda^-1 d
-/// (so that a steady ramp lags by Lambda qd_ref, and corners are cut as by a low-pass), with
-/// Lambda of the piece the reference is on (@p lags, one per piece of @p path). Runs @p path
+/// The first-order lag model of the loop with the slew limit: the lag d = q_ref - q obeys
+/// d' = qd_ref - qd with qd = Lambda^-1 d (so that a steady ramp lags by Lambda qd_ref, and
+/// corners are cut as by a low-pass), except that the command rate K_s qd / c it needs is
+/// clamped coordinate by coordinate to the slew rate (K_s, Lambda of the piece the reference is
+/// on: @p pieces, one per piece of @p path; c and the slew rate of @p actuation). Runs @p path
 /// stretched to @p duration_s, plus a tail of @p settle_fraction x duration_s, by explicit Euler
 /// steps of @p step_s; samples |FK(q_ref) - FK(q_ref - d)| every @p sample_period_s. Costs
 /// microseconds per step: a cheap stand-in for the simulation when shaping a timing.
-ErrorSamples lagModelErrors(const ArmModel& arm, const std::vector<Matrix6>& lags,
-                            const TimedPath& path, double duration_s, double sample_period_s,
-                            double settle_fraction, double step_s = 1e-3);
+ErrorSamples lagModelErrors(const ArmModel& arm, const ActuationParameters& actuation,
+                            const std::vector<PieceDemand>& pieces, const TimedPath& path,
+                            double duration_s, double sample_period_s, double settle_fraction,
+                            double step_s = 1e-3);
 
 }  // namespace continuum
