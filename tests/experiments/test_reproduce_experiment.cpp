@@ -182,6 +182,64 @@ TEST(ReproduceExperiment, ModeDefaults) {
   EXPECT_EQ(s.per_cube, 20);
   EXPECT_DOUBLE_EQ(s.plant_mismatch, 0.0);
   EXPECT_DOUBLE_EQ(s.validation.resolution, 0.1);
+  EXPECT_FALSE(s.retime);
+  o.retime = 1;
+  EXPECT_TRUE(resolveReproduceSettings(o).retime);
+  o.quick = false;
+  o.retime = -1;
+  EXPECT_TRUE(resolveReproduceSettings(o).retime);
+  o.retime = 0;
+  EXPECT_FALSE(resolveReproduceSettings(o).retime);
+}
+
+// The retimed columns: every planned cell retimed over its own path, never slower than its
+// uniform stretch, tried on the mismatched plant; the report's tables and CSV columns.
+TEST(ReproduceExperiment, RetimedColumns) {
+  const Inputs& in = inputs();
+  ReproduceOptions o = quickOptions();
+  o.seeds = 1;
+  o.retime = 1;
+  o.plant_mismatch = 0.1;
+  std::size_t retimed_lines = 0;
+  std::mutex m;
+  const ReproduceResult r =
+      runReproduce(in.arm, o, in.reach, in.table, [&](const ReproduceProgress& p) {
+        std::lock_guard<std::mutex> lock(m);
+        retimed_lines += p.phase == ReproduceProgress::Phase::Retiming;
+      });
+  std::size_t planned = 0, used = 0;
+  for (const ReproduceCell& c : r.cells) {
+    used += c.used;
+    if (!c.used || !c.trace.planned()) continue;
+    ++planned;
+    ASSERT_TRUE(c.retimed_done);
+    ASSERT_TRUE(c.retimed.passed) << c.planner;
+    EXPECT_TRUE(onSamePath(c.trace.plan.path, c.retimed.path));
+    if (c.status == RunStatus::Pass) {
+      EXPECT_LE(c.retimed.duration_s, c.validation.duration_s);
+    }
+    EXPECT_LT(c.retimed.check.rms_m, r.settings.validation.rms_limit_m);
+    EXPECT_TRUE(c.retimed_robust_done);
+    EXPECT_DOUBLE_EQ(c.retimed_on_mismatch.duration_s, c.retimed.duration_s);
+    // The robust timing passes on the mismatched plant; it is the nominal timing when that
+    // already passes there.
+    ASSERT_TRUE(c.retimed_robust.passed);
+    if (c.retimed_on_mismatch.rms_m < r.settings.validation.rms_limit_m) {
+      EXPECT_LE(c.retimed_robust.duration_s, c.retimed.duration_s * (1.0 + 1e-12));
+    }
+  }
+  ASSERT_GT(planned, 0u);
+  EXPECT_EQ(retimed_lines, 2 * planned);  // retimed, then on the mismatched plant
+  const std::string md = reproduceMarkdown(r);
+  EXPECT_NE(md.find("| BF retimed | BF uniform |"), std::string::npos);
+  EXPECT_NE(md.find("| BF as tuned | BF robust |"), std::string::npos);
+  const std::string csv = reproduceCsv(r);
+  EXPECT_NE(csv.find(",retimed_status,retimed_duration_s,"), std::string::npos);
+  EXPECT_EQ(countLines(csv), used + 1);
+  // Off in quick mode by default: no retimed table.
+  EXPECT_EQ(
+      reproduceMarkdown(runReproduce(in.arm, quickOptions(), in.reach, in.table)).find("retimed"),
+      std::string::npos);
 }
 
 }  // namespace
