@@ -33,6 +33,7 @@ struct ReproduceCliOptions {
   std::string lut_file;
   std::string only;
   bool no_plots = false;
+  bool retime = false, no_retime = false;  ///< --retime / --no-retime (neither: the mode's)
   bool json = false;
 };
 
@@ -249,6 +250,10 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   o.run.scenario_ids = scenarioIds(o.only);
   o.run.out_dir = o.out;
   o.run.record_tips = !o.no_plots;
+  if (o.retime && o.no_retime) {
+    throw continuum::InputError("--retime and --no-retime exclude each other");
+  }
+  o.run.retime = o.retime ? 1 : (o.no_retime ? 0 : -1);
   const continuum::ReproduceSettings settings = continuum::resolveReproduceSettings(o.run);
   checkLutFile(o.lut_file);
   prepareOutputDirectory(o.out);
@@ -342,9 +347,10 @@ void registerReproduce(CLI::App& app, Context& context) {
                   "plant whose stiffness, damping, mass, gravity and actuator gain are each off "
                   "by this fraction, signs drawn from --seed (default 0.1; --quick: 0 = no column)")
       ->check(CLI::Range(0.0, 0.9));
-  cmd->add_flag("--retime{1},--no-retime{0}", options->run.retime,
+  cmd->add_flag("--retime", options->retime,
                 "retimed columns: retime every planned trajectory for the controller and "
                 "validate it (docs/retime.md; default on, --quick: off unless --retime)");
+  cmd->add_flag("--no-retime", options->no_retime, "no retimed columns");
   cmd->add_flag("!--no-common-start", options->run.common_start,
                 "let each planner pick its own start (default: one common start configuration "
                 "per scenario, IK from the straight arm to the first waypoint)");
