@@ -92,6 +92,13 @@ TEST_F(CliRetime, BadInputExits2AndWritesNothing) {
   }
 }
 
+TEST_F(CliRetime, ReproduceRefusesRetimeAndNoRetimeTogether) {
+  const auto r = runCli("reproduce --quick --only small-circle-2 --retime --no-retime --out " +
+                        dir_ + "/rep");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--retime and --no-retime"), std::string::npos) << r.err;
+}
+
 TEST_F(CliRetime, MismatchedPlant) {
   const std::string out = dir_ + "/plant.csv";
   const auto r =

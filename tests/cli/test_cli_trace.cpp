@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "continuum/dynamics/validation.hpp"
+#include "continuum/execution/retime.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/timed_path.hpp"
 #include "support/cli_runner.hpp"
@@ -53,6 +55,25 @@ TEST_F(TraceCli, PlansAScenarioAndWritesAValidTrajectory) {
   const continuum::TimedPath path = continuum::readTimedPathCsv(out, arm);  // checks FK, order
   EXPECT_NEAR(path.duration(), j["cost_s"].get<double>(), 1e-9);
   expectTimeMetricHolds(path, arm.lengthLimit() / 3.0);
+}
+
+// --retime: the written trajectory is the plan retimed (same path, the reported duration), and
+// it passes the validation at its own duration.
+TEST_F(TraceCli, RetimeWritesThePlanRetimed) {
+  const std::string plain = dir() + "/plain.csv", retimed = dir() + "/retimed.csv";
+  const std::string args = "trace --scenario small-circle-2 --per-cube 30 " + cache();
+  ASSERT_EQ(runCli(args + "--out " + plain).exit_code, 0);
+  const auto r = runCli(args + "--retime --json --out " + retimed);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["retime"]["verdict"], "pass");
+  const continuum::ArmModel arm;
+  const continuum::TimedPath planned = continuum::readTimedPathCsv(plain, arm);
+  const continuum::TimedPath path = continuum::readTimedPathCsv(retimed, arm);
+  EXPECT_TRUE(continuum::onSamePath(planned, path));
+  EXPECT_NEAR(path.duration(), j["retime"]["retimed"]["duration_s"].get<double>(), 1e-9);
+  EXPECT_LE(path.duration(), j["retime"]["input"]["duration_s"].get<double>());
+  EXPECT_LT(continuum::simulateTrajectory(arm, path, path.duration()).rms_m, 0.01);
 }
 
 TEST_F(TraceCli, BruteForceWithATinyTable) {
