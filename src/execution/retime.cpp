@@ -74,12 +74,12 @@ class Retimer {
   }
 
   RetimeResult run() {
+    cap_s_ = kCapScale * input_.duration();
     if (o_.validate_input || o_.known_input_validation) validateInput();
     const TimedPath pieces = subdividePath(nominal_, input_, o_.allocation);
     result_.added_rows = pieces.size() - input_.size();
     demand_ = pathDemand(dynamics_, pieces, o_.allocation);
     const double limit = o_.validation.rms_limit_m;
-    cap_s_ = kCapScale * input_.duration();
     TimedPath first = withPieceDurations(pieces, equalLagDurations(demand_, limit, o_.allocation));
     if (first.duration() > cap_s_) first = scaled(first, cap_s_ / first.duration());
     const Candidate model = modelShape(first, limit);
@@ -102,11 +102,15 @@ class Retimer {
     result_.input_validation =
         o_.known_input_validation ? *o_.known_input_validation : validate(input_, o_.validation);
     result_.input_validated = true;
-    if (result_.input_validation.passed) {
+    if (!result_.input_validation.passed) return;
+    if (o_.rms_margin > 0.0) {
+      // The uniform stretch as a candidate must keep the same headroom as the retimed shapes.
+      uniform_ = searchScale(input_, result_.input_validation.scale, 1.1);
+    } else {
       uniform_.shape = input_;
       uniform_.duration_s = result_.input_validation.duration_s;
-      uniform_.uniform = true;
     }
+    uniform_.uniform = true;
   }
 
   // The shortest passing duration of @p shape's global scale, searched from @p initial.

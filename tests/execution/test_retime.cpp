@@ -224,8 +224,7 @@ TEST(Retime, MarginLeavesHeadroom) {
   const ArmModel arm;
   const TimedPath path = walk(arm, 6, 5);
   RetimeOptions o;
-  o.rms_margin = 0.2;
-  o.validate_input = false;
+  o.rms_margin = 0.2;  // also for the uniform stretch it may fall back to
   o.refinement_rounds = 1;
   const RetimeResult r = retimeTrajectory(arm, path, o);
   ASSERT_TRUE(r.passed);
