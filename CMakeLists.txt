@@ -92,6 +92,12 @@ endif()
 if(CONTINUUM_BUILD_EXAMPLES AND CONTINUUM_WITH_OMPL AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
 endif()
+# The Python package (python/, docs/python.md): built when pybind11 and the Python headers are
+# found, else left out with a status line.
+option(CONTINUUM_WITH_PYTHON "Build the Python package when its dependencies are found" ON)
+if(CONTINUUM_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CONTINUUM_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()

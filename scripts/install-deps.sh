@@ -9,6 +9,7 @@ packages=(
   libompl-dev ompl-demos libfcl-dev libccd-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()
