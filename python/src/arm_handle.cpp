@@ -16,10 +16,10 @@ std::shared_ptr<const continuum::ReachabilityMap> ArmHandle::reachability(
     continuum::ReachabilityOptions options;
     options.samples = std::get<1>(key);
     options.threads = threads;
-    slot = std::make_shared<const continuum::ReachabilityMap>(
-        continuum::ReachabilityMap::loadOrBuild(std::get<2>(key), *model_,
-                                                continuum::WorkspaceGrid(std::get<0>(key)),
-                                                options, warning));
+    slot =
+        std::make_shared<const continuum::ReachabilityMap>(continuum::ReachabilityMap::loadOrBuild(
+            std::get<2>(key), *model_, continuum::WorkspaceGrid(std::get<0>(key)), options,
+            warning));
   }
   return slot;
 }

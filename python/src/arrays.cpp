@@ -48,9 +48,10 @@ DoubleArray rowsOf(const py::handle& value, const std::string& what, py::ssize_t
 void requireFeasible(const continuum::ArmModel& arm, const continuum::Configuration& q,
                      const std::string& what) {
   if (!continuum::isFeasible(q, arm.lengthLimit(), 1e-9)) {
-    throw InputError(what + " is outside the feasible set: every actuator's length change must "
-                     "satisfy |l| <= l_max = " + continuum::formatNumber(arm.lengthLimit()) +
-                     " m (l_i1 = -(l_i2 + l_i3))");
+    throw InputError(what +
+                     " is outside the feasible set: every actuator's length change must "
+                     "satisfy |l| <= l_max = " +
+                     continuum::formatNumber(arm.lengthLimit()) + " m (l_i1 = -(l_i2 + l_i3))");
   }
 }
 
@@ -91,7 +92,8 @@ std::vector<continuum::Vector3> pointsFrom(const py::handle& value, const std::s
                                            std::size_t min_rows) {
   const DoubleArray a = rowsOf(value, what, 3, min_rows);
   std::vector<continuum::Vector3> points;
-  for (py::ssize_t k = 0; k < a.shape(0); ++k) points.emplace_back(a.at(k, 0), a.at(k, 1), a.at(k, 2));
+  for (py::ssize_t k = 0; k < a.shape(0); ++k)
+    points.emplace_back(a.at(k, 0), a.at(k, 1), a.at(k, 2));
   return points;
 }
 

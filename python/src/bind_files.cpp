@@ -61,7 +61,8 @@ void writeTrajectory(const std::string& file, const py::object& times,
   const ArmHandle default_arm;
   const continuum::ArmModel& model = arm ? arm->model() : default_arm.model();
   std::vector<double> t = valuesFrom(times, "times");
-  std::vector<continuum::Configuration> q = configurationsFrom(model, configurations, "configurations", 1);
+  std::vector<continuum::Configuration> q =
+      configurationsFrom(model, configurations, "configurations", 1);
   if (t.size() != q.size()) {
     throw continuum::InputError("times and configurations differ in length");
   }

@@ -65,9 +65,10 @@ void bindArm(py::module_& m) {
                              [](const ArmHandle& a) { return a.model().totalLength(); })
       .def_property_readonly(
           "body_radius_m", [](const ArmHandle& a) { return a.model().parameters().body_radius_m; })
-      .def("to_json",
-           [](const ArmHandle& a) { return continuum::armParametersToJson(a.model().parameters()); },
-           "The parameters as JSON text (from_json reads it back).");
+      .def(
+          "to_json",
+          [](const ArmHandle& a) { return continuum::armParametersToJson(a.model().parameters()); },
+          "The parameters as JSON text (from_json reads it back).");
 }
 
 void bindKinematics(py::module_& m) {
@@ -81,7 +82,8 @@ void bindKinematics(py::module_& m) {
   m.def(
       "backbone_points",
       [](const ArmHandle& arm, const py::object& q, int n) {
-        if (n < 1) throw continuum::InputError("n must be at least 1 (got " + std::to_string(n) + ")");
+        if (n < 1)
+          throw continuum::InputError("n must be at least 1 (got " + std::to_string(n) + ")");
         return pointsArray(
             continuum::backbonePoints(arm.model(), configurationFrom(arm.model(), q, "q"), n));
       },
@@ -109,8 +111,7 @@ void bindIk(py::module_& m) {
       .def_readonly("error", &IkAnswer::error, "|tip - target| [m]")
       .def_readonly("iterations", &IkAnswer::iterations)
       .def_readonly("attempts", &IkAnswer::attempts, "solves used (random starts)")
-      .def_property_readonly("converged",
-                             [](const IkAnswer& a) { return a.status == "converged"; })
+      .def_property_readonly("converged", [](const IkAnswer& a) { return a.status == "converged"; })
       .def("__repr__", [](const IkAnswer& a) {
         return "IkResult(status='" + a.status + "', error=" + std::to_string(a.error) + ")";
       });

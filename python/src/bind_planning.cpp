@@ -56,7 +56,8 @@ TraceProblem problemFrom(const continuum::ArmModel& arm, const py::object& waypo
     p.options.detour_threads = threads;      // the library's collision checks are thread-safe
   }
   applySettings(settings, p);
-  p.options.planner.min_per_cube = std::min(p.options.planner.min_per_cube, p.options.planner.per_cube);
+  p.options.planner.min_per_cube =
+      std::min(p.options.planner.min_per_cube, p.options.planner.per_cube);
   (void)continuum::timeMetricOf(arm, p.options.planner);  // validates v_th_mps and v_delta_mps
   return p;
 }
@@ -89,9 +90,12 @@ continuum::TraceResult planWithoutGil(const ArmHandle& arm, TraceProblem& p, dou
   const auto planning_started = std::chrono::steady_clock::now();
   setup_time_s = std::chrono::duration<double>(planning_started - t0).count();
   if (time_limit_s > 0.0) {  // the clock starts after the setup, as in the CLI
-    const auto deadline = planning_started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                 std::chrono::duration<double>(time_limit_s));
-    p.options.planner.should_stop = [deadline] { return std::chrono::steady_clock::now() >= deadline; };
+    const auto deadline =
+        planning_started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(time_limit_s));
+    p.options.planner.should_stop = [deadline] {
+      return std::chrono::steady_clock::now() >= deadline;
+    };
   }
   return continuum::planTrace(arm.model(), p.request, p.options, reach.get(), table.get());
 }
@@ -127,7 +131,10 @@ PlanAnswer planTrace(const ArmHandle& arm, const py::object& waypoints, const py
   double setup_time_s = 0.0;
   std::string warning;
   const continuum::TraceResult result = planWithoutGil(arm, p, time_limit_s, setup_time_s, warning);
-  if (!warning.empty()) PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1);
+  // A cache file that could not be used was rebuilt: say so (an error under -W error).
+  if (!warning.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1) < 0) {
+    throw py::error_already_set();
+  }
   PlanAnswer answer = answerOf(result);
   answer.setup_time_s = setup_time_s;
   return answer;
@@ -138,21 +145,25 @@ PlanAnswer planTrace(const ArmHandle& arm, const py::object& waypoints, const py
 void bindPlanning(py::module_& m) {
   py::class_<PlanAnswer>(m, "PlanResult", "Outcome of plan_trace.")
       .def_readonly("status", &PlanAnswer::status, "'planned' or 'no_path'")
-      .def_property_readonly("outcome", [](const PlanAnswer& a) { return a.outcome.name; },
-                             "planned, stopped, unreachable_waypoint, waypoint_in_obstacle, "
-                             "no_cube_path, invalid_start, empty_layer, blocked_motion, no_path")
-      .def_property_readonly("failed_waypoint", [](const PlanAnswer& a) { return a.outcome.failed_waypoint; },
-                             "0-based waypoint of a cube-path failure, else -1")
-      .def_property_readonly("failed_layer", [](const PlanAnswer& a) { return a.outcome.failed_layer; },
-                             "0-based layer (cube of the cube path) that failed, else -1")
+      .def_property_readonly(
+          "outcome", [](const PlanAnswer& a) { return a.outcome.name; },
+          "planned, stopped, unreachable_waypoint, waypoint_in_obstacle, "
+          "no_cube_path, invalid_start, empty_layer, blocked_motion, no_path")
+      .def_property_readonly(
+          "failed_waypoint", [](const PlanAnswer& a) { return a.outcome.failed_waypoint; },
+          "0-based waypoint of a cube-path failure, else -1")
+      .def_property_readonly(
+          "failed_layer", [](const PlanAnswer& a) { return a.outcome.failed_layer; },
+          "0-based layer (cube of the cube path) that failed, else -1")
       .def_readonly("reason", &PlanAnswer::reason, "why there is no path ('' when planned)")
       .def_readonly("times", &PlanAnswer::times, "(N,) [s], from 0, strictly increasing")
       .def_readonly("configurations", &PlanAnswer::configurations, "(N, 6) [m]")
       .def_readonly("tips", &PlanAnswer::tips, "(N, 3) [m], the planned tips")
       .def_readonly("cost_s", &PlanAnswer::cost_s, "duration by the time rule [s]")
       .def_readonly("planning_time_s", &PlanAnswer::planning_time_s, "wall time of planTrace [s]")
-      .def_readonly("setup_time_s", &PlanAnswer::setup_time_s,
-                    "wall time of the reachability map / BF table (0 when kept from an earlier call) [s]")
+      .def_readonly(
+          "setup_time_s", &PlanAnswer::setup_time_s,
+          "wall time of the reachability map / BF table (0 when kept from an earlier call) [s]")
       .def_readonly("lower_bound_s", &PlanAnswer::lower_bound_s,
                     "point to point with a start: the time lower bound [s] (0: unknown)")
       .def_readonly("tip_error_m", &PlanAnswer::tip_error_m, "|final tip - last waypoint| [m]")
@@ -162,8 +173,9 @@ void bindPlanning(py::module_& m) {
       .def_readonly("detour_path", &PlanAnswer::detour_path)
       .def_property_readonly("planned", [](const PlanAnswer& a) { return a.status == "planned"; })
       .def("__repr__", [](const PlanAnswer& a) {
-        return "PlanResult(outcome='" + a.outcome.name + "', rows=" +
-               std::to_string(a.times.size()) + ", cost_s=" + std::to_string(a.cost_s) + ")";
+        return "PlanResult(outcome='" + a.outcome.name +
+               "', rows=" + std::to_string(a.times.size()) +
+               ", cost_s=" + std::to_string(a.cost_s) + ")";
       });
   m.def("plan_trace", &planTrace, py::arg("arm"), py::arg("waypoints"),
         py::arg("obstacles") = py::none(), py::arg("planner") = "ik-seq",

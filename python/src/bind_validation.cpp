@@ -32,7 +32,8 @@ struct ValidationAnswer {
 continuum::TimedPath pathFrom(const continuum::ArmModel& arm, const py::object& times,
                               const py::object& configurations) {
   std::vector<double> t = valuesFrom(times, "times");
-  std::vector<continuum::Configuration> q = configurationsFrom(arm, configurations, "configurations", 2);
+  std::vector<continuum::Configuration> q =
+      configurationsFrom(arm, configurations, "configurations", 2);
   if (t.size() != q.size()) {
     throw InputError("times (" + std::to_string(t.size()) + ") and configurations (" +
                      std::to_string(q.size()) + " rows) differ in length");
@@ -40,7 +41,8 @@ continuum::TimedPath pathFrom(const continuum::ArmModel& arm, const py::object& 
   if (t.front() != 0.0) throw InputError("times: the first time must be 0");
   for (std::size_t k = 1; k < t.size(); ++k) {
     if (!(t[k] > t[k - 1])) {
-      throw InputError("times: must be strictly increasing (element " + std::to_string(k + 1) + ")");
+      throw InputError("times: must be strictly increasing (element " + std::to_string(k + 1) +
+                       ")");
     }
   }
   return continuum::makeTimedPath(arm, std::move(q), std::move(t));
@@ -71,7 +73,8 @@ std::optional<continuum::ArmModel> plantFrom(const ArmHandle& arm, const ArmHand
   if (plant) return plant->model();
   if (mismatch.is_none()) return std::nullopt;
   return continuum::ArmModel(continuum::scaledPlant(
-      arm.model().parameters(), continuum::mismatchScale(numberFrom(mismatch, "plant_mismatch"), plant_seed)));
+      arm.model().parameters(),
+      continuum::mismatchScale(numberFrom(mismatch, "plant_mismatch"), plant_seed)));
 }
 
 ValidationAnswer validate(const ArmHandle& arm, const py::object& times,
@@ -115,10 +118,11 @@ void bindValidation(py::module_& m) {
       .def_readonly("trial_durations_s", &ValidationAnswer::trial_durations_s,
                     "every simulated duration, in the order run [s]")
       .def_readonly("trial_rms_m", &ValidationAnswer::trial_rms_m)
-      .def_property_readonly("passed", [](const ValidationAnswer& a) { return a.verdict == "pass"; })
+      .def_property_readonly("passed",
+                             [](const ValidationAnswer& a) { return a.verdict == "pass"; })
       .def("__repr__", [](const ValidationAnswer& a) {
-        return "ValidationResult(verdict='" + a.verdict + "', duration_s=" +
-               std::to_string(a.duration_s) + ")";
+        return "ValidationResult(verdict='" + a.verdict +
+               "', duration_s=" + std::to_string(a.duration_s) + ")";
       });
   m.def("validate", &validate, py::arg("arm"), py::arg("times"), py::arg("configurations"),
         py::arg("rms_limit") = 0.01, py::arg("target") = py::none(),

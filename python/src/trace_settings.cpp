@@ -34,9 +34,9 @@ T valueOf(const std::string& name, const py::handle& value) {
 }
 
 // One table row: the setting NAME writes TARGET (an lvalue of the problem p) as a TYPE.
-#define CONTINUUM_SETTING(NAME, TYPE, TARGET)                                         \
-  {                                                                                    \
-    #NAME, [](TraceProblem& p, const py::handle& v) { TARGET = valueOf<TYPE>(#NAME, v); } \
+#define CONTINUUM_SETTING(NAME, TYPE, TARGET)                                              \
+  {                                                                                        \
+#NAME, [](TraceProblem & p, const py::handle& v) { TARGET = valueOf<TYPE>(#NAME, v); } \
   }
 
 const std::map<std::string, Setter>& setters() {

@@ -2,6 +2,7 @@
 and the collision guarantee checked by an independent distance."""
 
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -192,3 +193,22 @@ def test_bad_input_raises_value_error(arm, change, message):
     waypoints = args.pop("waypoints")
     with pytest.raises(ValueError, match=re.escape(message)):
         plan(arm, waypoints, **args)
+
+
+def test_a_damaged_cache_file_is_rebuilt_with_a_warning(tmp_path):
+    cache = tmp_path / "reach.bin"
+    cache.write_bytes(b"not a reachability map")
+    waypoints = cp.scenario("small-circle-2").waypoints
+    with pytest.warns(RuntimeWarning, match="rebuilt and replaced"):
+        first = cp.plan_trace(cp.ArmModel(), waypoints, reach_samples=REACH_SAMPLES,
+                              reach_cache=str(cache))
+    assert first.outcome == "planned" and cache.stat().st_size > 1000
+    # A fresh arm loads the rebuilt file without a warning and plans the same.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        again = cp.plan_trace(cp.ArmModel(), waypoints, reach_samples=REACH_SAMPLES,
+                              reach_cache=str(cache))
+    np.testing.assert_array_equal(first.configurations, again.configurations)
+    with pytest.raises(ValueError, match="is a directory"):
+        cp.plan_trace(cp.ArmModel(), waypoints, reach_samples=REACH_SAMPLES,
+                      reach_cache=str(tmp_path))
