@@ -40,6 +40,14 @@ if(Python3_FOUND AND pybind11_FOUND)
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
             ${CMAKE_CURRENT_SOURCE_DIR}/continuum_planner/__init__.py
             ${CONTINUUM_PYTHON_PACKAGE_DIR}/__init__.py)
+  # cmake --install: the package into PREFIX/lib/python3/dist-packages (Debian's folder for
+  # packages of every Python 3 version; on sys.path for the prefix /usr).
+  include(GNUInstallDirs)
+  set(CONTINUUM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+      "Folder (relative to the prefix) the Python package continuum_planner is installed into")
+  install(TARGETS continuum_python LIBRARY DESTINATION ${CONTINUUM_PYTHON_INSTALL_DIR}/continuum_planner)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/continuum_planner/__init__.py
+          DESTINATION ${CONTINUUM_PYTHON_INSTALL_DIR}/continuum_planner)
 else()
   message(STATUS "continuum_planner (Python): not built (${CONTINUUM_PYTHON_SKIP_REASON})")
 endif()
