@@ -4,6 +4,13 @@
 # Built when pybind11 and the Python headers are found; its pytest tests (tests/python) run
 # through ctest when pytest and NumPy are importable, and are reported as skipped otherwise.
 
+# Not in a sanitizer build (scripts/sanitize.sh): an instrumented extension module needs the
+# sanitizer runtime preloaded into the interpreter, and the module adds no C++ of the core.
+if(CONTINUUM_SANITIZED_BUILD)
+  message(STATUS "continuum_planner (Python): not built in a sanitizer build")
+  return()
+endif()
+
 # Debian's interpreter is the one python3-numpy and python3-pytest install for; prefer it over
 # another python3 earlier on PATH (e.g. pyenv). -DPython3_EXECUTABLE=... overrides.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
