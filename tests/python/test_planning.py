@@ -212,3 +212,15 @@ def test_a_damaged_cache_file_is_rebuilt_with_a_warning(tmp_path):
     with pytest.raises(ValueError, match="is a directory"):
         cp.plan_trace(cp.ArmModel(), waypoints, reach_samples=REACH_SAMPLES,
                       reach_cache=str(tmp_path))
+
+
+def test_time_limit_stops_an_anytime_plan_near_its_limit(arm):
+    s = cp.scenario("obstacle-trial-2")
+    start = cp.solve_ik(arm, np.zeros(6), s.waypoints[0]).q
+    limit = 0.3
+    r = plan(arm, s.waypoints, s.obstacles, start=start, point_to_point=True,
+             safety_margin_m=s.safety_margin_m, time_limit=limit)
+    assert r.outcome == "planned"
+    # Generous: the stop is polled between motion checks, IK solves and layers.
+    assert r.planning_time_s < limit + 0.5
+    assert r.on_target and r.lower_bound_s > 0
