@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-# Google Benchmark programs; not part of ctest. See README "Performance" for the commands.
+# Google Benchmark programs; not part of ctest. See docs/performance.md for the commands.
 add_executable(continuum-bench bench_kinematics.cpp)
 target_link_libraries(continuum-bench PRIVATE continuum continuum_warnings benchmark::benchmark)
 
@@ -23,12 +23,12 @@ if(CONTINUUM_WITH_OMPL)
   target_link_libraries(continuum-bench-ompl PRIVATE continuum_ompl continuum continuum_warnings
     CLI11::CLI11)
 
-  # Deng 2019's 1000-case point-to-point test: our planners vs RRTConnect and PRM (README "Performance").
+  # Deng 2019's 1000-case point-to-point test: our planners vs RRTConnect and PRM (docs/performance.md).
   add_executable(continuum-bench-p2p bench_point_to_point.cpp)
   target_link_libraries(continuum-bench-p2p PRIVATE continuum_ompl continuum continuum_warnings
     CLI11::CLI11)
 
-  # How closely the cube planners' solve(ptc) keeps its time limit, idle and under load (README "Performance").
+  # How closely the cube planners' solve(ptc) keeps its time limit, idle and under load (docs/performance.md).
   add_executable(continuum-bench-time-limit bench_time_limit.cpp)
   target_link_libraries(continuum-bench-time-limit PRIVATE continuum_ompl continuum continuum_warnings
     CLI11::CLI11)

@@ -1,5 +1,5 @@
 // continuum-soak: thousands of random planning problems through continuum::planTrace, with
-// degenerate inputs and random stop conditions. Not part of ctest (README "Hardening").
+// degenerate inputs and random stop conditions. Not part of ctest (docs/hardening.md).
 //
 // Every problem must end in a trajectory, a NoPath status or an InputError (bad input); any
 // other exception is a failure. Every returned trajectory is checked independently of the

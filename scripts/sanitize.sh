@@ -15,7 +15,7 @@
 # memory handling: test_reproduce (the quick reproduce run), test_validation and
 # test_cli_validate (dynamic tracking simulations), test_trace_guarantee (hundreds of plans, each
 # checked densely). Under ASan they took 2,728 of the 4,002 s of test time of a whole run
-# (259 tests, all passed, no report; README "Hardening"); the soak covers planTrace here.
+# (259 tests, all passed, no report; docs/hardening.md); the soak covers planTrace here.
 # SANITIZE_ALL=1 builds and runs everything, OMPL adapter and examples included.
 #
 #   scripts/sanitize.sh [ctest arguments...]      e.g. scripts/sanitize.sh -R 'Lookup|Cli'
