@@ -57,6 +57,10 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
   c.add_option("--vdelta", o.vdelta, "change limit V_delta [m/s], > V_th (default 1.5 V_th)");
   c.add_option("--safety-margin", o.safety_margin,
                "obstacle safety margin [m] (default 0.01, or the scenario's)");
+  c.add_option("--tube", o.tube,
+               "tracing: keep the tip within this distance [m] of the target polyline at every "
+               "row and on every motion between rows, or 'off' (the seed's method as written; "
+               "default: one cube diagonal, sqrt(3) x --cube-size)");
   c.add_option("--seed", o.seed, "seed of every random draw (default 1)");
   c.add_option("--threads", o.threads, "worker threads, 0 = all cores (default 0)")
       ->check(CLI::Range(0, 1024));
@@ -200,6 +204,11 @@ continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const Trace
   if (!o.vth.empty()) t.planner.v_th_mps = parsePositive(o.vth, "--vth");
   if (!o.vdelta.empty()) t.planner.v_delta_mps = parsePositive(o.vdelta, "--vdelta");
   (void)continuum::timeMetricOf(arm, t.planner);  // validates V_th and V_delta
+  if (o.tube == "off") {
+    t.tracing_tube = false;
+  } else if (!o.tube.empty()) {
+    t.tube_radius_m = parsePositive(o.tube, "--tube");
+  }
   t.planner.bf_neighbourhood = o.bf_neighbourhood;
   t.planner.seed = o.seed;
   t.planner.threads = o.threads;
@@ -284,6 +293,13 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
     j["cost_s"] = result.plan.cost_s;
     j["trajectory_points"] = result.plan.path.size();
     j["euclidean_length_m"] = result.plan.euclidean_length_m;
+    if (result.max_target_deviation_m >= 0.0) {
+      j["max_target_deviation_m"] = result.max_target_deviation_m;
+    }
+  }
+  if (!setup.request.point_to_point) {
+    j["tube_radius_m"] = result.tube_radius_m;  // 0: off
+    j["tube"] = {{"checked", result.tube_checks}, {"left", result.tube_rejections}};
   }
   return j;
 }
@@ -320,6 +336,19 @@ std::string formatTraceSummary(const nlohmann::json& j) {
     }
     out << "cost " << formatNumber(j["cost_s"].get<double>()) << " s over "
         << j["trajectory_points"].get<int>() << " trajectory points\n";
+  }
+  if (j.contains("tube_radius_m")) {
+    const double radius = j["tube_radius_m"].get<double>();
+    out << "tracing tube "
+        << (radius > 0.0 ? formatNumber(radius) + " m (motions checked " +
+                               std::to_string(j["tube"]["checked"].get<long long>()) + ", left it " +
+                               std::to_string(j["tube"]["left"].get<long long>()) + ")"
+                         : std::string("off"));
+    if (j.contains("max_target_deviation_m")) {
+      out << ", largest deviation from the target (rows and between rows) "
+          << formatNumber(j["max_target_deviation_m"].get<double>()) << " m";
+    }
+    out << '\n';
   }
   return out.str();
 }

@@ -41,6 +41,7 @@ struct TraceCliOptions {
   int lut_samples = continuum::kPaperSamplesPerCoordinate;  ///< 31: 375 M configurations
   int bf_neighbourhood = 0;   ///< 0: the smallest of 1, 2, 3 that plans
   std::string safety_margin;  ///< empty: 0.01 m or the scenario's
+  std::string tube;           ///< --tube: radius [m] or "off"; empty: one cube diagonal
   std::string reach_cache;
   std::uint64_t reach_samples = continuum::ReachabilityOptions{}.samples;  ///< FK samples
   std::string out;

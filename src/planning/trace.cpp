@@ -1,7 +1,9 @@
 #include "continuum/planning/trace.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -15,6 +17,7 @@
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/shortcut.hpp"
+#include "continuum/planning/tracing_tube.hpp"
 
 namespace continuum {
 namespace {
@@ -34,6 +37,10 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   }
   if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
     throw InputError("the motion tolerance must be positive and finite [m]");
+  }
+  if (!(options.tube_radius_m >= 0.0) || !std::isfinite(options.tube_radius_m)) {
+    throw InputError("the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
+                     "diagonal), got " + std::to_string(options.tube_radius_m));
   }
   if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
   if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
@@ -250,6 +257,40 @@ std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid,
   return route;
 }
 
+// The tracing tube's polyline: the target, preceded by the start configuration's tip (the
+// trajectory begins there).
+std::vector<Vector3> tubePolyline(const ArmModel& arm, const TraceRequest& request,
+                                  const PlannerOptions& planner) {
+  std::vector<Vector3> line = request.waypoints_m;
+  if (planner.start) {
+    const Vector3 tip = tipPosition(arm, *planner.start);
+    if (!(tip == line.front())) line.insert(line.begin(), tip);
+  }
+  return line;
+}
+
+std::string describeLayer(const CubePath& path, std::size_t k) {
+  const Vector3& c = path.centres_m[k];
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(),
+                c.y(), c.z());
+  return buffer;
+}
+
+// The reason of a layer pair that no motion joins inside the tube (and collision-free).
+std::string tubeBlockedReason(const CubePath& path, int failed_layer, double radius_m,
+                              bool obstacles, std::uint64_t left, std::uint64_t checked) {
+  const auto k = static_cast<std::size_t>(failed_layer);
+  char radius[32];
+  std::snprintf(radius, sizeof radius, "%.1f mm", radius_m * 1000.0);
+  return "no motion joins " +
+         (k == 0 ? std::string("the start configuration") : describeLayer(path, k - 1)) +
+         " to " + describeLayer(path, k) + " keeping the tip within the " + radius +
+         " tracing tube" + (obstacles ? " and clear of the obstacles" : "") + " (" +
+         std::to_string(left) + " of " + std::to_string(checked) +
+         " motions checked against the tube left it; a wider --tube or --tube off may plan)";
+}
+
 // One planTrace call: the layered road with its cube repairs, then (point to point with a
 // start) the shortcut and the detour searches. Inputs are checked (checkRequest) before it is
 // made; it is used once and never moved (the classifier and the checks point into it).
@@ -274,6 +315,7 @@ class TraceRun {
     makeChecks(arm, request, options, checks_);
     if (bf_) planner_.table = table;
     planner_.motion_valid = checks_.motion_valid;
+    if (!request.point_to_point && options.tracing_tube) enforceTube();
     planner_.goal_layer = request.goal_configurations;
     if (refine_ && (options.time_optimal_goal || options.shortcut)) {
       path_options_.heuristic_weight = options.refined_cube_path_weight;
@@ -313,6 +355,9 @@ class TraceRun {
       result_.shortcut_time_s += secondsSince(shortcut_started);
     }
     if (use_detours_) refineWithDetours();
+    if (result_.planned() && !request_.point_to_point) measureDeviation();
+    result_.tube_checks = tube_checks_.load();
+    result_.tube_rejections = tube_rejections_.load();
     if (result_.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
@@ -322,6 +367,38 @@ class TraceRun {
   }
 
  private:
+  // The tube's motion check before the collision check (it is the cheaper one); counted.
+  void enforceTube() {
+    const double radius = options_.tube_radius_m > 0.0 ? options_.tube_radius_m
+                                                       : defaultTubeRadius(options_.cube_size_m);
+    tube_.emplace(arm_, tubePolyline(arm_, request_, planner_), radius, options_.motion_tolerance_m);
+    result_.tube_radius_m = radius;
+    planner_.motion_valid = [this](const Configuration& a, const Configuration& b) {
+      ++tube_checks_;
+      if (!tube_->motionInside(a, b)) {
+        ++tube_rejections_;
+        return false;
+      }
+      return !checks_.motion_valid || checks_.motion_valid(a, b);
+    };
+  }
+
+  // The plan's largest deviation from the target (tube on or off); with the tube, a path of one
+  // row (no motion checked) whose row is outside is no path.
+  void measureDeviation() {
+    const TracingTube measure = tube_ ? *tube_
+                                      : TracingTube(arm_, tubePolyline(arm_, request_, planner_),
+                                                    defaultTubeRadius(options_.cube_size_m));
+    result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
+    if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
+      result_.status = TraceStatus::NoPath;
+      result_.plan.status = PlanStatus::Failed;
+      result_.reason = "the one configuration of " + describeLayer(result_.cube_path, 0) +
+                       " has its tip outside the tracing tube";
+      result_.plan.reason = result_.reason;
+    }
+  }
+
   // The layered stage's own stop: the caller's, and with detours its time budget.
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
@@ -362,6 +439,12 @@ class TraceRun {
       result_.cube_path = std::move(cube_path);
       result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m, options_.cube_size_m,
                                     checks_.valid, layered);
+      if (tube_ && !result_.plan.planned() && result_.plan.motions_blocked &&
+          result_.plan.failed_layer >= 0 && tube_rejections_.load() > 0) {
+        result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
+                                                tube_->radius(), !request_.obstacles.empty(),
+                                                tube_rejections_.load(), tube_checks_.load());
+      }
       population_s += result_.plan.population_time_s;
       search_s += result_.plan.search_time_s;
       motion += result_.plan.motion;
@@ -527,6 +610,8 @@ class TraceRun {
   std::optional<Configuration> fast_goal_;
   std::vector<Configuration> detour_goals_;  // the detour searches' goal configurations
   DetourResult insurance_;
+  std::optional<TracingTube> tube_;  // tracing with the tube on
+  std::atomic<std::uint64_t> tube_checks_{0}, tube_rejections_{0};
   TraceResult result_;
 };
 

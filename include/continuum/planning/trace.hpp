@@ -13,8 +13,15 @@
 /// mm. The capsules' axes are chords of the backbone arc, at most kappa_max h^2 / 8 from it (h
 /// the chord length; 0.96 mm for the default arm and 8 samples per section), so the real body
 /// keeps at least margin - 1.1 mm (8.9 mm with the defaults) from every sphere.
+///
+/// Guarantee of a traced trajectory (not point to point; tracing_tube on, the default): every
+/// row and every state of the straight motion between consecutive rows keeps the tip within
+/// the tracing tube, radius tube_radius_m (one cube diagonal by default, 17.3 mm at 1 cm) around
+/// the target polyline (preceded by the start configuration's tip when a start is given), up
+/// to the motion tolerance (tracing_tube.hpp): no state's tip is farther than radius + 0.1 mm.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -60,6 +67,13 @@ struct TraceOptions {
   /// Motion checks: an accepted motion's capsules come at most this much nearer an obstacle
   /// than the margin (CollisionChecker::checkMotion) [m], > 0.
   double motion_tolerance_m = 1e-4;
+  /// Tracing (not point to point): the tracing tube (tracing_tube.hpp) is enforced inside the
+  /// layered search like the motion check: an edge whose straight motion takes the tip farther
+  /// than tube_radius_m (+ motion_tolerance_m) from the target polyline is unusable. false:
+  /// the seed's method as written (the trajectory's rows lie in the target's cubes, the motions
+  /// between them are not constrained).
+  bool tracing_tube = true;
+  double tube_radius_m = 0.0;  ///< [m], >= 0; 0 = one cube diagonal, sqrt(3) x cube_size_m
   /// Cube repair, for point-to-point problems and problems with obstacles: when a cube's layer
   /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
   /// re-planned around it, at most this many times (0 = never).
@@ -145,6 +159,13 @@ struct TraceResult {
   bool detour_path = false;
   bool layered_planned = false;  ///< the layered stage (with its repairs) found a path
   double total_time_s = 0.0;     ///< wall time of the whole call [s]
+  /// Tracing, planned: the largest distance [m] of the tip from the target polyline (the
+  /// tube's polyline) over the rows and the straight motions between them, whether or not the
+  /// tube was on (TracingTube::maxDeviation, within 0.05 mm); -1 otherwise.
+  double max_target_deviation_m = -1.0;
+  double tube_radius_m = 0.0;         ///< the tube enforced [m] (0: none)
+  std::uint64_t tube_checks = 0;      ///< motions checked against the tube
+  std::uint64_t tube_rejections = 0;  ///< of them leaving it (unusable edges)
   bool planned() const { return status == TraceStatus::Planned; }
 };
 
