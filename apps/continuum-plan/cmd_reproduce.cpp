@@ -34,6 +34,7 @@ struct ReproduceCliOptions {
   std::string only;
   bool no_plots = false;
   bool json = false;
+  std::string tube;  ///< --tube: radius [m] or "off"; empty: one cube diagonal
 };
 
 /// The ids of --only (comma-separated, each once), checked against the built-in scenarios.
@@ -94,6 +95,12 @@ nlohmann::json cellJson(const continuum::ReproduceCell& c) {
     return j;
   }
   j["planned_cost_s"] = c.trace.plan.cost_s;
+  j["layered_cost_s"] = c.trace.seed_cost_s;  // before any shortcut (the seed's path)
+  j["detour_path"] = c.trace.detour_path;
+  if (c.trace.max_target_deviation_m >= 0.0) {
+    j["planned_max_target_deviation_m"] = c.trace.max_target_deviation_m;  // rows and motions
+    j["tube_radius_m"] = c.trace.tube_radius_m;
+  }
   j["validated_duration_s"] = c.status == continuum::RunStatus::Pass
                                   ? nlohmann::json(c.validation.duration_s)
                                   : nlohmann::json(nullptr);
@@ -150,6 +157,8 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
   j["lut_configurations"] = i.table_configurations;
   j["per_cube"] = s.per_cube;
   j["bf_neighbourhood"] = o.run.bf_neighbourhood;  // 0: automatic
+  j["tracing_tube"] = o.run.tracing_tube;
+  j["tube_radius_m"] = o.run.tube_radius_m;  // 0: one cube diagonal
   j["out"] = o.out;
   j["total_time_s"] = i.total_s;
   j["reachability_time_s"] = i.reachability_s;
@@ -180,6 +189,19 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
       row_cells.push_back(c);
     }
     row["cells"] = row_cells;
+    if (!r.oursRuns(k).empty()) {  // Table II: the project's own road, not a seed column
+      nlohmann::json ours = cellJson(*r.oursRuns(k).front());
+      ours["name"] = continuum::kOursRowName;
+      nlohmann::json runs = nlohmann::json::array();
+      for (const continuum::ReproduceCell* run : r.oursRuns(k)) {
+        nlohmann::json rj = cellJson(*run);
+        rj["seed"] = run->seed;
+        runs.push_back(rj);
+      }
+      ours["runs"] = runs;
+      ours["summary"] = summaryJson(r.oursSummary(k));
+      row["ours"] = ours;
+    }
     rows.push_back(row);
   }
   j["rows"] = rows;
@@ -226,6 +248,12 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   o.run.scenario_ids = scenarioIds(o.only);
   o.run.out_dir = o.out;
   o.run.record_tips = !o.no_plots;
+  if (o.tube == "off") {
+    o.run.tracing_tube = false;
+  } else if (!o.tube.empty()) {
+    o.run.tube_radius_m = parseNumber(o.tube, "--tube");
+    if (!(o.run.tube_radius_m > 0.0)) throw InputError("--tube must be positive or 'off'");
+  }
   const continuum::ReproduceSettings settings = continuum::resolveReproduceSettings(o.run);
   checkLutFile(o.lut_file);
   prepareOutputDirectory(o.out);
@@ -319,6 +347,13 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_flag("!--no-common-start", options->run.common_start,
                 "let each planner pick its own start (default: one common start configuration "
                 "per scenario, IK from the straight arm to the first waypoint)");
+  cmd->add_option("--tube", options->tube,
+                  "Table I: the tracing tube's radius [m] around the target (every row and every "
+                  "motion between rows keep the tip within it), or 'off' (the seed's method as "
+                  "written; default: one cube diagonal, 17.3 mm)");
+  cmd->add_flag("!--no-ours", options->run.ours,
+                "Table II: no row for the project's own point-to-point road (goal "
+                "configuration, shortcut, detours) beside the seed's three columns");
   cmd->add_flag("--json", options->json,
                 "print the results as one JSON object instead of the markdown table");
   cmd->callback([&context, options] {

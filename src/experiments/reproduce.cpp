@@ -31,7 +31,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 // The used cells' runs name: "large-circle-1 IK-Seq seed 3" (BF without a seed).
 std::string cellName(const ReproduceResult& r, const ReproduceCell& c) {
-  return r.scenarios[c.scenario].id + " " + reproduceColumnName(c.planner) +
+  return r.scenarios[c.scenario].id + " " +
+         (c.ours ? std::string("ours") : std::string(reproduceColumnName(c.planner))) +
          (c.planner == 0 ? std::string() : " seed " + std::to_string(c.seed));
 }
 
@@ -58,6 +59,11 @@ TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cel
   options.planner.threads = r.settings.threads;
   options.planner.bf_neighbourhood = r.options.bf_neighbourhood;
   options.planner.start = start;
+  // Table II: the seed columns are the seed's point-to-point method (as --pure-seed); the
+  // project's road only in the "ours" cells.
+  options.time_optimal_goal = options.shortcut = cell.ours;
+  options.tracing_tube = r.options.tracing_tube;
+  options.tube_radius_m = r.options.tube_radius_m;
   return options;
 }
 
@@ -85,7 +91,7 @@ void planCell(const ArmModel& arm, ReproduceResult& r, ReproduceCell& cell,
   if (r.options.out_dir.empty()) return;
   cell.trajectory_file =
       (fs::path("trajectories") /
-       (scenario.id + "_" + toString(reproducePlanner(cell.planner)) +
+       (scenario.id + "_" + (cell.ours ? "ours-" : "") + toString(reproducePlanner(cell.planner)) +
         (cell.planner == 0 ? std::string() : "_seed" + std::to_string(cell.seed)) + ".csv"))
           .string();
   writeTimedPathCsv((fs::path(r.options.out_dir) / cell.trajectory_file).string(),
@@ -109,8 +115,10 @@ std::string plannedLine(const ReproduceResult& r, const ReproduceCell& cell) {
 void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& reach,
              const LookupTable& table, const ReproduceProgressFn& progress) {
   const int seeds = r.options.seeds;
-  const std::size_t to_plan = r.scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds));
+  const std::size_t ours = r.cells.size() - r.scenarios.size() * 3 * static_cast<std::size_t>(seeds);
+  const std::size_t to_plan = r.scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds)) + ours;
   std::size_t planned = 0;
+  std::size_t next_ours = r.scenarios.size() * 3 * static_cast<std::size_t>(seeds);
   for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
     std::optional<Configuration> start;
     if (r.options.common_start) start = commonStart(arm, r.scenarios[s], r.start_notes[s]);
@@ -131,6 +139,19 @@ void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& rea
         }
       }
     }
+    if (!r.options.ours || r.scenarios[s].group != ScenarioGroup::Obstacles) continue;
+    for (int k = 0; k < seeds; ++k) {  // the project's own road, beside the seed's columns
+      ReproduceCell& cell = r.cells[next_ours++];
+      cell.scenario = s;
+      cell.planner = 2;
+      cell.run = k;
+      cell.seed = r.options.seed + static_cast<std::uint64_t>(k);
+      cell.used = cell.ours = true;
+      planCell(arm, r, cell, start, reach, table);
+      if (progress) {
+        progress({ReproduceProgress::Phase::Planning, ++planned, to_plan, plannedLine(r, cell)});
+      }
+    }
   }
 }
 
@@ -149,7 +170,7 @@ std::vector<std::size_t> findTwins(const std::vector<ReproduceCell>& cells) {
   std::vector<std::size_t> twin(cells.size(), cells.size());
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const ReproduceCell& c = cells[k];
-    if (!c.used || !c.trace.planned() || c.run == 0) continue;
+    if (!c.used || !c.trace.planned() || c.run == 0 || c.ours) continue;
     for (std::size_t e = k - static_cast<std::size_t>(c.run); e < k; ++e) {
       if (cells[e].used && cells[e].trace.planned() &&
           samePath(cells[e].trace.plan.path, c.trace.plan.path)) {
@@ -304,6 +325,14 @@ const ReproduceCell& ReproduceResult::cell(std::size_t s, int p, int k) const {
   return cells.at((s * 3 + static_cast<std::size_t>(p)) * seeds + static_cast<std::size_t>(k));
 }
 
+std::vector<const ReproduceCell*> ReproduceResult::oursRuns(std::size_t s) const {
+  std::vector<const ReproduceCell*> out;
+  for (const ReproduceCell& c : cells) {
+    if (c.used && c.ours && c.scenario == s) out.push_back(&c);
+  }
+  return out;
+}
+
 std::vector<const ReproduceCell*> ReproduceResult::runs(std::size_t s, int p) const {
   std::vector<const ReproduceCell*> out;
   for (int k = 0; k < options.seeds; ++k) {
@@ -320,7 +349,10 @@ ReproduceResult runReproduce(const ArmModel& arm, const ReproduceOptions& option
   r.settings = resolveReproduceSettings(options);
   r.scenarios = selectScenarios(options.scenario_ids);
   r.start_notes.assign(r.scenarios.size(), std::string());
-  r.cells.resize(r.scenarios.size() * 3 * static_cast<std::size_t>(options.seeds));
+  std::size_t trials = 0;
+  for (const Scenario& s : r.scenarios) trials += s.group == ScenarioGroup::Obstacles;
+  r.cells.resize((r.scenarios.size() * 3 + (options.ours ? trials : 0)) *
+                 static_cast<std::size_t>(options.seeds));
   r.info.table_samples = table.samplesPerCoordinate();
   r.info.table_configurations = table.configurationCount();
   auto phase = std::chrono::steady_clock::now();

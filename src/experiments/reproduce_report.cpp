@@ -68,6 +68,33 @@ const char* groupTitle(ScenarioGroup group) {
   return "";
 }
 
+// Everything the run does that the seed's methods do not, for the settings line.
+std::string departures(const ReproduceResult& r) {
+  const ReproduceOptions& o = r.options;
+  std::string d =
+      o.tracing_tube
+          ? "Table I traced within a tracing tube of " +
+                formatFixed(1000.0 * (o.tube_radius_m > 0.0 ? o.tube_radius_m
+                                                            : std::sqrt(3.0) * o.cube_size_m),
+                            1) +
+                " mm around the target (every row and every motion between rows; the seed "
+                "constrains only the rows, to the target's cubes)"
+          : std::string("no tracing tube (the seed's method as written)");
+  d += "; Table II's BF, IK-Global and IK-Seq columns are the seed's point-to-point method "
+       "(shortest cube path, no goal configuration, no shortcut)";
+  if (o.ours) d += std::string(", the \"") + kOursRowName + "\" row is the project's own road";
+  d += "; every motion between rows is collision-checked (the seed checks configurations); "
+       "a layer with fewer than 10 configurations is refilled with extra IK starts, some from the "
+       "neighbouring layers' configurations (the seed: n random starts per cube); BF "
+       "neighbourhood " +
+       (o.bf_neighbourhood > 0 ? std::to_string(o.bf_neighbourhood)
+                               : std::string("automatic")) +
+       " (reference [6]: 1); validated in this project's dynamic model and PI controller (the "
+       "seed: its reference [13], in Simulink)";
+  if (o.common_start) d += "; one common start configuration per scenario";
+  return d;
+}
+
 std::string header(const ReproduceResult& r) {
   const ReproduceOptions& o = r.options;
   const ReproduceSettings& s = r.settings;
@@ -89,7 +116,8 @@ std::string header(const ReproduceResult& r) {
     << (o.common_start ? "one common start configuration per scenario (IK from the "
                          "straight arm to the first waypoint)"
                        : std::string("each planner's own"))
-    << ".\n";
+    << ".\n"
+    << "Departures from the seed: " << departures(r) << ".\n";
   if (s.plant_mismatch > 0.0) {
     const PlantScale& m = s.mismatch;
     h << "Robustness plant: stiffness x" << formatNumber(m.stiffness) << ", damping x"
@@ -144,6 +172,37 @@ void timesTable(const ReproduceResult& r, TableWriter& w) {
     w.out() << w.rowName(s);
     for (int p = 0; p < 3; ++p) w.out() << " | " << summaryText(r.summary(s, p));
     w.out() << " |\n";
+  }
+}
+
+// Table II's project row: the project's own point-to-point road beside the seed's columns.
+void oursTable(const ReproduceResult& r, TableWriter& w) {
+  bool any = false;
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) any = any || !r.oursRuns(s).empty();
+  if (!any) return;
+  w.out() << "\nTable II, the project's own road (not a seed method): " << kOursRowName
+          << "; validated time as above, planned time-metric duration (s, mean over the runs), "
+             "and the best seed column's planned duration on the same trial.\n\n"
+          << "| Scenario | ours Time(s) | ours planned | best seed column planned |\n"
+          << "| --- | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    if (r.oursRuns(s).empty()) continue;
+    const ReproduceSummary m = r.oursSummary(s);
+    double best = 0.0;
+    int best_p = -1;
+    for (int p = 0; p < 3; ++p) {
+      const ReproduceSummary seed = r.summary(s, p);
+      if (seed.failures < seed.runs && (best_p < 0 || seed.planned_mean_s < best)) {
+        best = seed.planned_mean_s;
+        best_p = p;
+      }
+    }
+    w.out() << w.rowName(s) << " | " << summaryText(m) << " | "
+            << (m.failures < m.runs ? formatFixed(m.planned_mean_s, 2) : std::string("Failure"))
+            << " | "
+            << (best_p >= 0 ? formatFixed(best, 2) + " (" + reproduceColumnName(best_p) + ")"
+                            : std::string("Failure"))
+            << " |\n";
   }
 }
 
@@ -207,6 +266,28 @@ void perCubeTable(const ReproduceResult& r, TableWriter& w) {
   }
 }
 
+// Table I: the planned trajectory's largest distance from the target, rows and motions.
+void plannedDeviationTable(const ReproduceResult& r, TableWriter& w) {
+  w.out() << "\nPlanned deviation (Table I): the largest distance (mm, largest over the runs) of "
+             "the planned tip from the target polyline, at the rows and on the straight motions "
+             "between them"
+          << (r.options.tracing_tube ? " (the tracing tube bounds it)" : "") << ".\n\n"
+          << "| Scenario | BF dev mm | IK-Global dev mm | IK-Seq dev mm |\n"
+          << "| --- | ---: | ---: | ---: |\n";
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    if (r.scenarios[s].group == ScenarioGroup::Obstacles) continue;
+    w.out() << w.rowName(s);
+    for (int p = 0; p < 3; ++p) {
+      double worst = -1.0;
+      for (const ReproduceCell* c : r.runs(s, p)) {
+        if (c->trace.planned()) worst = std::max(worst, c->trace.max_target_deviation_m);
+      }
+      w.out() << " | " << (worst >= 0.0 ? formatFixed(worst * 1000.0, 1) : std::string("-"));
+    }
+    w.out() << " |\n";
+  }
+}
+
 void planningTable(const ReproduceResult& r, TableWriter& w) {
   w.out() << "\nPlanning time (s, wall, mean over the runs; varies between runs).\n\n"
           << "| Scenario | BF plan | IK-Global plan | IK-Seq plan |\n"
@@ -236,7 +317,7 @@ void csvRow(const ReproduceResult& r, const ReproduceCell& c, std::ostringstream
   const bool rms_finite = planned && std::isfinite(c.validation.rms_m);
   const ValidationResult& v = c.validation;
   out << sc.id << ',' << csvField(sc.display_name) << ',' << sc.table << ',' << toString(sc.group)
-      << ',' << toString(reproducePlanner(c.planner)) << ',' << c.seed << ',' << toString(c.status)
+      << ',' << (c.ours ? "ours-" : "") << toString(reproducePlanner(c.planner)) << ',' << c.seed << ',' << toString(c.status)
       << ',' << numberOrEmpty(planned, c.trace.plan.cost_s) << ','
       << numberOrEmpty(pass, v.duration_s) << ','
       << numberOrEmpty(pass, v.duration_s / c.trace.plan.cost_s) << ','
@@ -250,17 +331,22 @@ void csvRow(const ReproduceResult& r, const ReproduceCell& c, std::ostringstream
       << ',' << layerMedian(c) << ','
       << (c.trace.plan.bf_neighbourhood > 0 ? std::to_string(c.trace.plan.bf_neighbourhood)
                                             : std::string())
-      << ',' << c.trajectory_file << ',' << csvField(c.trace.reason) << '\n';
+      << ',' << c.trajectory_file << ',' << csvField(c.trace.reason) << ','
+      << numberOrEmpty(planned && c.trace.max_target_deviation_m >= 0.0,
+                       c.trace.max_target_deviation_m)
+      << '\n';
 }
 
 }  // namespace
 
-ReproduceSummary ReproduceResult::summary(std::size_t s, int p) const {
+namespace {
+
+ReproduceSummary summarize(const std::vector<const ReproduceCell*>& cells) {
   ReproduceSummary m;
   std::vector<double> d;
   double ratio = 0.0, planned = 0.0, cubes = 0.0, dev = 0.0, plan_t = 0.0;
   int planned_n = 0;
-  for (const ReproduceCell* c : runs(s, p)) {
+  for (const ReproduceCell* c : cells) {
     ++m.runs;
     plan_t += c->trace.total_time_s;
     if (c->status == RunStatus::Failure) {
@@ -292,13 +378,25 @@ ReproduceSummary ReproduceResult::summary(std::size_t s, int p) const {
   return m;
 }
 
+}  // namespace
+
+ReproduceSummary ReproduceResult::summary(std::size_t s, int p) const {
+  return summarize(runs(s, p));
+}
+
+ReproduceSummary ReproduceResult::oursSummary(std::size_t s) const {
+  return summarize(oursRuns(s));
+}
+
 std::string reproduceMarkdown(const ReproduceResult& r) {
   TableWriter w(r);
   w.out() << header(r) << "\n";
   timesTable(r, w);
+  oursTable(r, w);
   ratioTable(r, w);
   if (r.settings.plant_mismatch > 0.0) robustnessTable(r, w);
   perCubeTable(r, w);
+  plannedDeviationTable(r, w);
   planningTable(r, w);
   return w.out().str();
 }
@@ -308,7 +406,7 @@ std::string reproduceCsv(const ReproduceResult& r) {
   out << "scenario,display_name,table,group,planner,seed,status,planned_cost_s,"
          "validated_duration_s,validated_over_planned,rms_m,max_error_m,max_target_deviation_m,"
          "simulations,robust_status,robust_duration_s,planning_time_s,cubes,layer_min,"
-         "layer_median,bf_neighbourhood,trajectory,reason\n";
+         "layer_median,bf_neighbourhood,trajectory,reason,planned_max_target_deviation_m\n";
   for (const ReproduceCell& c : r.cells) {
     if (c.used) csvRow(r, c, out);
   }

@@ -124,61 +124,62 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
       }
     }
   }
-  // Every IK cell planned (no Failure) in the quick run.
+  // Every IK cell planned and validated (no Failure, no DSF) in the quick run.
   EXPECT_EQ(ik_cells, 2 * static_cast<int>(scenarios.size()));
 
-  // The qualitative ordering docs/results.md reports, with a 10 % tolerance: IK-Seq is the
-  // fastest validated planner on every scenario; IK-Global is faster than BF on every Table I
-  // shape BF plans; BF fails (Failure or DSF) on at least one large shape and on no small one.
-  // Validated / planned is reported per cell and is not ~1 everywhere (the validation acts).
-  int bf_large_lost = 0;
-  double ratio_min = 1e9, ratio_max = 0.0;
+  // Properties that hold whatever the pattern of the times (the seed's own Table I has IK-Seq
+  // slower than IK-Global on three rows; no ordering between the planners is asserted).
+  int trials = 0;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    const auto& cells = j["rows"][s]["cells"];
-    auto mean = [&](int p) {
-      const auto& m = cells[p]["summary"];
-      return m["passed"].get<int>() > 0 ? m["mean_s"].get<double>() : -1.0;
-    };
-    const double bf = mean(0), global = mean(1), seq = mean(2);
-    ASSERT_GT(seq, 0.0) << scenarios[s].id;
-    ASSERT_GT(global, 0.0) << scenarios[s].id;
-    EXPECT_LE(seq, 1.1 * global) << scenarios[s].id;
-    if (bf > 0.0) {
-      EXPECT_LE(seq, 1.1 * bf) << scenarios[s].id;
-    }
-    if (bf > 0.0 && scenarios[s].table == "I") {
-      EXPECT_LE(global, 1.1 * bf) << scenarios[s].id;
-    }
-    if (scenarios[s].group == continuum::ScenarioGroup::Large && bf < 0.0) ++bf_large_lost;
-    if (scenarios[s].group == continuum::ScenarioGroup::Small) {
-      EXPECT_GT(bf, 0.0) << scenarios[s].id;
-    }
+    const auto& row = j["rows"][s];
+    const auto& cells = row["cells"];
+    const bool tracing = scenarios[s].group != continuum::ScenarioGroup::Obstacles;
+    std::set<double> seed_costs;
+    int seed_planned = 0;
     for (int p = 0; p < 3; ++p) {
-      if (cells[p]["status"] != "pass") continue;
-      const double r = cells[p]["validated_over_planned"].get<double>();
-      EXPECT_NEAR(
-          r,
-          cells[p]["validated_duration_s"].get<double>() / cells[p]["planned_cost_s"].get<double>(),
-          1e-9);
-      ratio_min = std::min(ratio_min, r);
-      ratio_max = std::max(ratio_max, r);
-      EXPECT_GE(cells[p]["max_target_deviation_m"].get<double>(), 0.0);
+      const auto& c = cells[p];
+      if (c["status"] == "Failure") continue;
+      const double planned = c["planned_cost_s"];
+      if (tracing) {
+        // The tracing tube holds at the rows and on every motion between them.
+        EXPECT_LE(c["planned_max_target_deviation_m"].get<double>(),
+                  c["tube_radius_m"].get<double>() + 1e-4)
+            << scenarios[s].id << " " << p;
+        EXPECT_NEAR(c["tube_radius_m"].get<double>(), std::sqrt(3.0) * 0.01, 1e-12);
+      } else {
+        // The seed columns of Table II are the seed's point-to-point method: the layered path
+        // itself (no shortcut, no detour search).
+        EXPECT_FALSE(c["detour_path"].get<bool>()) << scenarios[s].id << " " << p;
+        EXPECT_EQ(planned, c["layered_cost_s"].get<double>()) << scenarios[s].id << " " << p;
+        seed_costs.insert(planned);
+        ++seed_planned;
+      }
+      if (c["status"] != "pass") continue;
+      const double validated = c["validated_duration_s"];
+      EXPECT_NEAR(c["validated_over_planned"].get<double>(), validated / planned, 1e-9);
+      // The validation's bracket: from 1/64 to 8 x the planned duration.
+      EXPECT_GE(validated, planned / 64.0 * (1.0 - 1e-9));
+      EXPECT_LE(validated, 8.0 * planned * (1.0 + 1e-9));
+      EXPECT_GE(c["max_target_deviation_m"].get<double>(), 0.0);
     }
+    if (tracing) {
+      EXPECT_FALSE(row.contains("ours")) << scenarios[s].id;
+      continue;
+    }
+    ++trials;
+    // The seed's three methods are different methods: their paths are not one path.
+    if (seed_planned >= 2) {
+      EXPECT_GE(seed_costs.size(), 2u) << scenarios[s].id;
+    }
+    // The project's own road has a row of its own; refining never makes its path slower than
+    // its own layered path, and it reaches the goal.
+    ASSERT_TRUE(row.contains("ours")) << scenarios[s].id;
+    const auto& ours = row["ours"];
+    EXPECT_EQ(ours["planner"], "ik-seq");
+    ASSERT_NE(ours["status"], "Failure") << ours.dump();
+    EXPECT_LE(ours["planned_cost_s"].get<double>(),
+              ours["layered_cost_s"].get<double>() * (1.0 + 1e-12) + 1e-12);
   }
-  // "BF fails on at least one large shape" is a claim about the set of large shapes: asserted
-  // when the run holds all of them (not in the one-scenario mode of the sanitizer build, where
-  // the per-scenario orderings above are what holds).
-  const auto all = continuum::builtinScenarios();
-  const auto large_in = [](const std::vector<continuum::Scenario>& v) {
-    return std::count_if(v.begin(), v.end(), [](const continuum::Scenario& s) {
-      return s.group == continuum::ScenarioGroup::Large;
-    });
-  };
-  if (large_in(scenarios) == large_in(all)) {
-    EXPECT_GE(bf_large_lost, 1);
-  }
-  EXPECT_GT(ratio_max, 1.5);  // some cells need clearly more than their planned time
-  EXPECT_LT(ratio_min, 1.2);
   // The BF column is exercised end to end: the quick table plans some of the scenarios.
   EXPECT_GT(bf_planned, 0);
 
@@ -220,8 +221,8 @@ TEST(Reproduce, QuickRunProducesTheWholeTable) {
       EXPECT_GE(std::stoi(f[column["layer_median"]]), std::stoi(f[column["layer_min"]]));
     }
   }
-  EXPECT_EQ(rows, 3 * static_cast<int>(scenarios.size()));
-  EXPECT_EQ(seen.size(), 3 * scenarios.size());
+  EXPECT_EQ(rows, 3 * static_cast<int>(scenarios.size()) + trials);  // + the "ours" rows
+  EXPECT_EQ(seen.size(), 3 * scenarios.size() + static_cast<std::size_t>(trials));
 
   // Plots: one per scenario and Fig. 2, each a valid PNG (when gnuplot is installed).
   if (gnuplotAvailable()) {
@@ -390,7 +391,8 @@ TEST(Reproduce, HelpListsTheOptions) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* option :
        {"--out", "--quick", "--seed", "--threads", "--lut", "--lut-samples", "--per-cube", "--only",
-        "--no-plots", "--json", "--seeds", "--plant-mismatch", "--no-common-start"}) {
+        "--no-plots", "--json", "--seeds", "--plant-mismatch", "--no-common-start", "--tube",
+        "--no-ours"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
   }
 }

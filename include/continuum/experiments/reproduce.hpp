@@ -36,6 +36,9 @@ inline constexpr int kReproducePlannerCount = 3;
 PlannerKind reproducePlanner(int column);
 /// "BF", "IK-Global", "IK-Seq".
 const char* reproduceColumnName(int column);
+/// The name of the project's own point-to-point row in the report.
+inline constexpr const char* kOursRowName =
+    "ours: IK-Seq + time-optimal goal configuration, shortcut, detour searches";
 
 /// What to run. Zero / negative values mean "the mode's default" where said.
 struct ReproduceOptions {
@@ -54,6 +57,14 @@ struct ReproduceOptions {
   /// Folder into which trajectories/<scenario>_<planner>[_seedN].csv are written; empty: none.
   std::string out_dir;
   double cube_size_m = kSeedCubeSize_m;  ///< the seed's 1 cm cubes
+  /// Tracing scenarios (Table I): the tracing tube (TraceOptions::tracing_tube), radius
+  /// tube_radius_m (0: one cube diagonal). false: the seed's method as written.
+  bool tracing_tube = true;
+  double tube_radius_m = 0.0;
+  /// Table II: beside the three seed columns (the seed's point-to-point method, as
+  /// `--pure-seed`), one "ours" run per obstacle trial and seed: Sequential-IK with the
+  /// project's own road (time-optimal goal configuration, shortcut, detour searches).
+  bool ours = true;
 };
 
 /// The options after the mode's defaults are applied.
@@ -86,6 +97,9 @@ struct ReproduceCell {
   std::string trajectory_file;  ///< relative to out_dir; empty without a path or out_dir
   bool robust_done = false;     ///< validated against the mismatched plant (run 0)
   ValidationResult robust;
+  /// The project's own point-to-point road (planner IK-Seq), not a seed column; such cells
+  /// follow the seed columns' cells in ReproduceResult::cells.
+  bool ours = false;
 };
 
 /// Mean and sample standard deviation over the passing runs of one scenario x planner.
@@ -114,7 +128,8 @@ struct ReproduceResult {
   ReproduceSettings settings;
   std::vector<Scenario> scenarios;
   std::vector<std::string> start_notes;  ///< per scenario: why it has no common start, or ""
-  /// Ordered scenario, planner, run: cell(s, p, k) = cells[(s * 3 + p) * seeds + k].
+  /// Ordered scenario, planner, run: cell(s, p, k) = cells[(s * 3 + p) * seeds + k]; then the
+  /// "ours" cells (ReproduceCell::ours), obstacle trial by trial, seed by seed.
   std::vector<ReproduceCell> cells;
   std::size_t shared_validations = 0;  ///< runs whose path equals an earlier seed's
   ReproduceRunInfo info;
@@ -123,6 +138,10 @@ struct ReproduceResult {
   /// The used runs of scenario @p s, planner @p p.
   std::vector<const ReproduceCell*> runs(std::size_t s, int p) const;
   ReproduceSummary summary(std::size_t s, int p) const;
+  /// The "ours" runs of scenario @p s (empty for a tracing scenario or without options.ours).
+  std::vector<const ReproduceCell*> oursRuns(std::size_t s) const;
+  /// Their summary (as summary()).
+  ReproduceSummary oursSummary(std::size_t s) const;
 };
 
 /// One step of progress: a cell planned or a validation finished, with a line for a log.
