@@ -39,7 +39,7 @@ def cell(rs):
     return t
 def mean(rs,key):
     v=stats(rs,key); return sum(v)/len(v) if v else None
-print("**Validated traversal time (s)**, ours (mean ± sd over the seeds; BF one run) beside the seed's:\n")
+print("**Validated traversal time (s)**, here (mean ± sd over the seeds; BF one run) beside the seed's:\n")
 print("| Scenario | BF | IK-Global | IK-Seq | seed BF | seed IK-Global | seed IK-Seq |")
 print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
 g=None
@@ -49,8 +49,24 @@ for s in order:
     if names[s][1]!=g: g=names[s][1]; print("| *%s* | | | | | | |"%titles[g])
     print("| %s | %s | %s | %s | %s | %s | %s |"%((names[s][0],)+tuple(cell(by[(s,p)]) for p in P)+seed[s]))
 print()
+if any(p == "ours-ik-seq" for (_, p) in by):
+    print("**Table II, the project's own road** (\"ours\": Sequential-IK layers, time-optimal goal configuration, time-metric shortcut, detour searches; not a seed method), beside the seed column with the shortest validated time on the same trial (validated and planned s):\n")
+    print("| Scenario | ours | ours planned | best seed column (here) | its planned | seed IK-Seq |")
+    print("| --- | ---: | ---: | --- | ---: | ---: |")
+    for s in order:
+        if (s, "ours-ik-seq") not in by: continue
+        o = by[(s, "ours-ik-seq")]
+        plan = [float(r["planned_cost_s"]) for r in o if r["planned_cost_s"]]
+        best = None
+        for p in P:
+            m = mean(by[(s, p)], "validated_duration_s")
+            if m and (best is None or m < best[1]): best = (p, m)
+        bp = [float(r["planned_cost_s"]) for r in by[(s, best[0])] if r["planned_cost_s"]] if best else []
+        print("| %s | %s | %s | %s | %s | %s |" % (names[s][0], cell(o), "%.2f" % (sum(plan)/len(plan)) if plan else "Failure",
+              ("%s %.2f" % (best[0], best[1])) if best else "-", "%.2f" % (sum(bp)/len(bp)) if bp else "-", seed[s][2]))
+    print()
 print("**Validated / planned, per-cube time (validated s / cubes), BF / IK ratios, and the robustness column** (first seed's trajectory validated against the mismatched plant; nominal in brackets):\n")
-print("| Scenario | cubes | BF val/plan | IK-Global val/plan | IK-Seq val/plan | BF s/cube | IK-Global s/cube | IK-Seq s/cube | seed BF/IK-Seq | ours BF/IK-Seq | ours BF/IK-Global | BF mismatched | IK-Global mismatched | IK-Seq mismatched |")
+print("| Scenario | cubes | BF val/plan | IK-Global val/plan | IK-Seq val/plan | BF s/cube | IK-Global s/cube | IK-Seq s/cube | seed BF/IK-Seq | BF/IK-Seq here | BF/IK-Global here | BF mismatched | IK-Global mismatched | IK-Seq mismatched |")
 print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
 for s in order:
     if (s,"bf") not in by: continue
@@ -72,9 +88,9 @@ for s in order:
         r0=r0[0]; out.append(("%.2f"%float(r0["robust_duration_s"]) if r0["robust_status"]=="pass" else "DSF")+" (%s)"%(("%.2f"%float(r0["validated_duration_s"])) if r0["status"]=="pass" else r0["status"]))
     print("| "+" | ".join(out)+" |")
 print()
-print("**Planned time-metric duration (s, mean), largest deviation of the simulated tip from the target shape (mm, mean over passing runs), BF neighbourhood and BF layer sizes (min / median):**\n")
-print("| Scenario | BF planned | IK-Global planned | IK-Seq planned | BF dev mm | IK-Global dev mm | IK-Seq dev mm | BF W | BF layer min/median |")
-print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+print("**Planned time-metric duration (s, mean), largest deviation of the simulated tip from the target shape (mm, mean over passing runs), of the planned trajectory at its rows and motions (Table I, mm, largest over the runs), BF neighbourhood and BF layer sizes (min / median):**\n")
+print("| Scenario | BF planned | IK-Global planned | IK-Seq planned | BF dev mm | IK-Global dev mm | IK-Seq dev mm | BF planned dev mm | IK-Global planned dev mm | IK-Seq planned dev mm | BF W | BF layer min/median |")
+print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
 for s in order:
     if (s,"bf") not in by: continue
     out=[names[s][0]]
@@ -83,5 +99,8 @@ for s in order:
         out.append("%.2f"%(sum(v)/len(v)) if v else "Failure")
     for p in P:
         m=mean(by[(s,p)],"max_target_deviation_m"); out.append("%.1f"%(1000*m) if m else "-")
+    for p in P:
+        v=[float(r.get("planned_max_target_deviation_m") or -1) for r in by[(s,p)]]
+        out.append("%.1f"%(1000*max(v)) if v and max(v)>=0 else "-")
     b=by[(s,"bf")][0]; out.append(b["bf_neighbourhood"] or "-"); out.append((b["layer_min"]+"/"+b["layer_median"]) if b["layer_min"] else "-")
     print("| "+" | ".join(out)+" |")

@@ -345,8 +345,10 @@ class TraceRun {
     runLayeredStage(layeredOptions());
     result_.layered_planned = result_.planned();
     if (result_.planned()) {
-      if (request_.end_on_target && request_.goal_configurations.empty())
-        endOnTarget(arm_, request_, planner_, checks_, result_.plan);
+      if (request_.end_on_target && request_.goal_configurations.empty()) {
+        Checks last_step{std::nullopt, checks_.valid, planner_.motion_valid};  // with the tube
+        endOnTarget(arm_, request_, planner_, last_step, result_.plan);
+      }
       result_.seed_cost_s = result_.plan.cost_s;
       const auto shortcut_started = std::chrono::steady_clock::now();
       if (refine_ && options_.shortcut) {
