@@ -268,6 +268,10 @@ void perCubeTable(const ReproduceResult& r, TableWriter& w) {
 
 // Table I: the planned trajectory's largest distance from the target, rows and motions.
 void plannedDeviationTable(const ReproduceResult& r, TableWriter& w) {
+  if (std::all_of(r.scenarios.begin(), r.scenarios.end(),
+                  [](const Scenario& s) { return s.group == ScenarioGroup::Obstacles; })) {
+    return;  // no traced shape
+  }
   w.out() << "\nPlanned deviation (Table I): the largest distance (mm, largest over the runs) of "
              "the planned tip from the target polyline, at the rows and on the straight motions "
              "between them"
