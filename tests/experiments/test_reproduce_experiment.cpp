@@ -108,7 +108,8 @@ TEST(ReproduceExperiment, CellsStatusesAndSummariesAgreeWithTheRuns) {
        at = md.find("(small-circle-2)", at + 1)) {
     ++rows;
   }
-  EXPECT_EQ(rows, 4u);  // times, val/plan, per cube, planning (no robustness column in quick)
+  // times, val/plan, per cube, planned deviation, planning (no robustness column in quick)
+  EXPECT_EQ(rows, 5u);
 }
 
 TEST(ReproduceExperiment, ResultDoesNotDependOnTheThreadCount) {
