@@ -76,6 +76,7 @@ file(GLOB CONTINUUM_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/con
 add_executable(continuum-plan ${CONTINUUM_CLI_SOURCES})
 target_link_libraries(continuum-plan PRIVATE continuum continuum_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
+include(cmake/ViewerAssets.cmake)  # three.js and the `view` page, compiled in
 
 # The soak program (benchmarks/soak.cpp; README "Hardening"): not in ctest, not built by default:
 # cmake --build build --target continuum-soak

@@ -9,6 +9,7 @@ packages=(
   libompl-dev ompl-demos libfcl-dev libccd-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
+  libjs-three chromium libpng-dev
 )
 
 missing=()

@@ -43,6 +43,11 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
     target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/continuum-plan/plots.cpp)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/continuum-plan)
   endif()
+  if(name STREQUAL "test_cli_view")
+    # Reads the browser's screenshots (Debian: libpng-dev).
+    find_package(PNG REQUIRED)
+    target_link_libraries(${name} PRIVATE PNG::PNG)
+  endif()
   target_compile_definitions(${name} PRIVATE
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
     CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -56,5 +56,6 @@ void registerTrace(CLI::App& app, Context& context);
 void registerValidate(CLI::App& app, Context& context);
 void registerScenarios(CLI::App& app, Context& context);
 void registerReproduce(CLI::App& app, Context& context);
+void registerView(CLI::App& app, Context& context);
 
 }  // namespace cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   cli::registerValidate(app, context);
   cli::registerScenarios(app, context);
   cli::registerReproduce(app, context);
+  cli::registerView(app, context);
 
   try {
     app.parse(argc, argv);
