@@ -19,6 +19,7 @@
 #include "continuum/planning/lookup_table.hpp"
 #include "progress_log.hpp"
 #include "reproduce_plots.hpp"
+#include "reproduce_views.hpp"
 #include "trace_setup.hpp"
 
 namespace cli {
@@ -33,6 +34,7 @@ struct ReproduceCliOptions {
   std::string lut_file;
   std::string only;
   bool no_plots = false;
+  bool no_views = false;
   bool json = false;
 };
 
@@ -225,7 +227,7 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   // Validate everything before writing anything.
   o.run.scenario_ids = scenarioIds(o.only);
   o.run.out_dir = o.out;
-  o.run.record_tips = !o.no_plots;
+  o.run.record_tips = !o.no_plots || !o.no_views;  // the plots and the pages draw them
   const continuum::ReproduceSettings settings = continuum::resolveReproduceSettings(o.run);
   checkLutFile(o.lut_file);
   prepareOutputDirectory(o.out);
@@ -250,6 +252,11 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
     log.line("plots written: " + std::to_string(plots.files.size()));
   }
   result.info.plots_s = log.elapsed() - plots_start;
+  std::vector<std::string> views;
+  if (!o.no_views) {
+    views = writeReproduceViews(arm, result, o.out);
+    log.line("viewer pages written: " + std::to_string(views.size()) + " in " + o.out + "/view/");
+  }
   result.info.reachability_s = in.reach_s;
   result.info.table_s = in.table_s;
   result.info.table_built = in.built;
@@ -259,13 +266,17 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   continuum::writeFileAtomically((fs::path(o.out) / "table.csv").string(),
                                  continuum::reproduceCsv(result));
   if (o.json) {
-    std::cout << jsonReport(result, plots, o).dump() << '\n';
+    nlohmann::json report = jsonReport(result, plots, o);
+    report["views"] = views;
+    std::cout << report.dump() << '\n';
     return kExitOk;
   }
   int trajectories = 0;
   for (const continuum::ReproduceCell& c : result.cells) trajectories += c.trace.planned();
   std::cout << markdown << "\nWritten to " << o.out << "/: table.md, table.csv, trajectories/ ("
-            << trajectories << " trajectories), plots/ (" << plots.files.size() << " PNG)\n";
+            << trajectories << " trajectories), plots/ (" << plots.files.size() << " PNG)"
+            << (views.empty() ? "" : ", view/ (" + std::to_string(views.size()) + " pages)")
+            << "\n";
   return kExitOk;
 }
 
@@ -306,6 +317,8 @@ void registerReproduce(CLI::App& app, Context& context) {
                   "comma-separated scenario ids to run (default all; see `continuum-plan "
                   "scenarios`)");
   cmd->add_flag("--no-plots", options->no_plots, "do not render the PNG plots");
+  cmd->add_flag("--no-views", options->no_views,
+                "do not write the 3-D viewer pages (view/<scenario>.html, about 1 MB each)");
   cmd->add_option("--seeds", options->run.seeds,
                   "IK planners: plan and validate with seeds S, S+1, ..., S+N-1 and report mean "
                   "and sample standard deviation (default 1; BF runs once, it draws nothing at "

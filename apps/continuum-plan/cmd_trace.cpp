@@ -12,6 +12,7 @@
 #include "continuum/planning/timed_path.hpp"
 #include "continuum/planning/trace.hpp"
 #include "trace_setup.hpp"
+#include "viewer_page.hpp"
 
 namespace cli {
 
@@ -24,18 +25,27 @@ void registerTrace(CLI::App& app, Context& context) {
   addTraceOptions(*trace, *options);
   trace->add_option("--out", options->out, "output trajectory CSV (written whole or not at all)")
       ->required();
+  auto view = std::make_shared<std::string>();
+  trace->add_option("--view", *view,
+                    "also write the trajectory's 3-D viewer page (HTML, docs/viewer.md)");
   trace->add_flag(
       "--json", options->json,
       "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
-  trace->callback([&context, options] {
-    context.action = [&context, options]() -> int {
+  trace->callback([&context, options, view] {
+    context.action = [&context, options, view]() -> int {
       const continuum::ArmModel arm = context.arm();
       continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
+      if (!view->empty()) continuum::requireReplaceableFile(*view);
       TraceSetup setup = makeTraceSetup(arm, *options);
       startTheClock(setup);
       const continuum::TraceResult result = continuum::planTrace(
           arm, setup.request, setup.options, setup.reach.get(), setup.table.get());
       if (result.planned()) continuum::writeTimedPathCsv(options->out, result.plan.path);
+      if (result.planned() && !view->empty()) {
+        writeViewerPage(*view, arm,
+                        traceScene(setup.target_name, continuum::toString(setup.options.planner.kind),
+                                   result.plan.path, setup.request, setup.options));
+      }
       const nlohmann::json summary = traceSummary(setup, result);
       std::ostringstream out;
       if (options->json) {
