@@ -11,16 +11,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// "IK-Seq: pass, 14.20 s validated (planned 11.87 s)".
+// "pass: 14.20 s validated", "DSF", "no path".
 std::string cellNote(const continuum::ReproduceCell& c) {
-  const std::string name = continuum::reproduceColumnName(c.planner);
-  if (!c.trace.planned()) return name + ": no path (" + c.trace.reason + ")";
-  const std::string planned = continuum::formatFixed(c.trace.plan.cost_s, 2) + " s";
+  if (!c.trace.planned()) return "no path";
   if (c.status == continuum::RunStatus::Pass) {
-    return name + ": pass, " + continuum::formatFixed(c.validation.duration_s, 2) +
-           " s validated (planned " + planned + ")";
+    return "pass: " + continuum::formatFixed(c.validation.duration_s, 2) + " s validated";
   }
-  return name + ": " + continuum::toString(c.status) + " (planned " + planned + ")";
+  return continuum::toString(c.status);
 }
 
 // The simulated tip with points closer than 1 mm to the last kept one left out (a static
@@ -55,9 +52,12 @@ std::vector<std::string> writeReproduceViews(const continuum::ArmModel& arm,
     scene.safety_margin_m = sc.safety_margin_m;
     for (int p = 0; p < continuum::kReproducePlannerCount; ++p) {
       const continuum::ReproduceCell& c = result.cell(s, p, 0);
-      scene.notes.push_back(cellNote(c) + ".");
-      if (!c.trace.planned()) continue;
-      ViewerTrajectory t{continuum::reproduceColumnName(p), viewerColour(p), c.trace.plan.path, {}, {}};
+      const std::string name = continuum::reproduceColumnName(p);
+      if (!c.trace.planned()) {
+        scene.notes.push_back(name + ": " + cellNote(c) + ".");
+        continue;
+      }
+      ViewerTrajectory t{name, viewerColour(p), cellNote(c), c.trace.plan.path, {}, {}};
       t.simulated_tip_path_m = thinned(c.simulated_tip_m);
       scene.trajectories.push_back(std::move(t));
     }

@@ -73,6 +73,7 @@ json sceneJson(const continuum::ArmModel& arm, const ViewerScene& scene) {
     for (const continuum::Vector3& p : t.simulated_tip_path_m) simulated_path.push_back(vectorJson(p));
     trajectories.push_back({{"name", t.name},
                             {"colour", t.colour},
+                            {"note", t.note},
                             {"rows", pathRows(t.path)},
                             {"sims", sims},
                             {"simulated_tip_path", simulated_path}});
@@ -203,7 +204,7 @@ ViewerScene traceScene(const std::string& title, const std::string& name,
                        const continuum::TraceOptions& options) {
   ViewerScene scene;
   scene.title = title;
-  scene.trajectories.push_back({name, viewerColour(0), path, {}, {}});
+  scene.trajectories.push_back({name, viewerColour(0), "", path, {}, {}});
   scene.obstacles = request.obstacles;
   scene.target_m = request.waypoints_m;
   scene.safety_margin_m = options.safety_margin_m;

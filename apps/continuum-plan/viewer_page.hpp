@@ -37,8 +37,9 @@ SimulatedRun readSimulationCsv(const std::string& file, const continuum::ArmMode
 
 /// One trajectory of the page, with its simulation if any.
 struct ViewerTrajectory {
-  std::string name;   ///< legend entry, e.g. "IK-Seq" or the file name
-  std::string colour; ///< CSS colour of its tip path, "#rrggbb"
+  std::string name;    ///< legend entry, e.g. "IK-Seq" or the file name
+  std::string colour;  ///< CSS colour of its tip path, "#rrggbb"
+  std::string note;   ///< one line under its name (e.g. its validation); may be empty
   continuum::TimedPath path;
   std::vector<SimulatedRun> simulations;  ///< zero or one in practice
   /// A simulated tip path without times (drawn as a static dashed line); may be empty [m].

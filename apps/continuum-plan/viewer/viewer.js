@@ -229,7 +229,8 @@
 
   var RINGS = 24, AROUND = 18;
 
-  function ArmBody(colours, opacity) {
+  function ArmBody(colours, opacity, scale) {
+    this.radius = BODY_R * (scale || 1);
     this.group = new THREE.Group();
     this.sections = [];
     var transparent = opacity < 1;
@@ -255,7 +256,7 @@
       this.group.add(mesh);
       this.sections.push(geometry);
     }
-    this.tipCap = new THREE.Mesh(new THREE.SphereBufferGeometry(BODY_R, 18, 12),
+    this.tipCap = new THREE.Mesh(new THREE.SphereBufferGeometry(this.radius, 18, 12),
       new THREE.MeshPhongMaterial({ color: colours[2], transparent: transparent, opacity: opacity, depthWrite: !transparent }));
     this.group.add(this.tipCap);
   }
@@ -271,7 +272,7 @@
           var n = apply(f.R, [Math.cos(angle), Math.sin(angle), 0]);
           var k = r * AROUND + a;
           nrm.setXYZ(k, n[0], n[1], n[2]);
-          pos.setXYZ(k, f.P[0] + BODY_R * n[0], f.P[1] + BODY_R * n[1], f.P[2] + BODY_R * n[2]);
+          pos.setXYZ(k, f.P[0] + this.radius * n[0], f.P[1] + this.radius * n[1], f.P[2] + this.radius * n[2]);
         }
       }
       pos.needsUpdate = true;
@@ -392,7 +393,8 @@
     this.soFar = new TraceSoFar(samples, spec.colour, 3.5);
     this.group.add(this.wholePath, this.soFar.line);
     this.solid = new ArmBody(SECTION_COLOURS, 1);
-    this.ghost = new ArmBody([spec.colour, spec.colour, spec.colour], 0.35);
+    // Thinner than the solid body, so that where both coincide the solid one is seen.
+    this.ghost = new ArmBody([spec.colour, spec.colour, spec.colour], 0.35, 0.8);
     this.group.add(this.solid.group, this.ghost.group);
     this.tipMarker = new THREE.Mesh(new THREE.SphereBufferGeometry(0.007, 16, 12),
       new THREE.MeshPhongMaterial({ color: new THREE.Color(spec.colour).getHex() }));
@@ -406,7 +408,7 @@
       var track = new Track(sim.rows);
       var points = sim.rows.map(function (row) { return tipOf(row.slice(1, 7)); });
       var view = {
-        spec: sim, track: track, body: new ArmBody([SIM_COLOUR, SIM_COLOUR, SIM_COLOUR], 0.3),
+        spec: sim, track: track, body: new ArmBody([SIM_COLOUR, SIM_COLOUR, SIM_COLOUR], 0.3, 0.8),
         path: makeLine(points, spec.colour, 1.5, { dashed: [0.006, 0.004] }),
         reference: new THREE.Mesh(new THREE.SphereBufferGeometry(0.006, 12, 8),
           new THREE.MeshBasicMaterial({ color: new THREE.Color(spec.colour).getHex(), wireframe: true }))
@@ -455,36 +457,40 @@
 
   function mm(x) { return (1000 * x).toFixed(1); }
 
+  function legendRow(html) {
+    var row = el('legend').insertRow();
+    row.innerHTML = html;
+    return row;
+  }
+
   function buildLegend() {
     el('title').textContent = data.title;
     el('notes').textContent = data.notes.join(' ');
-    var legend = el('legend');
+    var dashedNote = false;
     views.forEach(function (v, k) {
-      var row = legend.insertRow();
-      row.innerHTML = '<td><input type="checkbox" checked title="show"></td>' +
+      var row = legendRow('<td><input type="checkbox" checked title="show"></td>' +
         '<td><input type="radio" name="selected" title="readouts and section colours for this one"' + (k === 0 ? ' checked' : '') + '></td>' +
-        '<td><span class="swatch"></span></td><td class="name"></td><td class="num"></td>';
+        '<td><span class="swatch"></span></td><td class="name"></td><td class="num"></td>');
       row.querySelector('.swatch').style.background = v.spec.colour;
       row.querySelector('.name').textContent = v.spec.name;
       row.querySelector('.num').textContent = v.track.duration.toFixed(2) + ' s';
       row.cells[0].firstChild.addEventListener('change', function (e) { v.visible = e.target.checked; refresh(); });
       row.cells[1].firstChild.addEventListener('change', function () { selected = k; refresh(); });
-      if (v.simulatedPath) {
-        var pathRow = legend.insertRow();
-        pathRow.innerHTML = '<td></td><td></td><td><span class="swatch dashed"></span></td><td class="name" colspan="2"></td>';
-        pathRow.querySelector('.swatch').style.borderColor = v.spec.colour;
-        pathRow.querySelector('.name').textContent = 'simulated tip (validated duration)';
+      if (v.spec.note) {
+        legendRow('<td colspan="3"></td><td colspan="2" class="note"></td>').querySelector('.note').textContent = v.spec.note;
       }
+      dashedNote = dashedNote || v.simulatedPath !== null;
       v.sims.forEach(function (s) {
-        var simRow = legend.insertRow();
-        simRow.innerHTML = '<td></td><td></td><td><span class="swatch dashed"></span></td><td class="name"></td><td class="num"></td>';
+        var simRow = legendRow('<td></td><td></td><td><span class="swatch dashed"></span></td><td class="name"></td><td class="num"></td>');
         simRow.querySelector('.swatch').style.borderColor = v.spec.colour;
         simRow.querySelector('.name').textContent = s.spec.name + ' (grey body)';
         simRow.querySelector('.num').textContent = s.track.duration.toFixed(2) + ' s';
       });
     });
-    var key = legend.insertRow();
-    key.innerHTML = '<td colspan="3" class="sections"><span></span><span></span><span></span></td><td colspan="2">body sections 1-3 (base to tip), radius ' + mm(BODY_R) + ' mm</td>';
+    if (dashedNote) {
+      legendRow('<td colspan="3"><span class="swatch dashed" style="border-color:#555"></span></td><td colspan="2" class="note">simulated tip at the validated duration</td>');
+    }
+    var key = legendRow('<td colspan="3" class="sections"><span></span><span></span><span></span></td><td colspan="2" class="note">body sections 1-3 (base to tip), radius ' + mm(BODY_R) + ' mm</td>');
     key.querySelectorAll('.sections span').forEach(function (s, i) { s.style.background = SECTION_COLOURS[i]; });
   }
 
