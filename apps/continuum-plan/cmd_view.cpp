@@ -72,7 +72,7 @@ ViewerScene makeScene(const continuum::ArmModel& arm, const ViewOptions& o) {
     ViewerTrajectory t;
     const std::filesystem::path file(o.trajectories[k]);
     t.name = k < o.names.size() ? o.names[k] : file.stem().string();
-    t.colour = viewerColour(k);
+    t.colour = viewerColour(k, t.name);
     t.path = continuum::readTimedPathCsv(o.trajectories[k], arm);
     if (k < o.sims.size()) {
       t.simulations.push_back(readSimulationCsv(o.sims[k], arm));

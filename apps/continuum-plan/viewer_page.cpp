@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "continuum/common/error.hpp"
+#include "continuum/experiments/reproduce.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "viewer_assets.hpp"
@@ -193,9 +194,12 @@ SimulatedRun readSimulationCsv(const std::string& file, const continuum::ArmMode
   return run;
 }
 
-std::string viewerColour(std::size_t index) {
+std::string viewerColour(std::size_t index, const std::string& name) {
   static const char* const kColours[] = {"#d62728", "#1f77b4", "#2ca02c", "#e377c2",
                                          "#8c564b", "#7f7f7f", "#bcbd22", "#17becf"};
+  for (int p = 0; p < continuum::kReproducePlannerCount; ++p) {
+    if (name == continuum::reproduceColumnName(p)) return kColours[p];  // BF, IK-Global, IK-Seq
+  }
   return kColours[index % (sizeof kColours / sizeof kColours[0])];
 }
 

@@ -65,9 +65,9 @@ ViewerScene traceScene(const std::string& title, const std::string& name,
                        const continuum::TimedPath& path, const continuum::TraceRequest& request,
                        const continuum::TraceOptions& options);
 
-/// The colour of trajectory @p index when the caller has none (BF, IK-Global, IK-Seq colours of
-/// the plots first).
-std::string viewerColour(std::size_t index);
+/// The colour of trajectory @p index named @p name: the plots' colour of a planner named BF,
+/// IK-Global or IK-Seq (as `reproduce` names them), else the index's in a fixed palette.
+std::string viewerColour(std::size_t index, const std::string& name = "");
 
 /// The page's HTML for @p scene drawn with @p arm. Throws InputError for a scene without
 /// trajectories.

@@ -323,6 +323,91 @@ TEST_F(ViewPage, IsSelfContained) {
   EXPECT_NE(written_a_.out.find("1 trajectories"), std::string::npos) << written_a_.out;
 }
 
+// The scene data a page embeds (the JSON of <script id="viewer-data">).
+nlohmann::json pageData(const std::string& page_file) {
+  const std::string text = elementText(readAll(page_file),
+                                       "<script id=\"viewer-data\" type=\"application/json\">",
+                                       "</script>");
+  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+}
+
+// The page's rows [t, q] equal the trajectory file's to the page's 9 significant digits.
+void expectRowsMatch(const nlohmann::json& rows, const continuum::TimedPath& path) {
+  ASSERT_EQ(rows.size(), path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    EXPECT_NEAR(rows[k][0].get<double>(), path.time_s[k], 1e-8 * (1 + path.time_s[k])) << k;
+    for (int m = 0; m < 6; ++m) EXPECT_NEAR(rows[k][1 + m].get<double>(), path.q[k][m], 1e-11) << k;
+  }
+}
+
+TEST_F(ViewPage, EmbedsTheSceneAndTheArm) {
+  const nlohmann::json d = pageData(file("a.html"));
+  ASSERT_TRUE(d.is_object());
+  const continuum::ArmModel arm;
+  expectRowsMatch(d["trajectories"][0]["rows"], continuum::readTimedPathCsv(file("a.csv"), arm));
+  EXPECT_EQ(d["arm"]["section_length_m"].get<double>(), arm.sectionLength());
+  EXPECT_EQ(d["arm"]["actuator_offset_m"].get<double>(), arm.actuatorOffset());
+  EXPECT_EQ(d["arm"]["body_radius_m"].get<double>(), arm.parameters().body_radius_m);
+  ASSERT_EQ(d["obstacles"].size(), spheres().size());
+  EXPECT_EQ(d["obstacles"][1][3].get<double>(), spheres()[1].radius_m);
+  ASSERT_EQ(d["target"].size(), target().size());
+  EXPECT_EQ(d["title"], "Test <page>");
+  // The second page: two trajectories, the simulation with the first.
+  const nlohmann::json b = pageData(file("b.html"));
+  ASSERT_EQ(b["trajectories"].size(), 2u);
+  EXPECT_EQ(b["trajectories"][0]["name"], "slow");
+  EXPECT_EQ(b["trajectories"][0]["sims"].size(), 1u);
+  EXPECT_EQ(b["trajectories"][1]["sims"].size(), 0u);
+}
+
+TEST(ViewCli, TraceWritesThePageOfItsTrajectory) {
+  const std::string dir = testDir();
+  const std::string csv = dir + "/traced.csv", page = dir + "/traced.html";
+  // BF with a tiny table needs no reachability map: seconds.
+  const auto r = runCli("trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
+                        "--lut-samples 15 --out " + csv + " --view " + page);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  EXPECT_EQ(exists(page), r.exit_code == 0);  // a page only with a trajectory
+  if (r.exit_code != 0) return;
+  const nlohmann::json d = pageData(page);
+  ASSERT_EQ(d["trajectories"].size(), 1u);
+  EXPECT_EQ(d["trajectories"][0]["name"], "bf");
+  expectRowsMatch(d["trajectories"][0]["rows"],
+                  continuum::readTimedPathCsv(csv, continuum::ArmModel()));
+  EXPECT_GT(d["target"].size(), 10u);  // the circle's waypoints
+}
+
+TEST(ViewCli, ReproduceWritesOnePagePerScenario) {
+  const std::string out = testDir() + "/reproduce";
+  const auto r = runCli("reproduce --quick --no-plots --json --only obstacle-trial-1 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["views"].size(), 1u);
+  const std::string page = j["views"][0].get<std::string>();
+  EXPECT_EQ(page, out + "/view/obstacle-trial-1.html");
+  EXPECT_LT(std::ifstream(page, std::ios::ate).tellg(), 2 << 20);
+  const nlohmann::json d = pageData(page);
+  EXPECT_EQ(d["obstacles"].size(), 3u);  // the trial's spheres
+  int planned = 0;
+  for (const auto& cell : j["rows"][0]["cells"]) planned += cell["status"] != "Failure";
+  ASSERT_EQ(d["trajectories"].size(), static_cast<std::size_t>(planned));
+  const continuum::ArmModel arm;
+  const std::map<std::string, std::string> column{
+      {"BF", "bf"}, {"IK-Global", "ik-global"}, {"IK-Seq", "ik-seq"}};
+  int compared = 0;
+  for (const auto& t : d["trajectories"]) {
+    const std::string name = t["name"];
+    for (const auto& cell : j["rows"][0]["cells"]) {
+      if (cell["planner"] != column.at(name)) continue;
+      expectRowsMatch(t["rows"], continuum::readTimedPathCsv(
+                                     out + "/" + cell["trajectory"].get<std::string>(), arm));
+      ++compared;
+    }
+    EXPECT_GT(t["simulated_tip_path"].size(), 1u) << name;  // recorded with --no-plots too
+  }
+  EXPECT_EQ(compared, planned);
+}
+
 // ---- the checks of the browser run ----------------------------------------------------------
 
 void checkShownTips() {
