@@ -101,6 +101,7 @@ BrowserRun runBrowser(const std::string& name, const std::string& url, const std
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = readAll(base + ".out");
   r.err = readAll(base + ".err");
+  std::system(("rm -rf '" + base + ".profile'").c_str());  // tens of MB of browser profile
   return r;
 }
 
