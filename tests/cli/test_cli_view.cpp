@@ -72,7 +72,11 @@ Vector3 jsonVector(const nlohmann::json& j) {
 
 // ---- chromium ---------------------------------------------------------------------------
 
+// Debian's chromium; CONTINUUM_TEST_CHROMIUM overrides the path (set empty: as if absent).
 std::string chromium() {
+  if (const char* path = std::getenv("CONTINUUM_TEST_CHROMIUM")) {
+    return *path != '\0' && ::access(path, X_OK) == 0 ? path : "";
+  }
   for (const char* path : {"/usr/bin/chromium", "/usr/bin/chromium-browser"}) {
     if (::access(path, X_OK) == 0) return path;
   }
