@@ -97,7 +97,7 @@ BrowserRun runBrowser(const std::string& name, const std::string& url, const std
   const std::string command =
       "timeout 300 " + chromium() +
       " --headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader"
-      " --enable-logging=stderr --v=0 --no-first-run --window-size=" +
+      " --enable-logging=stderr --v=0 --no-first-run --disable-dev-shm-usage --window-size=" +
       window_size + " --virtual-time-budget=5000 --user-data-dir=" + base + ".profile " + mode +
       " '" + url + "' >" + base + ".out 2>" + base + ".err";
   BrowserRun r;
