@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest
+  libjs-three chromium libpng-dev
 )
 
 missing=()
