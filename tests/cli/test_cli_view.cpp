@@ -336,12 +336,12 @@ nlohmann::json pageData(const std::string& page_file) {
   return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
 }
 
-// The page's rows [t, q] equal the trajectory file's to the page's 9 significant digits.
+// The page's rows [t, q] equal the trajectory file's to 9 significant digits of either (1 nm).
 void expectRowsMatch(const nlohmann::json& rows, const continuum::TimedPath& path) {
   ASSERT_EQ(rows.size(), path.size());
   for (std::size_t k = 0; k < path.size(); ++k) {
     EXPECT_NEAR(rows[k][0].get<double>(), path.time_s[k], 1e-8 * (1 + path.time_s[k])) << k;
-    for (int m = 0; m < 6; ++m) EXPECT_NEAR(rows[k][1 + m].get<double>(), path.q[k][m], 1e-11) << k;
+    for (int m = 0; m < 6; ++m) EXPECT_NEAR(rows[k][1 + m].get<double>(), path.q[k][m], 1e-9) << k;
   }
 }
 
