@@ -138,23 +138,36 @@ std::vector<std::string> consoleMessages(const std::string& log, const std::stri
 }
 
 // A page that shows viewer pages in iframes and collects the state each posts to its parent
-// into <pre id="states"> as JSON {frame id: {"state": ..., "errors": [...]}}. One browser run
-// then sees many pages (each run costs seconds).
-std::string statesHarness(const std::vector<std::pair<std::string, std::string>>& frames) {
-  std::string html =
-      "<!DOCTYPE html><html><body><pre id=\"states\">{}</pre><script>\n"
-      "var states = {};\n"
-      "window.addEventListener('message', function (e) {\n"
-      "  var frames = document.getElementsByTagName('iframe');\n"
-      "  for (var i = 0; i < frames.length; i++) {\n"
-      "    if (frames[i].contentWindow === e.source) states[frames[i].id] = e.data;\n"
-      "  }\n"
-      "  document.getElementById('states').textContent = JSON.stringify(states);\n"
-      "});\n</script>\n";
-  for (const auto& [id, src] : frames) {
-    html += "<iframe id=\"" + id + "\" src=\"" + src + "\" width=\"480\" height=\"320\"></iframe>\n";
+// into <pre id="states"> as JSON {"<frame id><fragment>": {"state", "errors", "fragment"}}.
+// Each frame walks through its fragments: when the page has posted its state for one, the
+// harness moves it to the next (a fragment navigation: the page's hashchange, no reload). One
+// browser run then sees many states of few pages (each page load costs seconds).
+std::string statesHarness(
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& frames) {
+  nlohmann::json plan = nlohmann::json::object();
+  std::string iframes;
+  for (const auto& [id, urls] : frames) {
+    plan[id] = urls;
+    iframes += "<iframe id=\"" + id + "\" src=\"" + urls.front() +
+               "\" width=\"400\" height=\"260\"></iframe>\n";
   }
-  return html + "</body></html>\n";
+  return "<!DOCTYPE html><html><body><pre id=\"states\">{}</pre><script>\n"
+         "var plan = " + plan.dump() + ", states = {}, moved = {};\n"
+         "window.addEventListener('message', function (e) {\n"
+         "  var frames = document.getElementsByTagName('iframe');\n"
+         "  for (var i = 0; i < frames.length; i++) {\n"
+         "    if (frames[i].contentWindow !== e.source) continue;\n"
+         "    var id = frames[i].id, fragment = e.data.fragment || '';\n"
+         "    states[id + fragment] = e.data;\n"
+         "    var urls = plan[id], k = urls.map(function (u) { return u.replace(/^[^#]*/, ''); })"
+         ".indexOf(fragment);\n"
+         "    if (k >= 0 && k + 1 < urls.length && !moved[id + k]) {\n"
+         "      moved[id + k] = true;\n"
+         "      frames[i].src = urls[k + 1];\n"
+         "    }\n"
+         "  }\n"
+         "  document.getElementById('states').textContent = JSON.stringify(states);\n"
+         "});\n</script>\n" + iframes + "</body></html>\n";
 }
 
 // ---- screenshots ------------------------------------------------------------------------
@@ -269,17 +282,16 @@ class ViewPage : public ::testing::Test {
            "</script></body></html>";
   }
 
-  // Two browser runs, in parallel: the states of seven pages (iframes of one harness page) and
+  // Two browser runs, in parallel: the states of three viewer pages at six times (iframes of one
+  // harness page) and
   // a screenshot of the page with and without the body.
   static void runBrowsers() {
 
-    std::ofstream(file("states.html")) << statesHarness({{"t0.25", "a.html#t=0.25"},
-                                                         {"t1.3", "a.html#t=1.3"},
-                                                         {"t2.1", "a.html#t=2.1"},
-                                                         {"t10", "a.html#t=10"},
-                                                         {"playing", "a.html"},
-                                                         {"b1.7", "b.html#t=1.7"},
-                                                         {"broken", "broken.html"}});
+    std::ofstream(file("states.html")) << statesHarness(
+        {{"a", {"a.html#t=0.25", "a.html#t=1.3", "a.html#t=2.1", "a.html#t=10"}},
+         {"playing", {"a.html"}},
+         {"b", {"b.html#t=1.7"}},
+         {"broken", {"broken.html"}}});
     // The page at 1280 x 800 twice, one above the other: with the body and without.
     std::ofstream(file("shots.html"))
         << "<!DOCTYPE html><html><body style=\"margin:0\">"
@@ -422,7 +434,7 @@ void checkShownTips() {
   const continuum::CollisionChecker checker(arm, ViewPage::spheres());
   double worst_tip = 0.0, worst_clearance = 0.0;
   for (const auto& [run, t] : std::vector<std::pair<std::string, double>>{
-           {"t0.25", 0.25}, {"t1.3", 1.3}, {"t2.1", 2.1}, {"t10", 3.0}}) {
+           {"a#t=0.25", 0.25}, {"a#t=1.3", 1.3}, {"a#t=2.1", 2.1}, {"a#t=10", 3.0}}) {
     const nlohmann::json j = ViewPage::state(run);
     if (j.is_null()) continue;
     EXPECT_NEAR(j["t"].get<double>(), t, 1e-12) << run;  // #t=10 is held at the end, 3 s
@@ -456,7 +468,7 @@ void checkShownTips() {
 void checkOverlayAndSimulation() {
   SCOPED_TRACE("OverlaidTrajectoriesAndTheSimulatedTip");
   ASSERT_TRUE(ViewPage::validated_.exit_code == 0 || ViewPage::validated_.exit_code == 4) << ViewPage::validated_.err;
-  const nlohmann::json j = ViewPage::state("b1.7");
+  const nlohmann::json j = ViewPage::state("b#t=1.7");
   ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["trajectories"].get<int>(), 2);
   const continuum::ArmModel arm;
@@ -520,7 +532,7 @@ void checkConsole() {
   }
   // The same check on a page with a console.error and an uncaught exception finds both.
   EXPECT_EQ(consoleMessages(ViewPage::states_run_.err, "broken.html").size(), 2u) << ViewPage::states_run_.err;
-  EXPECT_TRUE(ViewPage::states_.contains("t1.3"));  // the viewer pages did run
+  EXPECT_TRUE(ViewPage::states_.contains("a#t=1.3"));  // the viewer pages did run
 }
 
 TEST_F(ViewPage, InChromium) {

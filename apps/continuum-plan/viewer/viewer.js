@@ -516,7 +516,9 @@
       sim_tip: sim ? sim.tip : null };
     el('viewer-state').textContent = JSON.stringify(out);
     // A page that embeds this one (an iframe: a report, the tests) gets the same state.
-    if (window.parent !== window) window.parent.postMessage({ state: out, errors: window.viewerErrors }, '*');
+    if (window.parent !== window) {
+      window.parent.postMessage({ state: out, errors: window.viewerErrors, fragment: window.location.hash }, '*');
+    }
   }
 
   function render() { renderer.render(scene, camera); }
