@@ -42,9 +42,10 @@ void registerTrace(CLI::App& app, Context& context) {
           arm, setup.request, setup.options, setup.reach.get(), setup.table.get());
       if (result.planned()) continuum::writeTimedPathCsv(options->out, result.plan.path);
       if (result.planned() && !view->empty()) {
-        writeViewerPage(*view, arm,
-                        traceScene(setup.target_name, continuum::toString(setup.options.planner.kind),
-                                   result.plan.path, setup.request, setup.options));
+        writeViewerPage(
+            *view, arm,
+            traceScene(setup.target_name, continuum::toString(setup.options.planner.kind),
+                       result.plan.path, setup.request, setup.options));
       }
       const nlohmann::json summary = traceSummary(setup, result);
       std::ostringstream out;

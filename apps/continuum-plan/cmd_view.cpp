@@ -62,8 +62,8 @@ ViewerScene makeScene(const continuum::ArmModel& arm, const ViewOptions& o) {
                                 " trajectories");
   }
   if (o.sims.size() > o.trajectories.size()) {
-    throw continuum::InputError("--sim was given " + std::to_string(o.sims.size()) +
-                                " times for " + std::to_string(o.trajectories.size()) +
+    throw continuum::InputError("--sim was given " + std::to_string(o.sims.size()) + " times for " +
+                                std::to_string(o.trajectories.size()) +
                                 " trajectories (the k-th --sim belongs to the k-th trajectory)");
   }
   ViewerScene scene;

@@ -15,8 +15,8 @@ extern const std::string_view line_geometry_js;
 extern const std::string_view line_material_js;
 extern const std::string_view line_segments2_js;
 extern const std::string_view line2_js;
-extern const std::string_view page_html;          ///< viewer/page.html, the page's template
-extern const std::string_view page_css;           ///< viewer/viewer.css
-extern const std::string_view page_js;            ///< viewer/viewer.js
+extern const std::string_view page_html;  ///< viewer/page.html, the page's template
+extern const std::string_view page_css;   ///< viewer/viewer.css
+extern const std::string_view page_js;    ///< viewer/viewer.js
 
 }  // namespace cli::viewer_assets

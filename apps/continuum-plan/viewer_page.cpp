@@ -22,7 +22,9 @@ using nlohmann::json;
 
 // 9 significant digits (sub-nanometre for lengths of the arm's size) keep the page small;
 // json then prints the shortest text of the rounded double.
-double rounded(double value) { return std::strtod(continuum::formatNumber(value).c_str(), nullptr); }
+double rounded(double value) {
+  return std::strtod(continuum::formatNumber(value).c_str(), nullptr);
+}
 
 json vectorJson(const continuum::Vector3& v) {
   return json::array({rounded(v.x()), rounded(v.y()), rounded(v.z())});
@@ -71,7 +73,8 @@ json sceneJson(const continuum::ArmModel& arm, const ViewerScene& scene) {
       sims.push_back({{"name", s.name}, {"rows", simulationRows(s)}});
     }
     json simulated_path = json::array();
-    for (const continuum::Vector3& p : t.simulated_tip_path_m) simulated_path.push_back(vectorJson(p));
+    for (const continuum::Vector3& p : t.simulated_tip_path_m)
+      simulated_path.push_back(vectorJson(p));
     trajectories.push_back({{"name", t.name},
                             {"colour", t.colour},
                             {"note", t.note},
@@ -87,9 +90,12 @@ json sceneJson(const continuum::ArmModel& arm, const ViewerScene& scene) {
   }
   json target = json::array();
   for (const continuum::Vector3& p : scene.target_m) target.push_back(vectorJson(p));
-  return {{"title", scene.title},          {"notes", scene.notes},
-          {"arm", armJson(arm, scene.collision_samples_per_section)},           {"trajectories", trajectories},
-          {"obstacles", obstacles},        {"safety_margin_m", scene.safety_margin_m},
+  return {{"title", scene.title},
+          {"notes", scene.notes},
+          {"arm", armJson(arm, scene.collision_samples_per_section)},
+          {"trajectories", trajectories},
+          {"obstacles", obstacles},
+          {"safety_margin_m", scene.safety_margin_m},
           {"target", target}};
 }
 
@@ -97,11 +103,20 @@ std::string htmlEscaped(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -158,7 +173,7 @@ std::string filled(std::string_view page,
   return out;
 }
 
-// One number of the simulation file's row @p k at column @p c.
+// Columns c, c + 1, c + 2 of a simulation file's row as a vector.
 continuum::Vector3 columns3(const std::vector<double>& row, int c) {
   return {row[c], row[c + 1], row[c + 2]};
 }

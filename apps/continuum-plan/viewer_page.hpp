@@ -26,8 +26,8 @@ inline const char* kSimulationCsvHeader =
 struct SimulatedRun {
   std::string name;
   std::vector<double> time_s;
-  std::vector<continuum::Configuration> q_m;   ///< simulated lengths [m]
-  std::vector<continuum::Vector3> ref_tip_m;   ///< planned tip at the same time [m]
+  std::vector<continuum::Configuration> q_m;  ///< simulated lengths [m]
+  std::vector<continuum::Vector3> ref_tip_m;  ///< planned tip at the same time [m]
 };
 
 /// Reads a `validate --sim-out` CSV. Throws InputError naming the file and line for a missing
@@ -39,7 +39,7 @@ SimulatedRun readSimulationCsv(const std::string& file, const continuum::ArmMode
 struct ViewerTrajectory {
   std::string name;    ///< legend entry, e.g. "IK-Seq" or the file name
   std::string colour;  ///< CSS colour of its tip path, "#rrggbb"
-  std::string note;   ///< one line under its name (e.g. its validation); may be empty
+  std::string note;    ///< one line under its name (e.g. its validation); may be empty
   continuum::TimedPath path;
   std::vector<SimulatedRun> simulations;  ///< zero or one in practice
   /// A simulated tip path without times (drawn as a static dashed line); may be empty [m].

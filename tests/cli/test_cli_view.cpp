@@ -9,9 +9,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <future>
 #include <map>
@@ -152,7 +152,9 @@ std::string statesHarness(
                "\" width=\"400\" height=\"260\"></iframe>\n";
   }
   return "<!DOCTYPE html><html><body><pre id=\"states\">{}</pre><script>\n"
-         "var plan = " + plan.dump() + ", states = {}, moved = {};\n"
+         "var plan = " +
+         plan.dump() +
+         ", states = {}, moved = {};\n"
          "window.addEventListener('message', function (e) {\n"
          "  var frames = document.getElementsByTagName('iframe');\n"
          "  for (var i = 0; i < frames.length; i++) {\n"
@@ -167,7 +169,8 @@ std::string statesHarness(
          "    }\n"
          "  }\n"
          "  document.getElementById('states').textContent = JSON.stringify(states);\n"
-         "});\n</script>\n" + iframes + "</body></html>\n";
+         "});\n</script>\n" +
+         iframes + "</body></html>\n";
 }
 
 // ---- screenshots ------------------------------------------------------------------------
@@ -259,9 +262,9 @@ class ViewPage : public ::testing::Test {
     continuum::writeTimedPathCsv(file("b.csv"), bentTrajectory(4, {0.0, 0.7, 1.1, 2.5, 4.0}));
     continuum::writeObstaclesCsv(file("spheres.csv"), spheres());
     continuum::writeWaypointsCsv(file("target.csv"), target());
-    written_a_ = runCli("view " + file("a.csv") + " --obstacles " + file("spheres.csv") +
-                        " --target " + file("target.csv") + " --title 'Test <page>' --out " +
-                        file("a.html"));
+    written_a_ =
+        runCli("view " + file("a.csv") + " --obstacles " + file("spheres.csv") + " --target " +
+               file("target.csv") + " --title 'Test <page>' --out " + file("a.html"));
     // A slow, smooth trajectory to simulate (the simulation need not pass).
     const continuum::ArmModel arm;
     Configuration q1 = Configuration::Zero();
@@ -273,8 +276,8 @@ class ViewPage : public ::testing::Test {
       ts.push_back(0.3 * k);
     }
     continuum::writeTimedPathCsv(file("slow.csv"), continuum::makeTimedPath(arm, qs, ts));
-    validated_ = runCli("validate " + file("slow.csv") + " --at-duration 3 --sim-out " +
-                        file("sim.csv"));
+    validated_ =
+        runCli("validate " + file("slow.csv") + " --at-duration 3 --sim-out " + file("sim.csv"));
     written_b_ = runCli("view " + file("slow.csv") + " " + file("b.csv") + " --sim " +
                         file("sim.csv") + " --name slow --name bent --out " + file("b.html"));
     std::ofstream(file("broken.html"))
@@ -286,12 +289,11 @@ class ViewPage : public ::testing::Test {
   // harness page) and
   // a screenshot of the page with and without the body.
   static void runBrowsers() {
-
-    std::ofstream(file("states.html")) << statesHarness(
-        {{"a", {"a.html#t=0.25", "a.html#t=1.3", "a.html#t=2.1", "a.html#t=10"}},
-         {"playing", {"a.html"}},
-         {"b", {"b.html#t=1.7"}},
-         {"broken", {"broken.html"}}});
+    std::ofstream(file("states.html"))
+        << statesHarness({{"a", {"a.html#t=0.25", "a.html#t=1.3", "a.html#t=2.1", "a.html#t=10"}},
+                          {"playing", {"a.html"}},
+                          {"b", {"b.html#t=1.7"}},
+                          {"broken", {"broken.html"}}});
     // The page at 1280 x 800 twice, one above the other: with the body and without.
     std::ofstream(file("shots.html"))
         << "<!DOCTYPE html><html><body style=\"margin:0\">"
@@ -342,9 +344,8 @@ TEST_F(ViewPage, IsSelfContained) {
 
 // The scene data a page embeds (the JSON of <script id="viewer-data">).
 nlohmann::json pageData(const std::string& page_file) {
-  const std::string text = elementText(readAll(page_file),
-                                       "<script id=\"viewer-data\" type=\"application/json\">",
-                                       "</script>");
+  const std::string text = elementText(
+      readAll(page_file), "<script id=\"viewer-data\" type=\"application/json\">", "</script>");
   return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
 }
 
@@ -381,8 +382,10 @@ TEST(ViewCli, TraceWritesThePageOfItsTrajectory) {
   const std::string dir = testDir();
   const std::string csv = dir + "/traced.csv", page = dir + "/traced.html";
   // BF with a tiny table needs no reachability map: seconds.
-  const auto r = runCli("trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
-                        "--lut-samples 15 --out " + csv + " --view " + page);
+  const auto r = runCli(
+      "trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
+      "--lut-samples 15 --out " +
+      csv + " --view " + page);
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
   EXPECT_EQ(exists(page), r.exit_code == 0);  // a page only with a trajectory
   if (r.exit_code != 0) return;
@@ -450,24 +453,26 @@ void checkShownTips() {
     EXPECT_LT(clearance_error, 1e-6) << run;
     double to_target = INFINITY;
     for (std::size_t k = 0; k + 1 < ViewPage::target().size(); ++k) {
-      to_target = std::min(to_target,
-                           continuum::segmentPointDistance(ViewPage::target()[k], ViewPage::target()[k + 1], expected));
+      to_target =
+          std::min(to_target, continuum::segmentPointDistance(ViewPage::target()[k],
+                                                              ViewPage::target()[k + 1], expected));
     }
     EXPECT_NEAR(j["target_distance_m"].get<double>(), to_target, 1e-6) << run;
   }
   // The interpolation is not a blend of tips: at t = 0.25 the FK of the blended configuration
   // differs from the blended tips by more than the tolerance (so the check can tell them apart).
   const Vector3 blended_tips = 0.5 * (path.tip_m[0] + path.tip_m[1]);
-  EXPECT_GT((blended_tips - continuum::tipPosition(arm, interpolated(path.time_s, path.q, 0.25)))
-                .norm(),
-            1e-3);
+  EXPECT_GT(
+      (blended_tips - continuum::tipPosition(arm, interpolated(path.time_s, path.q, 0.25))).norm(),
+      1e-3);
   std::cout << "[ view ] worst tip difference page vs C++ FK: " << worst_tip
             << " m; clearance: " << worst_clearance << " m\n";
 }
 
 void checkOverlayAndSimulation() {
   SCOPED_TRACE("OverlaidTrajectoriesAndTheSimulatedTip");
-  ASSERT_TRUE(ViewPage::validated_.exit_code == 0 || ViewPage::validated_.exit_code == 4) << ViewPage::validated_.err;
+  ASSERT_TRUE(ViewPage::validated_.exit_code == 0 || ViewPage::validated_.exit_code == 4)
+      << ViewPage::validated_.err;
   const nlohmann::json j = ViewPage::state("b#t=1.7");
   ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["trajectories"].get<int>(), 2);
@@ -527,11 +532,13 @@ void checkScreenshot() {
 void checkConsole() {
   SCOPED_TRACE("NoConsoleMessages");
   for (const char* page : {"a.html", "b.html"}) {
-    const std::vector<std::string> messages = consoleMessages(ViewPage::states_run_.err + ViewPage::shots_run_.err, page);
+    const std::vector<std::string> messages =
+        consoleMessages(ViewPage::states_run_.err + ViewPage::shots_run_.err, page);
     EXPECT_TRUE(messages.empty()) << page << ": " << (messages.empty() ? "" : messages.front());
   }
   // The same check on a page with a console.error and an uncaught exception finds both.
-  EXPECT_EQ(consoleMessages(ViewPage::states_run_.err, "broken.html").size(), 2u) << ViewPage::states_run_.err;
+  EXPECT_EQ(consoleMessages(ViewPage::states_run_.err, "broken.html").size(), 2u)
+      << ViewPage::states_run_.err;
   EXPECT_TRUE(ViewPage::states_.contains("a#t=1.3"));  // the viewer pages did run
 }
 
@@ -552,7 +559,8 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
   const continuum::ArmModel arm;
   continuum::writeTimedPathCsv(dir + "/good.csv", bentTrajectory(9, {0.0, 1.0, 2.0}));
   std::ofstream(dir + "/header.csv") << "t,a,b\n0,1,2\n";
-  std::ofstream(dir + "/text.csv") << continuum::kTimedPathCsvHeader << "\n0,0,0,0,0,0,x,0,0,0.834\n";
+  std::ofstream(dir + "/text.csv")
+      << continuum::kTimedPathCsvHeader << "\n0,0,0,0,0,0,x,0,0,0.834\n";
   std::ofstream(dir + "/long_arm.json") << "{\"section_length_m\": 0.3}\n";
   std::ofstream(dir + "/bad_spheres.csv") << "x,y,z,radius\n0,0,0.5,-1\n";
   std::ofstream(dir + "/bad_sim.csv") << "t_s,x\n0,1\n";
@@ -577,9 +585,9 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
            {good + " --safety-margin -0.01", "--safety-margin"}}) {
     // "@ARM" puts the global --arm option before the subcommand.
     const bool other_arm = args.rfind("@ARM ", 0) == 0;
-    const auto r = runCli((other_arm ? "--arm " + dir + "/long_arm.json view " + args.substr(5)
-                                     : "view " + args) +
-                          " --out " + page);
+    const auto r = runCli(
+        (other_arm ? "--arm " + dir + "/long_arm.json view " + args.substr(5) : "view " + args) +
+        " --out " + page);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
     EXPECT_FALSE(exists(page)) << args;
