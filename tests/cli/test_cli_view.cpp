@@ -9,9 +9,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <future>
 #include <map>
@@ -138,23 +138,39 @@ std::vector<std::string> consoleMessages(const std::string& log, const std::stri
 }
 
 // A page that shows viewer pages in iframes and collects the state each posts to its parent
-// into <pre id="states"> as JSON {frame id: {"state": ..., "errors": [...]}}. One browser run
-// then sees many pages (each run costs seconds).
-std::string statesHarness(const std::vector<std::pair<std::string, std::string>>& frames) {
-  std::string html =
-      "<!DOCTYPE html><html><body><pre id=\"states\">{}</pre><script>\n"
-      "var states = {};\n"
-      "window.addEventListener('message', function (e) {\n"
-      "  var frames = document.getElementsByTagName('iframe');\n"
-      "  for (var i = 0; i < frames.length; i++) {\n"
-      "    if (frames[i].contentWindow === e.source) states[frames[i].id] = e.data;\n"
-      "  }\n"
-      "  document.getElementById('states').textContent = JSON.stringify(states);\n"
-      "});\n</script>\n";
-  for (const auto& [id, src] : frames) {
-    html += "<iframe id=\"" + id + "\" src=\"" + src + "\" width=\"480\" height=\"320\"></iframe>\n";
+// into <pre id="states"> as JSON {"<frame id><fragment>": {"state", "errors", "fragment"}}.
+// Each frame walks through its fragments: when the page has posted its state for one, the
+// harness moves it to the next (a fragment navigation: the page's hashchange, no reload). One
+// browser run then sees many states of few pages (each page load costs seconds).
+std::string statesHarness(
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& frames) {
+  nlohmann::json plan = nlohmann::json::object();
+  std::string iframes;
+  for (const auto& [id, urls] : frames) {
+    plan[id] = urls;
+    iframes += "<iframe id=\"" + id + "\" src=\"" + urls.front() +
+               "\" width=\"400\" height=\"260\"></iframe>\n";
   }
-  return html + "</body></html>\n";
+  return "<!DOCTYPE html><html><body><pre id=\"states\">{}</pre><script>\n"
+         "var plan = " +
+         plan.dump() +
+         ", states = {}, moved = {};\n"
+         "window.addEventListener('message', function (e) {\n"
+         "  var frames = document.getElementsByTagName('iframe');\n"
+         "  for (var i = 0; i < frames.length; i++) {\n"
+         "    if (frames[i].contentWindow !== e.source) continue;\n"
+         "    var id = frames[i].id, fragment = e.data.fragment || '';\n"
+         "    states[id + fragment] = e.data;\n"
+         "    var urls = plan[id], k = urls.map(function (u) { return u.replace(/^[^#]*/, ''); })"
+         ".indexOf(fragment);\n"
+         "    if (k >= 0 && k + 1 < urls.length && !moved[id + k]) {\n"
+         "      moved[id + k] = true;\n"
+         "      frames[i].src = urls[k + 1];\n"
+         "    }\n"
+         "  }\n"
+         "  document.getElementById('states').textContent = JSON.stringify(states);\n"
+         "});\n</script>\n" +
+         iframes + "</body></html>\n";
 }
 
 // ---- screenshots ------------------------------------------------------------------------
@@ -246,9 +262,9 @@ class ViewPage : public ::testing::Test {
     continuum::writeTimedPathCsv(file("b.csv"), bentTrajectory(4, {0.0, 0.7, 1.1, 2.5, 4.0}));
     continuum::writeObstaclesCsv(file("spheres.csv"), spheres());
     continuum::writeWaypointsCsv(file("target.csv"), target());
-    written_a_ = runCli("view " + file("a.csv") + " --obstacles " + file("spheres.csv") +
-                        " --target " + file("target.csv") + " --title 'Test <page>' --out " +
-                        file("a.html"));
+    written_a_ =
+        runCli("view " + file("a.csv") + " --obstacles " + file("spheres.csv") + " --target " +
+               file("target.csv") + " --title 'Test <page>' --out " + file("a.html"));
     // A slow, smooth trajectory to simulate (the simulation need not pass).
     const continuum::ArmModel arm;
     Configuration q1 = Configuration::Zero();
@@ -260,8 +276,8 @@ class ViewPage : public ::testing::Test {
       ts.push_back(0.3 * k);
     }
     continuum::writeTimedPathCsv(file("slow.csv"), continuum::makeTimedPath(arm, qs, ts));
-    validated_ = runCli("validate " + file("slow.csv") + " --at-duration 3 --sim-out " +
-                        file("sim.csv"));
+    validated_ =
+        runCli("validate " + file("slow.csv") + " --at-duration 3 --sim-out " + file("sim.csv"));
     written_b_ = runCli("view " + file("slow.csv") + " " + file("b.csv") + " --sim " +
                         file("sim.csv") + " --name slow --name bent --out " + file("b.html"));
     std::ofstream(file("broken.html"))
@@ -269,17 +285,15 @@ class ViewPage : public ::testing::Test {
            "</script></body></html>";
   }
 
-  // Two browser runs, in parallel: the states of seven pages (iframes of one harness page) and
+  // Two browser runs, in parallel: the states of three viewer pages at six times (iframes of one
+  // harness page) and
   // a screenshot of the page with and without the body.
   static void runBrowsers() {
-
-    std::ofstream(file("states.html")) << statesHarness({{"t0.25", "a.html#t=0.25"},
-                                                         {"t1.3", "a.html#t=1.3"},
-                                                         {"t2.1", "a.html#t=2.1"},
-                                                         {"t10", "a.html#t=10"},
-                                                         {"playing", "a.html"},
-                                                         {"b1.7", "b.html#t=1.7"},
-                                                         {"broken", "broken.html"}});
+    std::ofstream(file("states.html"))
+        << statesHarness({{"a", {"a.html#t=0.25", "a.html#t=1.3", "a.html#t=2.1", "a.html#t=10"}},
+                          {"playing", {"a.html"}},
+                          {"b", {"b.html#t=1.7"}},
+                          {"broken", {"broken.html"}}});
     // The page at 1280 x 800 twice, one above the other: with the body and without.
     std::ofstream(file("shots.html"))
         << "<!DOCTYPE html><html><body style=\"margin:0\">"
@@ -330,9 +344,8 @@ TEST_F(ViewPage, IsSelfContained) {
 
 // The scene data a page embeds (the JSON of <script id="viewer-data">).
 nlohmann::json pageData(const std::string& page_file) {
-  const std::string text = elementText(readAll(page_file),
-                                       "<script id=\"viewer-data\" type=\"application/json\">",
-                                       "</script>");
+  const std::string text = elementText(
+      readAll(page_file), "<script id=\"viewer-data\" type=\"application/json\">", "</script>");
   return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
 }
 
@@ -369,8 +382,10 @@ TEST(ViewCli, TraceWritesThePageOfItsTrajectory) {
   const std::string dir = testDir();
   const std::string csv = dir + "/traced.csv", page = dir + "/traced.html";
   // BF with a tiny table needs no reachability map: seconds.
-  const auto r = runCli("trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
-                        "--lut-samples 15 --out " + csv + " --view " + page);
+  const auto r = runCli(
+      "trace --shape circle --centre 0 0 0.62 --size 0.03 --planner bf "
+      "--lut-samples 15 --out " +
+      csv + " --view " + page);
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
   EXPECT_EQ(exists(page), r.exit_code == 0);  // a page only with a trajectory
   if (r.exit_code != 0) return;
@@ -422,7 +437,7 @@ void checkShownTips() {
   const continuum::CollisionChecker checker(arm, ViewPage::spheres());
   double worst_tip = 0.0, worst_clearance = 0.0;
   for (const auto& [run, t] : std::vector<std::pair<std::string, double>>{
-           {"t0.25", 0.25}, {"t1.3", 1.3}, {"t2.1", 2.1}, {"t10", 3.0}}) {
+           {"a#t=0.25", 0.25}, {"a#t=1.3", 1.3}, {"a#t=2.1", 2.1}, {"a#t=10", 3.0}}) {
     const nlohmann::json j = ViewPage::state(run);
     if (j.is_null()) continue;
     EXPECT_NEAR(j["t"].get<double>(), t, 1e-12) << run;  // #t=10 is held at the end, 3 s
@@ -438,25 +453,27 @@ void checkShownTips() {
     EXPECT_LT(clearance_error, 1e-6) << run;
     double to_target = INFINITY;
     for (std::size_t k = 0; k + 1 < ViewPage::target().size(); ++k) {
-      to_target = std::min(to_target,
-                           continuum::segmentPointDistance(ViewPage::target()[k], ViewPage::target()[k + 1], expected));
+      to_target =
+          std::min(to_target, continuum::segmentPointDistance(ViewPage::target()[k],
+                                                              ViewPage::target()[k + 1], expected));
     }
     EXPECT_NEAR(j["target_distance_m"].get<double>(), to_target, 1e-6) << run;
   }
   // The interpolation is not a blend of tips: at t = 0.25 the FK of the blended configuration
   // differs from the blended tips by more than the tolerance (so the check can tell them apart).
   const Vector3 blended_tips = 0.5 * (path.tip_m[0] + path.tip_m[1]);
-  EXPECT_GT((blended_tips - continuum::tipPosition(arm, interpolated(path.time_s, path.q, 0.25)))
-                .norm(),
-            1e-3);
+  EXPECT_GT(
+      (blended_tips - continuum::tipPosition(arm, interpolated(path.time_s, path.q, 0.25))).norm(),
+      1e-3);
   std::cout << "[ view ] worst tip difference page vs C++ FK: " << worst_tip
             << " m; clearance: " << worst_clearance << " m\n";
 }
 
 void checkOverlayAndSimulation() {
   SCOPED_TRACE("OverlaidTrajectoriesAndTheSimulatedTip");
-  ASSERT_TRUE(ViewPage::validated_.exit_code == 0 || ViewPage::validated_.exit_code == 4) << ViewPage::validated_.err;
-  const nlohmann::json j = ViewPage::state("b1.7");
+  ASSERT_TRUE(ViewPage::validated_.exit_code == 0 || ViewPage::validated_.exit_code == 4)
+      << ViewPage::validated_.err;
+  const nlohmann::json j = ViewPage::state("b#t=1.7");
   ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["trajectories"].get<int>(), 2);
   const continuum::ArmModel arm;
@@ -515,12 +532,14 @@ void checkScreenshot() {
 void checkConsole() {
   SCOPED_TRACE("NoConsoleMessages");
   for (const char* page : {"a.html", "b.html"}) {
-    const std::vector<std::string> messages = consoleMessages(ViewPage::states_run_.err + ViewPage::shots_run_.err, page);
+    const std::vector<std::string> messages =
+        consoleMessages(ViewPage::states_run_.err + ViewPage::shots_run_.err, page);
     EXPECT_TRUE(messages.empty()) << page << ": " << (messages.empty() ? "" : messages.front());
   }
   // The same check on a page with a console.error and an uncaught exception finds both.
-  EXPECT_EQ(consoleMessages(ViewPage::states_run_.err, "broken.html").size(), 2u) << ViewPage::states_run_.err;
-  EXPECT_TRUE(ViewPage::states_.contains("t1.3"));  // the viewer pages did run
+  EXPECT_EQ(consoleMessages(ViewPage::states_run_.err, "broken.html").size(), 2u)
+      << ViewPage::states_run_.err;
+  EXPECT_TRUE(ViewPage::states_.contains("a#t=1.3"));  // the viewer pages did run
 }
 
 TEST_F(ViewPage, InChromium) {
@@ -540,7 +559,8 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
   const continuum::ArmModel arm;
   continuum::writeTimedPathCsv(dir + "/good.csv", bentTrajectory(9, {0.0, 1.0, 2.0}));
   std::ofstream(dir + "/header.csv") << "t,a,b\n0,1,2\n";
-  std::ofstream(dir + "/text.csv") << continuum::kTimedPathCsvHeader << "\n0,0,0,0,0,0,x,0,0,0.834\n";
+  std::ofstream(dir + "/text.csv")
+      << continuum::kTimedPathCsvHeader << "\n0,0,0,0,0,0,x,0,0,0.834\n";
   std::ofstream(dir + "/long_arm.json") << "{\"section_length_m\": 0.3}\n";
   std::ofstream(dir + "/bad_spheres.csv") << "x,y,z,radius\n0,0,0.5,-1\n";
   std::ofstream(dir + "/bad_sim.csv") << "t_s,x\n0,1\n";
@@ -565,9 +585,9 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
            {good + " --safety-margin -0.01", "--safety-margin"}}) {
     // "@ARM" puts the global --arm option before the subcommand.
     const bool other_arm = args.rfind("@ARM ", 0) == 0;
-    const auto r = runCli((other_arm ? "--arm " + dir + "/long_arm.json view " + args.substr(5)
-                                     : "view " + args) +
-                          " --out " + page);
+    const auto r = runCli(
+        (other_arm ? "--arm " + dir + "/long_arm.json view " + args.substr(5) : "view " + args) +
+        " --out " + page);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
     EXPECT_FALSE(exists(page)) << args;
