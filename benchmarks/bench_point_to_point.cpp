@@ -95,6 +95,7 @@ struct Settings {
   bool detours = true;             // TraceOptions::detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
   bool anytime = true;             // our planners: improve until the time limit
+  bool cli_default = false;        // our planners: no stop at all (the CLI without --time-limit)
   int first_case = 0;              // run cases first_case .. cases - 1
   std::vector<int> only_cases;     // non-empty: run these case indices only (each < cases)
   int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
@@ -475,6 +476,11 @@ int run(const Settings& s) {
           options.planner.should_stop = [deadline] {
             return std::chrono::steady_clock::now() >= deadline;
           };
+          if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
+            options.planner.should_stop = nullptr;
+            options.improve_until_stopped = false;
+            options.detour_threads = 1;
+          }
           const bool bf = kind == "bf";
           options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
@@ -712,6 +718,9 @@ int main(int argc, char** argv) {
                  "our planners: goal jumps per detour round (-1: default, 0: plain shortcut)");
   app.add_flag("!--no-detours", s.detours, "our planners: no detour searches");
   app.add_flag("--pure-seed", s.pure_seed, "our planners: the seed's method alone");
+  app.add_flag("--cli-default", s.cli_default,
+               "our planners: no stop hook and no anytime rounds (what continuum-plan trace does "
+               "without --time-limit; --time-limit then only limits OMPL's planners)");
   app.add_flag("!--no-anytime", s.anytime,
                "our planners: stop improving after the two detour rounds instead of at the time "
                "limit (TraceOptions::improve_until_stopped)");

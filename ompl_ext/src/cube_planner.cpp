@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <optional>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include "continuum/common/error.hpp"
@@ -18,6 +21,7 @@
 #include "continuum/planning/trace.hpp"
 #include "continuum/workspace/cube_path.hpp"
 #include "continuum_ompl/length_state_space.hpp"
+#include "continuum_ompl/time_metric_objective.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
 
@@ -38,6 +42,8 @@ CubePlannerBase::CubePlannerBase(const ob::SpaceInformationPtr& si, const std::s
   specs_.multithreaded = true;
   specs_.directed = true;
   specs_.recognizedGoal = ob::GOAL_ANY;
+  specs_.optimizingPaths = true;  // under a TimeMetricObjective
+  specs_.canReportIntermediateSolutions = true;
 
   declareParam<double>("cube_size", this, &CubePlannerBase::setCubeSize,
                        &CubePlannerBase::getCubeSize, "0.002:0.001:0.05");
@@ -59,6 +65,15 @@ CubePlannerBase::CubePlannerBase(const ob::SpaceInformationPtr& si, const std::s
                              [this] { return std::to_string(progress_layers_.load()); });
   addPlannerProgressProperty("configurations generated INTEGER",
                              [this] { return std::to_string(progress_configurations_.load()); });
+  addPlannerProgressProperty("solutions INTEGER",
+                             [this] { return std::to_string(progress_solutions_.load()); });
+  addPlannerProgressProperty("road runs INTEGER",
+                             [this] { return std::to_string(progress_road_runs_.load()); });
+  addPlannerProgressProperty("best cost REAL", [this] {
+    const double c = progress_best_cost_.load();
+    return std::isnan(c) ? std::string("nan") : std::to_string(c);
+  });
+  progress_best_cost_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 CubePlannerBase::~CubePlannerBase() { freeDataStates(); }
@@ -134,7 +149,7 @@ std::shared_ptr<const continuum::ReachabilityMap> CubePlannerBase::reachabilityM
   const continuum::WorkspaceGrid grid(cube_size_m_);
   continuum::ReachabilityOptions options;
   options.samples = reachability_samples_;
-  options.seed = seed_;
+  options.seed = seed_ != 0 ? seed_ : 1;  // the map does not depend on the problem
   options.threads = threads_;
   // loadOrBuild without a file only builds; a file that cannot be used is rebuilt with a warning.
   std::string warning;
@@ -180,6 +195,10 @@ void CubePlannerBase::clear() {
   freeDataStates();
   progress_layers_ = 0;
   progress_configurations_ = 0;
+  progress_solutions_ = 0;
+  progress_road_runs_ = 0;
+  progress_best_cost_ = std::numeric_limits<double>::quiet_NaN();
+  continuation_ = Continuation();
 }
 
 namespace {
@@ -286,7 +305,7 @@ bool CubePlannerBase::roadValidity(continuum::TraceRequest& request,
 }
 
 continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
-                                                    const ob::PlannerTerminationCondition& ptc,
+                                                    const std::function<bool()>& stop,
                                                     continuum::TraceRequest& request) const {
   continuum::TraceOptions options;
   options.cube_size_m = cube_size_m_;
@@ -299,39 +318,173 @@ continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
   options.planner.threads = threads_;
   options.planner.start = start;
   options.planner.keep_layers = true;
-  options.planner.should_stop = [&ptc] { return ptc.eval(); };
-  const bool own_checks = roadValidity(request, options);
-  // With an optimization objective: improve until ptc (one detour search per thread when the
-  // checks are ours, which are thread-safe), then re-plan with further seeds below.
-  options.improve_until_stopped = pdef_->hasOptimizationObjective();
-  if (own_checks) options.detour_threads = threads_;
+  options.planner.should_stop = stop;
+  // Anytime rounds (runRoads) run one detour search per thread when the checks are ours,
+  // which are thread-safe.
+  if (roadValidity(request, options)) options.detour_threads = threads_;
   return options;
 }
 
-ob::PlannerStatus CubePlannerBase::addSolution(const continuum::TraceResult& result,
-                                               const continuum::TraceRequest& request) {
-  const std::vector<Configuration>& q = result.plan.path.q;
-  auto path = std::make_shared<og::PathGeometric>(si_);
+namespace {
+
+std::shared_ptr<og::PathGeometric> toPath(const ob::SpaceInformationPtr& si,
+                                          const std::vector<Configuration>& q) {
+  auto path = std::make_shared<og::PathGeometric>(si);
+  ob::State* s = si->allocState();
   for (const auto& c : q) {
-    ob::ScopedState<> s(si_);
-    fromConfiguration(c, s.get());
-    path->append(s.get());
+    fromConfiguration(c, s);
+    path->append(s);  // copies
   }
-  for (std::size_t k = 0; k + 1 < path->getStateCount(); ++k) {
-    if (!si_->checkMotion(path->getState(k), path->getState(k + 1))) ++last_run_.invalid_motions;
+  si->freeState(s);
+  return path;
+}
+
+int invalidMotions(const ob::SpaceInformationPtr& si, const og::PathGeometric& path) {
+  int invalid = 0;
+  for (std::size_t k = 0; k + 1 < path.getStateCount(); ++k) {
+    if (!si->checkMotion(path.getState(k), path.getState(k + 1))) ++invalid;
   }
+  return invalid;
+}
+
+// An objective every path meets (threshold +inf in a minimising objective's order).
+bool acceptsEveryPath(const ob::OptimizationObjective& objective) {
+  return objective.isSatisfied(ob::Cost(std::numeric_limits<double>::max()));
+}
+
+}  // namespace
+
+bool CubePlannerBase::offerSolution(const std::vector<Configuration>& q,
+                                    const continuum::TraceRequest& request,
+                                    const ob::OptimizationObjectivePtr& objective) {
+  if (q.size() < 2) return false;
+  const auto path = toPath(si_, q);
+  if (invalidMotions(si_, *path) > 0) return false;
+  const ob::State* last = path->getStates().back();
+  if (!pdef_->getGoal()->isSatisfied(last)) return false;
+  if (!waypoints_m_.empty() &&
+      (continuum::tipPosition(arm(), q.back()) - request.waypoints_m.back()).norm() >
+          request.goal_tolerance_m) {
+    return false;
+  }
+  const std::vector<double> steps = continuum::pathStepTimes(q, timeMetric());
+  const ob::Cost cost = objective ? path->cost(objective)
+                                  : ob::Cost(std::accumulate(steps.begin(), steps.end(), 0.0));
+  Continuation& c = continuation_;
+  const bool better = !c.have_best || (objective ? objective->isCostBetterThan(cost, c.best)
+                                                 : cost.value() < c.best.value());
+  if (!better) return false;
+  ob::PlannerSolution solution(path);
+  solution.setPlannerName(getName());
+  if (objective) {
+    const bool meets = objective->isSatisfied(cost);
+    solution.setOptimized(objective, cost, meets);
+    if (meets) threshold_met_ = true;
+  }
+  pdef_->addSolutionPath(solution);
+  if (const auto& callback = pdef_->getIntermediateSolutionCallback()) {
+    const std::vector<const ob::State*> states(path->getStates().begin(),
+                                               path->getStates().end());
+    callback(this, states, cost);
+  }
+  c.have_best = true;
+  c.best = cost;
+  c.best_q = q;
+  ++last_run_.solutions_added;
+  ++progress_solutions_;
+  progress_best_cost_ = cost.value();
+  return true;
+}
+
+bool CubePlannerBase::sameProblem(const Configuration& start,
+                                  const continuum::TraceRequest& request) const {
+  const Continuation& c = continuation_;
+  return c.valid && c.goal == pdef_->getGoal().get() && c.start == start &&
+         c.waypoints_m == request.waypoints_m &&
+         c.goal_configurations == request.goal_configurations;
+}
+
+ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
+                                            continuum::TraceRequest& request,
+                                            const ob::PlannerTerminationCondition& ptc,
+                                            const ob::OptimizationObjectivePtr& objective,
+                                            bool optimizing) {
+  threshold_met_ = false;
+  const std::function<bool()> stop = [this, &ptc] { return threshold_met_.load() || ptc.eval(); };
+  continuum::TraceOptions options = roadOptions(start, stop, request);
+  options.improve_until_stopped = optimizing;
+  std::shared_ptr<const continuum::ReachabilityMap> reach;
+  std::shared_ptr<const continuum::LookupTable> table;
+  configureRoad(options, reach, table);
+  const ob::OptimizationObjectivePtr cost_objective = objective;
+  int added = 0;
+  options.on_path = [&](const std::vector<Configuration>& q, double /*cost_s*/) {
+    if (offerSolution(q, request, cost_objective)) ++added;
+  };
+  Continuation& c = continuation_;
+  last_run_.seed = c.seed + c.next_run;
+  std::optional<continuum::TraceResult> kept;  // the run whose path is the best added
+  std::optional<continuum::TraceResult> failed;
+  do {
+    options.planner.seed = c.seed + c.next_run++;
+    const int added_before = added;
+    continuum::TraceResult result =
+        continuum::planTrace(arm(), request, options, reach.get(), table.get());
+    ++last_run_.road_runs;
+    ++progress_road_runs_;
+    progress_layers_ = static_cast<int>(result.plan.layers.size());
+    if (added > added_before && result.planned() && result.plan.path.q == c.best_q) {
+      if (kept) ++last_run_.improvements;
+      kept = std::move(result);
+    } else if (!kept && !failed) {
+      failed = std::move(result);
+    }
+  } while (optimizing && !stop());
+  if (kept) {
+    const int improvements = last_run_.improvements;
+    recordRun(*kept);
+    last_run_.improvements = improvements;
+    last_run_.message = "ok";
+    last_timed_path_ = kept->plan.path;
+    last_run_.exact = true;
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  if (c.have_best) {  // continued: nothing better this time, the earlier solution stands
+    last_run_.message = "ok (no better path than the earlier solve's)";
+    last_run_.exact = true;
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  const continuum::TraceResult& result = *failed;
+  recordRun(result);
+  if (!result.planned()) {
+    if (result.plan.stopped || ptc.eval()) {
+      last_run_.message = "time limit hit: " + result.reason;
+      return ob::PlannerStatus::TIMEOUT;
+    }
+    last_run_.message = (result.cube_path.ok() ? "" : "no cube path: ") + result.reason;
+    return result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL;
+  }
+  return addApproximate(result, request);
+}
+
+ob::PlannerStatus CubePlannerBase::addApproximate(const continuum::TraceResult& result,
+                                                  const continuum::TraceRequest& request) {
+  const auto path = toPath(si_, result.plan.path.q);
+  last_run_.invalid_motions = invalidMotions(si_, *path);
   double distance = 0.0;
   const bool satisfied = pdef_->getGoal()->isSatisfied(path->getStates().back(), &distance);
-  const bool exact = satisfied && last_run_.invalid_motions == 0 &&
-                     (waypoints_m_.empty() || result.tip_error_m <= request.goal_tolerance_m);
-  last_run_.exact = exact;
   last_timed_path_ = result.plan.path;
-  pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance, getName());
-  if (exact) return ob::PlannerStatus::EXACT_SOLUTION;
-  last_run_.message =
-      last_run_.invalid_motions > 0
-          ? std::to_string(last_run_.invalid_motions) + " motions of the path are in collision"
-          : "the final state misses the goal by " + std::to_string(distance);
+  pdef_->addSolutionPath(path, true, distance, getName());
+  if (last_run_.invalid_motions > 0) {
+    last_run_.message =
+        std::to_string(last_run_.invalid_motions) + " motions of the path are in collision";
+  } else if (satisfied && !waypoints_m_.empty()) {
+    last_run_.message = "the final tip misses the last waypoint by " +
+                        std::to_string(result.tip_error_m) + " m (tolerance " +
+                        std::to_string(request.goal_tolerance_m) + " m)";
+  } else {
+    last_run_.message = "the final state misses the goal by " + std::to_string(distance);
+  }
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
@@ -339,10 +492,7 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   const auto t0 = std::chrono::steady_clock::now();
   checkValidity();
   last_run_ = CubeRunInfo();
-  last_timed_path_ = continuum::TimedPath();
   freeDataStates();
-  progress_layers_ = 0;
-  progress_configurations_ = 0;
   auto finish = [&](ob::PlannerStatus status, const std::string& message) {
     if (!message.empty()) last_run_.message = message;
     last_run_.planning_time_s =
@@ -351,6 +501,19 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
       OMPL_WARN("%s: %s", getName().c_str(), last_run_.message.c_str());
     return status;
   };
+  const ob::OptimizationObjectivePtr objective =
+      pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : nullptr;
+  const bool time_objective = dynamic_cast<const TimeMetricObjective*>(objective.get()) != nullptr;
+  if (objective && !time_objective && !acceptsEveryPath(*objective)) {
+    const std::string message =
+        "the objective \"" + objective->getDescription() +
+        "\" is not supported: this planner minimises the time metric; set a "
+        "continuum_ompl::TimeMetricObjective, no objective, or a cost threshold every path meets";
+    OMPL_ERROR("%s: %s", getName().c_str(), message.c_str());
+    return finish(ob::PlannerStatus::ABORT, message);
+  }
+  const bool optimizing = time_objective && !acceptsEveryPath(*objective);
+  pis_.restart();  // the current first valid start, also on a second solve
   const ob::State* start_state = pis_.nextStart();
   if (start_state == nullptr)
     return finish(ob::PlannerStatus::INVALID_START, "no valid start state");
@@ -360,38 +523,30 @@ ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& 
   ob::PlannerStatus status = ob::PlannerStatus::UNKNOWN;
   std::string message;
   if (!goalRequest(start, request, status, message)) return finish(status, message);
-  continuum::TraceOptions options = roadOptions(start, ptc, request);
-  std::shared_ptr<const continuum::ReachabilityMap> reach;
-  std::shared_ptr<const continuum::LookupTable> table;
-  configureRoad(options, reach, table);
-
-  continuum::TraceResult result =
-      continuum::planTrace(arm(), request, options, reach.get(), table.get());
-  recordRun(result);
-  if (!result.planned()) {
-    if (result.plan.stopped || ptc.eval())
-      return finish(ob::PlannerStatus::TIMEOUT, "time limit hit: " + result.reason);
-    return finish(
-        result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL,
-        (result.cube_path.ok() ? "" : "no cube path: ") + result.reason);
+  if (!sameProblem(start, request)) {  // a new problem: replan
+    if (continuation_.valid && continuation_.have_best) pdef_->clearSolutionPaths();
+    continuation_ = Continuation();
+    continuation_.valid = true;
+    continuation_.start = start;
+    continuation_.goal = pdef_->getGoal().get();
+    continuation_.waypoints_m = request.waypoints_m;
+    continuation_.goal_configurations = request.goal_configurations;
+    continuation_.seed = seed_ != 0 ? seed_
+                                    : static_cast<std::uint64_t>(rng_.uniformInt(
+                                          1, std::numeric_limits<int>::max()));
+    last_timed_path_ = continuum::TimedPath();
+    progress_solutions_ = 0;
+    progress_road_runs_ = 0;
+    progress_best_cost_ = std::numeric_limits<double>::quiet_NaN();
   }
-  last_run_.message = "ok";
-  status = addSolution(result, request);
-  // Anytime: with an optimization objective, re-plan with further seeds while time remains and
-  // keep the fastest path (by the time rule); every one is added, OMPL ranks them by the objective.
-  for (unsigned k = 1; pdef_->hasOptimizationObjective() && !ptc.eval(); ++k) {
-    options.planner.seed = seed_ + k;
-    continuum::TraceResult next =
-        continuum::planTrace(arm(), request, options, reach.get(), table.get());
-    if (!next.planned() || !(next.plan.cost_s < result.plan.cost_s)) continue;
-    if (status == ob::PlannerStatus::EXACT_SOLUTION && !next.on_target) continue;  // keep exact
-    const int improvements = last_run_.improvements + 1;
-    recordRun(next);
-    status = addSolution(next, request);
-    result = std::move(next);
-    last_run_.improvements = improvements;
+  if (continuation_.have_best && continuation_.objective != objective.get()) {
+    // Another objective on the same problem: the best so far measured by the new one.
+    const std::vector<double> steps = continuum::pathStepTimes(continuation_.best_q, timeMetric());
+    continuation_.best = objective ? toPath(si_, continuation_.best_q)->cost(objective)
+                                   : ob::Cost(std::accumulate(steps.begin(), steps.end(), 0.0));
   }
-  return finish(status, "");
+  continuation_.objective = objective.get();
+  return finish(runRoads(start, request, ptc, objective, optimizing), "");
 }
 
 void CubePlannerBase::recordRun(const continuum::TraceResult& result) {

@@ -299,6 +299,8 @@ class TraceRun {
                            options_.detour_first_checks, childSeed(planner_.seed, 0xD1));
       result_.detour_checks += insurance_.checks;
       result_.detour_time_s += secondsSince(detour_started);
+      if (insurance_.found) report(insurance_.path, insurance_.cost_s);
+      if (insurance_.found && atLowerBound(insurance_.cost_s)) return finishAtLowerBound();
     }
     runLayeredStage(layeredOptions());
     result_.layered_planned = result_.planned();
@@ -311,17 +313,61 @@ class TraceRun {
         shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
       }
       result_.shortcut_time_s += secondsSince(shortcut_started);
+      report(result_.plan.path.q, result_.plan.cost_s);
     }
     if (use_detours_) refineWithDetours();
+    return finishRun();
+  }
+
+ private:
+  // The tip error and the on-target flag of the result, the last report, the total time.
+  TraceResult finishRun() {
     if (result_.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+      report(result_.plan.path.q, result_.plan.cost_s);
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
   }
 
- private:
+  // Whether @p path ends on the target: on a given goal configuration, else with its tip within
+  // the goal tolerance of the last target point.
+  bool reachesTarget(const std::vector<Configuration>& path) const {
+    if (path.empty()) return false;
+    if (!request_.goal_configurations.empty()) {
+      for (const Configuration& g : request_.goal_configurations) {
+        if (path.back() == g) return true;
+      }
+      return false;
+    }
+    return (tipPosition(arm_, path.back()) - request_.waypoints_m.back()).norm() <=
+           request_.goal_tolerance_m;
+  }
+
+  // Hands @p path to options.on_path when it reaches the target and is faster than the last one.
+  void report(const std::vector<Configuration>& path, double cost_s) {
+    if (!options_.on_path || !(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
+    reported_cost_s_ = cost_s;
+    options_.on_path(path, cost_s);
+  }
+
+  // The straight motion to the time-optimal goal configuration takes LB, which no path beats:
+  // a first path of that duration is final (the layered and detour stages are skipped).
+  bool atLowerBound(double cost_s) const {
+    return fast_goal_.has_value() && result_.lower_bound_s > 0.0 &&
+           cost_s <= result_.lower_bound_s * (1.0 + 1e-9);
+  }
+
+  TraceResult finishAtLowerBound() {
+    setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
+    result_.status = TraceStatus::Planned;
+    result_.plan.status = PlanStatus::Planned;
+    result_.detour_path = true;
+    result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
+    return finishRun();
+  }
+
   // The layered stage's own stop: the caller's, and with detours its time budget.
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
@@ -402,7 +448,14 @@ class TraceRun {
     }
     double cost = std::numeric_limits<double>::infinity();
     std::vector<Configuration> path = detourRounds(initial, cost);
-    if (!path.empty() && (!layered_reaches || cost < result_.plan.cost_s)) {
+    // The layered path stays when it is on target and no slower (it may have been reported).
+    const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
+    if (path.empty() && insurance_.found &&
+        (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
+      path = insurance_.path;  // no round ran (stopped) or none found a path
+      cost = insurance_.cost_s;
+    }
+    if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
       result_.status = TraceStatus::Planned;
@@ -454,6 +507,7 @@ class TraceRun {
       }
       current = shorter ? std::move(finished) : better.path;
       cost = c;
+      report(current, cost);
       if (!checks_.motion_valid) break;  // free space: the straight motion is final
     }
     return current;
@@ -528,6 +582,7 @@ class TraceRun {
   std::vector<Configuration> detour_goals_;  // the detour searches' goal configurations
   DetourResult insurance_;
   TraceResult result_;
+  double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
 };
 
 }  // namespace

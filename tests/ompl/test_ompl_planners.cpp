@@ -99,6 +99,7 @@ Problem makeProblem(const Vector3& target = Vector3(-0.3, 0.1, 0.65), bool obsta
 template <class P>
 std::shared_ptr<P> makePlanner(const ob::SpaceInformationPtr& si) {
   auto planner = std::make_shared<P>(si);
+  planner->setSeed(1);  // fixed: these tests compare runs (0 would draw it from ompl::RNG)
   planner->setConfigurationsPerCube(30);
   planner->setReachabilityMap(sharedReach());
   if constexpr (std::is_same_v<P, CubeBruteForce>) {

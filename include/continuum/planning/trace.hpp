@@ -15,6 +15,7 @@
 /// keeps at least margin - 1.1 mm (8.9 mm with the defaults) from every sphere.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,14 @@ struct TraceOptions {
   /// max_detour_rounds have run, whether or not a round brings progress. The result then
   /// depends on the machine's speed. false (default): the two rounds above.
   bool improve_until_stopped = false;
+  /// Called on the calling thread each time the call holds a path faster than the last one it
+  /// reported: the first path that reaches the target (tip within request.goal_tolerance_m of
+  /// the last target point, or on a goal configuration) as soon as it is found, then every
+  /// faster one (the layered path after its shortcut, each improving detour round). Arguments:
+  /// the configurations (start first; every motion checked like the returned path's) and the
+  /// duration under the time rule [s]. The returned path is the last one reported whenever
+  /// one was. Empty: not called.
+  std::function<void(const std::vector<Configuration>& path, double cost_s)> on_path;
   int max_detour_rounds = 64;  ///< rounds at most with improve_until_stopped, >= 2
   /// With improve_until_stopped: independent detour searches per round (seeds of their own),
   /// each on its own thread, the fastest path kept; 0 = one per core. More than 1 needs

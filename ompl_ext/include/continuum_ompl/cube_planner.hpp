@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <ompl/base/Planner.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
@@ -46,6 +47,9 @@ struct CubeRunInfo {
   std::uint64_t removed_edges = 0;    ///< graph edges removed as colliding motions
   double planning_time_s = 0.0;       ///< wall time of solve() [s]
   int improvements = 0;               ///< faster solutions found after the first (anytime)
+  int solutions_added = 0;            ///< exact solutions added to the problem definition
+  int road_runs = 0;                  ///< planTrace calls of the solve
+  std::uint64_t seed = 0;             ///< the seed of the first road run of the solve
 };
 
 /// Base class of CubeIKSequential, CubeIKGlobal and CubeBruteForce.
@@ -63,16 +67,31 @@ struct CubeRunInfo {
 ///     isValid / checkMotion;
 ///  4. planTrace: cube path, layers, lazily motion-checked layered search, cube repair, the
 ///     final step; ptc is its stop hook (polled between IK solves and searches);
-///  5. with an optimization objective on the problem (e.g. TimeMetricObjective), the road
-///     keeps improving its path until ptc fires (TraceOptions::improve_until_stopped: detour
-///     rounds, one search per thread with a ContinuumValidityChecker, one with another
-///     checker), and when it returns early it is run again with further seeds while ptc allows,
-///     each faster path added as a solution (anytime; without an objective solve returns after
-///     the first solution);
-///  6. a planned path becomes a PathGeometric added with addSolutionPath (exact when the goal
-///     is satisfied; approximate, with the tip distance, otherwise). A road that finds no path
-///     adds nothing: TIMEOUT when ptc fired, INVALID_GOAL when no cube path exists, ABORT
-///     otherwise, with the reason in lastRun().message.
+///  5. every path the road reports (TraceOptions::on_path: the first one as soon as it is
+///     found, then each faster one) that satisfies the goal with every motion accepted by the
+///     space's motion validator is added to the problem definition at once, as a
+///     PlannerSolution with its cost under the problem's objective (marked optimized, and
+///     whether it meets the objective's cost threshold), and handed to the problem
+///     definition's intermediate-solution callback;
+///  6. with a TimeMetricObjective on the problem, the road keeps improving its path until ptc
+///     fires or a solution meets the objective's cost threshold
+///     (TraceOptions::improve_until_stopped), and is run again with further seeds while time
+///     remains (anytime). Without an objective (or with one whose threshold every path meets)
+///     one road run, its solutions added as above. Any other objective is refused (ABORT,
+///     with the reason): the road minimises the time rule only;
+///  7. when no solution satisfies the goal exactly, the road's path is added as approximate
+///     (with the goal distance). A road that finds no path adds nothing: TIMEOUT when ptc
+///     fired, INVALID_GOAL when no cube path exists, ABORT otherwise, with the reason in
+///     lastRun().message.
+///
+/// solve() may be called again without clear(): for the same start and goal it continues
+/// (further road runs with new seeds; only solutions better under the objective are added),
+/// for a changed start or goal it replans (and clears the problem definition's solutions of
+/// the old problem).
+///
+/// Randomness: parameter "seed" 0 (the default) draws the seed of each new problem from the
+/// planner's ompl::RNG (so runs differ, and are reproducible under ompl::RNG::setSeed before
+/// the planner is made); a non-zero seed fixes it.
 ///
 /// Parameters (declareParam, visible to ompl::tools::Benchmark): cube_size [m],
 /// configurations_per_cube, metric ("time" | "euclidean"), v_th [m/s], v_delta [m/s], seed,
@@ -132,7 +151,8 @@ class CubePlannerBase : public ompl::base::Planner {
   /// V_delta [m/s], > V_th; 0 means 1.5 V_th.
   void setVdelta(double v_delta_mps);
   double getVdelta() const { return v_delta_mps_; }
-  /// Seed of every random choice of the planner (IK starts).
+  /// Seed of every random choice of the planner (IK starts); 0 (default): drawn from the
+  /// planner's ompl::RNG for every new problem.
   void setSeed(unsigned int seed) { seed_ = seed; }
   unsigned int getSeed() const { return seed_; }
   /// Worker threads (0 = all cores); the result does not depend on it.
@@ -187,7 +207,7 @@ class CubePlannerBase : public ompl::base::Planner {
   std::string metric_ = "time";
   double v_th_mps_ = 0.0;
   double v_delta_mps_ = 0.0;
-  unsigned int seed_ = 1;
+  unsigned int seed_ = 0;
   int threads_ = 0;
   double waypoint_tolerance_m_ = 0.005;
   int max_cube_repairs_ = 30;
@@ -199,8 +219,40 @@ class CubePlannerBase : public ompl::base::Planner {
   /// Progress, readable during solve (Benchmark progress properties).
   std::atomic<int> progress_layers_{0};
   std::atomic<long long> progress_configurations_{0};
+  std::atomic<int> progress_solutions_{0};
+  std::atomic<int> progress_road_runs_{0};
+  std::atomic<double> progress_best_cost_{0.0};  ///< NaN: no solution yet
 
  private:
+  /// What solve() keeps between calls to continue on the same problem.
+  struct Continuation {
+    bool valid = false;
+    continuum::Configuration start = continuum::Configuration::Zero();
+    const ompl::base::Goal* goal = nullptr;
+    const ompl::base::OptimizationObjective* objective = nullptr;  ///< best is measured by it
+    std::vector<continuum::Vector3> waypoints_m;
+    std::vector<continuum::Configuration> goal_configurations;
+    std::uint64_t seed = 0;      ///< the problem's seed
+    unsigned next_run = 0;       ///< seed offset of the next road run
+    bool have_best = false;      ///< an exact solution was added
+    ompl::base::Cost best{0.0};  ///< its cost under the objective (or the time rule)
+    std::vector<continuum::Configuration> best_q;  ///< its configurations
+  };
+  /// Whether @p request from @p start is the problem of continuation_.
+  bool sameProblem(const continuum::Configuration& start,
+                   const continuum::TraceRequest& request) const;
+  /// Adds @p q (a path the road reported) as an exact solution when it satisfies the goal with
+  /// every motion valid and is better than the best so far; true when added.
+  bool offerSolution(const std::vector<continuum::Configuration>& q,
+                     const continuum::TraceRequest& request,
+                     const ompl::base::OptimizationObjectivePtr& objective);
+  /// Runs the road until the objective's stop (see solve()); the status.
+  ompl::base::PlannerStatus runRoads(const continuum::Configuration& start,
+                                     continuum::TraceRequest& request,
+                                     const ompl::base::PlannerTerminationCondition& ptc,
+                                     const ompl::base::OptimizationObjectivePtr& objective,
+                                     bool optimizing);
+
   void freeDataStates() const;
   /// Fills the road's request from the goal (or the waypoints); false with @p status set when
   /// the goal cannot be used.
@@ -209,17 +261,21 @@ class CubePlannerBase : public ompl::base::Planner {
   /// The planTrace options of one solve from @p start: the parameters, the stop by @p ptc (kept
   /// by reference) and the space's validity (also the obstacles of @p request).
   continuum::TraceOptions roadOptions(const continuum::Configuration& start,
-                                      const ompl::base::PlannerTerminationCondition& ptc,
+                                      const std::function<bool()>& stop,
                                       continuum::TraceRequest& request) const;
   /// The road's validity from the space's checker; true when it is a ContinuumValidityChecker
   /// (thread-safe checks, ours), false for another (through the SpaceInformation).
   bool roadValidity(continuum::TraceRequest& request, continuum::TraceOptions& options) const;
   /// Copies what the road did into last_run_.
   void recordRun(const continuum::TraceResult& result);
-  /// Adds the planned path as a solution; the status.
-  ompl::base::PlannerStatus addSolution(const continuum::TraceResult& result,
-                                        const continuum::TraceRequest& request);
+  /// Adds the road's path as an approximate solution (it misses the goal, or a motion is
+  /// rejected by the space's motion validator); the status.
+  ompl::base::PlannerStatus addApproximate(const continuum::TraceResult& result,
+                                           const continuum::TraceRequest& request);
 
+  ompl::RNG rng_;
+  Continuation continuation_;
+  std::atomic<bool> threshold_met_{false};
   CubeRunInfo last_run_;
   continuum::TimedPath last_timed_path_;
   mutable std::vector<ompl::base::State*> data_states_;  // owned, for getPlannerData
