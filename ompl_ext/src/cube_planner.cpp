@@ -367,20 +367,14 @@ bool CubePlannerBase::offerSolution(const std::vector<Configuration>& q,
           request.goal_tolerance_m) {
     return false;
   }
-  const std::vector<double> steps = continuum::pathStepTimes(q, timeMetric());
-  const ob::Cost cost = objective ? path->cost(objective)
-                                  : ob::Cost(std::accumulate(steps.begin(), steps.end(), 0.0));
+  const ob::Cost cost = path->cost(objective);
   Continuation& c = continuation_;
-  const bool better = !c.have_best || (objective ? objective->isCostBetterThan(cost, c.best)
-                                                 : cost.value() < c.best.value());
-  if (!better) return false;
+  if (c.have_best && !objective->isCostBetterThan(cost, c.best)) return false;
   ob::PlannerSolution solution(path);
   solution.setPlannerName(getName());
-  if (objective) {
-    const bool meets = objective->isSatisfied(cost);
-    solution.setOptimized(objective, cost, meets);
-    if (meets) threshold_met_ = true;
-  }
+  const bool meets = objective->isSatisfied(cost);
+  solution.setOptimized(objective, cost, meets);
+  if (meets) threshold_met_ = true;
   pdef_->addSolutionPath(solution);
   if (const auto& callback = pdef_->getIntermediateSolutionCallback()) {
     const std::vector<const ob::State*> states(path->getStates().begin(),
@@ -394,6 +388,24 @@ bool CubePlannerBase::offerSolution(const std::vector<Configuration>& q,
   ++progress_solutions_;
   progress_best_cost_ = cost.value();
   return true;
+}
+
+void CubePlannerBase::recordBest() {
+  const std::vector<Configuration>& q = continuation_.best_q;
+  const std::vector<double> steps = continuum::pathStepTimes(q, timeMetric());
+  std::vector<double> t{0.0};
+  for (double dt : steps) t.push_back(t.back() + dt);
+  last_timed_path_ = continuum::makeTimedPath(arm(), q, std::move(t));
+  last_run_.path_q = q;
+  last_run_.time_metric_cost_s = last_timed_path_.duration();
+  last_run_.euclidean_length_m = continuum::pathEuclideanLength(q);
+  last_run_.invalid_motions = 0;  // offerSolution checked every motion
+  last_run_.exact = true;
+  last_run_.solved = true;
+  if (!last_timed_path_.tip_m.empty()) {  // as the road measures it
+    last_run_.tip_error_m =
+        (last_timed_path_.tip_m.back() - continuation_.waypoints_m.back()).norm();
+  }
 }
 
 bool CubePlannerBase::sameProblem(const Configuration& start,
@@ -416,7 +428,10 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   std::shared_ptr<const continuum::ReachabilityMap> reach;
   std::shared_ptr<const continuum::LookupTable> table;
   configureRoad(options, reach, table);
-  const ob::OptimizationObjectivePtr cost_objective = objective;
+  // Without an objective the solutions are costed (and ranked by the problem definition) by
+  // the first-order time.
+  const ob::OptimizationObjectivePtr cost_objective =
+      objective ? objective : std::make_shared<TimeMetricObjective>(si_, timeMetric());
   int added = 0;
   options.on_path = [&](const std::vector<Configuration>& q, double /*cost_s*/) {
     if (offerSolution(q, request, cost_objective)) ++added;
@@ -433,7 +448,7 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
     ++last_run_.road_runs;
     ++progress_road_runs_;
     progress_layers_ = static_cast<int>(result.plan.layers.size());
-    if (added > added_before && result.planned() && result.plan.path.q == c.best_q) {
+    if (added > added_before) {
       if (kept) ++last_run_.improvements;
       kept = std::move(result);
     } else if (!kept && !failed) {
@@ -443,15 +458,15 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   if (kept) {
     const int improvements = last_run_.improvements;
     recordRun(*kept);
+    recordBest();
     last_run_.improvements = improvements;
     last_run_.message = "ok";
-    last_timed_path_ = kept->plan.path;
-    last_run_.exact = true;
     return ob::PlannerStatus::EXACT_SOLUTION;
   }
   if (c.have_best) {  // continued: nothing better this time, the earlier solution stands
+    if (failed) recordRun(*failed);
+    recordBest();
     last_run_.message = "ok (no better path than the earlier solve's)";
-    last_run_.exact = true;
     return ob::PlannerStatus::EXACT_SOLUTION;
   }
   const continuum::TraceResult& result = *failed;

@@ -238,6 +238,9 @@ class CubePlannerBase : public ompl::base::Planner {
     ompl::base::Cost best{0.0};  ///< its cost under the objective (or the time rule)
     std::vector<continuum::Configuration> best_q;  ///< its configurations
   };
+  /// The best solution of the problem (continuation_.best_q) into last_run_ and
+  /// last_timed_path_.
+  void recordBest();
   /// Whether @p request from @p start is the problem of continuation_.
   bool sameProblem(const continuum::Configuration& start,
                    const continuum::TraceRequest& request) const;
