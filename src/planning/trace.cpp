@@ -301,6 +301,7 @@ class TraceRun {
       result_.detour_time_s += secondsSince(detour_started);
       if (insurance_.found) report(insurance_.path, insurance_.cost_s);
       if (insurance_.found && atLowerBound(insurance_.cost_s)) return finishAtLowerBound();
+      if (insurance_.found && anytime()) improveInsurance();
     }
     runLayeredStage(layeredOptions());
     result_.layered_planned = result_.planned();
@@ -350,6 +351,21 @@ class TraceRun {
     if (!options_.on_path || !(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
     reported_cost_s_ = cost_s;
     options_.on_path(path, cost_s);
+  }
+
+  bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
+
+  // Anytime: the first kRounds improving rounds run on the insurance path before the layered
+  // stage, so that a short time limit ends with an improved path; their best replaces it.
+  void improveInsurance() {
+    const auto started = std::chrono::steady_clock::now();
+    double cost = std::numeric_limits<double>::infinity();
+    std::vector<Configuration> better = detourRounds(insurance_.path, cost, 0, kRounds);
+    next_round_ = kRounds;
+    result_.detour_time_s += secondsSince(started);
+    if (better.empty() || !(cost < insurance_.cost_s)) return;
+    insurance_.path = std::move(better);
+    insurance_.cost_s = cost;
   }
 
   // The straight motion to the time-optimal goal configuration takes LB, which no path beats:
@@ -447,7 +463,7 @@ class TraceRun {
       detour_goals_.push_back(result_.plan.path.q.back());
     }
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> path = detourRounds(initial, cost);
+    std::vector<Configuration> path = detourRounds(initial, cost, next_round_);
     // The layered path stays when it is on target and no slower (it may have been reported).
     const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
     if (path.empty() && insurance_.found &&
@@ -472,7 +488,8 @@ class TraceRun {
   // Rounds of detour search then shortcut, each round starting from the last one's path (the
   // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
   // path (empty: none) and its cost in @p cost.
-  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost) {
+  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost,
+                                         int first_round = 0, int last_round = -1) {
     MotionPredicate counted;
     if (checks_.motion_valid) {
       counted = [this](const Configuration& a, const Configuration& b) {
@@ -484,9 +501,10 @@ class TraceRun {
     so.time = timeMetricOf(arm_, planner_);
     so.should_stop = planner_.should_stop;
     std::vector<Configuration> current;
-    const bool anytime = options_.improve_until_stopped && planner_.should_stop;
-    const int rounds = anytime ? options_.max_detour_rounds : kRounds;
-    for (int round = 0; round < rounds; ++round) {
+    const bool anytime = this->anytime();
+    const int rounds =
+        last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
+    for (int round = first_round; round < rounds; ++round) {
       if (planner_.should_stop && planner_.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
       const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
@@ -583,6 +601,7 @@ class TraceRun {
   DetourResult insurance_;
   TraceResult result_;
   double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
+  int next_round_ = 0;  // the first detour round after the layered stage
 };
 
 }  // namespace
