@@ -2,7 +2,7 @@
 // CubeIKGlobal, CubeBruteForce) keeps its time limit, with the machine idle and with busy
 // threads spinning in the same process (README "Performance", issue 12).
 //
-//   continuum-bench-time-limit [--limits 0.05,0.1,1,5] [--runs 3] [--busy 0,3]
+//   continuum-bench-time-limit [--limits 0.02,0.05,0.1,1,5] [--runs 3] [--busy 0,2]
 //       [--planners CubeIKSequential,CubeIKGlobal,CubeBruteForce] [--problems trial,trace,dense]
 //       [--threads T] [--per-cube N] [--seed S] [--csv FILE]
 //
@@ -15,7 +15,8 @@
 // The reachability map and the BF table are built once and given to the planners; setup() is
 // called before the clock starts (OMPL's SimpleSetup and Benchmark call it outside the limit).
 // The wall time of planner->solve(limit) is reported per planner, problem, limit and load:
-// median and max over the runs, and whether max <= limit + max(10 % of limit, 20 ms).
+// median and max over the runs, and whether max <= limit + 10 % of the limit + 5 ms (idle) or
+// max <= limit + 20 ms (with busy threads).
 //
 // Exit codes: 0 every cell within the target, 3 some cell over it, 1 internal error, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -54,9 +55,9 @@ using namespace continuum_ompl;
 namespace {
 
 struct Settings {
-  std::vector<double> limits_s{0.05, 0.1, 1.0, 5.0};
+  std::vector<double> limits_s{0.02, 0.05, 0.1, 1.0, 5.0};
   int runs = 3;
-  std::vector<int> busy{0, 3};
+  std::vector<int> busy{0, 2};  // loaded: two busy threads, one per core here
   std::vector<std::string> planners{"CubeIKSequential", "CubeIKGlobal", "CubeBruteForce"};
   std::vector<std::string> problems{"trial", "trace", "dense"};
   int threads = 0;
@@ -65,6 +66,9 @@ struct Settings {
   std::string csv;
   bool diagnose = false;
 };
+
+// The target: within 10 % + 5 ms of the limit idle, within 20 ms of it loaded.
+double allowedOverrun(double limit_s, int busy) { return busy > 0 ? 0.02 : 0.1 * limit_s + 0.005; }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -246,7 +250,7 @@ int run(const Settings& s) {
             else
               ++cell.other;
           }
-          const double tol = std::max(0.1 * limit, 0.02);
+          const double tol = allowedOverrun(limit, busy);
           const double worst = *std::max_element(cell.wall_s.begin(), cell.wall_s.end());
           std::printf(
               "%-17s %-6s busy %d limit %6.3f s: median %7.4f s, max %7.4f s (%+6.1f %%) %s  "
@@ -280,7 +284,7 @@ int run(const Settings& s) {
           continue;
         }
         const double worst = *std::max_element(walls.begin(), walls.end());
-        if (worst > limit + std::max(0.1 * limit, 0.02)) all_ok = false;
+        if (worst > limit + allowedOverrun(limit, load)) all_ok = false;
         char buffer[64];
         std::snprintf(buffer, sizeof buffer, " %.3f / %.3f |", median(walls), worst);
         row += buffer;
@@ -298,7 +302,8 @@ int run(const Settings& s) {
       }
     }
   }
-  std::printf("\n%s: every run within max(10 %% of the limit, 20 ms) of its limit\n",
+  std::printf(
+      "\n%s: every run within 10 %% + 5 ms of its limit idle, within 20 ms loaded\n",
               all_ok ? "met" : "MISSED");
   return all_ok ? 0 : 3;
 }
