@@ -1,5 +1,6 @@
 #include "continuum/planning/trace.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -35,7 +36,9 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
     throw InputError("the motion tolerance must be positive and finite [m]");
   }
-  if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
+  if (options.max_cube_repairs < 0 || options.max_cube_repairs_with_insurance < 0) {
+    throw InputError("max_cube_repairs and max_cube_repairs_with_insurance must be >= 0");
+  }
   if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
   if (options.improve_until_stopped && options.max_detour_rounds < 2) {
     throw InputError("max_detour_rounds must be >= 2, got " +
@@ -434,8 +437,10 @@ class TraceRun {
       }
       if (first_failure.empty()) first_failure = result_.plan.reason;
       result_.reason = result_.plan.reason;
-      if (!repairable(request_, result_, banned_) ||
-          result_.cube_repairs >= options_.max_cube_repairs ||
+      const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
+                                                           options_.max_cube_repairs_with_insurance)
+                                               : options_.max_cube_repairs;
+      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs ||
           (layered.should_stop && layered.should_stop())) {
         break;
       }

@@ -65,6 +65,12 @@ struct TraceOptions {
   /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
   /// re-planned around it, at most this many times (0 = never).
   int max_cube_repairs = 30;
+  /// The work bound of the layered stage when the detour search's first path (the insurance,
+  /// `detours`) is already there: at most this many cube repairs (>= 0) instead of
+  /// max_cube_repairs. A count, not a clock, so the result stays independent of the machine's
+  /// speed; the repairs re-fill every layer, and a stage that needs many of them rarely gives
+  /// the fastest path.
+  int max_cube_repairs_with_insurance = 0;
   /// Point to point with a start configuration, beyond the seed's method (both on by default;
   /// `pure_seed` turns both off for the reproduction): the last cube's layer also holds the
   /// time-optimal goal configuration (timeOptimalGoalConfiguration: the valid IK solution of the
