@@ -358,17 +358,16 @@ class TraceRun {
 
   bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
 
-  // Anytime: the first kRounds improving rounds run on the insurance path before the layered
-  // stage, so that a short time limit ends with an improved path; their best replaces it.
+  // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
+  // insurance path before the layered stage, so that a short time limit ends with an improved
+  // path; the road after the layered stage is the same as without them, and their path joins
+  // it before the further anytime rounds.
   void improveInsurance() {
     const auto started = std::chrono::steady_clock::now();
-    double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> better = detourRounds(insurance_.path, cost, 0, kRounds);
-    next_round_ = kRounds;
+    early_cost_s_ = insurance_.cost_s;
+    const int first = options_.max_detour_rounds;
+    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
     result_.detour_time_s += secondsSince(started);
-    if (better.empty() || !(cost < insurance_.cost_s)) return;
-    insurance_.path = std::move(better);
-    insurance_.cost_s = cost;
   }
 
   // The straight motion to the time-optimal goal configuration takes LB, which no path beats:
@@ -468,7 +467,21 @@ class TraceRun {
       detour_goals_.push_back(result_.plan.path.q.back());
     }
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> path = detourRounds(initial, cost, next_round_);
+    std::vector<Configuration> path = detourRounds(initial, cost, 0, kRounds);
+    if (!early_.empty()) detour_goals_.push_back(early_.back());
+    if (!early_.empty() && (path.empty() || early_cost_s_ < cost)) {
+      path = early_;  // the improved insurance is the best detour path so far
+      cost = early_cost_s_;
+    }
+    if (anytime()) {  // further rounds from the best so far, while should_stop allows
+      double more_cost = path.empty() ? std::numeric_limits<double>::infinity() : cost;
+      std::vector<Configuration> more = detourRounds(path.empty() ? initial : path, more_cost,
+                                                     kRounds, options_.max_detour_rounds);
+      if (!more.empty()) {
+        path = std::move(more);
+        cost = more_cost;
+      }
+    }
     // The layered path stays when it is on target and no slower (it may have been reported).
     const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
     if (path.empty() && insurance_.found &&
@@ -606,7 +619,8 @@ class TraceRun {
   DetourResult insurance_;
   TraceResult result_;
   double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
-  int next_round_ = 0;  // the first detour round after the layered stage
+  std::vector<Configuration> early_;  // anytime: the insurance improved before the layered stage
+  double early_cost_s_ = 0.0;
 };
 
 }  // namespace
