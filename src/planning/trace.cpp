@@ -330,6 +330,13 @@ class TraceRun {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
       report(result_.plan.path.q, result_.plan.cost_s);
+      if (!reported_path_.empty() && !(reported_path_ == result_.plan.path.q)) {
+        // A tie with the last reported path (faster ones are reported above): return that one.
+        setPath(arm_, timeMetricOf(arm_, planner_), reported_path_, result_.plan);
+        result_.tip_error_m =
+            (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
+        result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+      }
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
@@ -351,9 +358,11 @@ class TraceRun {
 
   // Hands @p path to options.on_path when it reaches the target and is faster than the last one.
   void report(const std::vector<Configuration>& path, double cost_s) {
-    if (!options_.on_path || !(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
+    // Tracked with or without on_path, so that the result does not depend on it.
+    if (!(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
     reported_cost_s_ = cost_s;
-    options_.on_path(path, cost_s);
+    reported_path_ = path;
+    if (options_.on_path) options_.on_path(path, cost_s);
   }
 
   bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
@@ -619,6 +628,7 @@ class TraceRun {
   DetourResult insurance_;
   TraceResult result_;
   double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
+  std::vector<Configuration> reported_path_;  // the last on_path call's
   std::vector<Configuration> early_;  // anytime: the insurance improved before the layered stage
   double early_cost_s_ = 0.0;
 };

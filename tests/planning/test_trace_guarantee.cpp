@@ -12,6 +12,7 @@
 #include <functional>
 #include <fstream>
 #include <memory>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -412,3 +413,70 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
 }
 
 }  // namespace
+
+TEST(TraceGuarantee, EveryReportedPathIsCheckedFasterThanTheLastAndTheLastIsReturned) {
+  int reported_cases = 0, several = 0;
+  for (std::uint64_t seed = 61; seed <= 64; ++seed) {
+    const Scene s = randomScene(seed);
+    continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+    o.planner.start = s.start;
+    o.planner.threads = 1;
+    o.planner.should_stop = stopAfterPolls(2000000);
+    o.layered_budget_s = 0.0;
+    o.improve_until_stopped = true;
+    o.max_detour_rounds = 4;
+    std::vector<std::pair<std::vector<Configuration>, double>> reports;
+    o.on_path = [&](const std::vector<Configuration>& q, double cost_s) {
+      reports.emplace_back(q, cost_s);
+    };
+    const continuum::TraceRequest request = requestFor(s);
+    const continuum::TraceResult r = continuum::planTrace(kArm, request, o, &reach(), nullptr);
+    if (!r.planned()) {
+      EXPECT_TRUE(reports.empty());
+      continue;
+    }
+    ASSERT_FALSE(reports.empty()) << "seed " << seed;
+    ++reported_cases;
+    several += reports.size() > 1;
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      const auto& [q, cost] = reports[k];
+      ASSERT_GE(q.size(), 2u);
+      EXPECT_EQ(q.front(), s.start);
+      EXPECT_LE((continuum::tipPosition(kArm, q.back()) - s.goal).norm(),
+                request.goal_tolerance_m + 1e-12);
+      const std::vector<double> steps = continuum::pathStepTimes(q, continuum::defaultTimeMetric(kArm));
+      EXPECT_NEAR(cost, std::accumulate(steps.begin(), steps.end(), 0.0), 1e-9);
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, q, s.spheres), kMargin - 1.2e-3)
+          << "seed " << seed << " report " << k;
+      if (k > 0) {
+        EXPECT_LT(cost, reports[k - 1].second) << "seed " << seed;
+      }
+    }
+    EXPECT_EQ(reports.back().first, r.plan.path.q) << "seed " << seed;
+    EXPECT_NEAR(reports.back().second, r.plan.cost_s, 1e-9);
+  }
+  EXPECT_GE(reported_cases, 3);
+  EXPECT_GE(several, 1);  // improvements are reported as they come
+}
+
+TEST(TraceGuarantee, InFreeSpaceTheStraightMotionToTheTimeOptimalGoalIsFinal) {
+  continuum::Rng rng(5);
+  for (int k = 0; k < 5; ++k) {
+    Scene s;
+    s.start = continuum::sampleFeasible(kArm.lengthLimit(), rng);
+    s.goal = continuum::tipPosition(kArm, continuum::sampleFeasible(kArm.lengthLimit(), rng));
+    continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+    o.planner.start = s.start;
+    int reports = 0;
+    o.on_path = [&](const std::vector<Configuration>&, double) { ++reports; };
+    const continuum::TraceResult r =
+        continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
+    ASSERT_TRUE(r.planned()) << k;
+    ASSERT_GT(r.lower_bound_s, 0.0);
+    EXPECT_EQ(r.plan.path.size(), 2u);  // start and the time-optimal goal configuration
+    EXPECT_NEAR(r.plan.cost_s, r.lower_bound_s, 1e-9 * r.lower_bound_s);
+    EXPECT_FALSE(r.layered_planned);  // the layered stage is skipped: nothing can beat LB
+    EXPECT_TRUE(r.on_target);
+    EXPECT_EQ(reports, 1);
+  }
+}
