@@ -358,8 +358,9 @@ bool CubePlannerBase::offerSolution(const std::vector<Configuration>& q,
                                     const continuum::TraceRequest& request,
                                     const ob::OptimizationObjectivePtr& objective) {
   if (q.size() < 2) return false;
+  // Every motion of a reported path was checked by the road with the space's own motion check
+  // (roadValidity), so it is not checked again here.
   const auto path = toPath(si_, q);
-  if (invalidMotions(si_, *path) > 0) return false;
   const ob::State* last = path->getStates().back();
   if (!pdef_->getGoal()->isSatisfied(last)) return false;
   if (!waypoints_m_.empty() &&
@@ -399,7 +400,8 @@ void CubePlannerBase::recordBest() {
   last_run_.path_q = q;
   last_run_.time_metric_cost_s = last_timed_path_.duration();
   last_run_.euclidean_length_m = continuum::pathEuclideanLength(q);
-  last_run_.invalid_motions = 0;  // offerSolution checked every motion
+  // Exact solutions are paths whose every motion the road checked with the space's own check.
+  last_run_.invalid_motions = 0;
   last_run_.exact = true;
   last_run_.solved = true;
   if (!last_timed_path_.tip_m.empty()) {  // as the road measures it

@@ -230,6 +230,10 @@ class Candidates {
   std::vector<Candidate> best_;
 };
 
+bool stopped(const GoalConfigurationOptions& options) {
+  return options.should_stop && options.should_stop();
+}
+
 // Bisection on the box half-width t around q0: a box holding a valid solution lowers the upper
 // end to that solution's distance, one without lifts the lower end.
 void bisect(const ArmModel& arm, const Configuration& q0, const Vector3& goal_m,
@@ -238,7 +242,8 @@ void bisect(const ArmModel& arm, const Configuration& q0, const Vector3& goal_m,
   const double l_max = arm.lengthLimit();
   double t_lo = 0.0;
   double t_hi = best.nearest().distance;
-  while (t_hi - t_lo > options.distance_tolerance_m && out.ik_solves < options.max_solves) {
+  while (t_hi - t_lo > options.distance_tolerance_m && out.ik_solves < options.max_solves &&
+         !stopped(options)) {
     const double t = 0.5 * (t_lo + t_hi);
     ++out.bisection_steps;
     const Region region = makeRegion(q0, t, l_max);
@@ -252,6 +257,7 @@ void bisect(const ArmModel& arm, const Configuration& q0, const Vector3& goal_m,
         t_hi - t_lo > kFineBracket ? options.box_starts : std::min(options.box_starts, 1);
     const int n_starts = static_cast<int>(seeds.size()) + 1 + random_starts;
     for (int k = 0; k < n_starts && !success && out.ik_solves < options.max_solves; ++k) {
+      if (stopped(options)) return;
       Configuration s;
       if (k < static_cast<int>(seeds.size())) {
         s = seeds[k].q;
@@ -300,7 +306,9 @@ GoalConfiguration timeOptimalGoalConfiguration(const ArmModel& arm, const Config
   if (best.empty()) {
     // Unconstrained search (the box is the feasible set itself): from q0 and random starts.
     const Region whole = makeRegion(q0, 2.0 * l_max, l_max);
-    for (int k = 0; k <= options.initial_starts && out.ik_solves < options.max_solves; ++k) {
+    for (int k = 0; k <= options.initial_starts && out.ik_solves < options.max_solves &&
+                    !stopped(options);
+         ++k) {
       const Configuration s = k == 0 ? q0 : sampleFeasible(l_max, rng);
       best.accept(boxIk(arm, whole, s, goal_m, ik));
       ++out.ik_solves;

@@ -151,16 +151,9 @@ std::optional<Configuration> addTimeOptimalGoal(const ArmModel& arm, const Trace
   o.tolerance_m = 0.5 * request.goal_tolerance_m;
   o.v_th_mps = timeMetricOf(arm, planner).v_th_mps;
   o.seed = planner.seed;
-  // Stop-aware through its validity predicate: once should_stop fires every candidate is
-  // rejected, so the bisection ends after its IK solves without more collision checks.
-  Validity valid = checks.valid;
-  if (planner.should_stop) {
-    valid = [&checks, &planner](const Configuration& q) {
-      return !planner.should_stop() && (!checks.valid || checks.valid(q));
-    };
-  }
-  const GoalConfiguration goal =
-      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, valid);
+  o.should_stop = planner.should_stop;  // polled before every IK solve
+  const GoalConfiguration goal = timeOptimalGoalConfiguration(
+      arm, *planner.start, request.waypoints_m.back(), o, checks.valid);
   if (!goal.found) return std::nullopt;
   planner.last_layer_extra.push_back(goal.q);
   result.lower_bound_s = goal.lower_bound_s;
@@ -593,6 +586,7 @@ class TraceRun {
     go.goal.v_th_mps = so.time.v_th_mps;
     go.goal.seed = planner_.seed;
     go.max_goal_jumps = options_.goal_jumps;
+    go.goal.should_stop = planner_.should_stop;
     ConfigurationPredicate valid = checks_.valid;
     if (planner_.should_stop) {
       valid = [this](const Configuration& q) {

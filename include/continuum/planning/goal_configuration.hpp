@@ -60,6 +60,9 @@ struct GoalConfigurationOptions {
   int max_iterations = 60;  ///< Jacobian evaluations per IK solve, >= 1
   int max_solves = 600;     ///< cap on IK solves per call (bounds the time), >= 1
   std::uint64_t seed = 1;   ///< seed of the random starts (the result is deterministic)
+  /// Polled before every IK solve; once true the search ends with the best solution so far
+  /// (found = false when there is none). Empty = never.
+  std::function<bool()> should_stop;
 };
 
 /// Outcome of timeOptimalGoalConfiguration.
