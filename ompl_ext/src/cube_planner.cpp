@@ -347,9 +347,12 @@ int invalidMotions(const ob::SpaceInformationPtr& si, const og::PathGeometric& p
   return invalid;
 }
 
-// An objective every path meets (threshold +inf in a minimising objective's order).
+// An objective every path meets: even the worst finite cost meets its threshold (e.g. +inf for
+// a minimising objective).
 bool acceptsEveryPath(const ob::OptimizationObjective& objective) {
-  return objective.isSatisfied(ob::Cost(std::numeric_limits<double>::max()));
+  const bool maximising = objective.isCostBetterThan(ob::Cost(1.0), ob::Cost(0.0));
+  const double worst = std::numeric_limits<double>::max();
+  return objective.isSatisfied(ob::Cost(maximising ? -worst : worst));
 }
 
 }  // namespace
