@@ -508,6 +508,10 @@ ob::PlannerStatus CubePlannerBase::addApproximate(const continuum::TraceResult& 
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
+ob::PlannerStatus CubePlannerBase::solve(double solve_time_s) {
+  return solve(ob::timedPlannerTerminationCondition(solve_time_s));
+}
+
 ob::PlannerStatus CubePlannerBase::solve(const ob::PlannerTerminationCondition& ptc) {
   const auto t0 = std::chrono::steady_clock::now();
   checkValidity();

@@ -105,8 +105,12 @@ class CubePlannerBase : public ompl::base::Planner {
  public:
   ~CubePlannerBase() override;
 
-  using ompl::base::Planner::solve;  // solve(double seconds) too
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  /// solve() for @p solve_time_s seconds [s], with a termination condition that reads the clock
+  /// at every poll. (ompl::base::Planner::solve(double), which SimpleSetup::solve(double) calls,
+  /// checks the clock from a thread of its own every min(limit / 100, 0.1) s for limits of 1 s
+  /// and more, so it stops up to that much late.)
+  ompl::base::PlannerStatus solve(double solve_time_s);
   /// Forgets the last run (layers, path, timing); the parameters stay.
   void clear() override;
   /// Validates the time metric and builds (or loads) the problem-independent data: the
