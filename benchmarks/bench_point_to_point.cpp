@@ -298,6 +298,7 @@ struct Row {
   bool layered = false;  // the layered stage found a path
   bool detour = false;   // the returned path is the detour searches'
   double population_s = 0.0, cube_path_s = 0.0, goal_s = 0.0, detour_s = 0.0, shortcut_s = 0.0;
+  double first_path_s = NAN;  // our planners: when TraceOptions::on_path first reported a path
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
 
@@ -484,6 +485,9 @@ int run(const Settings& s) {
           const bool bf = kind == "bf";
           options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
+          options.on_path = [&row, started](const std::vector<Configuration>&, double) {
+            if (std::isnan(row.first_path_s)) row.first_path_s = seconds(started);
+          };
           const continuum::TraceResult r =
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
           row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
@@ -581,7 +585,7 @@ int run(const Settings& s) {
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
            "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,"
            "repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,"
-           "shortcut_s,reason\n";
+           "shortcut_s,first_path_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
@@ -590,7 +594,8 @@ int run(const Settings& s) {
           << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs
           << ',' << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered
           << ',' << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s
-          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << csvEscape(r.reason) << '\n';
+          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << r.first_path_s << ','
+          << csvEscape(r.reason) << '\n';
     }
   }
 
