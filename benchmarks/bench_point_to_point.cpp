@@ -95,6 +95,7 @@ struct Settings {
   bool detours = true;             // TraceOptions::detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
   bool anytime = true;             // our planners: improve until the time limit
+  bool cli_default = false;        // our planners: no stop at all (the CLI without --time-limit)
   int first_case = 0;              // run cases first_case .. cases - 1
   std::vector<int> only_cases;     // non-empty: run these case indices only (each < cases)
   int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
@@ -297,6 +298,7 @@ struct Row {
   bool layered = false;  // the layered stage found a path
   bool detour = false;   // the returned path is the detour searches'
   double population_s = 0.0, cube_path_s = 0.0, goal_s = 0.0, detour_s = 0.0, shortcut_s = 0.0;
+  double first_path_s = NAN;  // our planners: when TraceOptions::on_path first reported a path
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
 
@@ -475,9 +477,17 @@ int run(const Settings& s) {
           options.planner.should_stop = [deadline] {
             return std::chrono::steady_clock::now() >= deadline;
           };
+          if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
+            options.planner.should_stop = nullptr;
+            options.improve_until_stopped = false;
+            options.detour_threads = 1;
+          }
           const bool bf = kind == "bf";
           options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
+          options.on_path = [&row, started](const std::vector<Configuration>&, double) {
+            if (std::isnan(row.first_path_s)) row.first_path_s = seconds(started);
+          };
           const continuum::TraceResult r =
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
           row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
@@ -575,7 +585,7 @@ int run(const Settings& s) {
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
            "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,"
            "repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,"
-           "shortcut_s,reason\n";
+           "shortcut_s,first_path_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
@@ -584,7 +594,8 @@ int run(const Settings& s) {
           << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs
           << ',' << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered
           << ',' << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s
-          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << csvEscape(r.reason) << '\n';
+          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << r.first_path_s << ','
+          << csvEscape(r.reason) << '\n';
     }
   }
 
@@ -712,6 +723,9 @@ int main(int argc, char** argv) {
                  "our planners: goal jumps per detour round (-1: default, 0: plain shortcut)");
   app.add_flag("!--no-detours", s.detours, "our planners: no detour searches");
   app.add_flag("--pure-seed", s.pure_seed, "our planners: the seed's method alone");
+  app.add_flag("--cli-default", s.cli_default,
+               "our planners: no stop hook and no anytime rounds (what continuum-plan trace does "
+               "without --time-limit; --time-limit then only limits OMPL's planners)");
   app.add_flag("!--no-anytime", s.anytime,
                "our planners: stop improving after the two detour rounds instead of at the time "
                "limit (TraceOptions::improve_until_stopped)");

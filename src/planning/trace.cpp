@@ -1,5 +1,6 @@
 #include "continuum/planning/trace.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -42,7 +43,9 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
     throw InputError("the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
                      "diagonal), got " + std::to_string(options.tube_radius_m));
   }
-  if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
+  if (options.max_cube_repairs < 0 || options.max_cube_repairs_with_insurance < 0) {
+    throw InputError("max_cube_repairs and max_cube_repairs_with_insurance must be >= 0");
+  }
   if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
   if (options.improve_until_stopped && options.max_detour_rounds < 2) {
     throw InputError("max_detour_rounds must be >= 2, got " +
@@ -155,16 +158,9 @@ std::optional<Configuration> addTimeOptimalGoal(const ArmModel& arm, const Trace
   o.tolerance_m = 0.5 * request.goal_tolerance_m;
   o.v_th_mps = timeMetricOf(arm, planner).v_th_mps;
   o.seed = planner.seed;
-  // Stop-aware through its validity predicate: once should_stop fires every candidate is
-  // rejected, so the bisection ends after its IK solves without more collision checks.
-  Validity valid = checks.valid;
-  if (planner.should_stop) {
-    valid = [&checks, &planner](const Configuration& q) {
-      return !planner.should_stop() && (!checks.valid || checks.valid(q));
-    };
-  }
-  const GoalConfiguration goal =
-      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, valid);
+  o.should_stop = planner.should_stop;  // polled before every IK solve
+  const GoalConfiguration goal = timeOptimalGoalConfiguration(
+      arm, *planner.start, request.waypoints_m.back(), o, checks.valid);
   if (!goal.found) return std::nullopt;
   planner.last_layer_extra.push_back(goal.q);
   result.lower_bound_s = goal.lower_bound_s;
@@ -341,6 +337,9 @@ class TraceRun {
                            options_.detour_first_checks, childSeed(planner_.seed, 0xD1));
       result_.detour_checks += insurance_.checks;
       result_.detour_time_s += secondsSince(detour_started);
+      if (insurance_.found) report(insurance_.path, insurance_.cost_s);
+      if (insurance_.found && atLowerBound(insurance_.cost_s)) return finishAtLowerBound();
+      if (insurance_.found && anytime()) improveInsurance();
     }
     runLayeredStage(layeredOptions());
     result_.layered_planned = result_.planned();
@@ -355,20 +354,34 @@ class TraceRun {
         shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
       }
       result_.shortcut_time_s += secondsSince(shortcut_started);
+      report(result_.plan.path.q, result_.plan.cost_s);
     }
     if (use_detours_) refineWithDetours();
+    return finishRun();
+  }
+
+ private:
+  // The tip error and the on-target flag of the result, the last report, the total time.
+  TraceResult finishRun() {
     if (result_.planned() && !request_.point_to_point) measureDeviation();
     result_.tube_checks = tube_checks_.load();
     result_.tube_rejections = tube_rejections_.load();
     if (result_.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+      report(result_.plan.path.q, result_.plan.cost_s);
+      if (!reported_path_.empty() && !(reported_path_ == result_.plan.path.q)) {
+        // A tie with the last reported path (faster ones are reported above): return that one.
+        setPath(arm_, timeMetricOf(arm_, planner_), reported_path_, result_.plan);
+        result_.tip_error_m =
+            (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
+        result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+      }
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
   }
 
- private:
   // The tube's motion check before the collision check (it is the cheaper one); counted.
   void enforceTube() {
     const double radius = options_.tube_radius_m > 0.0 ? options_.tube_radius_m
@@ -399,6 +412,59 @@ class TraceRun {
                        " has its tip outside the tracing tube";
       result_.plan.reason = result_.reason;
     }
+  }
+
+  // Whether @p path ends on the target: on a given goal configuration, else with its tip within
+  // the goal tolerance of the last target point.
+  bool reachesTarget(const std::vector<Configuration>& path) const {
+    if (path.empty()) return false;
+    if (!request_.goal_configurations.empty()) {
+      for (const Configuration& g : request_.goal_configurations) {
+        if (path.back() == g) return true;
+      }
+      return false;
+    }
+    return (tipPosition(arm_, path.back()) - request_.waypoints_m.back()).norm() <=
+           request_.goal_tolerance_m;
+  }
+
+  // Hands @p path to options.on_path when it reaches the target and is faster than the last one.
+  void report(const std::vector<Configuration>& path, double cost_s) {
+    // Tracked with or without on_path, so that the result does not depend on it.
+    if (!(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
+    reported_cost_s_ = cost_s;
+    reported_path_ = path;
+    if (options_.on_path) options_.on_path(path, cost_s);
+  }
+
+  bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
+
+  // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
+  // insurance path before the layered stage, so that a short time limit ends with an improved
+  // path; the road after the layered stage is the same as without them, and their path joins
+  // it before the further anytime rounds.
+  void improveInsurance() {
+    const auto started = std::chrono::steady_clock::now();
+    early_cost_s_ = insurance_.cost_s;
+    const int first = options_.max_detour_rounds;
+    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
+    result_.detour_time_s += secondsSince(started);
+  }
+
+  // The straight motion to the time-optimal goal configuration takes LB, which no path beats:
+  // a first path of that duration is final (the layered and detour stages are skipped).
+  bool atLowerBound(double cost_s) const {
+    return fast_goal_.has_value() && result_.lower_bound_s > 0.0 &&
+           cost_s <= result_.lower_bound_s * (1.0 + 1e-9);
+  }
+
+  TraceResult finishAtLowerBound() {
+    setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
+    result_.status = TraceStatus::Planned;
+    result_.plan.status = PlanStatus::Planned;
+    result_.detour_path = true;
+    result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
+    return finishRun();
   }
 
   // The layered stage's own stop: the caller's, and with detours its time budget.
@@ -457,8 +523,10 @@ class TraceRun {
       }
       if (first_failure.empty()) first_failure = result_.plan.reason;
       result_.reason = result_.plan.reason;
-      if (!repairable(request_, result_, banned_) ||
-          result_.cube_repairs >= options_.max_cube_repairs ||
+      const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
+                                                           options_.max_cube_repairs_with_insurance)
+                                               : options_.max_cube_repairs;
+      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs ||
           (layered.should_stop && layered.should_stop())) {
         break;
       }
@@ -486,8 +554,29 @@ class TraceRun {
       detour_goals_.push_back(result_.plan.path.q.back());
     }
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> path = detourRounds(initial, cost);
-    if (!path.empty() && (!layered_reaches || cost < result_.plan.cost_s)) {
+    std::vector<Configuration> path = detourRounds(initial, cost, 0, kRounds);
+    if (!early_.empty()) detour_goals_.push_back(early_.back());
+    if (!early_.empty() && (path.empty() || early_cost_s_ < cost)) {
+      path = early_;  // the improved insurance is the best detour path so far
+      cost = early_cost_s_;
+    }
+    if (anytime()) {  // further rounds from the best so far, while should_stop allows
+      double more_cost = path.empty() ? std::numeric_limits<double>::infinity() : cost;
+      std::vector<Configuration> more = detourRounds(path.empty() ? initial : path, more_cost,
+                                                     kRounds, options_.max_detour_rounds);
+      if (!more.empty()) {
+        path = std::move(more);
+        cost = more_cost;
+      }
+    }
+    // The layered path stays when it is on target and no slower (it may have been reported).
+    const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
+    if (path.empty() && insurance_.found &&
+        (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
+      path = insurance_.path;  // no round ran (stopped) or none found a path
+      cost = insurance_.cost_s;
+    }
+    if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
       result_.status = TraceStatus::Planned;
@@ -504,7 +593,8 @@ class TraceRun {
   // Rounds of detour search then shortcut, each round starting from the last one's path (the
   // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
   // path (empty: none) and its cost in @p cost.
-  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost) {
+  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost,
+                                         int first_round = 0, int last_round = -1) {
     MotionPredicate counted;
     if (checks_.motion_valid) {
       counted = [this](const Configuration& a, const Configuration& b) {
@@ -516,9 +606,10 @@ class TraceRun {
     so.time = timeMetricOf(arm_, planner_);
     so.should_stop = planner_.should_stop;
     std::vector<Configuration> current;
-    const bool anytime = options_.improve_until_stopped && planner_.should_stop;
-    const int rounds = anytime ? options_.max_detour_rounds : kRounds;
-    for (int round = 0; round < rounds; ++round) {
+    const bool anytime = this->anytime();
+    const int rounds =
+        last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
+    for (int round = first_round; round < rounds; ++round) {
       if (planner_.should_stop && planner_.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
       const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
@@ -539,6 +630,7 @@ class TraceRun {
       }
       current = shorter ? std::move(finished) : better.path;
       cost = c;
+      report(current, cost);
       if (!checks_.motion_valid) break;  // free space: the straight motion is final
     }
     return current;
@@ -579,6 +671,7 @@ class TraceRun {
     go.goal.v_th_mps = so.time.v_th_mps;
     go.goal.seed = planner_.seed;
     go.max_goal_jumps = options_.goal_jumps;
+    go.goal.should_stop = planner_.should_stop;
     ConfigurationPredicate valid = checks_.valid;
     if (planner_.should_stop) {
       valid = [this](const Configuration& q) {
@@ -615,6 +708,10 @@ class TraceRun {
   std::optional<TracingTube> tube_;  // tracing with the tube on
   std::atomic<std::uint64_t> tube_checks_{0}, tube_rejections_{0};
   TraceResult result_;
+  double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
+  std::vector<Configuration> reported_path_;  // the last on_path call's
+  std::vector<Configuration> early_;  // anytime: the insurance improved before the layered stage
+  double early_cost_s_ = 0.0;
 };
 
 }  // namespace

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,12 @@ struct TraceOptions {
   /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
   /// re-planned around it, at most this many times (0 = never).
   int max_cube_repairs = 30;
+  /// The work bound of the layered stage when the detour search's first path (the insurance,
+  /// `detours`) is already there: at most this many cube repairs (>= 0) instead of
+  /// max_cube_repairs. A count, not a clock, so the result stays independent of the machine's
+  /// speed; the repairs re-fill every layer, and a stage that needs many of them rarely gives
+  /// the fastest path.
+  int max_cube_repairs_with_insurance = 0;
   /// Point to point with a start configuration, beyond the seed's method (both on by default;
   /// `pure_seed` turns both off for the reproduction): the last cube's layer also holds the
   /// time-optimal goal configuration (timeOptimalGoalConfiguration: the valid IK solution of the
@@ -121,6 +128,14 @@ struct TraceOptions {
   /// max_detour_rounds have run, whether or not a round brings progress. The result then
   /// depends on the machine's speed. false (default): the two rounds above.
   bool improve_until_stopped = false;
+  /// Called on the calling thread each time the call holds a path faster than the last one it
+  /// reported: the first path that reaches the target (tip within request.goal_tolerance_m of
+  /// the last target point, or on a goal configuration) as soon as it is found, then every
+  /// faster one (the layered path after its shortcut, each improving detour round). Arguments:
+  /// the configurations (start first; every motion checked like the returned path's) and the
+  /// duration under the time rule [s]. The returned path is the last one reported whenever
+  /// one was. Empty: not called.
+  std::function<void(const std::vector<Configuration>& path, double cost_s)> on_path;
   int max_detour_rounds = 64;  ///< rounds at most with improve_until_stopped, >= 2
   /// With improve_until_stopped: independent detour searches per round (seeds of their own),
   /// each on its own thread, the fastest path kept; 0 = one per core. More than 1 needs
