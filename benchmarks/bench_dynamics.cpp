@@ -2,6 +2,7 @@
 // continuum-bench-dynamics [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "continuum/dynamics/dynamics.hpp"
@@ -53,11 +54,21 @@ void BM_IntegratorStep(benchmark::State& state) {
 }
 BENCHMARK(BM_IntegratorStep);
 
-// A 100 s closed-loop tracking simulation (controller, delay, 1 ms step, RMS sampling) of a
-// jagged 1 mm random walk; reports simulated seconds per wall second.
-void BM_TrackingSimulation(benchmark::State& state) {
-  const ArmModel arm;
-  const ArmDynamics dyn(arm);
+void BM_TrackingIntegratorStep(benchmark::State& state) {
+  const ArmDynamics dyn{ArmModel()};
+  ArmState s;
+  s.q = randomConfigurations(1, 3)[0];
+  const Vector6 tau = dyn.holdingForce(s.q);
+  TrackingIntegrator stepper(dyn);
+  for (auto _ : state) {
+    stepper.step(s, tau, 1e-3);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_TrackingIntegratorStep);
+
+// The 100 s jagged 1 mm random walk of the tracking benchmarks.
+TimedPath trackingPath(const ArmModel& arm) {
   Rng rng(4);
   std::vector<Configuration> q{sampleFeasible(0.015, rng)};
   std::vector<double> t{0.0};
@@ -67,16 +78,63 @@ void BM_TrackingSimulation(benchmark::State& state) {
     q.push_back(projectToFeasible(q.back() + d, arm.lengthLimit()));
     t.push_back(t.back() + 0.3);
   }
-  const TimedPath path = makeTimedPath(arm, q, t);
-  double simulated = 0.0;
+  return makeTimedPath(arm, q, t);
+}
+
+// A 100 s closed-loop tracking simulation (controller, delay, 1 ms step, RMS sampling) of a
+// jagged 1 mm random walk; reports simulated seconds per wall second. Argument: -1 = the
+// default SimulationOptions, 0 = integrateStep (both stages in full), n > 0 =
+// TrackingIntegrator with a full model evaluation every n steps.
+void BM_TrackingSimulation(benchmark::State& state) {
+  const ArmModel arm;
+  const ArmDynamics dyn(arm);
+  const TimedPath path = trackingPath(arm);
+  SimulationOptions options;
+  if (state.range(0) == 0) options.integrator = SimulationOptions::Integrator::FullRos2;
+  if (state.range(0) > 0) options.model_evaluation_interval = static_cast<int>(state.range(0));
+  double simulated = 0.0, rms = 0.0;
   for (auto _ : state) {
-    const SimulationResult r = simulateTrajectory(dyn, path, path.duration());
+    const SimulationResult r = simulateTrajectory(dyn, path, path.duration(), options);
     simulated += r.steps * 1e-3;
+    rms = r.rms_m;
     benchmark::DoNotOptimize(r.rms_m);
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["rms_mm"] = rms * 1e3;
 }
-BENCHMARK(BM_TrackingSimulation)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackingSimulation)->Arg(-1)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+
+// Accuracy of the tracking simulation against a reference of the same sampled-data loop (the
+// controller at 1 kHz, the input held per tick) whose plant is integrated by integrateStep at
+// 10 substeps per tick (0.1 ms): the largest difference of the simulated tip over all samples
+// and the RMS difference, for the integrators of BM_TrackingSimulation (same arguments).
+void BM_TrackingAccuracy(benchmark::State& state) {
+  const ArmModel arm;
+  const ArmDynamics dyn(arm);
+  const TimedPath path = trackingPath(arm);
+  SimulationOptions reference_options;
+  reference_options.record = true;
+  reference_options.integrator = SimulationOptions::Integrator::FullRos2;
+  reference_options.plant_substeps = 10;
+  const SimulationResult reference =
+      simulateTrajectory(dyn, path, path.duration(), reference_options);
+  SimulationOptions options;
+  options.record = true;
+  if (state.range(0) == 0) options.integrator = SimulationOptions::Integrator::FullRos2;
+  if (state.range(0) > 0) options.model_evaluation_interval = static_cast<int>(state.range(0));
+  SimulationResult r;
+  for (auto _ : state) r = simulateTrajectory(dyn, path, path.duration(), options);
+  double max_tip_difference = 0.0;
+  for (std::size_t k = 0; k < r.samples.size() && k < reference.samples.size(); ++k) {
+    max_tip_difference = std::max(
+        max_tip_difference, (r.samples[k].tip_m - reference.samples[k].tip_m).norm());
+  }
+  state.counters["max_tip_difference_um"] = max_tip_difference * 1e6;
+  state.counters["rms_um"] = r.rms_m * 1e6;
+  state.counters["reference_rms_um"] = reference.rms_m * 1e6;
+  state.counters["rms_difference_um"] = (r.rms_m - reference.rms_m) * 1e6;
+}
+BENCHMARK(BM_TrackingAccuracy)->Arg(-1)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // A whole duration search (validateTrajectory) of a 30 s random walk.
 void BM_ValidationSearch(benchmark::State& state) {

@@ -45,33 +45,48 @@ struct Shape2 {
   double S, S1, S2, C, C1, C2;
 };
 
+// Taylor coefficients of S and C and of their first two derivatives, n = 0..13:
+// S = sum (-1)^n x^n/(2n+1)!, C = sum (-1)^n x^n/(2n+2)!; the first omitted term is below
+// 1/29! < 1e-30 for x < 1 (all three derivatives likewise). Computed at compile time.
+constexpr int kSeriesTerms = 14;
+struct SeriesCoefficients {
+  double s[kSeriesTerms], c[kSeriesTerms], s1[kSeriesTerms], c1[kSeriesTerms],
+      s2[kSeriesTerms], c2[kSeriesTerms];
+};
+constexpr SeriesCoefficients makeSeries() {
+  SeriesCoefficients k{};
+  double fact = 1.0;  // (2n+1)!
+  for (int n = 0; n < kSeriesTerms; ++n) {
+    fact = (n == 0) ? 1.0 : fact * (2 * n) * (2 * n + 1);
+    const double sign = (n % 2 == 0) ? 1.0 : -1.0;
+    k.s[n] = sign / fact;
+    k.c[n] = sign / (fact * (2 * n + 2));
+    k.s1[n] = n * k.s[n];
+    k.c1[n] = n * k.c[n];
+    k.s2[n] = n * (n - 1) * k.s[n];
+    k.c2[n] = n * (n - 1) * k.c[n];
+  }
+  return k;
+}
+constexpr SeriesCoefficients kSeries = makeSeries();
+
 Shape2 shapeFunctions2(double x) {
   Shape2 f{};
   if (x < 1.0) {
-    // Taylor series: S = sum (-1)^n x^n/(2n+1)!, C = sum (-1)^n x^n/(2n+2)!, n = 0..13; the
-    // first omitted term is below 1/29! < 1e-30 for x < 1 (all three derivatives likewise).
-    constexpr int kTerms = 12;
-    double s_coef[kTerms + 2], c_coef[kTerms + 2];
-    double fact = 1.0;  // (2n+1)! then (2n+2)!
-    for (int n = 0; n < kTerms + 2; ++n) {
-      fact = (n == 0) ? 1.0 : fact * (2 * n) * (2 * n + 1);
-      const double sign = (n % 2 == 0) ? 1.0 : -1.0;
-      s_coef[n] = sign / fact;
-      c_coef[n] = sign / (fact * (2 * n + 2));
-    }
     // Horner for the series and its derivatives.
+    // (Separate loops without branches, so that each unrolls.)
     double S = 0, S1 = 0, S2 = 0, C = 0, C1 = 0, C2 = 0;
-    for (int n = kTerms + 1; n >= 0; --n) {
-      S = S * x + s_coef[n];
-      C = C * x + c_coef[n];
-      if (n >= 1) {
-        S1 = S1 * x + n * s_coef[n];
-        C1 = C1 * x + n * c_coef[n];
-      }
-      if (n >= 2) {
-        S2 = S2 * x + n * (n - 1) * s_coef[n];
-        C2 = C2 * x + n * (n - 1) * c_coef[n];
-      }
+    for (int n = kSeriesTerms - 1; n >= 0; --n) {
+      S = S * x + kSeries.s[n];
+      C = C * x + kSeries.c[n];
+    }
+    for (int n = kSeriesTerms - 1; n >= 1; --n) {
+      S1 = S1 * x + kSeries.s1[n];
+      C1 = C1 * x + kSeries.c1[n];
+    }
+    for (int n = kSeriesTerms - 1; n >= 2; --n) {
+      S2 = S2 * x + kSeries.s2[n];
+      C2 = C2 * x + kSeries.c2[n];
     }
     f = {S, S1, S2, C, C1, C2};
     return f;
@@ -187,61 +202,92 @@ struct BaseFrame {
 
 enum Want : unsigned { kMass = 1u, kCoriolis = 2u, kGravity = 4u };
 
+// The requested outputs of one pass.
+struct Outputs {
+  unsigned want;
+  Matrix6* M;
+  Vector6* Cqd;
+  Vector6* G;
+};
+
+// Section K's quadrature nodes (its columns 2K, 2K + 1; the earlier sections' columns through
+// the base frame), with fixed-size blocks of the 2K + 2 columns that can be non-zero.
+template <int K>
+void accumulateSection(const ArmParameters& par, const QuadratureRule& rule,
+                       const SectionInputs& in, const BaseFrame& base, const Outputs& out) {
+  constexpr int c0 = 2 * K;       // first column of this section
+  constexpr int active = c0 + 2;  // columns that can be non-zero
+  const double L = par.section_length_m, m = par.section_mass_kg;
+  Eigen::Matrix<double, 3, active> J;
+  Eigen::Matrix<double, 3, active> J_sum = Eigen::Matrix<double, 3, active>::Zero();
+  Eigen::Matrix<double, active, active> M_sum = Eigen::Matrix<double, active, active>::Zero();
+  Eigen::Matrix<double, active, 1> C_sum = Eigen::Matrix<double, active, 1>::Zero();
+  LocalJets local;
+  for (std::size_t n = 0; n < rule.node.size(); ++n) {
+    localJets(in, L, rule.node[n], false, local);
+    const VecParts p = parts(local.p);
+    for (int c = 0; c < c0; ++c) J.col(c) = base.dP[c] + base.dR[c] * p.v;
+    J.col(c0) = base.R * p.g0;
+    J.col(c0 + 1) = base.R * p.g1;
+    const double w = m * rule.weight[n];
+    if (out.want & kMass) M_sum.noalias() += w * J.transpose() * J;
+    if (out.want & kGravity) J_sum += w * J;
+    if (out.want & kCoriolis) {
+      // Second time derivative of x = P + R p at qdd = 0: that is (dJ/dt) qd.
+      const Vector3 acc = base.Ph + base.Rh * p.v + 2.0 * base.Rd * p.d + base.R * p.h;
+      C_sum.noalias() += w * J.transpose() * acc;
+    }
+  }
+  if (out.want & kMass) out.M->template topLeftCorner<active, active>() += M_sum;
+  if (out.want & kGravity) {
+    out.G->template head<active>().noalias() -= J_sum.transpose() * par.dynamics.gravity_mps2;
+  }
+  if (out.want & kCoriolis) out.Cqd->template head<active>() += C_sum;
+}
+
+// The base frame of section k + 1 from that of section k and section k's tip.
+void advanceBase(const SectionInputs& in, double L, int k, BaseFrame& base) {
+  const int c0 = 2 * k;
+  LocalJets local;
+  localJets(in, L, 1.0, true, local);
+  const VecParts p = parts(local.p);
+  const MatParts R = parts9(local.R);
+  // In place, each quantity from the old values of those it depends on (hence this order).
+  for (int c = 0; c < c0; ++c) {
+    base.dP[c] += base.dR[c] * p.v;
+    base.dR[c] = base.dR[c] * R.v;
+  }
+  base.dR[c0] = base.R * R.g0;
+  base.dR[c0 + 1] = base.R * R.g1;
+  base.dP[c0] = base.R * p.g0;
+  base.dP[c0 + 1] = base.R * p.g1;
+  base.Ph += base.Rh * p.v + 2.0 * base.Rd * p.d + base.R * p.h;
+  base.Pd += base.Rd * p.v + base.R * p.d;
+  base.Rh = base.Rh * R.v + 2.0 * base.Rd * R.d + base.R * R.h;
+  base.Rd = base.Rd * R.v + base.R * R.d;
+  base.P += base.R * p.v;
+  base.R = base.R * R.v;
+}
+
 // One pass over all quadrature nodes of all sections; accumulates the requested terms.
 void accumulate(const ArmModel& arm, const QuadratureRule& rule, const Configuration& q,
                 const Vector6& qd, unsigned want, Matrix6* M, Vector6* Cqd, Vector6* G) {
+  static_assert(kSectionCount == 3, "accumulate unrolls three sections");
   const ArmParameters& par = arm.parameters();
-  const double L = par.section_length_m, r = par.actuator_offset_m, m = par.section_mass_kg;
-  const Vector3 g = par.dynamics.gravity_mps2;
+  const double L = par.section_length_m, r = par.actuator_offset_m;
   if (M) M->setZero();
   if (Cqd) Cqd->setZero();
   if (G) G->setZero();
+  const Outputs out{want, M, Cqd, G};
   BaseFrame base;
-  LocalJets local;
-  PointJacobian J;
-  for (int k = 0; k < kSectionCount; ++k) {
-    const int c0 = 2 * k;       // first column of this section
-    const int active = c0 + 2;  // columns that can be non-zero
-    const SectionInputs in = sectionInputs(r, q[c0], q[c0 + 1], qd[c0], qd[c0 + 1]);
-    for (std::size_t n = 0; n < rule.node.size(); ++n) {
-      localJets(in, L, rule.node[n], false, local);
-      const VecParts p = parts(local.p);
-      J.setZero();
-      for (int c = 0; c < c0; ++c) J.col(c) = base.dP[c] + base.dR[c] * p.v;
-      J.col(c0) = base.R * p.g0;
-      J.col(c0 + 1) = base.R * p.g1;
-      const double w = m * rule.weight[n];
-      const auto Ja = J.leftCols(active);
-      if (want & kMass) M->topLeftCorner(active, active).noalias() += w * Ja.transpose() * Ja;
-      if (want & kGravity) G->head(active).noalias() -= w * Ja.transpose() * g;
-      if (want & kCoriolis) {
-        // Second time derivative of x = P + R p at qdd = 0: that is (dJ/dt) qd.
-        const Vector3 acc = base.Ph + base.Rh * p.v + 2.0 * base.Rd * p.d + base.R * p.h;
-        Cqd->head(active).noalias() += w * Ja.transpose() * acc;
-      }
-    }
-    if (k + 1 == kSectionCount) break;
-    // Advance the base frame to this section's tip.
-    localJets(in, L, 1.0, true, local);
-    const VecParts p = parts(local.p);
-    const MatParts R = parts9(local.R);
-    BaseFrame next;
-    next.R = base.R * R.v;
-    next.P = base.P + base.R * p.v;
-    for (int c = 0; c < c0; ++c) {
-      next.dR[c] = base.dR[c] * R.v;
-      next.dP[c] = base.dP[c] + base.dR[c] * p.v;
-    }
-    next.dR[c0] = base.R * R.g0;
-    next.dR[c0 + 1] = base.R * R.g1;
-    next.dP[c0] = base.R * p.g0;
-    next.dP[c0 + 1] = base.R * p.g1;
-    next.Rd = base.Rd * R.v + base.R * R.d;
-    next.Rh = base.Rh * R.v + 2.0 * base.Rd * R.d + base.R * R.h;
-    next.Pd = base.Pd + base.Rd * p.v + base.R * p.d;
-    next.Ph = base.Ph + base.Rh * p.v + 2.0 * base.Rd * p.d + base.R * p.h;
-    base = next;
-  }
+  SectionInputs in = sectionInputs(r, q[0], q[1], qd[0], qd[1]);
+  accumulateSection<0>(par, rule, in, base, out);
+  advanceBase(in, L, 0, base);
+  in = sectionInputs(r, q[2], q[3], qd[2], qd[3]);
+  accumulateSection<1>(par, rule, in, base, out);
+  advanceBase(in, L, 1, base);
+  in = sectionInputs(r, q[4], q[5], qd[4], qd[5]);
+  accumulateSection<2>(par, rule, in, base, out);
   if (M) *M = M->selfadjointView<Eigen::Upper>();  // exact symmetry
 }
 
@@ -294,12 +340,39 @@ Vector6 ArmDynamics::coriolisForce(const Configuration& q, const Vector6& qd) co
   return C;
 }
 
+namespace {
+
+// The barrier part of K_jj at s, B(s) = (K_max / 2) [2 + tanh(mu (s - a)) - tanh(mu (s + a))],
+// and dB/ds, written with E1 = exp(2 mu (s - a)) and E2 = exp(-2 mu (s + a)):
+// 1 + tanh(mu (s - a)) = 2 E1 / (1 + E1), 1 - tanh(mu (s + a)) = 2 E2 / (1 + E2). No
+// cancellation, and an exponent below -80 (a term below 2e-35 K_max) is skipped: inside the
+// limits the barrier then costs no exp at all.
+struct Barrier {
+  double value;  // B(s) [N/m]
+  double slope;  // dB/ds [N/m^2]
+};
+Barrier barrierAt(const DynamicsParameters& d, double a, double s) {
+  const double mu = d.barrier_sharpness_per_m, K = d.barrier_stiffness_Npm;
+  Barrier b{0.0, 0.0};
+  const double x1 = 2.0 * mu * (s - a), x2 = -2.0 * mu * (s + a);
+  if (x1 > -80.0) {
+    const double e = std::exp(std::min(x1, 80.0)), f = 1.0 / (1.0 + e);
+    b.value += K * e * f;
+    b.slope += 2.0 * mu * K * e * f * f;
+  }
+  if (x2 > -80.0) {
+    const double e = std::exp(std::min(x2, 80.0)), f = 1.0 / (1.0 + e);
+    b.value += K * e * f;
+    b.slope -= 2.0 * mu * K * e * f * f;
+  }
+  return b;
+}
+
+}  // namespace
+
 double ArmDynamics::stiffnessAt(double s) const {
   const DynamicsParameters& d = arm_.parameters().dynamics;
-  const double a = arm_.lengthLimit() + d.barrier_margin_m;
-  const double mu = d.barrier_sharpness_per_m;
-  return d.stiffness_Npm +
-         0.5 * d.barrier_stiffness_Npm * (2.0 + std::tanh(mu * (s - a)) - std::tanh(mu * (s + a)));
+  return d.stiffness_Npm + barrierAt(d, arm_.lengthLimit() + d.barrier_margin_m, s).value;
 }
 
 Vector6 ArmDynamics::elasticForce(const Configuration& q) const {
@@ -311,13 +384,10 @@ Vector6 ArmDynamics::elasticForce(const Configuration& q) const {
 Vector6 ArmDynamics::elasticStiffness(const Configuration& q) const {
   const DynamicsParameters& d = arm_.parameters().dynamics;
   const double a = arm_.lengthLimit() + d.barrier_margin_m;
-  const double mu = d.barrier_sharpness_per_m;
   Vector6 k;
   for (int j = 0; j < kConfigurationSize; ++j) {
-    const double s = q[j];
-    const double ch1 = std::cosh(mu * (s - a)), ch2 = std::cosh(mu * (s + a));
-    const double dK = 0.5 * d.barrier_stiffness_Npm * mu * (1.0 / (ch1 * ch1) - 1.0 / (ch2 * ch2));
-    k[j] = stiffnessAt(s) + s * dK;
+    const Barrier b = barrierAt(d, a, q[j]);
+    k[j] = d.stiffness_Npm + b.value + q[j] * b.slope;
   }
   return k;
 }
@@ -418,6 +488,75 @@ void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& 
   const Vector6 k2q = bq + gh * k2v;
   state.q += h * (1.5 * k1q + 0.5 * k2q);
   state.qd += h * (1.5 * k1v + 0.5 * k2v);
+}
+
+TrackingIntegrator::TrackingIntegrator(const ArmDynamics& dynamics, int evaluation_interval)
+    : dynamics_(dynamics), interval_(evaluation_interval) {
+  if (evaluation_interval < 1) {
+    throw InputError("TrackingIntegrator: the evaluation interval must be >= 1 step");
+  }
+  reset();
+}
+
+void TrackingIntegrator::reset() {
+  since_evaluation_ = interval_;
+  has_history_ = false;
+  w_valid_ = false;
+}
+
+void TrackingIntegrator::evaluateSlowTerms(const ArmState& state) {
+  DynamicsTerms t;
+  dynamics_.evaluate(state.q, state.qd, t);
+  ++evaluations_;
+  const Vector6 slow = t.coriolis + t.gravity;
+  slow_rate_ = has_history_ ? Vector6((slow - slow_) / slow_time_s_) : Vector6::Zero();
+  slow_ = slow;
+  slow_time_s_ = 0.0;
+  has_history_ = true;
+  mass_ = t.mass;
+  stiffness_ = dynamics_.elasticStiffness(state.q);
+  w_valid_ = false;
+  since_evaluation_ = 0;
+}
+
+void TrackingIntegrator::updateWInverse(double h) {
+  if (w_valid_ && h == w_step_s_) return;
+  const double gh = (1.0 + 1.0 / std::sqrt(2.0)) * h;
+  const double d = dynamics_.arm().parameters().dynamics.damping_Nspm;
+  Matrix6 W = mass_;
+  W.diagonal().array() += gh * d + gh * gh * stiffness_.array();
+  // Held over the interval, so its inverse (SPD, by Cholesky) makes each solve a product.
+  w_inverse_ = W.llt().solve(Matrix6::Identity());
+  w_valid_ = true;
+  w_step_s_ = h;
+}
+
+void TrackingIntegrator::step(ArmState& state, const Vector6& tau, double h) {
+  if (since_evaluation_ >= interval_) evaluateSlowTerms(state);
+  updateWInverse(h);
+  const double gh = (1.0 + 1.0 / std::sqrt(2.0)) * h;
+  const double d = dynamics_.arm().parameters().dynamics.damping_Nspm;
+  // The W-method's A = [[0, I], [-M^-1 K', -M^-1 D]] with the held M and K'; the stage
+  // equations reduce to products with W^-1 as in integrateStep.
+  const Vector6& Kp = stiffness_;
+  // Stage 1, the slow terms at this step's start.
+  const Vector6 slow1 = slow_ + slow_time_s_ * slow_rate_;
+  const Vector6 r1 = tau - slow1 - d * state.qd - dynamics_.elasticForce(state.q);
+  const Vector6 k1v = w_inverse_ * (r1 - gh * Kp.cwiseProduct(state.qd));
+  const Vector6 k1q = state.qd + gh * k1v;
+  // Stage 2 at y_n + h k1: the stiff terms exact, the slow ones at t_n + h; with the held M,
+  // M b_v = r2 - 2 M k1v needs no solve.
+  const Configuration q2 = state.q + h * k1q;
+  const Vector6 qd2 = state.qd + h * k1v;
+  const Vector6 slow2 = slow1 + h * slow_rate_;
+  const Vector6 r2 = tau - slow2 - d * qd2 - dynamics_.elasticForce(q2);
+  const Vector6 bq = qd2 - 2.0 * k1q;
+  const Vector6 k2v = w_inverse_ * (r2 - 2.0 * (mass_ * k1v) - gh * Kp.cwiseProduct(bq));
+  const Vector6 k2q = bq + gh * k2v;
+  state.q += h * (1.5 * k1q + 0.5 * k2q);
+  state.qd += h * (1.5 * k1v + 0.5 * k2v);
+  slow_time_s_ += h;
+  ++since_evaluation_;
 }
 
 }  // namespace continuum

@@ -190,7 +190,7 @@ class TrackingSimulation {
       // The plant's own actuator: tau = c_plant (u - u_0).
       const Vector6 tau = plant_act_.force_per_bar_N *
                           (u.pressure_bar - Vector6::Constant(plant_act_.pressure_bias_bar));
-      integrateStep(plant_, state_, tau, h_);
+      stepPlant(tau);
       ++result_.steps;
       if (!state_.q.allFinite() || !state_.qd.allFinite() ||
           state_.q.cwiseAbs().maxCoeff() > bound) {
@@ -203,6 +203,18 @@ class TrackingSimulation {
   }
 
  private:
+  // Advances the plant over one control period with the input held.
+  void stepPlant(const Vector6& tau) {
+    const double h = h_ / o_.plant_substeps;
+    for (int k = 0; k < o_.plant_substeps; ++k) {
+      if (o_.integrator == SimulationOptions::Integrator::FullRos2) {
+        integrateStep(plant_, state_, tau, h);
+      } else {
+        stepper_.step(state_, tau, h);
+      }
+    }
+  }
+
   // At rest at the start, held by the plant's true holding pressure.
   void startAtRest() {
     Vector6 plant_hold = Vector6::Constant(plant_act_.pressure_bias_bar) +
@@ -270,6 +282,7 @@ class TrackingSimulation {
   const ActuationParameters& plant_act_;
   const double h_;
   PressureController controller_;
+  TrackingIntegrator stepper_{plant_, o_.model_evaluation_interval};
   Interpolator interp_;
   long steps_per_sample_ = 1, total_steps_ = 0, total_samples_ = 1;
   double time_scale_ = 1.0, damping_per_bar_ = 0.0, sum_sq_ = 0.0;
@@ -285,8 +298,11 @@ SimulationResult simulateTrajectory(const ArmDynamics& nominal, const ArmDynamic
                                     const SimulationOptions& options) {
   checkPath(path, duration_s);
   if (!(options.step_s > 0.0) || !(options.sample_period_s > 0.0) ||
-      !(options.settle_time_s >= 0.0) || !(options.settle_fraction >= 0.0)) {
-    throw InputError("simulation step and sample period must be positive, tail non-negative");
+      !(options.settle_time_s >= 0.0) || !(options.settle_fraction >= 0.0) ||
+      options.plant_substeps < 1 || options.model_evaluation_interval < 1) {
+    throw InputError(
+        "simulation step and sample period must be positive, tail non-negative, plant "
+        "substeps and model evaluation interval >= 1");
   }
   return TrackingSimulation(nominal, plant, path, duration_s, options).run();
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 
@@ -246,6 +247,47 @@ TEST(Dynamics, IntegratorIsSecondOrderConvergentUnderConstantInput) {
   const double e1 = (run(2e-3) - ref).norm(), e2 = (run(1e-3) - ref).norm();
   EXPECT_LT(e2, 1e-6);  // at the simulation's default step: below 1 um after 0.5 s
   EXPECT_GT(e1 / e2, 3.0);
+}
+
+// TrackingIntegrator (one model evaluation every n steps, the slow terms held / extrapolated)
+// against integrateStep at a tiny step: second order, and below 1 um after 0.5 s at 1 ms.
+TEST(Dynamics, TrackingIntegratorIsSecondOrderConvergentUnderConstantInput) {
+  const ArmDynamics dyn{ArmModel()};
+  Rng rng(21);
+  const Configuration q0 = sampleFeasible(0.01, rng);
+  Vector6 tau;
+  tau << 400, -300, 200, 100, -150, 250;
+  const auto run = [&](double h, int interval) {
+    ArmState s{q0, Vector6::Zero()};
+    const int steps = static_cast<int>(std::lround(0.5 / h));
+    if (interval == 0) {
+      for (int n = 0; n < steps; ++n) integrateStep(dyn, s, tau, h);
+    } else {
+      TrackingIntegrator stepper(dyn, interval);
+      for (int n = 0; n < steps; ++n) stepper.step(s, tau, h);
+      EXPECT_EQ(stepper.evaluations(), (steps + interval - 1) / interval);
+    }
+    return s.q;
+  };
+  const Configuration ref = run(1.25e-5, 0);
+  for (const int interval : {1, 4}) {
+    const double e1 = (run(2e-3, interval) - ref).norm(), e2 = (run(1e-3, interval) - ref).norm();
+    EXPECT_LT(e2, 1e-6) << interval;
+    EXPECT_GT(e1 / e2, 3.0) << interval << ": " << e1 << " " << e2;
+  }
+  // The check has teeth: the slow terms held for 100 steps are far off.
+  EXPECT_GT((run(1e-3, 100) - ref).norm(), 1e-6);
+}
+
+TEST(Dynamics, TrackingIntegratorReleasedArmReturnsToTheStraightPose) {
+  const ArmDynamics dyn{ArmModel()};
+  ArmState s;
+  s.q << 0.004, -0.002, 0.003, 0.001, -0.004, 0.002;
+  TrackingIntegrator stepper(dyn, 4);
+  for (int n = 0; n < 3000; ++n) stepper.step(s, Vector6::Zero(), 1e-3);
+  EXPECT_LT(s.q.norm(), 1e-6);
+  EXPECT_LT(s.qd.norm(), 1e-5);
+  EXPECT_THROW(TrackingIntegrator(dyn, 0), InputError);
 }
 
 TEST(Dynamics, AccelerationSolvesTheEquationOfMotion) {

@@ -106,6 +106,44 @@ TEST(Simulation, StepIsConverged) {
   EXPECT_LT(std::abs(a - b), 0.01 * b);
 }
 
+// The default plant integrator (TrackingIntegrator, one model evaluation per 4 steps) against
+// a reference of the same sampled-data loop (controller at 1 kHz, input held per tick) with the
+// plant integrated by integrateStep at 10 substeps per tick: the tip follows the reference to
+// micrometres (at most 25 % further than integrateStep at 1 ms), the RMS to 0.1 %.
+TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
+  const ArmModel arm;
+  const TimedPath path = walkPath(arm, 3, 30, 0.02 / 3);
+  SimulationOptions reference, fast, full;
+  reference.integrator = full.integrator = SimulationOptions::Integrator::FullRos2;
+  reference.plant_substeps = 10;
+  reference.record = fast.record = full.record = true;
+  const auto worst = [&](const SimulationOptions& o, double& rms) {
+    const SimulationResult ref = simulateTrajectory(arm, path, path.duration(), reference);
+    const SimulationResult r = simulateTrajectory(arm, path, path.duration(), o);
+    EXPECT_EQ(r.samples.size(), ref.samples.size());
+    double e = 0.0;
+    for (std::size_t k = 0; k < r.samples.size() && k < ref.samples.size(); ++k) {
+      e = std::max(e, (r.samples[k].tip_m - ref.samples[k].tip_m).norm());
+    }
+    rms = std::abs(r.rms_m - ref.rms_m) / ref.rms_m;
+    return e;
+  };
+  double rms_fast = 0.0, rms_full = 0.0;
+  const double tip_fast = worst(fast, rms_fast), tip_full = worst(full, rms_full);
+  std::printf("tip vs reference: default %.3g m (rms %.2g), integrateStep %.3g m (rms %.2g)\n",
+              tip_fast, rms_fast, tip_full, rms_full);
+  EXPECT_LT(tip_fast, 50e-6);
+  EXPECT_LT(tip_fast, 1.25 * tip_full) << tip_fast << " " << tip_full;
+  EXPECT_LT(rms_fast, 1e-3);
+  // The comparison rejects a coarse plant: one evaluation per 200 steps is visibly off.
+  SimulationOptions coarse = fast;
+  coarse.model_evaluation_interval = 200;
+  double rms_coarse = 0.0;
+  const double tip_coarse = worst(coarse, rms_coarse);
+  std::printf("one evaluation per 200 steps: %.3g m (rms %.2g)\n", tip_coarse, rms_coarse);
+  EXPECT_GT(tip_coarse, 2.0 * tip_full);
+}
+
 TEST(Simulation, RmsFallsAsTheTrajectoryIsStretched) {
   const ArmModel arm;
   const TimedPath path = walkPath(arm, 5, 40, 0.02 / 3);

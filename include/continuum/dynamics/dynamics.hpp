@@ -103,4 +103,47 @@ struct ArmState {
 /// steps. Cost: two evaluate() calls and three 6 x 6 Cholesky solves.
 void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& tau, double step_s);
 
+/// ROS2 as integrateStep for the successive steps of one simulation, with the model's slowly
+/// varying terms evaluated once every @p evaluation_interval steps instead of twice per step.
+/// The slow terms are M(q) and N(q, qd) = C(q, qd) qd + G(q): at each full evaluation (the first
+/// stage of every evaluation_interval-th step) M is taken and held until the next one, and N
+/// between evaluations follows the straight line through the last two evaluations (a
+/// second-order extrapolation in time). The stiff terms, K(q) q and D qd, are exact at both
+/// stages of every step; the W-matrix M + gamma h D + (gamma h)^2 K' takes the held M and the
+/// K' of the evaluation (ROS2 is second order for any W and L-stable on the stiff light modes
+/// for a W this close to the Jacobian), so it is inverted once per evaluation. The held M differs from M(q(t)) by the motion over at most evaluation_interval steps
+/// (q moves by micrometres per millisecond under the slew limit); docs/performance.md measures
+/// the tip against a 10x finer integrateStep reference. With evaluation_interval = 1 every step
+/// evaluates the model once (M held over the step, N extrapolated to the second stage).
+/// Not thread-safe (one per simulation); holds a reference to @p dynamics.
+class TrackingIntegrator {
+ public:
+  explicit TrackingIntegrator(const ArmDynamics& dynamics, int evaluation_interval = 1);
+  /// Forgets the evaluation history (call after setting the state by hand).
+  void reset();
+  /// Advances @p state by @p step_s [s] with the input @p tau [N] held constant.
+  void step(ArmState& state, const Vector6& tau, double step_s);
+  /// Full model evaluations so far.
+  long evaluations() const { return evaluations_; }
+
+ private:
+  void evaluateSlowTerms(const ArmState& state);
+  void updateWInverse(double step_s);
+
+  const ArmDynamics& dynamics_;
+  int interval_;
+  int since_evaluation_ = 0;  // steps since the last full evaluation (interval_: evaluate now)
+  bool has_history_ = false;
+  long evaluations_ = 0;
+  Matrix6 mass_;              // M at the last evaluation [kg]
+  Vector6 stiffness_;         // K' = d(K q)/dq at the last evaluation [N/m]
+  Vector6 slow_;              // N at the last evaluation [N]
+  Vector6 slow_rate_;         // dN/dt from the last two evaluations [N/s]
+  double slow_time_s_ = 0.0;  // time since the last evaluation [s]
+  // W^-1 for the held M and K' and the step it was computed for.
+  Matrix6 w_inverse_;
+  bool w_valid_ = false;
+  double w_step_s_ = 0.0;
+};
+
 }  // namespace continuum

@@ -38,6 +38,21 @@ struct SimulationOptions {
   double abort_above_rms_m = 0.0;
   /// A coordinate beyond this multiple of l_max counts as divergence (rms_m = +inf).
   double divergence_factor = 5.0;
+  /// How the plant is integrated between controller ticks.
+  enum class Integrator {
+    /// TrackingIntegrator: ROS2 with one full model evaluation per step (the slow terms
+    /// extrapolated to the second stage); the default.
+    Extrapolated,
+    /// integrateStep: ROS2 with both stages evaluated in full (twice the cost).
+    FullRos2,
+  };
+  Integrator integrator = Integrator::Extrapolated;
+  /// Integrator::Extrapolated: plant steps per full model evaluation (>= 1; see
+  /// TrackingIntegrator).
+  int model_evaluation_interval = 4;
+  /// Plant integration steps per control period (>= 1; the input stays held over all of
+  /// them). More than 1 only to obtain reference solutions of the same sampled-data loop.
+  int plant_substeps = 1;
 };
 
 /// One sample of a simulation (at the sampling period).
