@@ -525,8 +525,20 @@ void TrackingIntegrator::updateWInverse(double h) {
   const double d = dynamics_.arm().parameters().dynamics.damping_Nspm;
   Matrix6 W = mass_;
   W.diagonal().array() += gh * d + gh * gh * stiffness_.array();
-  // Held over the interval, so its inverse (SPD, by Cholesky) makes each solve a product.
-  w_inverse_ = W.llt().solve(Matrix6::Identity());
+  // Held over the interval, so its inverse makes each solve a product: W = L L^T (Cholesky),
+  // W^-1 = L^-T L^-1 with L^-1 by forward substitution (fixed size, no dynamic kernels).
+  const Eigen::LLT<Matrix6> llt(W);
+  const Matrix6 L = llt.matrixL();
+  Matrix6 L_inv = Matrix6::Zero();
+  for (int j = 0; j < kConfigurationSize; ++j) {
+    L_inv(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < kConfigurationSize; ++i) {
+      double sum = 0.0;
+      for (int k = j; k < i; ++k) sum += L(i, k) * L_inv(k, j);
+      L_inv(i, j) = -sum / L(i, i);
+    }
+  }
+  w_inverse_.noalias() = L_inv.transpose() * L_inv;
   w_valid_ = true;
   w_step_s_ = h;
 }
