@@ -328,13 +328,12 @@ void checkValidationInput(const TimedPath& path, const ValidationOptions& option
   }
 }
 
-// The duration search of validateTrajectory: a bracket [fail_scale, pass_scale] of time
-// scales (0 = no end yet), grown or shrunk by the bracket factor from the first trial, then
-// bisected geometrically. Every trial is recorded in result.
-class DurationSearch {
+// What the duration searches share: one simulation per trial (recorded in the result) and the
+// result's final fields. A bracket [fail_scale_, pass_scale_] of time scales (0 = no end yet).
+class SearchBase {
  public:
-  DurationSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
-                 const ValidationOptions& options, ValidationResult& result)
+  SearchBase(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
+             const ValidationOptions& options, ValidationResult& result, double abort_factor)
       : dynamics_(dynamics),
         plant_(plant),
         path_(path),
@@ -343,9 +342,63 @@ class DurationSearch {
         planned_(path.duration()) {
     sim_ = options.simulation;
     sim_.record = false;
-    sim_.abort_above_rms_m = options.rms_limit_m;
+    sim_.abort_above_rms_m = abort_factor * options.rms_limit_m;
     result_.planned_duration_s = planned_;
   }
+
+ protected:
+  // Simulates at @p scale x the planned duration; true when it passes. @p known: the RMS is
+  // the whole run's (not a lower bound of an aborted or diverged run).
+  bool run(double scale, double& rms, bool* known = nullptr) {
+    const SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
+    const bool passed = !r.aborted && !r.diverged && r.rms_m < o_.rms_limit_m;
+    result_.trials.push_back(
+        {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});
+    ++result_.simulations;
+    rms = r.rms_m;
+    if (known) *known = !r.aborted && !r.diverged;
+    return passed;
+  }
+
+  void finishDsf() {
+    result_.passed = false;
+    result_.scale = o_.max_scale;
+    result_.duration_s = o_.max_scale * planned_;
+    result_.rms_m = result_.trials.back().rms_m;
+    result_.max_error_m = result_.trials.back().max_error_m;
+    result_.max_target_deviation_m = result_.trials.back().max_target_deviation_m;
+  }
+
+  void finishPass() {
+    result_.passed = true;
+    result_.scale = pass_scale_;
+    result_.duration_s = pass_scale_ * planned_;
+    result_.rms_m = pass_rms_;
+    for (const ValidationTrial& t : result_.trials) {
+      if (t.passed && t.duration_s == result_.duration_s) {
+        result_.max_error_m = t.max_error_m;
+        result_.max_target_deviation_m = t.max_target_deviation_m;
+      }
+    }
+  }
+
+  const ArmDynamics& dynamics_;
+  const ArmDynamics& plant_;
+  const TimedPath& path_;
+  const ValidationOptions& o_;
+  ValidationResult& result_;
+  const double planned_;
+  SimulationOptions sim_;
+  double pass_scale_ = 0.0, pass_rms_ = 0.0, fail_scale_ = 0.0;
+};
+
+// ValidationOptions::Search::Bisection: a bracket grown or shrunk by the bracket factor from
+// the first trial, then bisected geometrically. Failing trials stop at the limit.
+class BisectionSearch : SearchBase {
+ public:
+  BisectionSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
+                  const ValidationOptions& options, ValidationResult& result)
+      : SearchBase(dynamics, plant, path, options, result, 1.0) {}
 
   void search() {
     const double s0 = o_.initial_scale;
@@ -364,17 +417,6 @@ class DurationSearch {
   }
 
  private:
-  // Simulates at @p scale x the planned duration; true when it passes.
-  bool run(double scale, double& rms) {
-    const SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
-    const bool passed = !r.aborted && !r.diverged && r.rms_m < o_.rms_limit_m;
-    result_.trials.push_back(
-        {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});
-    ++result_.simulations;
-    rms = r.rms_m;
-    return passed;
-  }
-
   // The first trial passed: shorten by the bracket factor until one fails or the floor.
   void shrinkFrom(double s0) {
     double s = std::max(s0 / o_.bracket_factor, o_.min_scale);
@@ -426,37 +468,118 @@ class DurationSearch {
       }
     }
   }
+};
 
-  void finishDsf() {
-    result_.passed = false;
-    result_.scale = o_.max_scale;
-    result_.duration_s = o_.max_scale * planned_;
-    result_.rms_m = result_.trials.back().rms_m;
-    result_.max_error_m = result_.trials.back().max_error_m;
-    result_.max_target_deviation_m = result_.trials.back().max_target_deviation_m;
-  }
+// ValidationOptions::Search::Interpolating: the same kind of answer (a passing scale with a
+// failing one at most `resolution` below it) with each trial aimed at the estimated threshold
+// s* where the RMS crosses the limit. log RMS is interpolated linearly in log scale between
+// the bracket's ends (a secant) or, with one end only, extrapolated along the slope of the
+// last two complete runs (at first RMS ~ 1 / scale: a lagging loop's tip error is speed x
+// lag). A trial goes to s* (1 + 0.4 resolution) or s* / (1 + 0.4 resolution), on the side of
+// the bracket end farther from s*, so that a good estimate ends the search with one pass and
+// one fail; two trials in a row with the same outcome fall back to a geometric bisection step
+// (the secant's safeguard). Failing trials stop at kAbortFactor x the limit, so that those near
+// the threshold measure their whole RMS for the interpolation.
+class InterpolatingSearch : SearchBase {
+ public:
+  static constexpr double kAbortFactor = 3.0;
+  InterpolatingSearch(const ArmDynamics& dynamics, const ArmDynamics& plant,
+                      const TimedPath& path, const ValidationOptions& options,
+                      ValidationResult& result)
+      : SearchBase(dynamics, plant, path, options, result, kAbortFactor) {}
 
-  void finishPass() {
-    result_.passed = true;
-    result_.scale = pass_scale_;
-    result_.duration_s = pass_scale_ * planned_;
-    result_.rms_m = pass_rms_;
-    for (const ValidationTrial& t : result_.trials) {
-      if (t.passed && t.duration_s == result_.duration_s) {
-        result_.max_error_m = t.max_error_m;
-        result_.max_target_deviation_m = t.max_target_deviation_m;
-      }
+  void search() {
+    double s = o_.initial_scale;
+    for (int n = 0; n < kMaxTrials; ++n) {
+      double rms = 0.0;
+      bool known = false;
+      const bool passed = run(s, rms, &known);
+      record(s, rms, known, passed);
+      if (finished()) break;
+      s = nextScale();
     }
+    if (pass_scale_ == 0.0) return finishDsf();
+    finishPass();
   }
 
-  const ArmDynamics& dynamics_;
-  const ArmDynamics& plant_;
-  const TimedPath& path_;
-  const ValidationOptions& o_;
-  ValidationResult& result_;
-  const double planned_;
-  SimulationOptions sim_;
-  double pass_scale_ = 0.0, pass_rms_ = 0.0, fail_scale_ = 0.0;
+ private:
+  static constexpr int kMaxTrials = 100;  // unreachable: the bisection fallback converges
+
+  void record(double s, double rms, bool known, bool passed) {
+    if (passed) {
+      pass_scale_ = s;
+      pass_rms_ = rms;
+    } else {
+      fail_scale_ = s;
+      fail_rms_ = rms;
+      fail_known_ = known;
+    }
+    if (known && rms > 0.0) {
+      if (last_known_scale_ > 0.0 && s != last_known_scale_) {
+        const double k = -std::log(rms / last_known_rms_) / std::log(s / last_known_scale_);
+        if (k > 0.0) slope_ = std::clamp(k, 0.25, 4.0);
+      }
+      last_known_scale_ = s;
+      last_known_rms_ = rms;
+    }
+    streak_ = (n_trials_ > 0 && passed == last_passed_) ? streak_ + 1 : 1;
+    last_passed_ = passed;
+    ++n_trials_;
+  }
+
+  bool finished() {
+    if (pass_scale_ > 0.0 && fail_scale_ > 0.0) {
+      return pass_scale_ / fail_scale_ - 1.0 <= o_.resolution;
+    }
+    if (pass_scale_ > 0.0 && pass_scale_ <= o_.min_scale) {
+      result_.at_floor = true;
+      return true;
+    }
+    return pass_scale_ == 0.0 && fail_scale_ >= o_.max_scale;
+  }
+
+  // The estimated threshold scale s*.
+  double estimate() const {
+    const double L = o_.rms_limit_m;
+    if (pass_scale_ > 0.0 && fail_scale_ > 0.0 && fail_known_ && fail_rms_ > pass_rms_ &&
+        pass_rms_ > 0.0) {
+      const double t = std::log(L / fail_rms_) / std::log(pass_rms_ / fail_rms_);
+      return fail_scale_ * std::pow(pass_scale_ / fail_scale_, t);
+    }
+    if (pass_scale_ > 0.0) {
+      return pass_scale_ * std::pow(std::max(pass_rms_, 1e-12 * L) / L, 1.0 / slope_);
+    }
+    const double ratio = std::pow(fail_rms_ / L, 1.0 / slope_);
+    return fail_scale_ * (fail_known_ ? ratio : std::max(ratio, o_.bracket_factor));
+  }
+
+  double nextScale() const {
+    const bool have_pass = pass_scale_ > 0.0, have_fail = fail_scale_ > 0.0;
+    const double r = o_.resolution;
+    const double mid = std::sqrt(pass_scale_ * fail_scale_);
+    if (have_pass && have_fail && streak_ >= 2) return mid;
+    const double est = estimate();
+    const double gap_pass = have_pass ? pass_scale_ / est : INFINITY;
+    const double gap_fail = have_fail ? est / fail_scale_ : INFINITY;
+    double s = gap_pass >= gap_fail ? est * (1.0 + 0.4 * r) : est / (1.0 + 0.4 * r);
+    s = std::clamp(s, o_.min_scale, o_.max_scale);
+    if (have_pass && have_fail) {
+      // Strictly inside the bracket, else bisect.
+      if (!(s > fail_scale_ && s < pass_scale_)) return mid;
+    } else if (have_pass && s >= pass_scale_) {
+      s = std::max(pass_scale_ / o_.bracket_factor, o_.min_scale);
+    } else if (have_fail && s <= fail_scale_) {
+      s = std::min(fail_scale_ * o_.bracket_factor, o_.max_scale);
+    }
+    return s;
+  }
+
+  double fail_rms_ = 0.0;
+  bool fail_known_ = false;
+  double slope_ = 1.0;  // -d log RMS / d log scale
+  double last_known_scale_ = 0.0, last_known_rms_ = 0.0;
+  int streak_ = 0, n_trials_ = 0;
+  bool last_passed_ = false;
 };
 
 }  // namespace
@@ -468,7 +591,12 @@ ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_a
   const bool same_plant = (&arm == &plant_arm);
   const ArmDynamics plant_dynamics(same_plant ? arm : plant_arm);
   ValidationResult result;
-  DurationSearch(dynamics, same_plant ? dynamics : plant_dynamics, path, options, result).search();
+  const ArmDynamics& plant = same_plant ? dynamics : plant_dynamics;
+  if (options.search == ValidationOptions::Search::Bisection) {
+    BisectionSearch(dynamics, plant, path, options, result).search();
+  } else {
+    InterpolatingSearch(dynamics, plant, path, options, result).search();
+  }
   return result;
 }
 

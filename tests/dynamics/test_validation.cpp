@@ -234,7 +234,56 @@ TEST(Validation, NoPassingDurationUpToTheCapIsDsf) {
   const ValidationResult r = validateTrajectory(arm, path, options);
   EXPECT_FALSE(r.passed);
   EXPECT_DOUBLE_EQ(r.duration_s, 4.0 * path.duration());
-  EXPECT_EQ(r.simulations, 3);  // scales 1, 2, 4
+  EXPECT_LE(r.simulations, 3);  // 1, then the cap (extrapolated) or 2 and 4 (bisection)
+  EXPECT_DOUBLE_EQ(r.trials.back().duration_s, 4.0 * path.duration());
+  options.search = ValidationOptions::Search::Bisection;
+  const ValidationResult b = validateTrajectory(arm, path, options);
+  EXPECT_FALSE(b.passed);
+  EXPECT_EQ(b.simulations, 3);  // scales 1, 2, 4
+}
+
+// The interpolating search (the default) against the bisection search on seeded random
+// walks of different lengths and speeds (answers from 1/8 of the planned duration to DSF):
+// the same verdict and, since both return a passing duration with a failing one at most
+// `resolution` below it, the same duration to within the resolution; and at most 6
+// simulations per search on average (the bisection takes about 10).
+TEST(Validation, InterpolatingSearchAgreesWithBisectionInFewerSimulations) {
+  const ArmModel arm;
+  int searches = 0, interpolating = 0, bisection = 0, dsf = 0;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    const int steps = 8 + static_cast<int>(seed % 5) * 4;
+    const double speed = (0.02 / 3) * std::pow(2.0, static_cast<double>(seed % 6) - 3.0);
+    const TimedPath path = walkPath(arm, 100 + seed, steps, speed);
+    ValidationOptions fast, old;
+    old.search = ValidationOptions::Search::Bisection;
+    const ValidationResult a = validateTrajectory(arm, path, fast);
+    const ValidationResult b = validateTrajectory(arm, path, old);
+    ASSERT_EQ(a.passed, b.passed) << seed;
+    ++searches;
+    interpolating += a.simulations;
+    bisection += b.simulations;
+    if (!a.passed) {
+      ++dsf;
+      continue;
+    }
+    EXPECT_EQ(a.at_floor, b.at_floor) << seed;
+    EXPECT_LE(std::abs(a.duration_s / b.duration_s - 1.0), fast.resolution * (1.0 + 1e-9))
+        << "seed " << seed << ": " << a.duration_s << " vs " << b.duration_s;
+    // The answer passes and a failing trial lies within the resolution below it.
+    bool close_failure = a.at_floor;
+    for (const auto& t : a.trials) {
+      if (!t.passed && t.duration_s < a.duration_s &&
+          a.duration_s / t.duration_s - 1.0 <= fast.resolution * (1.0 + 1e-9)) {
+        close_failure = true;
+      }
+    }
+    EXPECT_TRUE(close_failure) << seed;
+  }
+  const double mean = static_cast<double>(interpolating) / searches;
+  std::printf("%d searches (%d DSF): %.2f simulations each (bisection %.2f)\n", searches, dsf,
+              mean, static_cast<double>(bisection) / searches);
+  EXPECT_LE(mean, 6.0);
+  EXPECT_LT(dsf, searches / 2);
 }
 
 // A search started at a known near answer with a fine bracket finds the same duration (to the

@@ -125,8 +125,20 @@ struct ValidationOptions {
   /// The first trial's time scale (in [min_scale, max_scale]); 1 = the planned duration. A
   /// known near answer (e.g. the nominal plant's, for a mismatched one) saves simulations.
   double initial_scale = 1.0;
-  /// The bracket grows by this factor per trial (> 1; 2 = halving / doubling).
+  /// The bracket grows by this factor per trial (> 1; 2 = halving / doubling); the
+  /// interpolating search uses it only where it has no RMS to extrapolate from.
   double bracket_factor = 2.0;
+  /// How the threshold is searched (both return a passing duration with a failing one at most
+  /// `resolution` below it).
+  enum class Search {
+    /// Each trial aimed at the threshold estimated from the RMS of the trials so far (secant in
+    /// log RMS against log duration, safeguarded by bisection); the default, about half the
+    /// simulations of Bisection.
+    Interpolating,
+    /// Halve / double from the first trial, then bisect geometrically.
+    Bisection,
+  };
+  Search search = Search::Interpolating;
   SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set to the limit)
 };
 
@@ -155,12 +167,13 @@ struct ValidationResult {
   std::vector<ValidationTrial> trials;  ///< in the order run
 };
 
-/// Searches the shortest duration whose RMS tip error is below the limit: simulate at the
-/// planned duration; bracket by halving (passing) or doubling (failing) the time scale, up to
-/// the cap (none passes: DSF, passed = false) or down to the floor; then bisect the bracket
-/// geometrically until hi / lo - 1 <= resolution. Returns the passing end of the bracket, so the
-/// answer is at most `resolution` above the true threshold if RMS falls with duration (it
-/// usually does; it need not be monotonic, and the answer always is a duration that passed).
+/// Searches the shortest duration whose RMS tip error is below the limit, starting at
+/// initial_scale x the planned duration, between the floor and the cap (none passes: DSF,
+/// passed = false), until a passing and a failing trial are at most `resolution` apart
+/// (ValidationOptions::search: aimed at the interpolated threshold, or by halving / doubling
+/// and bisection). Returns the passing end of the bracket, so the answer is at most
+/// `resolution` above the true threshold if RMS falls with duration (it usually does; it need
+/// not be monotonic, and the answer always is a duration that passed).
 ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
                                     const ValidationOptions& options = {});
 /// The same against a plant apart from the controller's nominal arm (see simulateTrajectory).
