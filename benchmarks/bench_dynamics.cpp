@@ -136,7 +136,8 @@ void BM_TrackingAccuracy(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackingAccuracy)->Arg(-1)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// A whole duration search (validateTrajectory) of a 30 s random walk.
+// A whole duration search (validateTrajectory) of a 30 s random walk. Argument: 0 = the
+// default (interpolating) search, 1 = the bisection search.
 void BM_ValidationSearch(benchmark::State& state) {
   const ArmModel arm;
   Rng rng(5);
@@ -150,16 +151,18 @@ void BM_ValidationSearch(benchmark::State& state) {
     q.push_back(next);
   }
   const TimedPath path = makeTimedPath(arm, q, t);
+  ValidationOptions options;
+  if (state.range(0) == 1) options.search = ValidationOptions::Search::Bisection;
   int simulations = 0;
   for (auto _ : state) {
-    const ValidationResult r = validateTrajectory(arm, path);
+    const ValidationResult r = validateTrajectory(arm, path, options);
     simulations += r.simulations;
     benchmark::DoNotOptimize(r.duration_s);
   }
   state.counters["simulations"] =
       benchmark::Counter(simulations, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_ValidationSearch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ValidationSearch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
