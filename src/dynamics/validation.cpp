@@ -87,15 +87,62 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
   return simulateTrajectory(dynamics, dynamics, path, duration_s, options);
 }
 
+namespace {
+
+// Squared distance from @p point to the segment [a, b].
+inline double segmentDistanceSq(const Vector3& point, const Vector3& a, const Vector3& b) {
+  const Vector3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double w = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (point - (a + w * ab)).squaredNorm();
+}
+
+}  // namespace
+
 double distanceToPolyline(const Vector3& point, const std::vector<Vector3>& polyline) {
   if (polyline.empty()) return std::numeric_limits<double>::infinity();
   double best = (point - polyline[0]).squaredNorm();
   for (std::size_t k = 1; k < polyline.size(); ++k) {
-    const Vector3 a = polyline[k - 1];
-    const Vector3 ab = polyline[k] - a;
-    const double len2 = ab.squaredNorm();
-    const double w = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (point - (a + w * ab)).squaredNorm());
+    best = std::min(best, segmentDistanceSq(point, polyline[k - 1], polyline[k]));
+  }
+  return std::sqrt(best);
+}
+
+PolylineDistance::PolylineDistance(std::vector<Vector3> polyline) : polyline_(std::move(polyline)) {
+  // Blocks of kBlock segments, each in a bounding sphere of its vertices.
+  for (std::size_t first = 1; first < polyline_.size(); first += kBlock) {
+    const std::size_t last = std::min(first + kBlock, polyline_.size());  // segments [first, last)
+    Vector3 lo = polyline_[first - 1], hi = lo;
+    for (std::size_t k = first; k < last; ++k) {
+      lo = lo.cwiseMin(polyline_[k]);
+      hi = hi.cwiseMax(polyline_[k]);
+    }
+    Block b{first, last, 0.5 * (lo + hi), 0.0};
+    for (std::size_t k = first - 1; k < last; ++k) {
+      b.radius = std::max(b.radius, (polyline_[k] - b.centre).norm());
+    }
+    blocks_.push_back(b);
+  }
+}
+
+double PolylineDistance::operator()(const Vector3& point) {
+  if (polyline_.empty()) return std::numeric_limits<double>::infinity();
+  double best = (point - polyline_[0]).squaredNorm();
+  // Warm start: the segment that was nearest to the previous point.
+  if (last_ > 0) best = std::min(best, segmentDistanceSq(point, polyline_[last_ - 1], polyline_[last_]));
+  double best_norm = std::sqrt(best);
+  for (const Block& b : blocks_) {
+    // No point of the block is nearer than |p - c| - radius (a margin covers rounding).
+    const double bound = (point - b.centre).norm() - b.radius;
+    if (bound > best_norm * (1.0 + 1e-12) + 1e-15) continue;
+    for (std::size_t k = b.first; k < b.last; ++k) {
+      const double d = segmentDistanceSq(point, polyline_[k - 1], polyline_[k]);
+      if (d < best) {
+        best = d;
+        last_ = k;
+      }
+    }
+    best_norm = std::sqrt(best);
   }
   return std::sqrt(best);
 }
@@ -255,8 +302,7 @@ class TrackingSimulation {
     ++result_.sample_count;
     result_.max_error_m = std::max(result_.max_error_m, e);
     if (!o_.target.empty()) {
-      result_.max_target_deviation_m =
-          std::max(result_.max_target_deviation_m, distanceToPolyline(tip, o_.target));
+      result_.max_target_deviation_m = std::max(result_.max_target_deviation_m, target_(tip));
     }
     if (o_.record) result_.samples.push_back({t, state_.q, q_ref, tip, ref_tip, u.pressure_bar});
     return sum_sq_;
@@ -283,6 +329,7 @@ class TrackingSimulation {
   const double h_;
   PressureController controller_;
   TrackingIntegrator stepper_{plant_, o_.model_evaluation_interval};
+  PolylineDistance target_{o_.target};
   Interpolator interp_;
   long steps_per_sample_ = 1, total_steps_ = 0, total_samples_ = 1;
   double time_scale_ = 1.0, damping_per_bar_ = 0.0, sum_sq_ = 0.0;

@@ -356,6 +356,28 @@ TEST(Simulation, MeasuresTheDeviationFromTheTargetShape) {
               1e-15);
 }
 
+// PolylineDistance (blocks with bounding spheres, warm start) against the plain scan: exactly
+// the same distance for query sequences that follow the polyline and for random jumps, on
+// polylines of 0, 1, 2, 17 and 600 vertices (a noisy circle, as the scenarios' targets).
+TEST(Simulation, PolylineDistanceEqualsThePlainScan) {
+  Rng rng(77);
+  for (const int n : {0, 1, 2, 17, 600}) {
+    std::vector<Vector3> poly;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / std::max(n, 1);
+      poly.emplace_back(0.2 * std::cos(a) + rng.uniform(-0.01, 0.01),
+                        0.2 * std::sin(a) + rng.uniform(-0.01, 0.01), 0.5 + rng.uniform(-0.01, 0.01));
+    }
+    PolylineDistance fast(poly);
+    for (int q = 0; q < 2000; ++q) {
+      const double a = (q < 1000) ? 2.0 * M_PI * q / 1000.0 : rng.uniform(0.0, 2.0 * M_PI);
+      const double r = (q < 1000) ? 0.2 + 0.02 * std::sin(0.1 * q) : rng.uniform(0.0, 0.5);
+      const Vector3 p(r * std::cos(a), r * std::sin(a), 0.5 + rng.uniform(-0.05, 0.05));
+      ASSERT_EQ(fast(p), distanceToPolyline(p, poly)) << n << " " << q;
+    }
+  }
+}
+
 // The feedback does the work: with the PI gains ~0 (no feed-forward, as by default) the same
 // trajectory that passes with the default gains is a dynamic simulation failure.
 TEST(Validation, FailsWithoutFeedbackWhereTheDefaultGainsPass) {

@@ -183,4 +183,26 @@ ValidationResult validateTrajectory(const ArmModel& nominal, const ArmModel& pla
 /// Distance [m] from @p point to the polyline @p polyline (a single point if it has one vertex).
 double distanceToPolyline(const Vector3& point, const std::vector<Vector3>& polyline);
 
+/// distanceToPolyline for many queries against one polyline, with the same result (the minimum
+/// over the same segment distances) in far fewer segment tests: segments are grouped in blocks
+/// with bounding spheres, a block that cannot beat the nearest segment found so far is skipped,
+/// and each query starts from the previous query's nearest segment. Not thread-safe.
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(std::vector<Vector3> polyline);
+  /// Distance [m] from @p point to the polyline (+inf if it is empty).
+  double operator()(const Vector3& point);
+
+ private:
+  static constexpr std::size_t kBlock = 16;
+  struct Block {
+    std::size_t first, last;  // segments [first, last): from vertex k - 1 to k
+    Vector3 centre;
+    double radius;
+  };
+  std::vector<Vector3> polyline_;
+  std::vector<Block> blocks_;
+  std::size_t last_ = 0;  // the previous query's nearest segment (0: none)
+};
+
 }  // namespace continuum
