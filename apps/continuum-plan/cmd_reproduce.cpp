@@ -240,7 +240,7 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   if (result.shared_validations > 0) {
     log.line(std::to_string(result.shared_validations) +
              " run(s) had the same trajectory as an "
-             "earlier seed of their cell and share its validation");
+             "earlier run of their scenario and share its validation");
   }
   const double plots_start = log.elapsed();
   ReproducePlots plots;

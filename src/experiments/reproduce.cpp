@@ -142,16 +142,19 @@ bool samePath(const TimedPath& a, const TimedPath& b) {
   return true;
 }
 
-// twin[k]: an earlier seed's cell with the same trajectory (Sequential-IK from the common start
-// often gives one), whose validation cell k takes instead of repeating the simulations; or
-// cells.size().
-std::vector<std::size_t> findTwins(const std::vector<ReproduceCell>& cells) {
+// twin[k]: the first earlier cell of the same scenario with the same trajectory (Sequential-IK
+// from the common start often repeats one over the seeds, and all three planners give the same
+// line on the obstacle trials), whose validations cell k takes instead of repeating the
+// simulations; or cells.size(). A first run (which also keeps its simulated tip for the plots and
+// its robustness validation) only takes another first run's.
+std::vector<std::size_t> findTwins(const std::vector<ReproduceCell>& cells, std::size_t seeds) {
   std::vector<std::size_t> twin(cells.size(), cells.size());
+  const std::size_t per_scenario = 3 * seeds;
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const ReproduceCell& c = cells[k];
-    if (!c.used || !c.trace.planned() || c.run == 0) continue;
-    for (std::size_t e = k - static_cast<std::size_t>(c.run); e < k; ++e) {
-      if (cells[e].used && cells[e].trace.planned() &&
+    if (!c.used || !c.trace.planned()) continue;
+    for (std::size_t e = k - k % per_scenario; e < k; ++e) {
+      if (cells[e].used && cells[e].trace.planned() && (c.run != 0 || cells[e].run == 0) &&
           samePath(cells[e].trace.plan.path, c.trace.plan.path)) {
         twin[k] = e;
         break;
@@ -175,13 +178,18 @@ std::string validatedLine(const ReproduceResult& r, const ReproduceCell& cell, b
 }
 
 // Validates one cell against the nominal plant (and records the first run's simulated tip for
-// the plots) or, with @p robustness, against the mismatched plant.
+// the plots) or, with @p robustness, against the mismatched plant, starting from the nominal
+// answer (a near answer saves simulations).
 void validateCell(const ArmModel& arm, const ArmModel& plant, const ReproduceResult& r,
                   ReproduceCell& cell, bool robustness) {
   ValidationOptions validation = r.settings.validation;
   validation.simulation.target = r.scenarios[cell.scenario].waypoints();
   const TimedPath& path = cell.trace.plan.path;
   if (robustness) {
+    if (cell.validation.passed) {
+      validation.initial_scale =
+          std::clamp(cell.validation.scale, validation.min_scale, validation.max_scale);
+    }
     cell.robust = validateTrajectory(arm, plant, path, validation);
     cell.robust_done = true;
     return;
@@ -197,11 +205,14 @@ void validateCell(const ArmModel& arm, const ArmModel& plant, const ReproduceRes
   }
 }
 
-// Validation: independent simulations over the worker pool, each result in its cell. The
-// robustness validations run after all nominal ones (the order changes no result). A worker's
-// exception stops the others and is rethrown here.
+// Validation: independent simulations over the worker pool, each result in its cell, the
+// longest trajectories first (so that no long one starts last on an otherwise idle pool). The
+// robustness validations run after all nominal ones (each starts from its nominal answer). A
+// worker's exception stops the others and is rethrown here. Twins (findTwins) copy their
+// cell's results.
 void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgressFn& progress) {
-  const std::vector<std::size_t> twin = findTwins(r.cells);
+  const std::vector<std::size_t> twin =
+      findTwins(r.cells, static_cast<std::size_t>(r.options.seeds));
   const std::size_t n = r.cells.size();
   std::vector<std::pair<std::size_t, bool>> items;  // (cell, robustness)
   for (std::size_t k = 0; k < n; ++k) {
@@ -211,9 +222,15 @@ void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgres
   if (r.settings.plant_mismatch > 0.0) {
     for (std::size_t k = 0; k < n; ++k) {
       const ReproduceCell& c = r.cells[k];
-      if (c.used && c.run == 0 && c.trace.planned()) items.push_back({k, true});
+      if (c.used && c.run == 0 && c.trace.planned() && twin[k] == n) items.push_back({k, true});
     }
   }
+  const auto longer = [&](const std::pair<std::size_t, bool>& a,
+                          const std::pair<std::size_t, bool>& b) {
+    return r.cells[a.first].trace.plan.path.duration() > r.cells[b.first].trace.plan.path.duration();
+  };
+  std::stable_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(nominal), longer);
+  std::stable_sort(items.begin() + static_cast<std::ptrdiff_t>(nominal), items.end(), longer);
   const ArmModel plant(scaledPlant(arm.parameters(), r.settings.mismatch));
   std::atomic<std::size_t> done{0};
   auto work = [&](std::size_t item) {
@@ -230,8 +247,15 @@ void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgres
                       [&](std::size_t i) { work(nominal + i); });
   for (std::size_t k = 0; k < n; ++k) {
     if (twin[k] == n) continue;
-    r.cells[k].validation = r.cells[twin[k]].validation;
-    r.cells[k].status = r.cells[twin[k]].status;
+    ReproduceCell& cell = r.cells[k];
+    const ReproduceCell& source = r.cells[twin[k]];
+    cell.validation = source.validation;
+    cell.status = source.status;
+    if (cell.run == 0) {
+      cell.simulated_tip_m = source.simulated_tip_m;
+      cell.robust = source.robust;
+      cell.robust_done = source.robust_done;
+    }
     ++r.shared_validations;
   }
 }

@@ -116,7 +116,7 @@ struct ReproduceResult {
   std::vector<std::string> start_notes;  ///< per scenario: why it has no common start, or ""
   /// Ordered scenario, planner, run: cell(s, p, k) = cells[(s * 3 + p) * seeds + k].
   std::vector<ReproduceCell> cells;
-  std::size_t shared_validations = 0;  ///< runs whose path equals an earlier seed's
+  std::size_t shared_validations = 0;  ///< runs whose path equals an earlier run's (same scenario)
   ReproduceRunInfo info;
 
   const ReproduceCell& cell(std::size_t s, int p, int k) const;
