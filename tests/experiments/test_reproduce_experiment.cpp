@@ -152,6 +152,47 @@ TEST(ReproduceExperiment, ProgressReportsEveryCellAndValidation) {
   EXPECT_EQ(last_total, paths);
 }
 
+// Runs with the same trajectory share one validation, across the planners of a scenario too
+// (the obstacle trials' planners give the same line): the shared cells carry the first one's
+// results (nominal, robustness and plotted tip), and runs with different paths do not share.
+TEST(ReproduceExperiment, IdenticalTrajectoriesAreValidatedOnce) {
+  const Inputs& in = inputs();
+  ReproduceOptions o = quickOptions();
+  o.scenario_ids = {"obstacle-trial-1", "small-circle-2"};
+  o.plant_mismatch = 0.1;
+  o.record_tips = true;
+  const ReproduceResult r = runReproduce(in.arm, o, in.reach, in.table);
+  std::size_t expected = 0;
+  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+    std::vector<const ReproduceCell*> seen;
+    for (int p = 0; p < 3; ++p) {
+      for (const ReproduceCell* c : r.runs(s, p)) {
+        if (!c->trace.planned()) continue;
+        const ReproduceCell* same = nullptr;
+        for (const ReproduceCell* e : seen) {
+          if ((c->run != 0 || e->run == 0) && e->trace.plan.path.q == c->trace.plan.path.q &&
+              e->trace.plan.path.time_s == c->trace.plan.path.time_s) {
+            same = e;
+            break;
+          }
+        }
+        seen.push_back(c);
+        if (!same) continue;
+        ++expected;
+        EXPECT_EQ(c->validation.duration_s, same->validation.duration_s);
+        EXPECT_EQ(c->validation.simulations, same->validation.simulations);
+        if (c->run == 0) {
+          EXPECT_EQ(c->robust_done, same->robust_done);
+          EXPECT_EQ(c->robust.duration_s, same->robust.duration_s);
+          EXPECT_EQ(c->simulated_tip_m.size(), same->simulated_tip_m.size());
+        }
+      }
+    }
+  }
+  EXPECT_EQ(r.shared_validations, expected);
+  EXPECT_GE(expected, 2u) << "the obstacle trial's three planners give one line";
+}
+
 TEST(ReproduceExperiment, BadOptionsAreInputErrors) {
   const Inputs& in = inputs();
   ReproduceOptions o = quickOptions();
