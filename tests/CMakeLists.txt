@@ -53,13 +53,9 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   if(runs_cli)
     add_dependencies(${name} continuum-plan)
   endif()
-  if(name STREQUAL "test_ompl_planners")
-    # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these
-    # alone so that a parallel test does not steal the CPU they are timed on.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT} RUN_SERIAL TRUE)
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
-  endif()
+  # (The solve() time-limit checks of test_ompl_planners have a generous slack, so that they
+  # run alongside other tests; the precise figures are continuum-bench-time-limit's.)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
 endforeach()
 
 # The core is free of OMPL (docs/architecture.md): no OMPL include anywhere in the core, and

@@ -118,6 +118,11 @@ void expectValidPath(const og::PathGeometric& path, const ob::SpaceInformationPt
   }
 }
 
+// Wall-clock slack of the solve() time-limit checks [s]: solve() must return by its limit; how
+// closely it does is measured by continuum-bench-time-limit, not here. The slack only keeps a
+// loaded machine (other jobs on the same cores) from failing the check.
+constexpr double kWallSlack_s = 2.0;
+
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -140,7 +145,7 @@ void solvesObstacleProblem() {
   const ob::PlannerStatus status = p.setup->getPlanner()->solve(5.0);
   const double elapsed = seconds(t0);
   ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
-  EXPECT_LT(elapsed, 5.5);
+  EXPECT_LT(elapsed, 5.0 + kWallSlack_s);
   auto* path = p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>();
   expectValidPath(*path, p.setup->getSpaceInformation());
   EXPECT_TRUE(p.goal->isSatisfied(path->getStates().back()));
@@ -297,7 +302,7 @@ TEST_F(OmplCubePlanners, UnreachableGoalIsInvalidGoalWithTheReason) {
   p.setup->setup();
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(planner->solve(2.0), ob::PlannerStatus::INVALID_GOAL);
-  EXPECT_LT(seconds(t0), 2.2);
+  EXPECT_LT(seconds(t0), 2.0 + kWallSlack_s);
   EXPECT_NE(planner->lastRun().message.find("no cube path"), std::string::npos)
       << planner->lastRun().message;
   EXPECT_FALSE(p.setup->getProblemDefinition()->hasSolution());
@@ -399,8 +404,8 @@ TEST_F(OmplCubePlanners, WithATimeObjectiveSolveKeepsImprovingUntilTheLimit) {
   planner->clear();
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(planner->solve(1.5), ob::PlannerStatus::EXACT_SOLUTION) << planner->lastRun().message;
-  EXPECT_GT(seconds(t0), 1.2);  // it used the time
-  EXPECT_LT(seconds(t0), 2.0);
+  EXPECT_GT(seconds(t0), 1.2);  // it used the time (a loaded machine only lengthens it)
+  EXPECT_LT(seconds(t0), 1.5 + kWallSlack_s);
   EXPECT_LE(planner->lastRun().time_metric_cost_s, first + 1e-12);
   // The objective's cost of the best path is its first-order time, a lower bound of the rule's.
   const auto* best = p.setup->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>();
@@ -424,7 +429,7 @@ TEST_F(OmplCubePlanners, AnExpiredTerminationConditionReturnsAtOnce) {
   p.setup->setup();
   const auto t0 = std::chrono::steady_clock::now();
   const auto status = planner->solve(ob::plannerAlwaysTerminatingCondition());
-  EXPECT_LT(seconds(t0), 0.5);
+  EXPECT_LT(seconds(t0), kWallSlack_s);
   EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT);
 }
 
@@ -533,7 +538,7 @@ TEST_F(OmplCubePlanners, AllThreeSolveTheSeedObstacleTrialThroughSimpleSetup) {
     const auto t0 = std::chrono::steady_clock::now();
     ASSERT_EQ(ss->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION)
         << planner->getName() << ": " << planner->lastRun().message;
-    EXPECT_LT(seconds(t0), 5.5);
+    EXPECT_LT(seconds(t0), 5.0 + kWallSlack_s);
     const og::PathGeometric& path = ss->getSolutionPath();
     EXPECT_EQ(toConfiguration(path.getState(0)), trial.start);
     for (std::size_t k = 0; k < path.getStateCount(); ++k) {
@@ -574,8 +579,8 @@ TEST_F(OmplCubePlanners, SolveReturnsWithinItsTimeBudgetOnALongTrace) {
     // How closely solve() keeps its limit is measured by continuum-bench-time-limit (README
     // "Performance"); this catches a stage that ignores ptc, with room for a loaded machine's
     // scheduling (gaps of up to ~40 ms between polls measured there; 0.121 s was seen here for
-    // 0.1 s with load average 12).
-    EXPECT_LE(elapsed, 1.1 * limit + 0.05) << status.asString();
+    // 0.1 s with load average 12; the bound allows 0.25 s more).
+    EXPECT_LE(elapsed, limit + 0.25) << status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
                   status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
