@@ -102,7 +102,14 @@ void BM_TrackingSimulation(benchmark::State& state) {
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
   state.counters["rms_mm"] = rms * 1e3;
 }
-BENCHMARK(BM_TrackingSimulation)->Arg(-1)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackingSimulation)
+    ->Arg(-1)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
 
 // Accuracy of the tracking simulation against a reference of the same sampled-data loop (the
 // controller at 1 kHz, the input held per tick) whose plant is integrated by integrateStep at
@@ -126,15 +133,23 @@ void BM_TrackingAccuracy(benchmark::State& state) {
   for (auto _ : state) r = simulateTrajectory(dyn, path, path.duration(), options);
   double max_tip_difference = 0.0;
   for (std::size_t k = 0; k < r.samples.size() && k < reference.samples.size(); ++k) {
-    max_tip_difference = std::max(
-        max_tip_difference, (r.samples[k].tip_m - reference.samples[k].tip_m).norm());
+    max_tip_difference =
+        std::max(max_tip_difference, (r.samples[k].tip_m - reference.samples[k].tip_m).norm());
   }
   state.counters["max_tip_difference_um"] = max_tip_difference * 1e6;
   state.counters["rms_um"] = r.rms_m * 1e6;
   state.counters["reference_rms_um"] = reference.rms_m * 1e6;
   state.counters["rms_difference_um"] = (r.rms_m - reference.rms_m) * 1e6;
 }
-BENCHMARK(BM_TrackingAccuracy)->Arg(-1)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackingAccuracy)
+    ->Arg(-1)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 // A whole duration search (validateTrajectory) of a 30 s random walk. Argument: 0 = the
 // default (interpolating) search, 1 = the bisection search.

@@ -50,8 +50,8 @@ struct Shape2 {
 // 1/29! < 1e-30 for x < 1 (all three derivatives likewise). Computed at compile time.
 constexpr int kSeriesTerms = 14;
 struct SeriesCoefficients {
-  double s[kSeriesTerms], c[kSeriesTerms], s1[kSeriesTerms], c1[kSeriesTerms],
-      s2[kSeriesTerms], c2[kSeriesTerms];
+  double s[kSeriesTerms], c[kSeriesTerms], s1[kSeriesTerms], c1[kSeriesTerms], s2[kSeriesTerms],
+      c2[kSeriesTerms];
 };
 constexpr SeriesCoefficients makeSeries() {
   SeriesCoefficients k{};

@@ -129,7 +129,8 @@ double PolylineDistance::operator()(const Vector3& point) {
   if (polyline_.empty()) return std::numeric_limits<double>::infinity();
   double best = (point - polyline_[0]).squaredNorm();
   // Warm start: the segment that was nearest to the previous point.
-  if (last_ > 0) best = std::min(best, segmentDistanceSq(point, polyline_[last_ - 1], polyline_[last_]));
+  if (last_ > 0)
+    best = std::min(best, segmentDistanceSq(point, polyline_[last_ - 1], polyline_[last_]));
   double best_norm = std::sqrt(best);
   for (const Block& b : blocks_) {
     // No point of the block is nearer than |p - c| - radius (a margin covers rounding).
@@ -530,9 +531,8 @@ class BisectionSearch : SearchBase {
 class InterpolatingSearch : SearchBase {
  public:
   static constexpr double kAbortFactor = 3.0;
-  InterpolatingSearch(const ArmDynamics& dynamics, const ArmDynamics& plant,
-                      const TimedPath& path, const ValidationOptions& options,
-                      ValidationResult& result)
+  InterpolatingSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
+                      const ValidationOptions& options, ValidationResult& result)
       : SearchBase(dynamics, plant, path, options, result, kAbortFactor) {}
 
   void search() {

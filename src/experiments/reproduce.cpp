@@ -227,7 +227,8 @@ void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgres
   }
   const auto longer = [&](const std::pair<std::size_t, bool>& a,
                           const std::pair<std::size_t, bool>& b) {
-    return r.cells[a.first].trace.plan.path.duration() > r.cells[b.first].trace.plan.path.duration();
+    return r.cells[a.first].trace.plan.path.duration() >
+           r.cells[b.first].trace.plan.path.duration();
   };
   std::stable_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(nominal), longer);
   std::stable_sort(items.begin() + static_cast<std::ptrdiff_t>(nominal), items.end(), longer);

@@ -280,8 +280,8 @@ TEST(Validation, InterpolatingSearchAgreesWithBisectionInFewerSimulations) {
     EXPECT_TRUE(close_failure) << seed;
   }
   const double mean = static_cast<double>(interpolating) / searches;
-  std::printf("%d searches (%d DSF): %.2f simulations each (bisection %.2f)\n", searches, dsf,
-              mean, static_cast<double>(bisection) / searches);
+  std::printf("%d searches (%d DSF): %.2f simulations each (bisection %.2f)\n", searches, dsf, mean,
+              static_cast<double>(bisection) / searches);
   EXPECT_LE(mean, 6.0);
   EXPECT_LT(dsf, searches / 2);
 }
@@ -366,7 +366,8 @@ TEST(Simulation, PolylineDistanceEqualsThePlainScan) {
     for (int k = 0; k < n; ++k) {
       const double a = 2.0 * M_PI * k / std::max(n, 1);
       poly.emplace_back(0.2 * std::cos(a) + rng.uniform(-0.01, 0.01),
-                        0.2 * std::sin(a) + rng.uniform(-0.01, 0.01), 0.5 + rng.uniform(-0.01, 0.01));
+                        0.2 * std::sin(a) + rng.uniform(-0.01, 0.01),
+                        0.5 + rng.uniform(-0.01, 0.01));
     }
     PolylineDistance fast(poly);
     for (int q = 0; q < 2000; ++q) {

@@ -111,9 +111,10 @@ void integrateStep(const ArmDynamics& dynamics, ArmState& state, const Vector6& 
 /// second-order extrapolation in time). The stiff terms, K(q) q and D qd, are exact at both
 /// stages of every step; the W-matrix M + gamma h D + (gamma h)^2 K' takes the held M and the
 /// K' of the evaluation (ROS2 is second order for any W and L-stable on the stiff light modes
-/// for a W this close to the Jacobian), so it is inverted once per evaluation. The held M differs from M(q(t)) by the motion over at most evaluation_interval steps
-/// (q moves by micrometres per millisecond under the slew limit); docs/performance.md measures
-/// the tip against a 10x finer integrateStep reference. With evaluation_interval = 1 every step
+/// for a W this close to the Jacobian), so it is inverted once per evaluation. The held M
+/// differs from M(q(t)) by the motion over at most evaluation_interval steps (q moves by
+/// micrometres per millisecond under the slew limit); docs/performance.md measures the tip
+/// against a 10x finer integrateStep reference. With evaluation_interval = 1 every step
 /// evaluates the model once (M held over the step, N extrapolated to the second stage).
 /// Not thread-safe (one per simulation); holds a reference to @p dynamics.
 class TrackingIntegrator {
