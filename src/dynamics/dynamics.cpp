@@ -345,8 +345,9 @@ namespace {
 // The barrier part of K_jj at s, B(s) = (K_max / 2) [2 + tanh(mu (s - a)) - tanh(mu (s + a))],
 // and dB/ds, written with E1 = exp(2 mu (s - a)) and E2 = exp(-2 mu (s + a)):
 // 1 + tanh(mu (s - a)) = 2 E1 / (1 + E1), 1 - tanh(mu (s + a)) = 2 E2 / (1 + E2). No
-// cancellation, and an exponent below -80 (a term below 2e-35 K_max) is skipped: inside the
-// limits the barrier then costs no exp at all.
+// cancellation, and an exponent below -45 is skipped: the term is then below 3e-20 K_max
+// (3e-14 N/m by default, under the rounding of k + B), and with the defaults a coordinate
+// inside |s| < a - 45 / (2 mu) = 11.75 mm costs no exp at all.
 struct Barrier {
   double value;  // B(s) [N/m]
   double slope;  // dB/ds [N/m^2]
@@ -355,12 +356,12 @@ Barrier barrierAt(const DynamicsParameters& d, double a, double s) {
   const double mu = d.barrier_sharpness_per_m, K = d.barrier_stiffness_Npm;
   Barrier b{0.0, 0.0};
   const double x1 = 2.0 * mu * (s - a), x2 = -2.0 * mu * (s + a);
-  if (x1 > -80.0) {
+  if (x1 > -45.0) {
     const double e = std::exp(std::min(x1, 80.0)), f = 1.0 / (1.0 + e);
     b.value += K * e * f;
     b.slope += 2.0 * mu * K * e * f * f;
   }
-  if (x2 > -80.0) {
+  if (x2 > -45.0) {
     const double e = std::exp(std::min(x2, 80.0)), f = 1.0 / (1.0 + e);
     b.value += K * e * f;
     b.slope -= 2.0 * mu * K * e * f * f;
