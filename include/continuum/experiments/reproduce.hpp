@@ -131,7 +131,7 @@ struct ReproduceResult {
   /// Ordered scenario, planner, run: cell(s, p, k) = cells[(s * 3 + p) * seeds + k]; then the
   /// "ours" cells (ReproduceCell::ours), obstacle trial by trial, seed by seed.
   std::vector<ReproduceCell> cells;
-  std::size_t shared_validations = 0;  ///< runs whose path equals an earlier seed's
+  std::size_t shared_validations = 0;  ///< runs whose path equals an earlier run's (same scenario)
   ReproduceRunInfo info;
 
   const ReproduceCell& cell(std::size_t s, int p, int k) const;
