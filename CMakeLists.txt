@@ -76,6 +76,7 @@ file(GLOB CONTINUUM_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/con
 add_executable(continuum-plan ${CONTINUUM_CLI_SOURCES})
 target_link_libraries(continuum-plan PRIVATE continuum continuum_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
+include(cmake/ViewerAssets.cmake)  # three.js and the `view` page, compiled in
 
 # The soak program (benchmarks/soak.cpp; README "Hardening"): not in ctest, not built by default:
 # cmake --build build --target continuum-soak
@@ -91,6 +92,12 @@ if(CONTINUUM_BUILD_BENCHMARKS)
 endif()
 if(CONTINUUM_BUILD_EXAMPLES AND CONTINUUM_WITH_OMPL AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
+endif()
+# The Python package (python/, docs/python.md): built when pybind11 and the Python headers are
+# found, else left out with a status line.
+option(CONTINUUM_WITH_PYTHON "Build the Python package when its dependencies are found" ON)
+if(CONTINUUM_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(CONTINUUM_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)

@@ -43,6 +43,11 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
     target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/continuum-plan/plots.cpp)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/continuum-plan)
   endif()
+  if(name STREQUAL "test_cli_view")
+    # Reads the browser's screenshots (Debian: libpng-dev).
+    find_package(PNG REQUIRED)
+    target_link_libraries(${name} PRIVATE PNG::PNG)
+  endif()
   target_compile_definitions(${name} PRIVATE
     CONTINUUM_CLI_PATH="$<TARGET_FILE:continuum-plan>"
     CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -53,13 +58,9 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   if(runs_cli)
     add_dependencies(${name} continuum-plan)
   endif()
-  if(name STREQUAL "test_ompl_planners")
-    # Wall-clock budgets of solve() (within 10 % of the limit) are measured here: run these
-    # alone so that a parallel test does not steal the CPU they are timed on.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT} RUN_SERIAL TRUE)
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
-  endif()
+  # (The solve() time-limit checks of test_ompl_planners have a generous slack, so that they
+  # run alongside other tests; the precise figures are continuum-bench-time-limit's.)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
 endforeach()
 
 # The core is free of OMPL (docs/architecture.md): no OMPL include anywhere in the core, and

@@ -57,5 +57,6 @@ void registerValidate(CLI::App& app, Context& context);
 void registerRetime(CLI::App& app, Context& context);
 void registerScenarios(CLI::App& app, Context& context);
 void registerReproduce(CLI::App& app, Context& context);
+void registerView(CLI::App& app, Context& context);
 
 }  // namespace cli

@@ -19,6 +19,7 @@
 #include "continuum/planning/lookup_table.hpp"
 #include "progress_log.hpp"
 #include "reproduce_plots.hpp"
+#include "reproduce_views.hpp"
 #include "trace_setup.hpp"
 
 namespace cli {
@@ -34,7 +35,9 @@ struct ReproduceCliOptions {
   std::string only;
   bool no_plots = false;
   bool retime = false, no_retime = false;  ///< --retime / --no-retime (neither: the mode's)
+  bool no_views = false;
   bool json = false;
+  std::string tube;  ///< --tube: radius [m] or "off"; empty: one cube diagonal
 };
 
 /// The ids of --only (comma-separated, each once), checked against the built-in scenarios.
@@ -115,6 +118,12 @@ nlohmann::json cellJson(const continuum::ReproduceCell& c) {
     return j;
   }
   j["planned_cost_s"] = c.trace.plan.cost_s;
+  j["layered_cost_s"] = c.trace.seed_cost_s;  // before any shortcut (the seed's path)
+  j["detour_path"] = c.trace.detour_path;
+  if (c.trace.max_target_deviation_m >= 0.0) {
+    j["planned_max_target_deviation_m"] = c.trace.max_target_deviation_m;  // rows and motions
+    j["tube_radius_m"] = c.trace.tube_radius_m;
+  }
   j["validated_duration_s"] = c.status == continuum::RunStatus::Pass
                                   ? nlohmann::json(c.validation.duration_s)
                                   : nlohmann::json(nullptr);
@@ -172,6 +181,8 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
   j["lut_configurations"] = i.table_configurations;
   j["per_cube"] = s.per_cube;
   j["bf_neighbourhood"] = o.run.bf_neighbourhood;  // 0: automatic
+  j["tracing_tube"] = o.run.tracing_tube;
+  j["tube_radius_m"] = o.run.tube_radius_m;  // 0: one cube diagonal
   j["out"] = o.out;
   j["total_time_s"] = i.total_s;
   j["reachability_time_s"] = i.reachability_s;
@@ -204,6 +215,19 @@ nlohmann::json jsonReport(const continuum::ReproduceResult& r, const ReproducePl
       row_cells.push_back(c);
     }
     row["cells"] = row_cells;
+    if (!r.oursRuns(k).empty()) {  // Table II: the project's own road, not a seed column
+      nlohmann::json ours = cellJson(*r.oursRuns(k).front());
+      ours["name"] = continuum::kOursRowName;
+      nlohmann::json runs = nlohmann::json::array();
+      for (const continuum::ReproduceCell* run : r.oursRuns(k)) {
+        nlohmann::json rj = cellJson(*run);
+        rj["seed"] = run->seed;
+        runs.push_back(rj);
+      }
+      ours["runs"] = runs;
+      ours["summary"] = summaryJson(r.oursSummary(k));
+      row["ours"] = ours;
+    }
     rows.push_back(row);
   }
   j["rows"] = rows;
@@ -249,11 +273,17 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   // Validate everything before writing anything.
   o.run.scenario_ids = scenarioIds(o.only);
   o.run.out_dir = o.out;
-  o.run.record_tips = !o.no_plots;
   if (o.retime && o.no_retime) {
     throw continuum::InputError("--retime and --no-retime exclude each other");
   }
   o.run.retime = o.retime ? 1 : (o.no_retime ? 0 : -1);
+  o.run.record_tips = !o.no_plots || !o.no_views;  // the plots and the pages draw them
+  if (o.tube == "off") {
+    o.run.tracing_tube = false;
+  } else if (!o.tube.empty()) {
+    o.run.tube_radius_m = parseNumber(o.tube, "--tube");
+    if (!(o.run.tube_radius_m > 0.0)) throw InputError("--tube must be positive or 'off'");
+  }
   const continuum::ReproduceSettings settings = continuum::resolveReproduceSettings(o.run);
   checkLutFile(o.lut_file);
   prepareOutputDirectory(o.out);
@@ -271,7 +301,7 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   if (result.shared_validations > 0) {
     log.line(std::to_string(result.shared_validations) +
              " run(s) had the same trajectory as an "
-             "earlier seed of their cell and share its validation");
+             "earlier run of their scenario and share its validation");
   }
   const double plots_start = log.elapsed();
   ReproducePlots plots;
@@ -281,6 +311,11 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
     log.line("plots written: " + std::to_string(plots.files.size()));
   }
   result.info.plots_s = log.elapsed() - plots_start;
+  std::vector<std::string> views;
+  if (!o.no_views) {
+    views = writeReproduceViews(arm, result, o.out);
+    log.line("viewer pages written: " + std::to_string(views.size()) + " in " + o.out + "/view/");
+  }
   result.info.reachability_s = in.reach_s;
   result.info.table_s = in.table_s;
   result.info.table_built = in.built;
@@ -290,13 +325,17 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   continuum::writeFileAtomically((fs::path(o.out) / "table.csv").string(),
                                  continuum::reproduceCsv(result));
   if (o.json) {
-    std::cout << jsonReport(result, plots, o).dump() << '\n';
+    nlohmann::json report = jsonReport(result, plots, o);
+    report["views"] = views;
+    std::cout << report.dump() << '\n';
     return kExitOk;
   }
   int trajectories = 0;
   for (const continuum::ReproduceCell& c : result.cells) trajectories += c.trace.planned();
   std::cout << markdown << "\nWritten to " << o.out << "/: table.md, table.csv, trajectories/ ("
-            << trajectories << " trajectories), plots/ (" << plots.files.size() << " PNG)\n";
+            << trajectories << " trajectories), plots/ (" << plots.files.size() << " PNG)"
+            << (views.empty() ? "" : ", view/ (" + std::to_string(views.size()) + " pages)")
+            << "\n";
   return kExitOk;
 }
 
@@ -337,6 +376,8 @@ void registerReproduce(CLI::App& app, Context& context) {
                   "comma-separated scenario ids to run (default all; see `continuum-plan "
                   "scenarios`)");
   cmd->add_flag("--no-plots", options->no_plots, "do not render the PNG plots");
+  cmd->add_flag("--no-views", options->no_views,
+                "do not write the 3-D viewer pages (view/<scenario>.html, about 1 MB each)");
   cmd->add_option("--seeds", options->run.seeds,
                   "IK planners: plan and validate with seeds S, S+1, ..., S+N-1 and report mean "
                   "and sample standard deviation (default 1; BF runs once, it draws nothing at "
@@ -354,6 +395,13 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_flag("!--no-common-start", options->run.common_start,
                 "let each planner pick its own start (default: one common start configuration "
                 "per scenario, IK from the straight arm to the first waypoint)");
+  cmd->add_option("--tube", options->tube,
+                  "Table I: the tracing tube's radius [m] around the target (every row and every "
+                  "motion between rows keep the tip within it), or 'off' (the seed's method as "
+                  "written; default: one cube diagonal, 17.3 mm)");
+  cmd->add_flag("!--no-ours", options->run.ours,
+                "Table II: no row for the project's own point-to-point road (goal "
+                "configuration, shortcut, detours) beside the seed's three columns");
   cmd->add_flag("--json", options->json,
                 "print the results as one JSON object instead of the markdown table");
   cmd->callback([&context, options] {

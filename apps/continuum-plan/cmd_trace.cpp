@@ -14,6 +14,7 @@
 #include "continuum/planning/trace.hpp"
 #include "retime_report.hpp"
 #include "trace_setup.hpp"
+#include "viewer_page.hpp"
 
 namespace cli {
 
@@ -46,6 +47,9 @@ void registerTrace(CLI::App& app, Context& context) {
   addTraceOptions(*trace, *options);
   trace->add_option("--out", options->out, "output trajectory CSV (written whole or not at all)")
       ->required();
+  auto view = std::make_shared<std::string>();
+  trace->add_option("--view", *view,
+                    "also write the trajectory's 3-D viewer page (HTML, docs/viewer.md)");
   trace->add_flag(
       "--json", options->json,
       "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
@@ -53,10 +57,11 @@ void registerTrace(CLI::App& app, Context& context) {
                   "write the trajectory retimed for the controller (as `retime` with its "
                   "defaults; the summary gains \"retime\"; nothing written and exit 4 if no "
                   "timing passes)");
-  trace->callback([&context, options, retime] {
-    context.action = [&context, options, retime]() -> int {
+  trace->callback([&context, options, view, retime] {
+    context.action = [&context, options, view, retime]() -> int {
       const continuum::ArmModel arm = context.arm();
       continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
+      if (!view->empty()) continuum::requireReplaceableFile(*view);
       TraceSetup setup = makeTraceSetup(arm, *options);
       startTheClock(setup);
       const continuum::TraceResult result = continuum::planTrace(
@@ -64,6 +69,12 @@ void registerTrace(CLI::App& app, Context& context) {
       nlohmann::json summary = traceSummary(setup, result);
       const int written =
           result.planned() ? writeTrajectory(arm, result, *retime, options->out, summary) : kExitOk;
+      if (result.planned() && !view->empty()) {
+        writeViewerPage(
+            *view, arm,
+            traceScene(setup.target_name, continuum::toString(setup.options.planner.kind),
+                       result.plan.path, setup.request, setup.options));
+      }
       std::ostringstream out;
       if (options->json) {
         out << summary.dump() << '\n';

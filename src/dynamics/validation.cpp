@@ -87,15 +87,63 @@ SimulationResult simulateTrajectory(const ArmDynamics& dynamics, const TimedPath
   return simulateTrajectory(dynamics, dynamics, path, duration_s, options);
 }
 
+namespace {
+
+// Squared distance from @p point to the segment [a, b].
+inline double segmentDistanceSq(const Vector3& point, const Vector3& a, const Vector3& b) {
+  const Vector3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double w = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (point - (a + w * ab)).squaredNorm();
+}
+
+}  // namespace
+
 double distanceToPolyline(const Vector3& point, const std::vector<Vector3>& polyline) {
   if (polyline.empty()) return std::numeric_limits<double>::infinity();
   double best = (point - polyline[0]).squaredNorm();
   for (std::size_t k = 1; k < polyline.size(); ++k) {
-    const Vector3 a = polyline[k - 1];
-    const Vector3 ab = polyline[k] - a;
-    const double len2 = ab.squaredNorm();
-    const double w = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (point - (a + w * ab)).squaredNorm());
+    best = std::min(best, segmentDistanceSq(point, polyline[k - 1], polyline[k]));
+  }
+  return std::sqrt(best);
+}
+
+PolylineDistance::PolylineDistance(std::vector<Vector3> polyline) : polyline_(std::move(polyline)) {
+  // Blocks of kBlock segments, each in a bounding sphere of its vertices.
+  for (std::size_t first = 1; first < polyline_.size(); first += kBlock) {
+    const std::size_t last = std::min(first + kBlock, polyline_.size());  // segments [first, last)
+    Vector3 lo = polyline_[first - 1], hi = lo;
+    for (std::size_t k = first; k < last; ++k) {
+      lo = lo.cwiseMin(polyline_[k]);
+      hi = hi.cwiseMax(polyline_[k]);
+    }
+    Block b{first, last, 0.5 * (lo + hi), 0.0};
+    for (std::size_t k = first - 1; k < last; ++k) {
+      b.radius = std::max(b.radius, (polyline_[k] - b.centre).norm());
+    }
+    blocks_.push_back(b);
+  }
+}
+
+double PolylineDistance::operator()(const Vector3& point) {
+  if (polyline_.empty()) return std::numeric_limits<double>::infinity();
+  double best = (point - polyline_[0]).squaredNorm();
+  // Warm start: the segment that was nearest to the previous point.
+  if (last_ > 0)
+    best = std::min(best, segmentDistanceSq(point, polyline_[last_ - 1], polyline_[last_]));
+  double best_norm = std::sqrt(best);
+  for (const Block& b : blocks_) {
+    // No point of the block is nearer than |p - c| - radius (a margin covers rounding).
+    const double bound = (point - b.centre).norm() - b.radius;
+    if (bound > best_norm * (1.0 + 1e-12) + 1e-15) continue;
+    for (std::size_t k = b.first; k < b.last; ++k) {
+      const double d = segmentDistanceSq(point, polyline_[k - 1], polyline_[k]);
+      if (d < best) {
+        best = d;
+        last_ = k;
+      }
+    }
+    best_norm = std::sqrt(best);
   }
   return std::sqrt(best);
 }
@@ -190,7 +238,7 @@ class TrackingSimulation {
       // The plant's own actuator: tau = c_plant (u - u_0).
       const Vector6 tau = plant_act_.force_per_bar_N *
                           (u.pressure_bar - Vector6::Constant(plant_act_.pressure_bias_bar));
-      integrateStep(plant_, state_, tau, h_);
+      stepPlant(tau);
       ++result_.steps;
       if (!state_.q.allFinite() || !state_.qd.allFinite() ||
           state_.q.cwiseAbs().maxCoeff() > bound) {
@@ -203,6 +251,18 @@ class TrackingSimulation {
   }
 
  private:
+  // Advances the plant over one control period with the input held.
+  void stepPlant(const Vector6& tau) {
+    const double h = h_ / o_.plant_substeps;
+    for (int k = 0; k < o_.plant_substeps; ++k) {
+      if (o_.integrator == SimulationOptions::Integrator::FullRos2) {
+        integrateStep(plant_, state_, tau, h);
+      } else {
+        stepper_.step(state_, tau, h);
+      }
+    }
+  }
+
   // At rest at the start, held by the plant's true holding pressure.
   void startAtRest() {
     Vector6 plant_hold = Vector6::Constant(plant_act_.pressure_bias_bar) +
@@ -243,8 +303,7 @@ class TrackingSimulation {
     ++result_.sample_count;
     result_.max_error_m = std::max(result_.max_error_m, e);
     if (!o_.target.empty()) {
-      result_.max_target_deviation_m =
-          std::max(result_.max_target_deviation_m, distanceToPolyline(tip, o_.target));
+      result_.max_target_deviation_m = std::max(result_.max_target_deviation_m, target_(tip));
     }
     if (o_.record) result_.samples.push_back({t, state_.q, q_ref, tip, ref_tip, u.pressure_bar});
     return sum_sq_;
@@ -270,6 +329,8 @@ class TrackingSimulation {
   const ActuationParameters& plant_act_;
   const double h_;
   PressureController controller_;
+  TrackingIntegrator stepper_{plant_, o_.model_evaluation_interval};
+  PolylineDistance target_{o_.target};
   Interpolator interp_;
   long steps_per_sample_ = 1, total_steps_ = 0, total_samples_ = 1;
   double time_scale_ = 1.0, damping_per_bar_ = 0.0, sum_sq_ = 0.0;
@@ -285,8 +346,11 @@ SimulationResult simulateTrajectory(const ArmDynamics& nominal, const ArmDynamic
                                     const SimulationOptions& options) {
   checkPath(path, duration_s);
   if (!(options.step_s > 0.0) || !(options.sample_period_s > 0.0) ||
-      !(options.settle_time_s >= 0.0) || !(options.settle_fraction >= 0.0)) {
-    throw InputError("simulation step and sample period must be positive, tail non-negative");
+      !(options.settle_time_s >= 0.0) || !(options.settle_fraction >= 0.0) ||
+      options.plant_substeps < 1 || options.model_evaluation_interval < 1) {
+    throw InputError(
+        "simulation step and sample period must be positive, tail non-negative, plant "
+        "substeps and model evaluation interval >= 1");
   }
   return TrackingSimulation(nominal, plant, path, duration_s, options).run();
 }
@@ -312,13 +376,12 @@ void checkValidationInput(const TimedPath& path, const ValidationOptions& option
   }
 }
 
-// The duration search of validateTrajectory: a bracket [fail_scale, pass_scale] of time
-// scales (0 = no end yet), grown or shrunk by the bracket factor from the first trial, then
-// bisected geometrically. Every trial is recorded in result.
-class DurationSearch {
+// What the duration searches share: one simulation per trial (recorded in the result) and the
+// result's final fields. A bracket [fail_scale_, pass_scale_] of time scales (0 = no end yet).
+class SearchBase {
  public:
-  DurationSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
-                 const ValidationOptions& options, ValidationResult& result)
+  SearchBase(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
+             const ValidationOptions& options, ValidationResult& result, double abort_factor)
       : dynamics_(dynamics),
         plant_(plant),
         path_(path),
@@ -327,9 +390,63 @@ class DurationSearch {
         planned_(path.duration()) {
     sim_ = options.simulation;
     sim_.record = false;
-    sim_.abort_above_rms_m = options.rms_limit_m;
+    sim_.abort_above_rms_m = abort_factor * options.rms_limit_m;
     result_.planned_duration_s = planned_;
   }
+
+ protected:
+  // Simulates at @p scale x the planned duration; true when it passes. @p known: the RMS is
+  // the whole run's (not a lower bound of an aborted or diverged run).
+  bool run(double scale, double& rms, bool* known = nullptr) {
+    const SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
+    const bool passed = !r.aborted && !r.diverged && r.rms_m < o_.rms_limit_m;
+    result_.trials.push_back(
+        {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});
+    ++result_.simulations;
+    rms = r.rms_m;
+    if (known) *known = !r.aborted && !r.diverged;
+    return passed;
+  }
+
+  void finishDsf() {
+    result_.passed = false;
+    result_.scale = o_.max_scale;
+    result_.duration_s = o_.max_scale * planned_;
+    result_.rms_m = result_.trials.back().rms_m;
+    result_.max_error_m = result_.trials.back().max_error_m;
+    result_.max_target_deviation_m = result_.trials.back().max_target_deviation_m;
+  }
+
+  void finishPass() {
+    result_.passed = true;
+    result_.scale = pass_scale_;
+    result_.duration_s = pass_scale_ * planned_;
+    result_.rms_m = pass_rms_;
+    for (const ValidationTrial& t : result_.trials) {
+      if (t.passed && t.duration_s == result_.duration_s) {
+        result_.max_error_m = t.max_error_m;
+        result_.max_target_deviation_m = t.max_target_deviation_m;
+      }
+    }
+  }
+
+  const ArmDynamics& dynamics_;
+  const ArmDynamics& plant_;
+  const TimedPath& path_;
+  const ValidationOptions& o_;
+  ValidationResult& result_;
+  const double planned_;
+  SimulationOptions sim_;
+  double pass_scale_ = 0.0, pass_rms_ = 0.0, fail_scale_ = 0.0;
+};
+
+// ValidationOptions::Search::Bisection: a bracket grown or shrunk by the bracket factor from
+// the first trial, then bisected geometrically. Failing trials stop at the limit.
+class BisectionSearch : SearchBase {
+ public:
+  BisectionSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
+                  const ValidationOptions& options, ValidationResult& result)
+      : SearchBase(dynamics, plant, path, options, result, 1.0) {}
 
   void search() {
     const double s0 = o_.initial_scale;
@@ -348,17 +465,6 @@ class DurationSearch {
   }
 
  private:
-  // Simulates at @p scale x the planned duration; true when it passes.
-  bool run(double scale, double& rms) {
-    const SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
-    const bool passed = !r.aborted && !r.diverged && r.rms_m < o_.rms_limit_m;
-    result_.trials.push_back(
-        {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});
-    ++result_.simulations;
-    rms = r.rms_m;
-    return passed;
-  }
-
   // The first trial passed: shorten by the bracket factor until one fails or the floor.
   void shrinkFrom(double s0) {
     double s = std::max(s0 / o_.bracket_factor, o_.min_scale);
@@ -410,37 +516,117 @@ class DurationSearch {
       }
     }
   }
+};
 
-  void finishDsf() {
-    result_.passed = false;
-    result_.scale = o_.max_scale;
-    result_.duration_s = o_.max_scale * planned_;
-    result_.rms_m = result_.trials.back().rms_m;
-    result_.max_error_m = result_.trials.back().max_error_m;
-    result_.max_target_deviation_m = result_.trials.back().max_target_deviation_m;
-  }
+// ValidationOptions::Search::Interpolating: the same kind of answer (a passing scale with a
+// failing one at most `resolution` below it) with each trial aimed at the estimated threshold
+// s* where the RMS crosses the limit. log RMS is interpolated linearly in log scale between
+// the bracket's ends (a secant) or, with one end only, extrapolated along the slope of the
+// last two complete runs (at first RMS ~ 1 / scale: a lagging loop's tip error is speed x
+// lag). A trial goes to s* (1 + 0.4 resolution) or s* / (1 + 0.4 resolution), on the side of
+// the bracket end farther from s*, so that a good estimate ends the search with one pass and
+// one fail; two trials in a row with the same outcome fall back to a geometric bisection step
+// (the secant's safeguard). Failing trials stop at kAbortFactor x the limit, so that those near
+// the threshold measure their whole RMS for the interpolation.
+class InterpolatingSearch : SearchBase {
+ public:
+  static constexpr double kAbortFactor = 3.0;
+  InterpolatingSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
+                      const ValidationOptions& options, ValidationResult& result)
+      : SearchBase(dynamics, plant, path, options, result, kAbortFactor) {}
 
-  void finishPass() {
-    result_.passed = true;
-    result_.scale = pass_scale_;
-    result_.duration_s = pass_scale_ * planned_;
-    result_.rms_m = pass_rms_;
-    for (const ValidationTrial& t : result_.trials) {
-      if (t.passed && t.duration_s == result_.duration_s) {
-        result_.max_error_m = t.max_error_m;
-        result_.max_target_deviation_m = t.max_target_deviation_m;
-      }
+  void search() {
+    double s = o_.initial_scale;
+    for (int n = 0; n < kMaxTrials; ++n) {
+      double rms = 0.0;
+      bool known = false;
+      const bool passed = run(s, rms, &known);
+      record(s, rms, known, passed);
+      if (finished()) break;
+      s = nextScale();
     }
+    if (pass_scale_ == 0.0) return finishDsf();
+    finishPass();
   }
 
-  const ArmDynamics& dynamics_;
-  const ArmDynamics& plant_;
-  const TimedPath& path_;
-  const ValidationOptions& o_;
-  ValidationResult& result_;
-  const double planned_;
-  SimulationOptions sim_;
-  double pass_scale_ = 0.0, pass_rms_ = 0.0, fail_scale_ = 0.0;
+ private:
+  static constexpr int kMaxTrials = 100;  // unreachable: the bisection fallback converges
+
+  void record(double s, double rms, bool known, bool passed) {
+    if (passed) {
+      pass_scale_ = s;
+      pass_rms_ = rms;
+    } else {
+      fail_scale_ = s;
+      fail_rms_ = rms;
+      fail_known_ = known;
+    }
+    if (known && rms > 0.0) {
+      if (last_known_scale_ > 0.0 && s != last_known_scale_) {
+        const double k = -std::log(rms / last_known_rms_) / std::log(s / last_known_scale_);
+        if (k > 0.0) slope_ = std::clamp(k, 0.25, 4.0);
+      }
+      last_known_scale_ = s;
+      last_known_rms_ = rms;
+    }
+    streak_ = (n_trials_ > 0 && passed == last_passed_) ? streak_ + 1 : 1;
+    last_passed_ = passed;
+    ++n_trials_;
+  }
+
+  bool finished() {
+    if (pass_scale_ > 0.0 && fail_scale_ > 0.0) {
+      return pass_scale_ / fail_scale_ - 1.0 <= o_.resolution;
+    }
+    if (pass_scale_ > 0.0 && pass_scale_ <= o_.min_scale) {
+      result_.at_floor = true;
+      return true;
+    }
+    return pass_scale_ == 0.0 && fail_scale_ >= o_.max_scale;
+  }
+
+  // The estimated threshold scale s*.
+  double estimate() const {
+    const double L = o_.rms_limit_m;
+    if (pass_scale_ > 0.0 && fail_scale_ > 0.0 && fail_known_ && fail_rms_ > pass_rms_ &&
+        pass_rms_ > 0.0) {
+      const double t = std::log(L / fail_rms_) / std::log(pass_rms_ / fail_rms_);
+      return fail_scale_ * std::pow(pass_scale_ / fail_scale_, t);
+    }
+    if (pass_scale_ > 0.0) {
+      return pass_scale_ * std::pow(std::max(pass_rms_, 1e-12 * L) / L, 1.0 / slope_);
+    }
+    const double ratio = std::pow(fail_rms_ / L, 1.0 / slope_);
+    return fail_scale_ * (fail_known_ ? ratio : std::max(ratio, o_.bracket_factor));
+  }
+
+  double nextScale() const {
+    const bool have_pass = pass_scale_ > 0.0, have_fail = fail_scale_ > 0.0;
+    const double r = o_.resolution;
+    const double mid = std::sqrt(pass_scale_ * fail_scale_);
+    if (have_pass && have_fail && streak_ >= 2) return mid;
+    const double est = estimate();
+    const double gap_pass = have_pass ? pass_scale_ / est : INFINITY;
+    const double gap_fail = have_fail ? est / fail_scale_ : INFINITY;
+    double s = gap_pass >= gap_fail ? est * (1.0 + 0.4 * r) : est / (1.0 + 0.4 * r);
+    s = std::clamp(s, o_.min_scale, o_.max_scale);
+    if (have_pass && have_fail) {
+      // Strictly inside the bracket, else bisect.
+      if (!(s > fail_scale_ && s < pass_scale_)) return mid;
+    } else if (have_pass && s >= pass_scale_) {
+      s = std::max(pass_scale_ / o_.bracket_factor, o_.min_scale);
+    } else if (have_fail && s <= fail_scale_) {
+      s = std::min(fail_scale_ * o_.bracket_factor, o_.max_scale);
+    }
+    return s;
+  }
+
+  double fail_rms_ = 0.0;
+  bool fail_known_ = false;
+  double slope_ = 1.0;  // -d log RMS / d log scale
+  double last_known_scale_ = 0.0, last_known_rms_ = 0.0;
+  int streak_ = 0, n_trials_ = 0;
+  bool last_passed_ = false;
 };
 
 }  // namespace
@@ -452,7 +638,12 @@ ValidationResult validateTrajectory(const ArmModel& arm, const ArmModel& plant_a
   const bool same_plant = (&arm == &plant_arm);
   const ArmDynamics plant_dynamics(same_plant ? arm : plant_arm);
   ValidationResult result;
-  DurationSearch(dynamics, same_plant ? dynamics : plant_dynamics, path, options, result).search();
+  const ArmDynamics& plant = same_plant ? dynamics : plant_dynamics;
+  if (options.search == ValidationOptions::Search::Bisection) {
+    BisectionSearch(dynamics, plant, path, options, result).search();
+  } else {
+    InterpolatingSearch(dynamics, plant, path, options, result).search();
+  }
   return result;
 }
 

@@ -32,7 +32,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 // The used cells' runs name: "large-circle-1 IK-Seq seed 3" (BF without a seed).
 std::string cellName(const ReproduceResult& r, const ReproduceCell& c) {
-  return r.scenarios[c.scenario].id + " " + reproduceColumnName(c.planner) +
+  return r.scenarios[c.scenario].id + " " +
+         (c.ours ? std::string("ours") : std::string(reproduceColumnName(c.planner))) +
          (c.planner == 0 ? std::string() : " seed " + std::to_string(c.seed));
 }
 
@@ -59,6 +60,11 @@ TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cel
   options.planner.threads = r.settings.threads;
   options.planner.bf_neighbourhood = r.options.bf_neighbourhood;
   options.planner.start = start;
+  // Table II: the seed columns are the seed's point-to-point method (as --pure-seed); the
+  // project's road only in the "ours" cells.
+  options.time_optimal_goal = options.shortcut = cell.ours;
+  options.tracing_tube = r.options.tracing_tube;
+  options.tube_radius_m = r.options.tube_radius_m;
   return options;
 }
 
@@ -86,7 +92,7 @@ void planCell(const ArmModel& arm, ReproduceResult& r, ReproduceCell& cell,
   if (r.options.out_dir.empty()) return;
   cell.trajectory_file =
       (fs::path("trajectories") /
-       (scenario.id + "_" + toString(reproducePlanner(cell.planner)) +
+       (scenario.id + "_" + (cell.ours ? "ours-" : "") + toString(reproducePlanner(cell.planner)) +
         (cell.planner == 0 ? std::string() : "_seed" + std::to_string(cell.seed)) + ".csv"))
           .string();
   writeTimedPathCsv((fs::path(r.options.out_dir) / cell.trajectory_file).string(),
@@ -110,8 +116,10 @@ std::string plannedLine(const ReproduceResult& r, const ReproduceCell& cell) {
 void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& reach,
              const LookupTable& table, const ReproduceProgressFn& progress) {
   const int seeds = r.options.seeds;
-  const std::size_t to_plan = r.scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds));
+  const std::size_t ours = r.cells.size() - r.scenarios.size() * 3 * static_cast<std::size_t>(seeds);
+  const std::size_t to_plan = r.scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds)) + ours;
   std::size_t planned = 0;
+  std::size_t next_ours = r.scenarios.size() * 3 * static_cast<std::size_t>(seeds);
   for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
     std::optional<Configuration> start;
     if (r.options.common_start) start = commonStart(arm, r.scenarios[s], r.start_notes[s]);
@@ -132,6 +140,19 @@ void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& rea
         }
       }
     }
+    if (!r.options.ours || r.scenarios[s].group != ScenarioGroup::Obstacles) continue;
+    for (int k = 0; k < seeds; ++k) {  // the project's own road, beside the seed's columns
+      ReproduceCell& cell = r.cells[next_ours++];
+      cell.scenario = s;
+      cell.planner = 2;
+      cell.run = k;
+      cell.seed = r.options.seed + static_cast<std::uint64_t>(k);
+      cell.used = cell.ours = true;
+      planCell(arm, r, cell, start, reach, table);
+      if (progress) {
+        progress({ReproduceProgress::Phase::Planning, ++planned, to_plan, plannedLine(r, cell)});
+      }
+    }
   }
 }
 
@@ -143,16 +164,19 @@ bool samePath(const TimedPath& a, const TimedPath& b) {
   return true;
 }
 
-// twin[k]: an earlier seed's cell with the same trajectory (Sequential-IK from the common start
-// often gives one), whose validation cell k takes instead of repeating the simulations; or
-// cells.size().
-std::vector<std::size_t> findTwins(const std::vector<ReproduceCell>& cells) {
+// twin[k]: the first earlier cell of the same scenario with the same trajectory (Sequential-IK
+// from the common start often repeats one over the seeds, and all three planners give the same
+// line on the obstacle trials), whose validations cell k takes instead of repeating the
+// simulations; or cells.size(). A first run (which also keeps its simulated tip for the plots and
+// its robustness validation) only takes another first run's.
+std::vector<std::size_t> findTwins(const std::vector<ReproduceCell>& cells, std::size_t seeds) {
   std::vector<std::size_t> twin(cells.size(), cells.size());
+  const std::size_t per_scenario = 3 * seeds;
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const ReproduceCell& c = cells[k];
-    if (!c.used || !c.trace.planned() || c.run == 0) continue;
-    for (std::size_t e = k - static_cast<std::size_t>(c.run); e < k; ++e) {
-      if (cells[e].used && cells[e].trace.planned() &&
+    if (!c.used || !c.trace.planned() || c.ours) continue;  // the ours cells come last
+    for (std::size_t e = k - k % per_scenario; e < k; ++e) {
+      if (cells[e].used && cells[e].trace.planned() && (c.run != 0 || cells[e].run == 0) &&
           samePath(cells[e].trace.plan.path, c.trace.plan.path)) {
         twin[k] = e;
         break;
@@ -176,13 +200,18 @@ std::string validatedLine(const ReproduceResult& r, const ReproduceCell& cell, b
 }
 
 // Validates one cell against the nominal plant (and records the first run's simulated tip for
-// the plots) or, with @p robustness, against the mismatched plant.
+// the plots) or, with @p robustness, against the mismatched plant, starting from the nominal
+// answer (a near answer saves simulations).
 void validateCell(const ArmModel& arm, const ArmModel& plant, const ReproduceResult& r,
                   ReproduceCell& cell, bool robustness) {
   ValidationOptions validation = r.settings.validation;
   validation.simulation.target = r.scenarios[cell.scenario].waypoints();
   const TimedPath& path = cell.trace.plan.path;
   if (robustness) {
+    if (cell.validation.passed) {
+      validation.initial_scale =
+          std::clamp(cell.validation.scale, validation.min_scale, validation.max_scale);
+    }
     cell.robust = validateTrajectory(arm, plant, path, validation);
     cell.robust_done = true;
     return;
@@ -198,11 +227,14 @@ void validateCell(const ArmModel& arm, const ArmModel& plant, const ReproduceRes
   }
 }
 
-// Validation: independent simulations over the worker pool, each result in its cell. The
-// robustness validations run after all nominal ones (the order changes no result). A worker's
-// exception stops the others and is rethrown here.
+// Validation: independent simulations over the worker pool, each result in its cell, the
+// longest trajectories first (so that no long one starts last on an otherwise idle pool). The
+// robustness validations run after all nominal ones (each starts from its nominal answer). A
+// worker's exception stops the others and is rethrown here. Twins (findTwins) copy their
+// cell's results.
 void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgressFn& progress) {
-  const std::vector<std::size_t> twin = findTwins(r.cells);
+  const std::vector<std::size_t> twin =
+      findTwins(r.cells, static_cast<std::size_t>(r.options.seeds));
   const std::size_t n = r.cells.size();
   std::vector<std::pair<std::size_t, bool>> items;  // (cell, robustness)
   for (std::size_t k = 0; k < n; ++k) {
@@ -212,9 +244,16 @@ void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgres
   if (r.settings.plant_mismatch > 0.0) {
     for (std::size_t k = 0; k < n; ++k) {
       const ReproduceCell& c = r.cells[k];
-      if (c.used && c.run == 0 && c.trace.planned()) items.push_back({k, true});
+      if (c.used && c.run == 0 && c.trace.planned() && twin[k] == n) items.push_back({k, true});
     }
   }
+  const auto longer = [&](const std::pair<std::size_t, bool>& a,
+                          const std::pair<std::size_t, bool>& b) {
+    return r.cells[a.first].trace.plan.path.duration() >
+           r.cells[b.first].trace.plan.path.duration();
+  };
+  std::stable_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(nominal), longer);
+  std::stable_sort(items.begin() + static_cast<std::ptrdiff_t>(nominal), items.end(), longer);
   const ArmModel plant(scaledPlant(arm.parameters(), r.settings.mismatch));
   std::atomic<std::size_t> done{0};
   auto work = [&](std::size_t item) {
@@ -231,8 +270,15 @@ void validateAll(const ArmModel& arm, ReproduceResult& r, const ReproduceProgres
                       [&](std::size_t i) { work(nominal + i); });
   for (std::size_t k = 0; k < n; ++k) {
     if (twin[k] == n) continue;
-    r.cells[k].validation = r.cells[twin[k]].validation;
-    r.cells[k].status = r.cells[twin[k]].status;
+    ReproduceCell& cell = r.cells[k];
+    const ReproduceCell& source = r.cells[twin[k]];
+    cell.validation = source.validation;
+    cell.status = source.status;
+    if (cell.run == 0) {
+      cell.simulated_tip_m = source.simulated_tip_m;
+      cell.robust = source.robust;
+      cell.robust_done = source.robust_done;
+    }
     ++r.shared_validations;
   }
 }
@@ -306,6 +352,14 @@ const ReproduceCell& ReproduceResult::cell(std::size_t s, int p, int k) const {
   return cells.at((s * 3 + static_cast<std::size_t>(p)) * seeds + static_cast<std::size_t>(k));
 }
 
+std::vector<const ReproduceCell*> ReproduceResult::oursRuns(std::size_t s) const {
+  std::vector<const ReproduceCell*> out;
+  for (const ReproduceCell& c : cells) {
+    if (c.used && c.ours && c.scenario == s) out.push_back(&c);
+  }
+  return out;
+}
+
 std::vector<const ReproduceCell*> ReproduceResult::runs(std::size_t s, int p) const {
   std::vector<const ReproduceCell*> out;
   for (int k = 0; k < options.seeds; ++k) {
@@ -322,7 +376,10 @@ ReproduceResult runReproduce(const ArmModel& arm, const ReproduceOptions& option
   r.settings = resolveReproduceSettings(options);
   r.scenarios = selectScenarios(options.scenario_ids);
   r.start_notes.assign(r.scenarios.size(), std::string());
-  r.cells.resize(r.scenarios.size() * 3 * static_cast<std::size_t>(options.seeds));
+  std::size_t trials = 0;
+  for (const Scenario& s : r.scenarios) trials += s.group == ScenarioGroup::Obstacles;
+  r.cells.resize((r.scenarios.size() * 3 + (options.ours ? trials : 0)) *
+                 static_cast<std::size_t>(options.seeds));
   r.info.table_samples = table.samplesPerCoordinate();
   r.info.table_configurations = table.configurationCount();
   auto phase = std::chrono::steady_clock::now();

@@ -1,7 +1,10 @@
 #include "continuum/planning/trace.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -15,6 +18,7 @@
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/shortcut.hpp"
+#include "continuum/planning/tracing_tube.hpp"
 
 namespace continuum {
 namespace {
@@ -35,7 +39,13 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
     throw InputError("the motion tolerance must be positive and finite [m]");
   }
-  if (options.max_cube_repairs < 0) throw InputError("max_cube_repairs must be >= 0");
+  if (!(options.tube_radius_m >= 0.0) || !std::isfinite(options.tube_radius_m)) {
+    throw InputError("the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
+                     "diagonal), got " + std::to_string(options.tube_radius_m));
+  }
+  if (options.max_cube_repairs < 0 || options.max_cube_repairs_with_insurance < 0) {
+    throw InputError("max_cube_repairs and max_cube_repairs_with_insurance must be >= 0");
+  }
   if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
   if (options.improve_until_stopped && options.max_detour_rounds < 2) {
     throw InputError("max_detour_rounds must be >= 2, got " +
@@ -148,16 +158,9 @@ std::optional<Configuration> addTimeOptimalGoal(const ArmModel& arm, const Trace
   o.tolerance_m = 0.5 * request.goal_tolerance_m;
   o.v_th_mps = timeMetricOf(arm, planner).v_th_mps;
   o.seed = planner.seed;
-  // Stop-aware through its validity predicate: once should_stop fires every candidate is
-  // rejected, so the bisection ends after its IK solves without more collision checks.
-  Validity valid = checks.valid;
-  if (planner.should_stop) {
-    valid = [&checks, &planner](const Configuration& q) {
-      return !planner.should_stop() && (!checks.valid || checks.valid(q));
-    };
-  }
-  const GoalConfiguration goal =
-      timeOptimalGoalConfiguration(arm, *planner.start, request.waypoints_m.back(), o, valid);
+  o.should_stop = planner.should_stop;  // polled before every IK solve
+  const GoalConfiguration goal = timeOptimalGoalConfiguration(
+      arm, *planner.start, request.waypoints_m.back(), o, checks.valid);
   if (!goal.found) return std::nullopt;
   planner.last_layer_extra.push_back(goal.q);
   result.lower_bound_s = goal.lower_bound_s;
@@ -250,6 +253,40 @@ std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid,
   return route;
 }
 
+// The tracing tube's polyline: the target, preceded by the start configuration's tip (the
+// trajectory begins there).
+std::vector<Vector3> tubePolyline(const ArmModel& arm, const TraceRequest& request,
+                                  const PlannerOptions& planner) {
+  std::vector<Vector3> line = request.waypoints_m;
+  if (planner.start) {
+    const Vector3 tip = tipPosition(arm, *planner.start);
+    if (!(tip == line.front())) line.insert(line.begin(), tip);
+  }
+  return line;
+}
+
+std::string describeLayer(const CubePath& path, std::size_t k) {
+  const Vector3& c = path.centres_m[k];
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(),
+                c.y(), c.z());
+  return buffer;
+}
+
+// The reason of a layer pair that no motion joins inside the tube (and collision-free).
+std::string tubeBlockedReason(const CubePath& path, int failed_layer, double radius_m,
+                              bool obstacles, std::uint64_t left, std::uint64_t checked) {
+  const auto k = static_cast<std::size_t>(failed_layer);
+  char radius[32];
+  std::snprintf(radius, sizeof radius, "%.1f mm", radius_m * 1000.0);
+  return "no motion joins " +
+         (k == 0 ? std::string("the start configuration") : describeLayer(path, k - 1)) +
+         " to " + describeLayer(path, k) + " keeping the tip within the " + radius +
+         " tracing tube" + (obstacles ? " and clear of the obstacles" : "") + " (" +
+         std::to_string(left) + " of " + std::to_string(checked) +
+         " motions checked against the tube left it; a wider --tube or --tube off may plan)";
+}
+
 // One planTrace call: the layered road with its cube repairs, then (point to point with a
 // start) the shortcut and the detour searches. Inputs are checked (checkRequest) before it is
 // made; it is used once and never moved (the classifier and the checks point into it).
@@ -274,6 +311,7 @@ class TraceRun {
     makeChecks(arm, request, options, checks_);
     if (bf_) planner_.table = table;
     planner_.motion_valid = checks_.motion_valid;
+    if (!request.point_to_point && options.tracing_tube) enforceTube();
     planner_.goal_layer = request.goal_configurations;
     if (refine_ && (options.time_optimal_goal || options.shortcut)) {
       path_options_.heuristic_weight = options.refined_cube_path_weight;
@@ -299,29 +337,136 @@ class TraceRun {
                            options_.detour_first_checks, childSeed(planner_.seed, 0xD1));
       result_.detour_checks += insurance_.checks;
       result_.detour_time_s += secondsSince(detour_started);
+      if (insurance_.found) report(insurance_.path, insurance_.cost_s);
+      if (insurance_.found && atLowerBound(insurance_.cost_s)) return finishAtLowerBound();
+      if (insurance_.found && anytime()) improveInsurance();
     }
     runLayeredStage(layeredOptions());
     result_.layered_planned = result_.planned();
     if (result_.planned()) {
-      if (request_.end_on_target && request_.goal_configurations.empty())
-        endOnTarget(arm_, request_, planner_, checks_, result_.plan);
+      if (request_.end_on_target && request_.goal_configurations.empty()) {
+        Checks last_step{std::nullopt, checks_.valid, planner_.motion_valid};  // with the tube
+        endOnTarget(arm_, request_, planner_, last_step, result_.plan);
+      }
       result_.seed_cost_s = result_.plan.cost_s;
       const auto shortcut_started = std::chrono::steady_clock::now();
       if (refine_ && options_.shortcut) {
         shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
       }
       result_.shortcut_time_s += secondsSince(shortcut_started);
+      report(result_.plan.path.q, result_.plan.cost_s);
     }
     if (use_detours_) refineWithDetours();
+    return finishRun();
+  }
+
+ private:
+  // The tip error and the on-target flag of the result, the last report, the total time.
+  TraceResult finishRun() {
+    if (result_.planned() && !request_.point_to_point) measureDeviation();
+    result_.tube_checks = tube_checks_.load();
+    result_.tube_rejections = tube_rejections_.load();
     if (result_.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+      report(result_.plan.path.q, result_.plan.cost_s);
+      if (!reported_path_.empty() && !(reported_path_ == result_.plan.path.q)) {
+        // A tie with the last reported path (faster ones are reported above): return that one.
+        setPath(arm_, timeMetricOf(arm_, planner_), reported_path_, result_.plan);
+        result_.tip_error_m =
+            (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
+        result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
+      }
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
   }
 
- private:
+  // The tube's motion check before the collision check (it is the cheaper one); counted.
+  void enforceTube() {
+    const double radius = options_.tube_radius_m > 0.0 ? options_.tube_radius_m
+                                                       : defaultTubeRadius(options_.cube_size_m);
+    tube_.emplace(arm_, tubePolyline(arm_, request_, planner_), radius, options_.motion_tolerance_m);
+    result_.tube_radius_m = radius;
+    planner_.motion_valid = [this](const Configuration& a, const Configuration& b) {
+      ++tube_checks_;
+      if (!tube_->motionInside(a, b)) {
+        ++tube_rejections_;
+        return false;
+      }
+      return !checks_.motion_valid || checks_.motion_valid(a, b);
+    };
+  }
+
+  // The plan's largest deviation from the target (tube on or off); with the tube, a path of one
+  // row (no motion checked) whose row is outside is no path.
+  void measureDeviation() {
+    const TracingTube measure = tube_ ? *tube_
+                                      : TracingTube(arm_, tubePolyline(arm_, request_, planner_),
+                                                    defaultTubeRadius(options_.cube_size_m));
+    result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
+    if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
+      result_.status = TraceStatus::NoPath;
+      result_.plan.status = PlanStatus::Failed;
+      result_.reason = "the one configuration of " + describeLayer(result_.cube_path, 0) +
+                       " has its tip outside the tracing tube";
+      result_.plan.reason = result_.reason;
+    }
+  }
+
+  // Whether @p path ends on the target: on a given goal configuration, else with its tip within
+  // the goal tolerance of the last target point.
+  bool reachesTarget(const std::vector<Configuration>& path) const {
+    if (path.empty()) return false;
+    if (!request_.goal_configurations.empty()) {
+      for (const Configuration& g : request_.goal_configurations) {
+        if (path.back() == g) return true;
+      }
+      return false;
+    }
+    return (tipPosition(arm_, path.back()) - request_.waypoints_m.back()).norm() <=
+           request_.goal_tolerance_m;
+  }
+
+  // Hands @p path to options.on_path when it reaches the target and is faster than the last one.
+  void report(const std::vector<Configuration>& path, double cost_s) {
+    // Tracked with or without on_path, so that the result does not depend on it.
+    if (!(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
+    reported_cost_s_ = cost_s;
+    reported_path_ = path;
+    if (options_.on_path) options_.on_path(path, cost_s);
+  }
+
+  bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
+
+  // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
+  // insurance path before the layered stage, so that a short time limit ends with an improved
+  // path; the road after the layered stage is the same as without them, and their path joins
+  // it before the further anytime rounds.
+  void improveInsurance() {
+    const auto started = std::chrono::steady_clock::now();
+    early_cost_s_ = insurance_.cost_s;
+    const int first = options_.max_detour_rounds;
+    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
+    result_.detour_time_s += secondsSince(started);
+  }
+
+  // The straight motion to the time-optimal goal configuration takes LB, which no path beats:
+  // a first path of that duration is final (the layered and detour stages are skipped).
+  bool atLowerBound(double cost_s) const {
+    return fast_goal_.has_value() && result_.lower_bound_s > 0.0 &&
+           cost_s <= result_.lower_bound_s * (1.0 + 1e-9);
+  }
+
+  TraceResult finishAtLowerBound() {
+    setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
+    result_.status = TraceStatus::Planned;
+    result_.plan.status = PlanStatus::Planned;
+    result_.detour_path = true;
+    result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
+    return finishRun();
+  }
+
   // The layered stage's own stop: the caller's, and with detours its time budget.
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
@@ -362,6 +507,12 @@ class TraceRun {
       result_.cube_path = std::move(cube_path);
       result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m, options_.cube_size_m,
                                     checks_.valid, layered);
+      if (tube_ && !result_.plan.planned() && result_.plan.motions_blocked &&
+          result_.plan.failed_layer >= 0 && tube_rejections_.load() > 0) {
+        result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
+                                                tube_->radius(), !request_.obstacles.empty(),
+                                                tube_rejections_.load(), tube_checks_.load());
+      }
       population_s += result_.plan.population_time_s;
       search_s += result_.plan.search_time_s;
       motion += result_.plan.motion;
@@ -372,8 +523,10 @@ class TraceRun {
       }
       if (first_failure.empty()) first_failure = result_.plan.reason;
       result_.reason = result_.plan.reason;
-      if (!repairable(request_, result_, banned_) ||
-          result_.cube_repairs >= options_.max_cube_repairs ||
+      const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
+                                                           options_.max_cube_repairs_with_insurance)
+                                               : options_.max_cube_repairs;
+      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs ||
           (layered.should_stop && layered.should_stop())) {
         break;
       }
@@ -401,8 +554,29 @@ class TraceRun {
       detour_goals_.push_back(result_.plan.path.q.back());
     }
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> path = detourRounds(initial, cost);
-    if (!path.empty() && (!layered_reaches || cost < result_.plan.cost_s)) {
+    std::vector<Configuration> path = detourRounds(initial, cost, 0, kRounds);
+    if (!early_.empty()) detour_goals_.push_back(early_.back());
+    if (!early_.empty() && (path.empty() || early_cost_s_ < cost)) {
+      path = early_;  // the improved insurance is the best detour path so far
+      cost = early_cost_s_;
+    }
+    if (anytime()) {  // further rounds from the best so far, while should_stop allows
+      double more_cost = path.empty() ? std::numeric_limits<double>::infinity() : cost;
+      std::vector<Configuration> more = detourRounds(path.empty() ? initial : path, more_cost,
+                                                     kRounds, options_.max_detour_rounds);
+      if (!more.empty()) {
+        path = std::move(more);
+        cost = more_cost;
+      }
+    }
+    // The layered path stays when it is on target and no slower (it may have been reported).
+    const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
+    if (path.empty() && insurance_.found &&
+        (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
+      path = insurance_.path;  // no round ran (stopped) or none found a path
+      cost = insurance_.cost_s;
+    }
+    if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
       result_.status = TraceStatus::Planned;
@@ -419,7 +593,8 @@ class TraceRun {
   // Rounds of detour search then shortcut, each round starting from the last one's path (the
   // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
   // path (empty: none) and its cost in @p cost.
-  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost) {
+  std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost,
+                                         int first_round = 0, int last_round = -1) {
     MotionPredicate counted;
     if (checks_.motion_valid) {
       counted = [this](const Configuration& a, const Configuration& b) {
@@ -431,9 +606,10 @@ class TraceRun {
     so.time = timeMetricOf(arm_, planner_);
     so.should_stop = planner_.should_stop;
     std::vector<Configuration> current;
-    const bool anytime = options_.improve_until_stopped && planner_.should_stop;
-    const int rounds = anytime ? options_.max_detour_rounds : kRounds;
-    for (int round = 0; round < rounds; ++round) {
+    const bool anytime = this->anytime();
+    const int rounds =
+        last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
+    for (int round = first_round; round < rounds; ++round) {
       if (planner_.should_stop && planner_.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
       const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
@@ -454,6 +630,7 @@ class TraceRun {
       }
       current = shorter ? std::move(finished) : better.path;
       cost = c;
+      report(current, cost);
       if (!checks_.motion_valid) break;  // free space: the straight motion is final
     }
     return current;
@@ -494,6 +671,7 @@ class TraceRun {
     go.goal.v_th_mps = so.time.v_th_mps;
     go.goal.seed = planner_.seed;
     go.max_goal_jumps = options_.goal_jumps;
+    go.goal.should_stop = planner_.should_stop;
     ConfigurationPredicate valid = checks_.valid;
     if (planner_.should_stop) {
       valid = [this](const Configuration& q) {
@@ -527,7 +705,13 @@ class TraceRun {
   std::optional<Configuration> fast_goal_;
   std::vector<Configuration> detour_goals_;  // the detour searches' goal configurations
   DetourResult insurance_;
+  std::optional<TracingTube> tube_;  // tracing with the tube on
+  std::atomic<std::uint64_t> tube_checks_{0}, tube_rejections_{0};
   TraceResult result_;
+  double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
+  std::vector<Configuration> reported_path_;  // the last on_path call's
+  std::vector<Configuration> early_;  // anytime: the insurance improved before the layered stage
+  double early_cost_s_ = 0.0;
 };
 
 }  // namespace

@@ -106,6 +106,44 @@ TEST(Simulation, StepIsConverged) {
   EXPECT_LT(std::abs(a - b), 0.01 * b);
 }
 
+// The default plant integrator (TrackingIntegrator, one model evaluation per 4 steps) against
+// a reference of the same sampled-data loop (controller at 1 kHz, input held per tick) with the
+// plant integrated by integrateStep at 10 substeps per tick: the tip follows the reference to
+// micrometres (at most 25 % further than integrateStep at 1 ms), the RMS to 0.1 %.
+TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
+  const ArmModel arm;
+  const TimedPath path = walkPath(arm, 3, 30, 0.02 / 3);
+  SimulationOptions reference, fast, full;
+  reference.integrator = full.integrator = SimulationOptions::Integrator::FullRos2;
+  reference.plant_substeps = 10;
+  reference.record = fast.record = full.record = true;
+  const auto worst = [&](const SimulationOptions& o, double& rms) {
+    const SimulationResult ref = simulateTrajectory(arm, path, path.duration(), reference);
+    const SimulationResult r = simulateTrajectory(arm, path, path.duration(), o);
+    EXPECT_EQ(r.samples.size(), ref.samples.size());
+    double e = 0.0;
+    for (std::size_t k = 0; k < r.samples.size() && k < ref.samples.size(); ++k) {
+      e = std::max(e, (r.samples[k].tip_m - ref.samples[k].tip_m).norm());
+    }
+    rms = std::abs(r.rms_m - ref.rms_m) / ref.rms_m;
+    return e;
+  };
+  double rms_fast = 0.0, rms_full = 0.0;
+  const double tip_fast = worst(fast, rms_fast), tip_full = worst(full, rms_full);
+  std::printf("tip vs reference: default %.3g m (rms %.2g), integrateStep %.3g m (rms %.2g)\n",
+              tip_fast, rms_fast, tip_full, rms_full);
+  EXPECT_LT(tip_fast, 50e-6);
+  EXPECT_LT(tip_fast, 1.25 * tip_full) << tip_fast << " " << tip_full;
+  EXPECT_LT(rms_fast, 1e-3);
+  // The comparison rejects a coarse plant: one evaluation per 200 steps is visibly off.
+  SimulationOptions coarse = fast;
+  coarse.model_evaluation_interval = 200;
+  double rms_coarse = 0.0;
+  const double tip_coarse = worst(coarse, rms_coarse);
+  std::printf("one evaluation per 200 steps: %.3g m (rms %.2g)\n", tip_coarse, rms_coarse);
+  EXPECT_GT(tip_coarse, 2.0 * tip_full);
+}
+
 TEST(Simulation, RmsFallsAsTheTrajectoryIsStretched) {
   const ArmModel arm;
   const TimedPath path = walkPath(arm, 5, 40, 0.02 / 3);
@@ -196,7 +234,56 @@ TEST(Validation, NoPassingDurationUpToTheCapIsDsf) {
   const ValidationResult r = validateTrajectory(arm, path, options);
   EXPECT_FALSE(r.passed);
   EXPECT_DOUBLE_EQ(r.duration_s, 4.0 * path.duration());
-  EXPECT_EQ(r.simulations, 3);  // scales 1, 2, 4
+  EXPECT_LE(r.simulations, 3);  // 1, then the cap (extrapolated) or 2 and 4 (bisection)
+  EXPECT_DOUBLE_EQ(r.trials.back().duration_s, 4.0 * path.duration());
+  options.search = ValidationOptions::Search::Bisection;
+  const ValidationResult b = validateTrajectory(arm, path, options);
+  EXPECT_FALSE(b.passed);
+  EXPECT_EQ(b.simulations, 3);  // scales 1, 2, 4
+}
+
+// The interpolating search (the default) against the bisection search on seeded random
+// walks of different lengths and speeds (answers from 1/8 of the planned duration to DSF):
+// the same verdict and, since both return a passing duration with a failing one at most
+// `resolution` below it, the same duration to within the resolution; and at most 6
+// simulations per search on average (the bisection takes about 10).
+TEST(Validation, InterpolatingSearchAgreesWithBisectionInFewerSimulations) {
+  const ArmModel arm;
+  int searches = 0, interpolating = 0, bisection = 0, dsf = 0;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    const int steps = 8 + static_cast<int>(seed % 5) * 4;
+    const double speed = (0.02 / 3) * std::pow(2.0, static_cast<double>(seed % 6) - 3.0);
+    const TimedPath path = walkPath(arm, 100 + seed, steps, speed);
+    ValidationOptions fast, old;
+    old.search = ValidationOptions::Search::Bisection;
+    const ValidationResult a = validateTrajectory(arm, path, fast);
+    const ValidationResult b = validateTrajectory(arm, path, old);
+    ASSERT_EQ(a.passed, b.passed) << seed;
+    ++searches;
+    interpolating += a.simulations;
+    bisection += b.simulations;
+    if (!a.passed) {
+      ++dsf;
+      continue;
+    }
+    EXPECT_EQ(a.at_floor, b.at_floor) << seed;
+    EXPECT_LE(std::abs(a.duration_s / b.duration_s - 1.0), fast.resolution * (1.0 + 1e-9))
+        << "seed " << seed << ": " << a.duration_s << " vs " << b.duration_s;
+    // The answer passes and a failing trial lies within the resolution below it.
+    bool close_failure = a.at_floor;
+    for (const auto& t : a.trials) {
+      if (!t.passed && t.duration_s < a.duration_s &&
+          a.duration_s / t.duration_s - 1.0 <= fast.resolution * (1.0 + 1e-9)) {
+        close_failure = true;
+      }
+    }
+    EXPECT_TRUE(close_failure) << seed;
+  }
+  const double mean = static_cast<double>(interpolating) / searches;
+  std::printf("%d searches (%d DSF): %.2f simulations each (bisection %.2f)\n", searches, dsf, mean,
+              static_cast<double>(bisection) / searches);
+  EXPECT_LE(mean, 6.0);
+  EXPECT_LT(dsf, searches / 2);
 }
 
 // A search started at a known near answer with a fine bracket finds the same duration (to the
@@ -267,6 +354,29 @@ TEST(Simulation, MeasuresTheDeviationFromTheTargetShape) {
   EXPECT_GT(simulateTrajectory(arm, path, path.duration(), options).max_target_deviation_m, 0.3);
   EXPECT_NEAR(distanceToPolyline(Vector3(0, 1, 0), {Vector3(-1, 0, 0), Vector3(1, 0, 0)}), 1.0,
               1e-15);
+}
+
+// PolylineDistance (blocks with bounding spheres, warm start) against the plain scan: exactly
+// the same distance for query sequences that follow the polyline and for random jumps, on
+// polylines of 0, 1, 2, 17 and 600 vertices (a noisy circle, as the scenarios' targets).
+TEST(Simulation, PolylineDistanceEqualsThePlainScan) {
+  Rng rng(77);
+  for (const int n : {0, 1, 2, 17, 600}) {
+    std::vector<Vector3> poly;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / std::max(n, 1);
+      poly.emplace_back(0.2 * std::cos(a) + rng.uniform(-0.01, 0.01),
+                        0.2 * std::sin(a) + rng.uniform(-0.01, 0.01),
+                        0.5 + rng.uniform(-0.01, 0.01));
+    }
+    PolylineDistance fast(poly);
+    for (int q = 0; q < 2000; ++q) {
+      const double a = (q < 1000) ? 2.0 * M_PI * q / 1000.0 : rng.uniform(0.0, 2.0 * M_PI);
+      const double r = (q < 1000) ? 0.2 + 0.02 * std::sin(0.1 * q) : rng.uniform(0.0, 0.5);
+      const Vector3 p(r * std::cos(a), r * std::sin(a), 0.5 + rng.uniform(-0.05, 0.05));
+      ASSERT_EQ(fast(p), distanceToPolyline(p, poly)) << n << " " << q;
+    }
+  }
 }
 
 // The feedback does the work: with the PI gains ~0 (no feed-forward, as by default) the same

@@ -38,6 +38,21 @@ struct SimulationOptions {
   double abort_above_rms_m = 0.0;
   /// A coordinate beyond this multiple of l_max counts as divergence (rms_m = +inf).
   double divergence_factor = 5.0;
+  /// How the plant is integrated between controller ticks.
+  enum class Integrator {
+    /// TrackingIntegrator: ROS2 with one full model evaluation per step (the slow terms
+    /// extrapolated to the second stage); the default.
+    Extrapolated,
+    /// integrateStep: ROS2 with both stages evaluated in full (twice the cost).
+    FullRos2,
+  };
+  Integrator integrator = Integrator::Extrapolated;
+  /// Integrator::Extrapolated: plant steps per full model evaluation (>= 1; see
+  /// TrackingIntegrator).
+  int model_evaluation_interval = 4;
+  /// Plant integration steps per control period (>= 1; the input stays held over all of
+  /// them). More than 1 only to obtain reference solutions of the same sampled-data loop.
+  int plant_substeps = 1;
 };
 
 /// One sample of a simulation (at the sampling period).
@@ -110,8 +125,20 @@ struct ValidationOptions {
   /// The first trial's time scale (in [min_scale, max_scale]); 1 = the planned duration. A
   /// known near answer (e.g. the nominal plant's, for a mismatched one) saves simulations.
   double initial_scale = 1.0;
-  /// The bracket grows by this factor per trial (> 1; 2 = halving / doubling).
+  /// The bracket grows by this factor per trial (> 1; 2 = halving / doubling); the
+  /// interpolating search uses it only where it has no RMS to extrapolate from.
   double bracket_factor = 2.0;
+  /// How the threshold is searched (both return a passing duration with a failing one at most
+  /// `resolution` below it).
+  enum class Search {
+    /// Each trial aimed at the threshold estimated from the RMS of the trials so far (secant in
+    /// log RMS against log duration, safeguarded by bisection); the default, about half the
+    /// simulations of Bisection.
+    Interpolating,
+    /// Halve / double from the first trial, then bisect geometrically.
+    Bisection,
+  };
+  Search search = Search::Interpolating;
   SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set to the limit)
 };
 
@@ -140,12 +167,13 @@ struct ValidationResult {
   std::vector<ValidationTrial> trials;  ///< in the order run
 };
 
-/// Searches the shortest duration whose RMS tip error is below the limit: simulate at the
-/// planned duration; bracket by halving (passing) or doubling (failing) the time scale, up to
-/// the cap (none passes: DSF, passed = false) or down to the floor; then bisect the bracket
-/// geometrically until hi / lo - 1 <= resolution. Returns the passing end of the bracket, so the
-/// answer is at most `resolution` above the true threshold if RMS falls with duration (it
-/// usually does; it need not be monotonic, and the answer always is a duration that passed).
+/// Searches the shortest duration whose RMS tip error is below the limit, starting at
+/// initial_scale x the planned duration, between the floor and the cap (none passes: DSF,
+/// passed = false), until a passing and a failing trial are at most `resolution` apart
+/// (ValidationOptions::search: aimed at the interpolated threshold, or by halving / doubling
+/// and bisection). Returns the passing end of the bracket, so the answer is at most
+/// `resolution` above the true threshold if RMS falls with duration (it usually does; it need
+/// not be monotonic, and the answer always is a duration that passed).
 ValidationResult validateTrajectory(const ArmModel& arm, const TimedPath& path,
                                     const ValidationOptions& options = {});
 /// The same against a plant apart from the controller's nominal arm (see simulateTrajectory).
@@ -154,5 +182,27 @@ ValidationResult validateTrajectory(const ArmModel& nominal, const ArmModel& pla
 
 /// Distance [m] from @p point to the polyline @p polyline (a single point if it has one vertex).
 double distanceToPolyline(const Vector3& point, const std::vector<Vector3>& polyline);
+
+/// distanceToPolyline for many queries against one polyline, with the same result (the minimum
+/// over the same segment distances) in far fewer segment tests: segments are grouped in blocks
+/// with bounding spheres, a block that cannot beat the nearest segment found so far is skipped,
+/// and each query starts from the previous query's nearest segment. Not thread-safe.
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(std::vector<Vector3> polyline);
+  /// Distance [m] from @p point to the polyline (+inf if it is empty).
+  double operator()(const Vector3& point);
+
+ private:
+  static constexpr std::size_t kBlock = 16;
+  struct Block {
+    std::size_t first, last;  // segments [first, last): from vertex k - 1 to k
+    Vector3 centre;
+    double radius;
+  };
+  std::vector<Vector3> polyline_;
+  std::vector<Block> blocks_;
+  std::size_t last_ = 0;  // the previous query's nearest segment (0: none)
+};
 
 }  // namespace continuum

@@ -37,6 +37,9 @@ inline constexpr int kReproducePlannerCount = 3;
 PlannerKind reproducePlanner(int column);
 /// "BF", "IK-Global", "IK-Seq".
 const char* reproduceColumnName(int column);
+/// The name of the project's own point-to-point row in the report.
+inline constexpr const char* kOursRowName =
+    "ours: IK-Seq + time-optimal goal configuration, shortcut, detour searches";
 
 /// What to run. Zero / negative values mean "the mode's default" where said.
 struct ReproduceOptions {
@@ -59,6 +62,14 @@ struct ReproduceOptions {
   /// first seed's retimed trajectory against the mismatched plant: the "retimed" columns.
   /// 1 on, 0 off, < 0: on in the full mode, off with quick.
   int retime = -1;
+  /// Tracing scenarios (Table I): the tracing tube (TraceOptions::tracing_tube), radius
+  /// tube_radius_m (0: one cube diagonal). false: the seed's method as written.
+  bool tracing_tube = true;
+  double tube_radius_m = 0.0;
+  /// Table II: beside the three seed columns (the seed's point-to-point method, as
+  /// `--pure-seed`), one "ours" run per obstacle trial and seed: Sequential-IK with the
+  /// project's own road (time-optimal goal configuration, shortcut, detour searches).
+  bool ours = true;
 };
 
 /// The options after the mode's defaults are applied.
@@ -101,6 +112,9 @@ struct ReproduceCell {
   bool retimed_robust_done = false;
   SimulationResult retimed_on_mismatch;
   ValidationResult retimed_robust;
+  /// The project's own point-to-point road (planner IK-Seq), not a seed column; such cells
+  /// follow the seed columns' cells in ReproduceResult::cells.
+  bool ours = false;
 };
 
 /// Mean and sample standard deviation over the passing runs of one scenario x planner.
@@ -130,15 +144,20 @@ struct ReproduceResult {
   ReproduceSettings settings;
   std::vector<Scenario> scenarios;
   std::vector<std::string> start_notes;  ///< per scenario: why it has no common start, or ""
-  /// Ordered scenario, planner, run: cell(s, p, k) = cells[(s * 3 + p) * seeds + k].
+  /// Ordered scenario, planner, run: cell(s, p, k) = cells[(s * 3 + p) * seeds + k]; then the
+  /// "ours" cells (ReproduceCell::ours), obstacle trial by trial, seed by seed.
   std::vector<ReproduceCell> cells;
-  std::size_t shared_validations = 0;  ///< runs whose path equals an earlier seed's
+  std::size_t shared_validations = 0;  ///< runs whose path equals an earlier run's (same scenario)
   ReproduceRunInfo info;
 
   const ReproduceCell& cell(std::size_t s, int p, int k) const;
   /// The used runs of scenario @p s, planner @p p.
   std::vector<const ReproduceCell*> runs(std::size_t s, int p) const;
   ReproduceSummary summary(std::size_t s, int p) const;
+  /// The "ours" runs of scenario @p s (empty for a tracing scenario or without options.ours).
+  std::vector<const ReproduceCell*> oursRuns(std::size_t s) const;
+  /// Their summary (as summary()).
+  ReproduceSummary oursSummary(std::size_t s) const;
 };
 
 /// One step of progress: a cell planned or a validation finished, with a line for a log.
