@@ -68,13 +68,16 @@ def test_two_threads_plan_at_once(arm):
 
 
 def test_validation_releases_the_gil(arm):
-    s = cp.scenario("small-figure-8")
+    # A large shape: its validation (~0.1 s) is long against the 5 ms switch interval, so a held
+    # GIL would show as a gap of about the whole call.
+    s = cp.scenario("large-circle-1")
     p = cp.plan_trace(arm, s.waypoints, reach_samples=REACH_SAMPLES)
-    alone = cp.validate(arm, p.times, p.configurations)
+    times = p.times
+    alone = cp.validate(arm, times, p.configurations)
     results = {}
-    workers = [timed(results, "v", lambda: cp.validate(arm, p.times, p.configurations))]
+    workers = [timed(results, "v", lambda: cp.validate(arm, times, p.configurations))]
     gap = largest_gap_while(workers)
-    assert results["v_s"] > 0.1
+    assert results["v_s"] > 0.05
     assert gap < 0.5 * results["v_s"], (gap, results["v_s"])
     assert results["v"].duration_s == alone.duration_s
 
