@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "continuum/common/error.hpp"
 #include "continuum/model/feasible_set.hpp"
@@ -30,6 +33,56 @@ double parseNumber(const std::string& text, const std::string& what) {
     throw InputError(what + " must be finite (got '" + text + "')");
   }
   return value;
+}
+
+std::optional<double> parseTubeRadius(const std::string& text, const std::string& what) {
+  if (text == "off") return std::nullopt;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double value = std::strtod(begin, &end);
+  if (text.empty() || end == begin || *end != '\0' || !std::isfinite(value) || !(value > 0.0)) {
+    throw InputError(what + " must be a positive radius in metres or 'off' (got '" + text + "')");
+  }
+  return value;
+}
+
+void requireWritableOutput(const std::string& file, const std::string& what) {
+  continuum::requireReplaceableFile(file);
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(file).parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) {
+    throw InputError("cannot write " + what + " '" + file + "': the folder '" + folder +
+                     "' does not exist");
+  }
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+    throw InputError("cannot write " + what + " '" + file + "': the folder '" + folder +
+                     "' is not writable");
+  }
+}
+
+void requireDistinctFiles(const std::string& file_a, const std::string& what_a,
+                          const std::string& file_b, const std::string& what_b) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  // weakly_canonical resolves "./", ".." and symbolic links of the parts that exist.
+  const fs::path a = fs::weakly_canonical(fs::absolute(file_a, error), error);
+  const fs::path b = fs::weakly_canonical(fs::absolute(file_b, error), error);
+  if (!error && a == b) {
+    throw InputError(what_a + " and " + what_b + " name the same file '" + file_b +
+                     "' (one would overwrite the other)");
+  }
+}
+
+std::string jsonLine(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+CLI::Validator nonEmptyValue() {
+  return CLI::Validator(
+      [](std::string& value) { return value.empty() ? std::string("must not be empty") : ""; },
+      "", "NONEMPTY");
 }
 
 continuum::Configuration parseConfiguration(const std::vector<std::string>& texts,

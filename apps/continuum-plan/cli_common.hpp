@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,25 @@ struct Context {
 
 /// Parses a finite decimal number; throws continuum::InputError naming @p what otherwise.
 double parseNumber(const std::string& text, const std::string& what);
+
+/// Parses --tube: a radius [m] (positive, finite), or std::nullopt for "off"; throws InputError
+/// naming @p what otherwise.
+std::optional<double> parseTubeRadius(const std::string& text, const std::string& what);
+
+/// requireReplaceableFile, and the folder @p file would be written in exists and is writable:
+/// an output that cannot be written is refused before any work (and before other outputs).
+void requireWritableOutput(const std::string& file, const std::string& what);
+
+/// Throws InputError when @p file_a and @p file_b name the same file (one would overwrite the
+/// other); @p what_a / @p what_b name the options.
+void requireDistinctFiles(const std::string& file_a, const std::string& what_a,
+                          const std::string& file_b, const std::string& what_b);
+
+/// @p j as one line of JSON; bytes that are not UTF-8 (a file name may hold any) become U+FFFD.
+std::string jsonLine(const nlohmann::json& j);
+
+/// A CLI11 check refusing an empty value (an option given as "" would otherwise read as absent).
+CLI::Validator nonEmptyValue();
 
 /// Parses exactly six numbers as a configuration [m]; throws InputError naming @p what.
 continuum::Configuration parseConfiguration(const std::vector<std::string>& texts,

@@ -42,7 +42,7 @@ void registerFk(CLI::App& app, Context& context) {
           for (const auto& p : points) list.push_back({p.x(), p.y(), p.z()});
           j["backbone"] = list;
         }
-        out << j.dump() << '\n';
+        out << jsonLine(j) << '\n';
       } else if (!points.empty()) {
         for (const auto& p : points) out << formatVector(p) << '\n';
       } else {

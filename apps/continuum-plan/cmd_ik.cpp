@@ -32,7 +32,7 @@ std::string ikReport(const continuum::IkResult& result, const std::string& statu
     j["error"] = result.error_m;
     j["iterations"] = result.iterations;
     j["attempts"] = attempts;
-    out << j.dump() << '\n';
+    out << jsonLine(j) << '\n';
   } else {
     out << "status " << status << '\n'
         << "q " << formatVector(result.q) << '\n'

@@ -250,11 +250,10 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   o.run.scenario_ids = scenarioIds(o.only);
   o.run.out_dir = o.out;
   o.run.record_tips = !o.no_plots || !o.no_views;  // the plots and the pages draw them
-  if (o.tube == "off") {
-    o.run.tracing_tube = false;
-  } else if (!o.tube.empty()) {
-    o.run.tube_radius_m = parseNumber(o.tube, "--tube");
-    if (!(o.run.tube_radius_m > 0.0)) throw InputError("--tube must be positive or 'off'");
+  if (!o.tube.empty()) {
+    const std::optional<double> tube = parseTubeRadius(o.tube, "--tube");
+    o.run.tracing_tube = tube.has_value();
+    o.run.tube_radius_m = tube.value_or(0.0);
   }
   const continuum::ReproduceSettings settings = continuum::resolveReproduceSettings(o.run);
   checkLutFile(o.lut_file);
@@ -296,7 +295,7 @@ int runReproduceCommand(const continuum::ArmModel& arm, ReproduceCliOptions o) {
   if (o.json) {
     nlohmann::json report = jsonReport(result, plots, o);
     report["views"] = views;
-    std::cout << report.dump() << '\n';
+    std::cout << jsonLine(report) << '\n';
     return kExitOk;
   }
   int trajectories = 0;
@@ -363,7 +362,8 @@ void registerReproduce(CLI::App& app, Context& context) {
   cmd->add_option("--tube", options->tube,
                   "Table I: the tracing tube's radius [m] around the target (every row and every "
                   "motion between rows keep the tip within it), or 'off' (the seed's method as "
-                  "written; default: one cube diagonal, 17.3 mm)");
+                  "written; default: one cube diagonal, 17.3 mm)")
+      ->check(nonEmptyValue());
   cmd->add_flag("!--no-ours", options->run.ours,
                 "Table II: no row for the project's own point-to-point road (goal "
                 "configuration, shortcut, detours) beside the seed's three columns");

@@ -129,7 +129,7 @@ std::string scenariosJson(const std::vector<continuum::Scenario>& scenarios,
                                               static_cast<double>(map->reachableCubeCount())},
                            {"build_s", map->buildSeconds()}};
   }
-  return top.dump() + "\n";
+  return jsonLine(top) + "\n";
 }
 
 std::string scenariosText(const std::vector<continuum::Scenario>& scenarios,

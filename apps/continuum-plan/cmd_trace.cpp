@@ -27,15 +27,19 @@ void registerTrace(CLI::App& app, Context& context) {
       ->required();
   auto view = std::make_shared<std::string>();
   trace->add_option("--view", *view,
-                    "also write the trajectory's 3-D viewer page (HTML, docs/viewer.md)");
+                    "also write the trajectory's 3-D viewer page (HTML, docs/viewer.md)")
+      ->check(nonEmptyValue());
   trace->add_flag(
       "--json", options->json,
       "print the summary as one JSON object (status, cubes, cost_s, planning_time_s, ...)");
   trace->callback([&context, options, view] {
     context.action = [&context, options, view]() -> int {
       const continuum::ArmModel arm = context.arm();
-      continuum::requireReplaceableFile(options->out);  // refuse a bad --out before planning
-      if (!view->empty()) continuum::requireReplaceableFile(*view);
+      requireWritableOutput(options->out, "--out");  // refuse a bad --out before planning
+      if (!view->empty()) {
+        requireWritableOutput(*view, "--view");
+        requireDistinctFiles(options->out, "--out", *view, "--view");
+      }
       TraceSetup setup = makeTraceSetup(arm, *options);
       startTheClock(setup);
       const continuum::TraceResult result = continuum::planTrace(
@@ -50,7 +54,7 @@ void registerTrace(CLI::App& app, Context& context) {
       const nlohmann::json summary = traceSummary(setup, result);
       std::ostringstream out;
       if (options->json) {
-        out << summary.dump() << '\n';
+        out << jsonLine(summary) << '\n';
       } else {
         out << formatTraceSummary(summary);
       }

@@ -188,7 +188,7 @@ std::string textReport(const nlohmann::json& j, const ValidateJob& job) {
 int runValidate(const continuum::ArmModel& arm, const ValidateOptions& o) {
   const ValidateJob job = makeJob(arm, o);
   const nlohmann::json j = job.at_duration_s > 0.0 ? simulateOnce(job, o) : searchDuration(job, o);
-  std::cout << (o.json ? j.dump() + "\n" : textReport(j, job));
+  std::cout << (o.json ? jsonLine(j) + "\n" : textReport(j, job));
   return j["verdict"] == "pass" ? kExitOk : kExitDsf;
 }
 

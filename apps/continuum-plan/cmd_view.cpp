@@ -115,7 +115,13 @@ void registerView(CLI::App& app, Context& context) {
   cmd->callback([&context, options] {
     context.action = [&context, options]() -> int {
       const continuum::ArmModel arm = context.arm();
-      continuum::requireReplaceableFile(options->out);
+      requireWritableOutput(options->out, "--out");
+      for (const std::string& input : options->trajectories) {
+        requireDistinctFiles(input, "a trajectory", options->out, "--out");
+      }
+      for (const std::string& input : options->sims) {
+        requireDistinctFiles(input, "--sim", options->out, "--out");
+      }
       const ViewerScene scene = makeScene(arm, *options);
       writeViewerPage(options->out, arm, scene);
       std::cout << "wrote " << options->out << " (" << scene.trajectories.size()

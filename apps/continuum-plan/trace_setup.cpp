@@ -60,7 +60,8 @@ void addTraceOptions(CLI::App& c, TraceCliOptions& o) {
   c.add_option("--tube", o.tube,
                "tracing: keep the tip within this distance [m] of the target polyline at every "
                "row and on every motion between rows, or 'off' (the seed's method as written; "
-               "default: one cube diagonal, sqrt(3) x --cube-size)");
+               "default: one cube diagonal, sqrt(3) x --cube-size)")
+      ->check(nonEmptyValue());
   c.add_option("--seed", o.seed, "seed of every random draw (default 1)");
   c.add_option("--threads", o.threads, "worker threads, 0 = all cores (default 0)")
       ->check(CLI::Range(0, 1024));
@@ -204,10 +205,10 @@ continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const Trace
   if (!o.vth.empty()) t.planner.v_th_mps = parsePositive(o.vth, "--vth");
   if (!o.vdelta.empty()) t.planner.v_delta_mps = parsePositive(o.vdelta, "--vdelta");
   (void)continuum::timeMetricOf(arm, t.planner);  // validates V_th and V_delta
-  if (o.tube == "off") {
-    t.tracing_tube = false;
-  } else if (!o.tube.empty()) {
-    t.tube_radius_m = parsePositive(o.tube, "--tube");
+  if (!o.tube.empty()) {
+    const std::optional<double> tube = parseTubeRadius(o.tube, "--tube");
+    t.tracing_tube = tube.has_value();
+    t.tube_radius_m = tube.value_or(0.0);
   }
   t.planner.bf_neighbourhood = o.bf_neighbourhood;
   t.planner.seed = o.seed;

@@ -233,14 +233,19 @@ ViewerScene traceScene(const std::string& title, const std::string& name,
 
 std::string viewerPageHtml(const continuum::ArmModel& arm, const ViewerScene& scene) {
   if (scene.trajectories.empty()) throw InputError("the viewer needs at least one trajectory");
-  std::string data = sceneJson(arm, scene).dump();
+  // Titles, names and file names are bytes: invalid UTF-8 becomes U+FFFD rather than an error.
+  constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
+  std::string data = sceneJson(arm, scene).dump(-1, ' ', false, kReplace);
+  const std::string title =
+      nlohmann::json::parse(nlohmann::json(scene.title).dump(-1, ' ', false, kReplace))
+          .get<std::string>();
   // Inside <script type="application/json"> only "</" could end the element early; "<\/" is
   // the same JSON string.
   for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3)) {
     data.replace(at, 2, "<\\/");
   }
   return filled(viewer_assets::page_html,
-                {{"@TITLE@", htmlEscaped(scene.title)},
+                {{"@TITLE@", htmlEscaped(title)},
                  {"/*@CSS@*/", scriptSafe(viewer_assets::page_css, "viewer.css")},
                  {"@DATA@", data},
                  {"/*@THREE@*/", scriptSafe(viewer_assets::three_js, "three.min.js")},

@@ -94,7 +94,11 @@ TEST_F(TraceCli, BadInputIsExitTwoAndWritesNothing) {
            "--scenario small-circle-1 --obstacles /nonexistent.csv",
            "--shape circle --metric fast", "--shape circle --time-limit 0",
            "--shape circle --time-limit -1", "--shape circle --time-limit 4000",
-           "--shape circle --time-limit soon"}) {
+           "--shape circle --time-limit soon", "--shape circle --tube 0",
+           "--shape circle --tube -0.01", "--shape circle --tube nan", "--shape circle --tube inf",
+           "--shape circle --tube offf", "--shape circle --tube ''", "--shape circle --view ''",
+           "--shape circle --view " + dir(), "--shape circle --view " + dir() + "/no-dir/p.html",
+           "--shape circle --view " + dir() + "/./bad.csv"}) {
     const auto r = runCli("trace " + args + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << args;
@@ -102,6 +106,15 @@ TEST_F(TraceCli, BadInputIsExitTwoAndWritesNothing) {
     EXPECT_FALSE(exists(out)) << args;
   }
   EXPECT_EQ(runCli("trace --shape circle").exit_code, 2);  // --out is required
+  // The message names the option and what it accepts.
+  for (const std::string tube : {"0", "offf", "nan"}) {
+    const auto r = runCli("trace --shape circle --tube " + tube + " --out " + out);
+    EXPECT_NE(r.err.find("--tube must be a positive radius in metres or 'off' (got '" + tube + "')"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_NE(runCli("trace --shape circle --out " + out + " --view " + out).err.find("same file"),
+            std::string::npos);
 }
 
 }  // namespace

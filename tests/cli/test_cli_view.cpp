@@ -569,6 +569,9 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
       << "t_s,l12,l13,l22,l23,l32,l33,x,y,z,x_ref,y_ref,z_ref,p12_bar,p13_bar,p22_bar,p23_bar,"
          "p32_bar,p33_bar\n0,0,0,0,0,0,0,0,0,0.9,0,0,0.9,3,3,3,3,3,3\n"
          "0.01,0,0,0,0,0,0,0,0,0.9,0,0,0.9,3,3,3,3,3,3\n";
+  std::ofstream(dir + "/empty.csv") << "";
+  std::ofstream(dir + "/nan.csv") << continuum::kTimedPathCsvHeader
+                                   << "\n0,0,0,0,0,0,0,0,0,0.834\n1,nan,0,0,0,0,0,0,0,0.834\n";
   const std::string page = dir + "/bad.html";
   const std::string good = dir + "/good.csv";
   for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
@@ -582,7 +585,10 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
            {good + " --sim " + dir + "/other_sim.csv", "another arm"},
            {good + " --sim " + dir + "/other_sim.csv --sim " + dir + "/other_sim.csv", "--sim"},
            {good + " --scenario no-such-scenario", "no-such-scenario"},
-           {good + " --safety-margin -0.01", "--safety-margin"}}) {
+           {good + " --safety-margin -0.01", "--safety-margin"},
+           {good + " --safety-margin nan", "--safety-margin"},
+           {dir + "/empty.csv", "empty"},
+           {dir + "/nan.csv", "not finite"}}) {
     // "@ARM" puts the global --arm option before the subcommand.
     const bool other_arm = args.rfind("@ARM ", 0) == 0;
     const auto r = runCli(
@@ -598,7 +604,41 @@ TEST(ViewCli, BadInputIsExitTwoAndWritesNothing) {
   EXPECT_EQ(readAll(page), "old page");
   EXPECT_EQ(runCli("view " + good + " --out " + dir).exit_code, 2);  // a directory
   EXPECT_EQ(runCli("view --out " + page).exit_code, 2);              // no trajectory
+  const auto r = runCli("view " + good + " --out " + dir + "/no-such-dir/page.html");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no-such-dir"), std::string::npos) << r.err;
   std::remove(page.c_str());
+}
+
+// An output that is one of the inputs would destroy it: refused, the input kept whole.
+TEST(ViewCli, OutputThatIsAnInputIsRefused) {
+  const std::string dir = testDir();
+  const std::string good = dir + "/keep.csv";
+  continuum::writeTimedPathCsv(good, bentTrajectory(11, {0.0, 1.0, 2.0}));
+  const std::string before = readAll(good);
+  auto r = runCli("view " + good + " --out " + dir + "/./keep.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("same file"), std::string::npos) << r.err;
+  r = runCli("view " + good + " --sim " + good + " --out " + good);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(readAll(good), before);
+}
+
+// Titles, names and file names are bytes: ones that are not UTF-8 still give a page (U+FFFD in
+// their place), not an internal error.
+TEST(ViewCli, TitleThatIsNotUtf8StillGivesAPage) {
+  const std::string dir = testDir();
+  const std::string odd = dir + "/odd\xff.csv";
+  continuum::writeTimedPathCsv(odd, bentTrajectory(12, {0.0, 1.0, 2.0}));
+  const std::string page = dir + "/odd.html";
+  const auto r = runCli("view '" + odd + "' --title 'a\xfe</script>' --out " + page);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = readAll(page);
+  EXPECT_NE(html.find("<title>a\xef\xbf\xbd&lt;/script&gt;"), std::string::npos);
+  EXPECT_EQ(html.find("\xfe"), std::string::npos);
+  EXPECT_EQ(html.find("\xff"), std::string::npos);
+  std::remove(page.c_str());
+  std::remove(odd.c_str());
 }
 
 }  // namespace

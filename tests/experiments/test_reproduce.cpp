@@ -356,6 +356,17 @@ TEST(Reproduce, UnknownScenarioIsBadInputAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Reproduce, BadTubeIsBadInputAndWritesNothing) {
+  const std::string out = tempDir("tube");
+  for (const std::string tube : {"0", "-1", "nan", "offf", "''"}) {
+    const auto r = runCli("reproduce --quick --only small-circle-1 --tube " + tube + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << tube;
+    EXPECT_TRUE(r.out.empty()) << tube;
+    EXPECT_NE(r.err.find("--tube"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << tube;
+  }
+}
+
 TEST(Reproduce, BadOutLocationIsBadInput) {
   const std::string file = tempDir("file");
   { std::ofstream(file) << "not a directory\n"; }
