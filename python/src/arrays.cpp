@@ -124,6 +124,17 @@ double numberFrom(const py::handle& value, const std::string& what) {
   return number;
 }
 
+void requireTrajectoryTimes(const std::vector<double>& t, const std::string& what) {
+  if (t.empty()) return;  // the row counts are checked with the configurations
+  if (t.front() != 0.0) throw InputError(what + ": the first time must be 0");
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    if (!(t[k] > t[k - 1])) {
+      throw InputError(what + ": must be strictly increasing (element " + std::to_string(k + 1) +
+                       ")");
+    }
+  }
+}
+
 std::vector<double> valuesFrom(const py::handle& value, const std::string& what) {
   DoubleArray a = toArray(value, what);
   if (a.ndim() != 1) throw InputError(what + " must have shape (N,), got " + shapeText(a));

@@ -41,6 +41,9 @@ std::vector<continuum::Configuration> configurationsFrom(const continuum::ArmMod
 double numberFrom(const py::handle& value, const std::string& what);
 /// Values (N,), finite.
 std::vector<double> valuesFrom(const py::handle& value, const std::string& what);
+
+/// Throws InputError unless @p t (named @p what) starts at 0 and strictly increases.
+void requireTrajectoryTimes(const std::vector<double>& t, const std::string& what);
 /// Spheres (M, 4) rows x, y, z, radius [m] (M may be 0); None gives none.
 std::vector<continuum::Sphere> spheresFrom(const py::handle& value, const std::string& what);
 

@@ -66,6 +66,7 @@ void writeTrajectory(const std::string& file, const py::object& times,
   if (t.size() != q.size()) {
     throw continuum::InputError("times and configurations differ in length");
   }
+  requireTrajectoryTimes(t, "times");
   continuum::writeTimedPathCsv(file, continuum::makeTimedPath(model, std::move(q), std::move(t)));
 }
 

@@ -82,8 +82,9 @@ void bindKinematics(py::module_& m) {
   m.def(
       "backbone_points",
       [](const ArmHandle& arm, const py::object& q, int n) {
-        if (n < 1)
-          throw continuum::InputError("n must be at least 1 (got " + std::to_string(n) + ")");
+        if (n < 1 || n > 100000) {  // as `fk --backbone`
+          throw continuum::InputError("n must be in 1..100000 (got " + std::to_string(n) + ")");
+        }
         return pointsArray(
             continuum::backbonePoints(arm.model(), configurationFrom(arm.model(), q, "q"), n));
       },

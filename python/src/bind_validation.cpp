@@ -17,6 +17,9 @@ namespace {
 
 using continuum::InputError;
 
+constexpr double kMaxDuration_s = 3600.0;  ///< longest trajectory validated [s]
+constexpr double kMaxScale = 64.0;         ///< largest max_scale (the floor is 1/64)
+
 // The outcome of validate, as Python sees it.
 struct ValidationAnswer {
   std::string verdict;  ///< "pass" or "DSF"
@@ -38,12 +41,11 @@ continuum::TimedPath pathFrom(const continuum::ArmModel& arm, const py::object& 
     throw InputError("times (" + std::to_string(t.size()) + ") and configurations (" +
                      std::to_string(q.size()) + " rows) differ in length");
   }
-  if (t.front() != 0.0) throw InputError("times: the first time must be 0");
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    if (!(t[k] > t[k - 1])) {
-      throw InputError("times: must be strictly increasing (element " + std::to_string(k + 1) +
-                       ")");
-    }
+  requireTrajectoryTimes(t, "times");
+  // The search simulates up to max_scale x this: a longer one would run for hours.
+  if (t.back() > kMaxDuration_s) {
+    throw InputError("times: the trajectory lasts " + std::to_string(t.back()) +
+                     " s; validate simulates trajectories of at most 3600 s");
   }
   return continuum::makeTimedPath(arm, std::move(q), std::move(t));
 }
@@ -83,7 +85,9 @@ ValidationAnswer validate(const ArmHandle& arm, const py::object& times,
                           const py::object& plant_mismatch, std::uint64_t plant_seed,
                           double max_scale) {
   if (!(rms_limit > 0.0)) throw InputError("rms_limit must be positive");
-  if (!(max_scale >= 1.0)) throw InputError("max_scale must be at least 1");
+  if (!(max_scale >= 1.0) || max_scale > kMaxScale) {
+    throw InputError("max_scale must be in [1, 64] (got " + std::to_string(max_scale) + ")");
+  }
   const continuum::TimedPath path = pathFrom(arm.model(), times, configurations);
   continuum::ValidationOptions options;
   options.rms_limit_m = rms_limit;

@@ -137,8 +137,10 @@ def test_bad_ik_arguments_raise_value_error(arm):
         cp.solve_ik(arm, np.zeros(6), [0.1, 0.5])
     with pytest.raises(ValueError):
         cp.solve_ik(arm, np.zeros(6), [0.1, 0.1, 0.7], tol=-1.0)
-    with pytest.raises(ValueError, match="at least 1"):
+    with pytest.raises(ValueError, match=re.escape("1..100000")):
         cp.backbone_points(arm, np.zeros(6), 0)
+    with pytest.raises(ValueError, match=re.escape("1..100000")):  # not a MemoryError
+        cp.backbone_points(arm, np.zeros(6), 10**9)
 
 
 def test_arm_from_json_round_trip_and_errors(tmp_path):

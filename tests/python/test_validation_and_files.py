@@ -65,6 +65,7 @@ def test_a_tighter_limit_needs_a_longer_duration(arm, circle_plan):
         ([0.0, 1.0], [[0] * 6, [0.05] + [0] * 5], "outside the feasible set"),
         ([0.0, 1.0], np.zeros((2, 5)), "shape (N, 6)"),
         ([[0.0, 1.0]], np.zeros((2, 6)), "shape (N,)"),
+        ([0.0, 1e9], np.zeros((2, 6)), "at most 3600 s"),  # would simulate for days
     ],
 )
 def test_validate_refuses_bad_trajectories(arm, times, configurations, message):
@@ -80,6 +81,9 @@ def test_validate_refuses_bad_options(arm, circle_plan):
         cp.validate(arm, t, q, plant=cp.ArmModel(), plant_mismatch=0.1)
     with pytest.raises(ValueError):
         cp.validate(arm, t, q, plant_mismatch=1.5)
+    for scale in (0.5, np.nan, 1e9):
+        with pytest.raises(ValueError, match=re.escape("max_scale must be in [1, 64]")):
+            cp.validate(arm, t, q, max_scale=scale)
 
 
 def test_trajectory_round_trip_and_the_cli_format(arm, circle_plan, tmp_path):
@@ -107,6 +111,11 @@ def test_trajectory_files_refuse_bad_input_and_write_nothing(arm, tmp_path):
     assert not out.exists()
     with pytest.raises(ValueError):
         cp.write_trajectory(str(tmp_path / "no_dir" / "x.csv"), [0.0, 1.0], np.zeros((2, 6)))
+    # A file read_trajectory would refuse is not written.
+    for times, message in (([1.0, 0.0], "first time must be 0"), ([0.0, 0.0], "strictly increasing")):
+        with pytest.raises(ValueError, match=message):
+            cp.write_trajectory(str(out), times, np.zeros((2, 6)))
+        assert not out.exists()
 
 
 def csv_rows(path, columns):
