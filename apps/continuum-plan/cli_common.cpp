@@ -46,6 +46,13 @@ std::optional<double> parseTubeRadius(const std::string& text, const std::string
   return value;
 }
 
+void requireSimulatableDuration(const continuum::TimedPath& path, const std::string& file) {
+  if (!path.time_s.empty() && path.time_s.back() > kMaxSimulatedDuration_s) {
+    throw continuum::InputError(file + ": the trajectory lasts " + std::to_string(path.time_s.back()) +
+                                " s; validate and retime simulate trajectories of at most 3600 s");
+  }
+}
+
 void requireWritableOutput(const std::string& file, const std::string& what) {
   continuum::requireReplaceableFile(file);
   namespace fs = std::filesystem;

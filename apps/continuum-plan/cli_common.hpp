@@ -12,6 +12,7 @@
 #include "continuum/common/types.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/model/arm_model.hpp"
+#include "continuum/planning/timed_path.hpp"
 
 namespace cli {
 
@@ -42,6 +43,13 @@ std::optional<double> parseTubeRadius(const std::string& text, const std::string
 /// requireReplaceableFile, and the folder @p file would be written in exists and is writable:
 /// an output that cannot be written is refused before any work (and before other outputs).
 void requireWritableOutput(const std::string& file, const std::string& what);
+
+/// The longest trajectory `validate` and `retime` simulate [s] (as the Python package's
+/// validate): their searches simulate up to 8x it, so a longer one would run for hours.
+inline constexpr double kMaxSimulatedDuration_s = 3600.0;
+
+/// Throws InputError when the trajectory read from @p file lasts over kMaxSimulatedDuration_s.
+void requireSimulatableDuration(const continuum::TimedPath& path, const std::string& file);
 
 /// Throws InputError when @p file_a and @p file_b name the same file (one would overwrite the
 /// other); @p what_a / @p what_b name the options.

@@ -41,6 +41,7 @@ int runRetime(const continuum::ArmModel& arm, const RetimeCliOptions& o) {
   const continuum::ArmModel plant = plantFor(arm, o.plant);
   continuum::requireReplaceableFile(o.out);
   const continuum::TimedPath path = continuum::readTimedPathCsv(o.file, arm);
+  requireSimulatableDuration(path, o.file);
   const continuum::RetimeResult r = o.plant.separate()
                                         ? continuum::retimeTrajectory(arm, plant, path, options)
                                         : continuum::retimeTrajectory(arm, path, options);

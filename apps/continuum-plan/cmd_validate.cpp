@@ -89,6 +89,7 @@ ValidateJob makeJob(const continuum::ArmModel& arm, const ValidateOptions& o) {
   job.at_duration_s = at_duration_s;
   if (!o.target.empty()) job.target = continuum::readWaypointsCsv(o.target);
   job.path = continuum::readTimedPathCsv(o.file, arm);
+  requireSimulatableDuration(job.path, o.file);
   return job;
 }
 

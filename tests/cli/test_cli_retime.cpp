@@ -79,8 +79,12 @@ TEST_F(CliRetime, NoPassingTimingWritesNothingAndExits4) {
 
 TEST_F(CliRetime, BadInputExits2AndWritesNothing) {
   const std::string out = dir_ + "/bad.csv";
+  const std::string long_file = dir_ + "/long.csv";  // 1e9 s: hours of simulation
+  continuum::writeFileAtomically(long_file, "t,l12,l13,l22,l23,l32,l33,x,y,z\n"
+                                            "0,0,0,0,0,0,0,0,0,0.834\n"
+                                            "1e9,0,0,0,0,0,0,0,0,0.834\n");
   for (const std::string& args :
-       {"retime " + dir_ + "/missing.csv --out " + out,
+       {"retime " + long_file + " --out " + out, "retime " + dir_ + "/missing.csv --out " + out,
         "retime " + good_ + " --out " + out + " --rms-limit 0",
         "retime " + good_ + " --out " + out + " --margin 1",
         "retime " + good_ + " --out " + out + " --plant-mismatch 0.1 --plant " + good_,

@@ -128,6 +128,10 @@ TEST_F(CliValidate, BadInputExitsTwo) {
   expectBadInput("validate " + good_ + " --rms-limit abc", "--rms-limit");
   expectBadInput("validate " + good_ + " --at-duration 0", "--at-duration");
   expectBadInput("validate", "");
+  // A trajectory of 1e9 s would be simulated for hours: refused at once.
+  expectBadInput("validate " + write("long.csv", header + "0,0,0,0,0,0,0,0,0,0.834\n"
+                                                          "1e9,0,0,0,0,0,0,0,0,0.834\n"),
+                 "at most 3600 s");
 }
 
 // The feedback does the work: with the PI gains ~0 (through --arm) the trajectory that passes
