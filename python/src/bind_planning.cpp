@@ -27,7 +27,7 @@ struct PlanAnswer {
   Outcome outcome;
   py::array_t<double> times, configurations, tips;
   double cost_s = 0.0, planning_time_s = 0.0, setup_time_s = 0.0;
-  double lower_bound_s = 0.0, tip_error_m = 0.0;
+  double lower_bound_s = 0.0, tip_error_m = 0.0, max_target_deviation_m = -1.0;
   int cubes = 0, cube_repairs = 0;
   bool on_target = false, detour_path = false;
 };
@@ -114,6 +114,7 @@ PlanAnswer answerOf(const continuum::TraceResult& r) {
   a.planning_time_s = r.total_time_s;
   a.lower_bound_s = r.lower_bound_s;
   a.tip_error_m = r.tip_error_m;
+  a.max_target_deviation_m = r.max_target_deviation_m;
   a.cubes = static_cast<int>(r.cube_path.size());
   a.cube_repairs = r.cube_repairs;
   a.on_target = r.on_target;
@@ -167,6 +168,9 @@ void bindPlanning(py::module_& m) {
       .def_readonly("lower_bound_s", &PlanAnswer::lower_bound_s,
                     "point to point with a start: the time lower bound [s] (0: unknown)")
       .def_readonly("tip_error_m", &PlanAnswer::tip_error_m, "|final tip - last waypoint| [m]")
+      .def_readonly("max_target_deviation_m", &PlanAnswer::max_target_deviation_m,
+                    "tracing: the planned tip's largest distance from the target polyline, "
+                    "rows and motions between them [m] (-1: not measured, point to point)")
       .def_readonly("on_target", &PlanAnswer::on_target)
       .def_readonly("cubes", &PlanAnswer::cubes, "cubes of the cube path")
       .def_readonly("cube_repairs", &PlanAnswer::cube_repairs)

@@ -163,6 +163,23 @@ def test_settings_reach_the_planner(arm, cli_json, tmp_path):
     assert "per_cube" in cp.plan_settings() and "safety_margin_m" in cp.plan_settings()
 
 
+def test_the_tube_settings_reach_the_planner(arm, cli_json, tmp_path):
+    """tracing_tube / tube_radius_m as the CLI's --tube: the same plan and the same measured
+    deviation; a 20 mm tube keeps the tip within it (+ the 0.1 mm motion tolerance) where
+    IK-Global's unconstrained plan of the large figure-8 leaves it."""
+    s = cp.scenario("large-figure-8")
+    deviation = {}
+    for python_kw, cli_flag in ((dict(tracing_tube=False), "off"), (dict(tube_radius_m=0.02), 0.02)):
+        result = plan(arm, s.waypoints, planner="ik-global", **python_kw)
+        summary, trajectory = cli_trace(cli_json, tmp_path, "--scenario", s.id,
+                                        "--planner", "ik-global", "--tube", cli_flag)
+        assert_same_trajectory(result, summary, trajectory)
+        assert result.max_target_deviation_m == pytest.approx(
+            summary["max_target_deviation_m"], rel=1e-9)
+        deviation[cli_flag] = result.max_target_deviation_m
+    assert 0 < deviation[0.02] <= 0.02 + 1e-4 < deviation["off"]
+
+
 BAD_INPUT = [
     (dict(waypoints=[[np.nan, 0, 0.6]]), "finite"),
     (dict(waypoints=np.zeros((0, 3))), "at least 1 row"),
@@ -179,6 +196,7 @@ BAD_INPUT = [
     (dict(threads=-1), "threads"),
     (dict(no_such_setting=1), "unknown setting 'no_such_setting'"),
     (dict(per_cube=True), "per_cube must be a number"),
+    (dict(tube_radius_m=-0.01), "tube"),
     (dict(per_cube="many"), "per_cube has the wrong type"),
     (dict(metric="fast"), "time"),
     (dict(cube_size_m=-0.01), ""),
