@@ -160,6 +160,8 @@ std::string statesHarness(
          "  for (var i = 0; i < frames.length; i++) {\n"
          "    if (frames[i].contentWindow !== e.source) continue;\n"
          "    var id = frames[i].id, fragment = e.data.fragment || '';\n"
+         "    var last = states[id + fragment];\n"
+         "    e.data.largest_t = Math.max(last ? last.largest_t : 0, e.data.state.t);\n"
          "    states[id + fragment] = e.data;\n"
          "    var urls = plan[id], k = urls.map(function (u) { return u.replace(/^[^#]*/, ''); })"
          ".indexOf(fragment);\n"
@@ -324,6 +326,11 @@ class ViewPage : public ::testing::Test {
     }
     EXPECT_EQ(states_[frame]["errors"], nlohmann::json::array()) << frame;
     return states_[frame]["state"];
+  }
+
+  /// The largest shown time any of @p frame's posts had (its last post may be a wrap to 0).
+  static double largestTime(const std::string& frame) {
+    return states_.contains(frame) ? states_[frame].value("largest_t", 0.0) : 0.0;
   }
 
   static inline continuum_test::CliResult written_a_, written_b_, validated_;
@@ -508,7 +515,9 @@ void checkPlaying() {
   SCOPED_TRACE("PlaysWithoutAFragment");
   const nlohmann::json j = ViewPage::state("playing");
   ASSERT_FALSE(j.is_null());
-  EXPECT_GT(j["t"].get<double>(), 0.0) << "the page did not advance its time while playing";
+  // The largest time any of its posts showed: the last one may be the loop's wrap to 0.
+  EXPECT_GT(ViewPage::largestTime("playing"), 0.0)
+      << "the page did not advance its time while playing";
 }
 
 void checkScreenshot() {
