@@ -8,50 +8,45 @@ namespace continuum {
 namespace detail {
 
 int freeDirections(const SectionBounds& bounds, const Eigen::Vector2d& l,
-                   const Eigen::Vector2d& step, Eigen::Matrix2d& basis) {
+                   const Eigen::Vector2d& step, Eigen::Vector2d& tangent) {
   constexpr double kOnBoundary = 1e-12;
+  // n_k . l and n_k . step for the six normals (their entries are 0 and +-1: exact).
+  const double sum = l.x() + l.y(), step_sum = step.x() + step.y();
+  const double along[6] = {l.x(), l.y(), sum, -l.x(), -l.y(), -sum};
+  const double rate[6] = {step.x(), step.y(), step_sum, -step.x(), -step.y(), -step_sum};
   int binding[6];
   int count = 0;
   for (int k = 0; k < 6; ++k) {
-    const Eigen::Vector2d& n = kSectionEdgeNormals[k];
-    if (n.dot(l) >= bounds.b[k] - kOnBoundary && n.dot(step) > 0.0) binding[count++] = k;
+    if (along[k] >= bounds.b[k] - kOnBoundary && rate[k] > 0.0) binding[count++] = k;
   }
-  if (count == 0) {
-    basis.setIdentity();
-    return 2;
-  }
+  if (count == 0) return 2;
   // Slide along one binding edge if that keeps every other binding edge satisfied.
   for (int a = 0; a < count; ++a) {
     const Eigen::Vector2d& n = kSectionEdgeNormals[binding[a]];
-    const Eigen::Vector2d tangent = Eigen::Vector2d(-n.y(), n.x()).normalized();
-    const Eigen::Vector2d slide = step.dot(tangent) * tangent;
+    const Eigen::Vector2d edge = Eigen::Vector2d(-n.y(), n.x()).normalized();
+    const Eigen::Vector2d slide = step.dot(edge) * edge;
     bool ok = true;
     for (int b = 0; b < count; ++b) {
       if (b != a && kSectionEdgeNormals[binding[b]].dot(slide) > 0.0) ok = false;
     }
     if (ok) {
-      basis.col(0) = tangent;
+      tangent = edge;
       return 1;
     }
   }
   return 0;  // pinned at a vertex
 }
 
-int activeSetBasis(const SectionBounds (&sections)[kSectionCount], const Configuration& q,
-                   const Configuration& free_step,
-                   Eigen::Matrix<double, kConfigurationSize, kConfigurationSize>& N,
-                   bool& constrained) {
-  N.setZero();
-  int columns = 0;
-  constrained = false;
+ActiveSet activeSet(const SectionBounds (&sections)[kSectionCount], const Configuration& q,
+                    const Configuration& free_step) {
+  ActiveSet active;
+  active.constrained = false;
   for (int i = 0; i < kSectionCount; ++i) {
-    Eigen::Matrix2d basis;
-    const int free =
-        freeDirections(sections[i], q.segment<2>(2 * i), free_step.segment<2>(2 * i), basis);
-    constrained = constrained || free < 2;
-    for (int c = 0; c < free; ++c) N.block<2, 1>(2 * i, columns++) = basis.col(c);
+    active.free[i] = freeDirections(sections[i], q.segment<2>(2 * i),
+                                    free_step.segment<2>(2 * i), active.tangent[i]);
+    active.constrained = active.constrained || active.free[i] < 2;
   }
-  return columns;
+  return active;
 }
 
 void checkIkOptions(const IkOptions& options) {
@@ -67,9 +62,10 @@ void checkIkOptions(const IkOptions& options) {
 
 LmProgress lmStart(const ArmModel& arm, const Vector3& target_m, double initial_damping,
                    IkResult& result) {
-  result.tip = tipPosition(arm, result.q);
+  const ArmShape shape = armShape(arm, result.q);
+  result.tip = shapePoint(shape);
   const Vector3 error = target_m - result.tip;
-  return LmProgress{error, error.norm(), initial_damping};
+  return LmProgress{error, error.norm(), initial_damping, shape};
 }
 
 }  // namespace detail

@@ -7,12 +7,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
-#include <type_traits>
 
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "model/arm_shape.hpp"
 
 namespace continuum {
 namespace detail {
@@ -28,45 +28,47 @@ struct SectionBounds {
 
 /// Directions a section at @p l may move along without leaving its polygon, given the proposed
 /// step @p step: an edge the section lies on binds when the step points out through it. Returns
-/// the number of free directions (2, 1 or 0: pinned at a vertex) and writes them as columns of
-/// @p basis.
+/// the number of free directions: 2 (every direction), 1 (along @p tangent, a unit vector,
+/// written only then) or 0 (pinned at a vertex).
 int freeDirections(const SectionBounds& bounds, const Eigen::Vector2d& l,
-                   const Eigen::Vector2d& step, Eigen::Matrix2d& basis);
+                   const Eigen::Vector2d& step, Eigen::Vector2d& tangent);
 
-/// The free directions of every section as the columns of @p N (6 x columns); returns the
-/// column count and sets @p constrained when any section lost a direction.
-int activeSetBasis(const SectionBounds (&sections)[kSectionCount], const Configuration& q,
-                   const Configuration& free_step,
-                   Eigen::Matrix<double, kConfigurationSize, kConfigurationSize>& N,
-                   bool& constrained);
+/// The free directions of every section at a configuration (freeDirections of each).
+struct ActiveSet {
+  int free[kSectionCount];                 ///< 2, 1 or 0 free directions per section
+  Eigen::Vector2d tangent[kSectionCount];  ///< the free direction where free == 1
+  bool constrained;                        ///< some section lost a direction
 
-/// The damped least-squares step dq = N (JN)^T (JN (JN)^T + lambda I)^-1 e over the free
-/// directions N of the sections' polygons at @p q (the plain damped step when none binds).
-/// The reduced problem is solved in the matrix types given: heap-free fixed-capacity ones
-/// (kFixedCapacity) or dynamic ones. They round differently in the last bits; solveIk keeps
-/// the dynamic ones it always had, so its results (and every table built on them) stay the same.
-template <bool kFixedCapacity>
-Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
-                                    const PointJacobian& J, const Vector3& error,
-                                    const Configuration& q, double lambda) {
+  /// The 2 x 2 projector onto section @p i's free directions.
+  Eigen::Matrix2d projector(int i) const {
+    if (free[i] == 2) return Eigen::Matrix2d::Identity();
+    if (free[i] == 1) return tangent[i] * tangent[i].transpose();
+    return Eigen::Matrix2d::Zero();
+  }
+};
+
+/// The active set of @p sections at @p q for the proposed step @p free_step.
+ActiveSet activeSet(const SectionBounds (&sections)[kSectionCount], const Configuration& q,
+                    const Configuration& free_step);
+
+/// The damped least-squares step dq = P J^T (J P J^T + lambda I)^-1 e, P the projector onto the
+/// free directions of the sections' polygons at @p q (the plain damped step, P = I, when none
+/// binds); @p JJt is J J^T. Fixed-size and heap-free.
+inline Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
+                                           const PointJacobian& J, const Matrix3& JJt,
+                                           const Vector3& error, const Configuration& q,
+                                           double lambda) {
   const Matrix3 damping = lambda * Matrix3::Identity();
-  const Configuration free_step = J.transpose() * (J * J.transpose() + damping).llt().solve(error);
-  Eigen::Matrix<double, kConfigurationSize, kConfigurationSize> N;
-  bool constrained = false;
-  const int columns = activeSetBasis(sections, q, free_step, N, constrained);
-  if (!constrained) return free_step;
-  if (columns == 0) return Configuration::Zero();
-  using Reduced = std::conditional_t<
-      kFixedCapacity, Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kConfigurationSize>,
-      Eigen::MatrixXd>;
-  using ReducedVector = std::conditional_t<
-      kFixedCapacity, Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kConfigurationSize, 1>,
-      Eigen::VectorXd>;
-  using Gram = std::conditional_t<kFixedCapacity, Matrix3, Eigen::MatrixXd>;
-  const Reduced Jn = J * N.leftCols(columns);
-  const Gram JJ = Jn * Jn.transpose() + damping;
-  const ReducedVector reduced = Jn.transpose() * JJ.llt().solve(error);
-  return N.leftCols(columns) * reduced;
+  const Configuration free_step = J.transpose() * (JJt + damping).llt().solve(error);
+  const ActiveSet active = activeSet(sections, q, free_step);
+  if (!active.constrained) return free_step;
+  // J P, section by section (P is block diagonal; P = P^T = P^2).
+  PointJacobian JP;
+  for (int i = 0; i < kSectionCount; ++i) {
+    JP.middleCols<2>(2 * i) = J.middleCols<2>(2 * i) * active.projector(i);
+  }
+  const Matrix3 JJ = JP * JP.transpose() + damping;
+  return JP.transpose() * JJ.llt().solve(error);
 }
 
 /// Throws InputError for a non-positive or non-finite tolerance or damping, an iteration cap
@@ -78,35 +80,43 @@ struct LmProgress {
   Vector3 error;       ///< target - tip [m]
   double error_norm;   ///< |error| [m]
   double lambda_scale; ///< damping, relative to the largest squared row norm of J
+  ArmShape shape;      ///< the arm's shape at result.q: the next Jacobian without trigonometry
 };
 
-/// Starts (or restarts) a solve at result.q: its tip, the error and the initial damping.
+/// Starts (or restarts) a solve at result.q: its shape and tip, the error and the initial
+/// damping.
 LmProgress lmStart(const ArmModel& arm, const Vector3& target_m, double initial_damping,
                    IkResult& result);
 
-/// One LM iteration on the tip error: damped steps over the free directions
-/// (constrainedDampedStep<kFixedCapacity>), each projected by
+/// One LM iteration on the tip error: the Jacobian at result.q (from the shape kept in @p p),
+/// then damped steps over the free directions (constrainedDampedStep), each projected by
 /// @p project (Configuration -> Configuration, onto the sections' set), the damping growing x4
 /// per rejected trial until one reduces the error (accepted, damping x0.3). False when none
-/// does before the damping reaches 1e6: a (constrained) local minimum.
+/// does before the damping reaches 1e6: a (constrained) local minimum. The step is solved in
+/// fixed-size matrices only; @p kFixedCapacity stays for the callers' spelling
+/// lmIteration<true> and must be true.
 template <bool kFixedCapacity, class Project>
 bool lmIteration(const ArmModel& arm, const Vector3& target_m,
                  const SectionBounds (&sections)[kSectionCount], const Project& project,
                  IkResult& result, LmProgress& p) {
+  static_assert(kFixedCapacity, "only the fixed-size step is implemented");
   constexpr double kMaxLambdaScale = 1e6;
-  const PointJacobian J = tipJacobian(arm, result.q);
+  if (p.shape.q != result.q) p.shape = armShape(arm, result.q);  // the caller moved q
+  const PointJacobian J = shapeJacobian(p.shape);
   ++result.iterations;
   const double scale = J.rowwise().squaredNorm().maxCoeff();
+  const Matrix3 JJt = J * J.transpose();
   while (p.lambda_scale < kMaxLambdaScale) {
     const Configuration step =
-        constrainedDampedStep<kFixedCapacity>(sections, J, p.error, result.q,
-                                              p.lambda_scale * scale);
+        constrainedDampedStep(sections, J, JJt, p.error, result.q, p.lambda_scale * scale);
     const Configuration trial = project(result.q + step);
-    const Vector3 trial_tip = tipPosition(arm, trial);
+    const ArmShape trial_shape = armShape(arm, trial);
+    const Vector3 trial_tip = shapePoint(trial_shape);
     const double trial_norm = (target_m - trial_tip).norm();
     if (trial_norm < p.error_norm) {
       result.q = trial;
       result.tip = trial_tip;
+      p.shape = trial_shape;
       p.error = target_m - trial_tip;
       p.error_norm = trial_norm;
       p.lambda_scale = std::max(p.lambda_scale * 0.3, 1e-9);

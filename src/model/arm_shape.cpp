@@ -40,26 +40,27 @@ ShapeFunctions shapeFunctions(double x) {
   return f;
 }
 
-// dW/du x and dW/dv x.
-Vector3 applyEu(const Vector3& x) { return Vector3(x.z(), 0.0, -x.x()); }
-Vector3 applyEv(const Vector3& x) { return Vector3(0.0, x.z(), -x.y()); }
-
 // d(p + R r)/d(l2, l3) of one section for a fixed point r in its end frame: the product rule on
-// R = I + s W + c W^2 (s, c depend on P = u^2 + v^2), chained from (u, v) to (l2, l3).
+// p and R = I + s W + c W^2 (s, c depend on P = u^2 + v^2), chained from (u, v) to (l2, l3).
+// With r = 0 (the last section) only dp remains.
 void sectionDerivatives(const ArmShape& shape, const SectionShape& s, const Vector3& r,
-                        Vector3& d_dl2, Vector3& d_dl3) {
+                        bool r_is_zero, Vector3& d_dl2, Vector3& d_dl3) {
   const double L = shape.length_m;
-  const double ds_du = 2.0 * s.u * s.ds_dP, ds_dv = 2.0 * s.v * s.ds_dP;
-  const double dc_du = 2.0 * s.u * s.dc_dP, dc_dv = 2.0 * s.v * s.dc_dP;
-  const Vector3 g = applyW(s, r);  // W r
-  const Vector3 h = applyW(s, g);  // W^2 r
-  // d(W^2)/du r = Eu W r + W Eu r, likewise for v.
-  const Vector3 d_du = L * Vector3(s.c + s.u * dc_du, s.v * dc_du, ds_du) + ds_du * g +
-                       s.s * applyEu(r) + dc_du * h +
-                       s.c * (applyEu(g) + applyW(s, applyEu(r)));
-  const Vector3 d_dv = L * Vector3(s.u * dc_dv, s.c + s.v * dc_dv, ds_dv) + ds_dv * g +
-                       s.s * applyEv(r) + dc_dv * h +
-                       s.c * (applyEv(g) + applyW(s, applyEv(r)));
+  const double u = s.u, v = s.v;
+  const double ds_du = 2.0 * u * s.ds_dP, ds_dv = 2.0 * v * s.ds_dP;
+  const double dc_du = 2.0 * u * s.dc_dP, dc_dv = 2.0 * v * s.dc_dP;
+  Vector3 d_du = L * Vector3(s.c + u * dc_du, v * dc_du, ds_du);
+  Vector3 d_dv = L * Vector3(u * dc_dv, s.c + v * dc_dv, ds_dv);
+  if (!r_is_zero) {
+    const Vector3 g = applyW(s, r);  // W r
+    const Vector3 h = applyW(s, g);  // W^2 r
+    // dW/du r, dW/dv r and d(W^2)/du r, d(W^2)/dv r from the entries of W and W^2.
+    const Vector3 dWu_r(r.z(), 0.0, -r.x()), dWv_r(0.0, r.z(), -r.y());
+    const Vector3 dW2u_r(-2.0 * u * r.x() - v * r.y(), -v * r.x(), -2.0 * u * r.z());
+    const Vector3 dW2v_r(-u * r.y(), -u * r.x() - 2.0 * v * r.y(), -2.0 * v * r.z());
+    d_du += ds_du * g + s.s * dWu_r + dc_du * h + s.c * dW2u_r;
+    d_dv += ds_dv * g + s.s * dWv_r + dc_dv * h + s.c * dW2v_r;
+  }
   d_dl2 = shape.du_dl * d_du - shape.dv_dl * d_dv;
   d_dl3 = shape.du_dl * d_du + shape.dv_dl * d_dv;
 }
@@ -120,14 +121,15 @@ PointJacobian shapeJacobian(const ArmShape& shape, Vector3* point) {
   for (int i = shape.last; i >= 0; --i) {
     const SectionShape& s = shape.section[i];
     Vector3 d2, d3;
-    sectionDerivatives(shape, s, r, d2, d3);
+    sectionDerivatives(shape, s, r, i == shape.last, d2, d3);
     for (int k = i - 1; k >= 0; --k) {
       d2 = rotate(shape.section[k], d2);
       d3 = rotate(shape.section[k], d3);
     }
     J.col(2 * i) = d2;
     J.col(2 * i + 1) = d3;
-    r = sectionOffset(s, shape.length_m) + rotate(s, r);
+    r = (i == shape.last) ? sectionOffset(s, shape.length_m)
+                          : Vector3(sectionOffset(s, shape.length_m) + rotate(s, r));
   }
   if (point != nullptr) *point = r;
   return J;

@@ -43,9 +43,12 @@ Eigen::Vector2d projectSection(const Eigen::Vector2d& l23, double l_max) {
 }
 
 Configuration projectToFeasible(const Configuration& q, double l_max) {
-  Configuration out;
+  Configuration out = q;
   for (int i = 0; i < kSectionCount; ++i) {
-    out.segment<2>(2 * i) = projectSection(q.segment<2>(2 * i), l_max);
+    // Most sections of an IK step stay inside: only the others are projected.
+    if (!sectionFeasible(q.segment<2>(2 * i), l_max, 0.0)) {
+      out.segment<2>(2 * i) = projectSection(q.segment<2>(2 * i), l_max);
+    }
   }
   return out;
 }

@@ -54,7 +54,7 @@ IkResult solveIk(const ArmModel& arm, const Configuration& start, const Vector3&
   IkResult best = result;
   double best_error = progress.error_norm;
   while (progress.error_norm > options.tolerance_m && result.iterations < options.max_iterations) {
-    const bool improved = detail::lmIteration<false>(arm, target_m, sections, project, result, progress);
+    const bool improved = detail::lmIteration<true>(arm, target_m, sections, project, result, progress);
     if (progress.error_norm < best_error) {
       best.q = result.q;
       best.tip = result.tip;
