@@ -6,6 +6,7 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "support/reference_ik.hpp"
 
 namespace continuum {
 namespace {
@@ -90,6 +91,45 @@ TEST(InverseKinematics, RejectsBadInput) {
   EXPECT_THROW(solveIk(kArm, Configuration::Zero(), Vector3(0, 0, 0.8), bad), InputError);
   EXPECT_THROW(solveIk(kArm, Configuration::Constant(NAN), Vector3(0, 0, 0.8)), InputError);
   EXPECT_THROW(solveIk(kArm, Configuration::Zero(), Vector3(0, INFINITY, 0.8)), InputError);
+}
+
+// solveIk against the straightforward reference of its algorithm (tests/support/reference_ik.hpp)
+// on 1000 seeded random start-target pairs. The two round differently, and a solve's later
+// iterates (and its restarts) amplify that, so single cases may differ: what must agree is the
+// outcome in aggregate and every result's contract.
+TEST(InverseKinematics, AgreesWithTheReferenceImplementationOn1000SeededCases) {
+  Rng rng(2026);
+  const int n = 1000;
+  int converged = 0, reference_converged = 0, same_status = 0;
+  long iterations = 0, reference_iterations = 0;
+  double close = 0;
+  for (int k = 0; k < n; ++k) {
+    const Configuration start = sampleFeasible(kArm.lengthLimit(), rng);
+    const Vector3 target = tipPosition(kArm, sampleFeasible(kArm.lengthLimit(), rng));
+    const IkResult r = solveIk(kArm, start, target);
+    const IkResult ref = continuum_test::referenceSolveIk(kArm, start, target);
+    for (const IkResult* x : {&r, &ref}) {
+      ASSERT_TRUE(isFeasible(x->q, kArm.lengthLimit(), 1e-15));
+      EXPECT_LE(x->iterations, 100);
+      EXPECT_LE(x->restarts, 3);
+      if (x->converged()) {
+        EXPECT_LE(x->error_m, 1e-3);
+      }
+      EXPECT_NEAR((continuum_test::referenceTip(kArm, x->q) - target).norm(), x->error_m, 1e-12);
+    }
+    converged += r.converged();
+    reference_converged += ref.converged();
+    same_status += r.status == ref.status;
+    iterations += r.iterations;
+    reference_iterations += ref.iterations;
+    close += (r.q - ref.q).cwiseAbs().maxCoeff() < 1e-9 && r.iterations == ref.iterations;
+  }
+  EXPECT_LE(std::abs(converged - reference_converged), 0.005 * n)
+      << converged << " vs " << reference_converged << " of " << n;
+  EXPECT_GE(same_status, 0.98 * n);
+  EXPECT_NEAR(static_cast<double>(iterations) / reference_iterations, 1.0, 0.05);
+  // Most solves take the very same road: equal iteration counts, results within 1e-9 m.
+  EXPECT_GE(close, 0.9 * n) << close;
 }
 
 }  // namespace

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "support/reference_ik.hpp"
 
 namespace continuum {
 namespace {
@@ -174,6 +176,33 @@ TEST(Jacobian, BackboneJacobianMatchesCentralDifferencesAndIgnoresLaterSections)
       }
     }
   }
+}
+
+// The library's tip and Jacobian (shapes evaluated once, a backward pass of rotations applied to
+// vectors) against the reference's chain of 3 x 3 matrix products, at random poses and at poses
+// near the straight arm (the shape functions' series).
+TEST(Jacobian, TipAndJacobianEqualTheMatrixChainReferenceTo1e12) {
+  Rng rng(31);
+  double worst_tip = 0.0, worst_jacobian = 0.0;
+  for (int trial = 0; trial < 1200; ++trial) {
+    const double scale = trial < 1000 ? 1.0 : std::pow(10.0, -1.0 - trial % 8);
+    const Configuration q = scale * sampleFeasible(kArm.lengthLimit(), rng);
+    Vector3 tip, reference_tip;
+    const PointJacobian J = tipJacobian(kArm, q, &tip);
+    const PointJacobian reference = continuum_test::referenceTipJacobian(kArm, q, reference_tip);
+    worst_tip = std::max(worst_tip, (tip - reference_tip).cwiseAbs().maxCoeff());
+    worst_jacobian = std::max(worst_jacobian, (J - reference).cwiseAbs().maxCoeff());
+    EXPECT_EQ(tip, tipPosition(kArm, q));
+  }
+  EXPECT_LT(worst_tip, 1e-12);
+  EXPECT_LT(worst_jacobian, 1e-12);
+  // The bound is not loose: a 1e-9 m change of one coordinate moves the Jacobian by far more.
+  Configuration q = sampleFeasible(kArm.lengthLimit(), rng);
+  const PointJacobian J = tipJacobian(kArm, q);
+  q[3] += 1e-9;
+  Vector3 ignored;
+  EXPECT_GT((J - continuum_test::referenceTipJacobian(kArm, q, ignored)).cwiseAbs().maxCoeff(),
+            1e-9);
 }
 
 }  // namespace
