@@ -4,9 +4,9 @@
 // box: smaller b_k).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
@@ -51,6 +51,25 @@ struct ActiveSet {
 ActiveSet activeSet(const SectionBounds (&sections)[kSectionCount], const Configuration& q,
                     const Configuration& free_step);
 
+/// x = A^-1 b for a symmetric positive definite 3 x 3 A, by its Cholesky factor A = L L^T
+/// (what Eigen::LLT computes; written out because the IK solves one or two per trial step and
+/// Eigen's general-size factorisation costs several times more at this size).
+inline Vector3 solveSpd3(const Matrix3& A, const Vector3& b) {
+  const double l00 = std::sqrt(A(0, 0));
+  const double l10 = A(1, 0) / l00, l20 = A(2, 0) / l00;
+  const double l11 = std::sqrt(A(1, 1) - l10 * l10);
+  const double l21 = (A(2, 1) - l20 * l10) / l11;
+  const double l22 = std::sqrt(A(2, 2) - l20 * l20 - l21 * l21);
+  // L y = b, then L^T x = y.
+  const double y0 = b(0) / l00;
+  const double y1 = (b(1) - l10 * y0) / l11;
+  const double y2 = (b(2) - l20 * y0 - l21 * y1) / l22;
+  const double x2 = y2 / l22;
+  const double x1 = (y1 - l21 * x2) / l11;
+  const double x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+  return Vector3(x0, x1, x2);
+}
+
 /// The damped least-squares step dq = P J^T (J P J^T + lambda I)^-1 e, P the projector onto the
 /// free directions of the sections' polygons at @p q (the plain damped step, P = I, when none
 /// binds); @p JJt is J J^T. Fixed-size and heap-free.
@@ -59,7 +78,7 @@ inline Configuration constrainedDampedStep(const SectionBounds (&sections)[kSect
                                            const Vector3& error, const Configuration& q,
                                            double lambda) {
   const Matrix3 damping = lambda * Matrix3::Identity();
-  const Configuration free_step = J.transpose() * (JJt + damping).llt().solve(error);
+  const Configuration free_step = J.transpose() * solveSpd3(JJt + damping, error);
   const ActiveSet active = activeSet(sections, q, free_step);
   if (!active.constrained) return free_step;
   // J P, section by section (P is block diagonal; P = P^T = P^2).
@@ -68,7 +87,7 @@ inline Configuration constrainedDampedStep(const SectionBounds (&sections)[kSect
     JP.middleCols<2>(2 * i) = J.middleCols<2>(2 * i) * active.projector(i);
   }
   const Matrix3 JJ = JP * JP.transpose() + damping;
-  return JP.transpose() * JJ.llt().solve(error);
+  return JP.transpose() * solveSpd3(JJ, error);
 }
 
 /// Throws InputError for a non-positive or non-finite tolerance or damping, an iteration cap
