@@ -7,20 +7,12 @@
 namespace continuum {
 namespace detail {
 
-int freeDirections(const SectionBounds& bounds, const Eigen::Vector2d& l,
-                   const Eigen::Vector2d& step, Eigen::Vector2d& tangent) {
-  constexpr double kOnBoundary = 1e-12;
-  // n_k . l and n_k . step for the six normals (their entries are 0 and +-1: exact).
-  const double sum = l.x() + l.y(), step_sum = step.x() + step.y();
-  const double along[6] = {l.x(), l.y(), sum, -l.x(), -l.y(), -sum};
-  const double rate[6] = {step.x(), step.y(), step_sum, -step.x(), -step.y(), -step_sum};
-  int binding[6];
-  int count = 0;
-  for (int k = 0; k < 6; ++k) {
-    if (along[k] >= bounds.b[k] - kOnBoundary && rate[k] > 0.0) binding[count++] = k;
-  }
-  if (count == 0) return 2;
-  // Slide along one binding edge if that keeps every other binding edge satisfied.
+namespace {
+
+// The binding edges' slide: along one binding edge if that keeps every other binding edge
+// satisfied (1, @p tangent written), else pinned at a vertex (0).
+int slideAlongBindingEdge(const int (&binding)[6], int count, const Eigen::Vector2d& step,
+                          Eigen::Vector2d& tangent) {
   for (int a = 0; a < count; ++a) {
     const Eigen::Vector2d& n = kSectionEdgeNormals[binding[a]];
     const Eigen::Vector2d edge = Eigen::Vector2d(-n.y(), n.x()).normalized();
@@ -34,7 +26,25 @@ int freeDirections(const SectionBounds& bounds, const Eigen::Vector2d& l,
       return 1;
     }
   }
-  return 0;  // pinned at a vertex
+  return 0;
+}
+
+}  // namespace
+
+int freeDirections(const SectionBounds& bounds, const Eigen::Vector2d& l,
+                   const Eigen::Vector2d& step, Eigen::Vector2d& tangent) {
+  constexpr double kOnBoundary = 1e-12;
+  // n_k . l and n_k . step for the six normals (their entries are 0 and +-1: exact).
+  const double sum = l.x() + l.y(), step_sum = step.x() + step.y();
+  const double along[6] = {l.x(), l.y(), sum, -l.x(), -l.y(), -sum};
+  const double rate[6] = {step.x(), step.y(), step_sum, -step.x(), -step.y(), -step_sum};
+  int binding[6];
+  int count = 0;
+  for (int k = 0; k < 6; ++k) {
+    if (along[k] >= bounds.b[k] - kOnBoundary && rate[k] > 0.0) binding[count++] = k;
+  }
+  if (count == 0) return 2;
+  return slideAlongBindingEdge(binding, count, step, tangent);
 }
 
 ActiveSet activeSet(const SectionBounds (&sections)[kSectionCount], const Configuration& q,

@@ -22,13 +22,18 @@ bool isFeasible(const Configuration& q, double l_max, double tol) {
 
 Eigen::Vector2d projectSection(const Eigen::Vector2d& l23, double l_max) {
   if (sectionFeasible(l23, l_max, 0.0)) return l23;
-  // Outside a convex polygon the nearest point lies on its boundary: take the nearest of the
-  // nearest points of the six edges.
+  // Outside a convex polygon the nearest point lies on an edge whose constraint the point
+  // violates (x minus the nearest point lies in that point's normal cone): take the nearest of
+  // those edges' nearest points.
   const double a = l_max;
   const Eigen::Vector2d vertices[6] = {{a, 0.0}, {0.0, a}, {-a, a}, {-a, 0.0}, {0.0, -a}, {a, -a}};
+  const double x = l23.x(), y = l23.y();
+  // Edge k runs from vertex k to vertex k + 1.
+  const bool violated[6] = {x + y > a, y > a, x < -a, x + y < -a, y < -a, x > a};
   Eigen::Vector2d best = vertices[0];
   double best_distance2 = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 6; ++k) {
+    if (!violated[k]) continue;
     const Eigen::Vector2d& p0 = vertices[k];
     const Eigen::Vector2d edge = vertices[(k + 1) % 6] - p0;
     const double t = std::clamp((l23 - p0).dot(edge) / edge.squaredNorm(), 0.0, 1.0);
