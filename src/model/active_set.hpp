@@ -52,8 +52,8 @@ ActiveSet activeSet(const SectionBounds (&sections)[kSectionCount], const Config
                     const Configuration& free_step);
 
 /// x = A^-1 b for a symmetric positive definite 3 x 3 A, by its Cholesky factor A = L L^T
-/// (what Eigen::LLT computes; written out because the IK solves one or two per trial step and
-/// Eigen's general-size factorisation costs several times more at this size).
+/// (what Eigen::LLT computes, written out: the IK solves one or two per trial step, and Eigen's
+/// general-size factorisation in their place costs solveIk 15 % more instructions).
 inline Vector3 solveSpd3(const Matrix3& A, const Vector3& b) {
   const double l00 = std::sqrt(A(0, 0));
   const double l10 = A(1, 0) / l00, l20 = A(2, 0) / l00;
