@@ -33,13 +33,24 @@ struct ReferenceSection {
   Vector3 p, dp[2];
 };
 
-/// S = sin(a)/a, C = (1 - cos a)/a^2 and their derivatives in x = a^2 (series to x^3 near 0).
+/// S = sin(a)/a, C = (1 - cos a)/a^2 and their derivatives in x = a^2 (power series through
+/// x^4 near 0: S = sum (-x)^k / (2k+1)!, C = sum (-x)^k / (2k+2)!).
 inline void referenceShape(double x, double& S, double& C, double& dS, double& dC) {
   if (x < 1e-2) {
-    S = 1 - x / 6 + x * x / 120 - x * x * x / 5040;
-    C = 0.5 - x / 24 + x * x / 720 - x * x * x / 40320;
-    dS = -1.0 / 6 + x / 60 - x * x / 1680 + x * x * x / 90720;
-    dC = -1.0 / 24 + x / 360 - x * x / 13440 + x * x * x / 907200;
+    S = C = dS = dC = 0;
+    double power = 1, previous = 0, factorial = 1;  // (-x)^k, (-x)^(k-1) and (2k+1)!
+    for (int k = 0; k <= 5; ++k) {
+      if (k <= 4) {
+        S += power / factorial;
+        C += power / (factorial * (2 * k + 2));
+      }
+      // d/dx (-x)^k = -k (-x)^(k-1)
+      dS += -k * previous / factorial;
+      dC += -k * previous / (factorial * (2 * k + 2));
+      previous = power;
+      power *= -x;
+      factorial *= (2 * k + 2) * (2 * k + 3);
+    }
     return;
   }
   const double a = std::sqrt(x);
