@@ -6,7 +6,6 @@
 
 #include "continuum/common/error.hpp"
 #include "continuum/io/file_io.hpp"
-#include "continuum/workspace/workspace_grid.hpp"
 
 namespace continuum {
 

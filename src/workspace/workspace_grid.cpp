@@ -127,19 +127,6 @@ double squaredDistanceToBox(const Vector3& point_m, const Vector3& lo_m, const V
   return d2;
 }
 
-void validateSpheres(const std::vector<Sphere>& spheres) {
-  for (std::size_t s = 0; s < spheres.size(); ++s) {
-    if (!spheres[s].centre_m.allFinite()) {
-      throw InputError("obstacle " + std::to_string(s + 1) + ": centre is not finite");
-    }
-    if (!std::isfinite(spheres[s].radius_m) || spheres[s].radius_m <= 0.0) {
-      throw InputError("obstacle " + std::to_string(s + 1) +
-                       ": radius must be positive and finite (got " +
-                       std::to_string(spheres[s].radius_m) + " m)");
-    }
-  }
-}
-
 CubeObstacles::CubeObstacles(const WorkspaceGrid& grid, std::vector<Sphere> obstacles,
                              double margin_m)
     : grid_(grid), obstacles_(std::move(obstacles)), margin_m_(margin_m) {

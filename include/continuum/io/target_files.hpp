@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "continuum/common/types.hpp"
-#include "continuum/workspace/collision.hpp"
+#include "continuum/geometry/sphere.hpp"
 
 namespace continuum {
 

@@ -9,15 +9,10 @@
 #include <vector>
 
 #include "continuum/common/types.hpp"
+#include "continuum/geometry/sphere.hpp"
 #include "continuum/model/arm_model.hpp"
 
 namespace continuum {
-
-/// A spherical obstacle in the base frame.
-struct Sphere {
-  Vector3 centre_m = Vector3::Zero();  ///< centre [m]
-  double radius_m = 0.0;               ///< radius [m], > 0
-};
 
 /// How CollisionChecker computes distances. Both give the same answers (tests/test_collision
 /// checks validity identical and clearance within 1e-6 m on random scenes); Analytic is about

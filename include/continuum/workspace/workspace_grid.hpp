@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "continuum/common/types.hpp"
-#include "continuum/workspace/collision.hpp"
+#include "continuum/geometry/sphere.hpp"
 
 namespace continuum {
 
@@ -153,9 +153,5 @@ CubeObstacles cubeObstaclesForArm(const WorkspaceGrid& grid, std::vector<Sphere>
 
 /// Squared distance [m^2] from @p point_m to the closed axis-aligned box [lo_m, hi_m] (0 inside).
 double squaredDistanceToBox(const Vector3& point_m, const Vector3& lo_m, const Vector3& hi_m);
-
-/// Checks a list of spheres (obstacle files, scenarios): throws InputError naming the
-/// 1-based obstacle for a non-finite centre or a non-positive / non-finite radius.
-void validateSpheres(const std::vector<Sphere>& spheres);
 
 }  // namespace continuum
