@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "common/parallel.hpp"
 #include "continuum/common/error.hpp"
@@ -23,6 +24,27 @@ std::string describeCube(std::size_t k, const Vector3& c) {
   std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(),
                 c.y(), c.z());
   return buffer;
+}
+
+// Records a failure: the diagnostics, and the reason and flags derived from them. @p layer is
+// the cube index concerned (-1: none); @p cubes its centre (and the one before it).
+void fail(PlanResult& result, PlanOutcome outcome, std::string detail, int layer = -1,
+          std::vector<Vector3> cubes = {}) {
+  result.status = PlanStatus::Failed;
+  result.diagnostics = diagnose(outcome, std::move(detail));
+  result.diagnostics.layer = layer;
+  result.diagnostics.cube_centres_m = std::move(cubes);
+  result.reason = result.diagnostics.message();
+  result.failed_layer = layer;
+  result.stopped = outcome == PlanOutcome::Stopped;
+  result.layer_empty = outcome == PlanOutcome::EmptyLayer;
+  result.motions_blocked = outcome == PlanOutcome::BlockedMotion;
+}
+
+// The centres of cube k and of the cube before it (when there is one).
+std::vector<Vector3> cubesAt(const std::vector<Vector3>& centres, std::size_t k) {
+  if (k == 0) return {centres[0]};
+  return {centres[k - 1], centres[k]};
 }
 
 }  // namespace
@@ -142,8 +164,7 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
                          options.threads, options.should_stop);
     if (bf.stopped) {
       result.population_time_s = secondsSince(t0);
-      result.stopped = true;
-      result.reason = "stopped before every layer was filled";
+      fail(result, PlanOutcome::Stopped, "stopped before every layer was filled");
       return false;
     }
     binned = std::move(bf.binned);
@@ -167,8 +188,7 @@ bool fillLayers(const ArmModel& arm, const std::vector<Vector3>& centres, double
     result.layer_stats = std::move(pop.stats);
     if (pop.stopped) {
       result.population_time_s = secondsSince(t0);
-      result.stopped = true;
-      result.reason = "stopped before every layer was filled";
+      fail(result, PlanOutcome::Stopped, "stopped before every layer was filled");
       return false;
     }
   }
@@ -250,7 +270,7 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   PlanResult result;
   if (options.kind == PlannerKind::BruteForce) result.bf_neighbourhood = options.bf_neighbourhood;
   if (options.start && valid && !valid(*options.start)) {
-    result.reason = "the start configuration collides with an obstacle";
+    fail(result, PlanOutcome::InvalidStart, "the start configuration collides with an obstacle");
     return result;
   }
   LayeredGraph graph;
@@ -262,14 +282,13 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   }
   for (std::size_t k = 0; k < centres.size(); ++k) {
     if (!graph.layers[k + shift].empty()) continue;
-    result.failed_layer = static_cast<int>(k);
-    result.layer_empty = true;
-    result.reason = emptyLayerReason(k, centres[k], options, binned, result);
+    fail(result, PlanOutcome::EmptyLayer, emptyLayerReason(k, centres[k], options, binned, result),
+         static_cast<int>(k), {centres[k]});
     return result;
   }
   if (!options.goal_layer.empty() && graph.layers.back().empty()) {
-    result.reason =
-        "all " + std::to_string(options.goal_layer.size()) + " goal configurations collide";
+    fail(result, PlanOutcome::InvalidGoal,
+         "all " + std::to_string(options.goal_layer.size()) + " goal configurations collide");
     return result;
   }
   if (options.keep_layers)
@@ -285,25 +304,28 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   const LayeredPath best = searchWithMotionChecks(graph, options.motion_valid, so, result.motion);
   result.search_time_s = secondsSince(t1);
   if (best.stopped) {
-    result.stopped = true;
-    result.reason = "stopped during the layered search";
+    fail(result, PlanOutcome::Stopped, "stopped during the layered search");
     return result;
   }
   if (!best.found) {
     const auto k =
         static_cast<std::size_t>(std::max(best.blocked_layer - static_cast<int>(shift), 0));
-    result.motions_blocked = result.motion.edges_rejected > 0;
+    const bool blocked = result.motion.edges_rejected > 0;
+    const PlanOutcome outcome = blocked ? PlanOutcome::BlockedMotion : PlanOutcome::UnjoinedLayers;
     if (k >= centres.size()) {  // the goal layer
-      result.reason = "no collision-free motion joins " + describeCube(k - 1, centres[k - 1]) +
-                      " to a goal configuration";
+      fail(result, outcome,
+           "no collision-free motion joins " + describeCube(k - 1, centres[k - 1]) +
+               " to a goal configuration",
+           -1, {centres[k - 1]});
       return result;
     }
-    result.failed_layer = static_cast<int>(k);
-    result.reason = blockedReason(k, centres, options, result.motions_blocked);
+    fail(result, outcome, blockedReason(k, centres, options, blocked), static_cast<int>(k),
+         cubesAt(centres, k));
     return result;
   }
 
   result.status = PlanStatus::Planned;
+  result.diagnostics.outcome = PlanOutcome::Planned;
   result.metric_cost = best.cost;
   for (std::size_t k = 0; k < centres.size(); ++k)
     result.chosen.push_back(graph.layers[k + shift][best.vertex[k + shift]]);

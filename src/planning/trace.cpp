@@ -287,6 +287,20 @@ std::string tubeBlockedReason(const CubePath& path, int failed_layer, double rad
          " motions checked against the tube left it; a wider --tube or --tube off may plan)";
 }
 
+// The diagnostics of a failed cube-path query.
+PlanDiagnostics cubePathDiagnostics(const CubePath& path) {
+  PlanOutcome outcome = PlanOutcome::NoCubePath;
+  if (path.status == CubePathStatus::WaypointOutOfReach ||
+      path.status == CubePathStatus::WaypointUnusable) {
+    outcome = PlanOutcome::UnreachableWaypoint;
+  } else if (path.status == CubePathStatus::WaypointInObstacle) {
+    outcome = PlanOutcome::WaypointInObstacle;
+  }
+  PlanDiagnostics d = diagnose(outcome, path.reason);
+  d.waypoint = path.failed_waypoint;
+  return d;
+}
+
 // One planTrace call: the layered road with its cube repairs, then (point to point with a
 // start) the shortcut and the detour searches. Inputs are checked (checkRequest) before it is
 // made; it is used once and never moved (the classifier and the checks point into it).
@@ -342,8 +356,8 @@ class TraceRun {
       if (insurance_.found && anytime()) improveInsurance();
     }
     runLayeredStage(layeredOptions());
-    result_.layered_planned = result_.planned();
-    if (result_.planned()) {
+    result_.layered_planned = result_.diagnostics.planned();
+    if (result_.diagnostics.planned()) {
       if (request_.end_on_target && request_.goal_configurations.empty()) {
         Checks last_step{std::nullopt, checks_.valid, planner_.motion_valid};  // with the tube
         endOnTarget(arm_, request_, planner_, last_step, result_.plan);
@@ -363,10 +377,11 @@ class TraceRun {
  private:
   // The tip error and the on-target flag of the result, the last report, the total time.
   TraceResult finishRun() {
-    if (result_.planned() && !request_.point_to_point) measureDeviation();
+    if (result_.diagnostics.planned() && !request_.point_to_point) measureDeviation();
+    settleStatus();
     result_.tube_checks = tube_checks_.load();
     result_.tube_rejections = tube_rejections_.load();
-    if (result_.planned()) {
+    if (result_.diagnostics.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
       report(result_.plan.path.q, result_.plan.cost_s);
@@ -380,6 +395,24 @@ class TraceRun {
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
+  }
+
+  // The call and its plan hold a path.
+  void markPlanned() {
+    result_.diagnostics = PlanDiagnostics();
+    result_.diagnostics.outcome = PlanOutcome::Planned;
+    result_.plan.diagnostics = result_.diagnostics;
+    result_.plan.status = PlanStatus::Planned;
+    result_.plan.reason.clear();
+  }
+
+  // The status and reason, derived from the diagnostics (every road above sets them).
+  void settleStatus() {
+    if (result_.diagnostics.outcome == PlanOutcome::NotRun) {
+      throw InternalError("planTrace ended without an outcome");
+    }
+    result_.status = result_.diagnostics.planned() ? TraceStatus::Planned : TraceStatus::NoPath;
+    result_.reason = result_.diagnostics.planned() ? std::string() : result_.diagnostics.message();
   }
 
   // The tube's motion check before the collision check (it is the cheaper one); counted.
@@ -406,11 +439,15 @@ class TraceRun {
                                                     defaultTubeRadius(options_.cube_size_m));
     result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
     if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
-      result_.status = TraceStatus::NoPath;
+      result_.diagnostics = diagnose(PlanOutcome::OutsideTube,
+                                     "the one configuration of " +
+                                         describeLayer(result_.cube_path, 0) +
+                                         " has its tip outside the tracing tube");
+      result_.diagnostics.layer = 0;
+      result_.diagnostics.cube_centres_m = {result_.cube_path.centres_m[0]};
+      result_.plan.diagnostics = result_.diagnostics;
       result_.plan.status = PlanStatus::Failed;
-      result_.reason = "the one configuration of " + describeLayer(result_.cube_path, 0) +
-                       " has its tip outside the tracing tube";
-      result_.plan.reason = result_.reason;
+      result_.plan.reason = result_.diagnostics.message();
     }
   }
 
@@ -460,8 +497,7 @@ class TraceRun {
 
   TraceResult finishAtLowerBound() {
     setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
-    result_.status = TraceStatus::Planned;
-    result_.plan.status = PlanStatus::Planned;
+    markPlanned();
     result_.detour_path = true;
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
     return finishRun();
@@ -487,6 +523,7 @@ class TraceRun {
   void runLayeredStage(const PlannerOptions& layered) {
     const std::vector<Vector3> route = routeOf(arm_, grid_, request_, planner_);
     std::string first_failure;
+    PlanDiagnostics first_diagnostics;
     MotionCheckStats motion;  // over every attempt
     double population_s = 0.0, search_s = 0.0;
     for (;;) {
@@ -497,11 +534,15 @@ class TraceRun {
               : traceCubePath(grid_, route, classify_, path_options_);
       result_.cube_path_time_s += secondsSince(path_started);
       if (!cube_path.ok()) {
-        if (first_failure.empty()) result_.cube_path = cube_path;  // no cube path at all
-        result_.reason = first_failure.empty() ? cube_path.reason
-                                               : first_failure + "; no way around it after " +
-                                                     std::to_string(result_.cube_repairs) +
-                                                     " cube repairs (" + cube_path.reason + ")";
+        if (first_failure.empty()) {  // no cube path at all
+          result_.cube_path = cube_path;
+          result_.diagnostics = cubePathDiagnostics(cube_path);
+        } else {  // the first failure stands, with why the repairs ended
+          result_.diagnostics = first_diagnostics;
+          result_.diagnostics.detail = first_failure + "; no way around it after " +
+                                       std::to_string(result_.cube_repairs) + " cube repairs (" +
+                                       cube_path.reason + ")";
+        }
         break;
       }
       result_.cube_path = std::move(cube_path);
@@ -512,22 +553,29 @@ class TraceRun {
         result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
                                                 tube_->radius(), !request_.obstacles.empty(),
                                                 tube_rejections_.load(), tube_checks_.load());
+        result_.plan.diagnostics.detail = result_.plan.reason;
       }
       population_s += result_.plan.population_time_s;
       search_s += result_.plan.search_time_s;
       motion += result_.plan.motion;
       if (result_.plan.planned()) {
-        result_.status = TraceStatus::Planned;
-        result_.reason.clear();
+        markPlanned();
         break;
       }
-      if (first_failure.empty()) first_failure = result_.plan.reason;
-      result_.reason = result_.plan.reason;
+      if (first_failure.empty()) {
+        first_failure = result_.plan.reason;
+        first_diagnostics = result_.plan.diagnostics;
+      }
+      result_.diagnostics = result_.plan.diagnostics;
       const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
                                                            options_.max_cube_repairs_with_insurance)
                                                : options_.max_cube_repairs;
-      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs ||
-          (layered.should_stop && layered.should_stop())) {
+      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) break;
+      if (layered.should_stop && layered.should_stop()) {  // a repair might have planned
+        result_.diagnostics = diagnose(PlanOutcome::Stopped, "stopped after " +
+                                                                 std::to_string(result_.cube_repairs) +
+                                                                 " cube repairs: " +
+                                                                 result_.plan.reason);
         break;
       }
       banned_.insert(result_.cube_path.cubes[static_cast<std::size_t>(result_.plan.failed_layer)]);
@@ -542,7 +590,7 @@ class TraceRun {
   // goal configuration); a stopped or failed layered stage leaves the insurance.
   void refineWithDetours() {
     const bool layered_reaches =
-        result_.planned() &&
+        result_.diagnostics.planned() &&
         (tipPosition(arm_, result_.plan.path.q.back()) - request_.waypoints_m.back()).norm() <=
             0.5 * request_.goal_tolerance_m;
     std::vector<Configuration> initial;
@@ -570,7 +618,7 @@ class TraceRun {
       }
     }
     // The layered path stays when it is on target and no slower (it may have been reported).
-    const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
+    const bool keep_layered = result_.diagnostics.planned() && reachesTarget(result_.plan.path.q);
     if (path.empty() && insurance_.found &&
         (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
       path = insurance_.path;  // no round ran (stopped) or none found a path
@@ -579,11 +627,9 @@ class TraceRun {
     if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
-      result_.status = TraceStatus::Planned;
-      result_.plan.status = PlanStatus::Planned;
-      result_.reason.clear();
-      result_.plan.reason.clear();
+      markPlanned();
       result_.plan.failed_layer = -1;
+      result_.plan.stopped = result_.plan.layer_empty = result_.plan.motions_blocked = false;
     }
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
   }

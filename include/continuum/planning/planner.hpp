@@ -18,6 +18,7 @@
 #include "continuum/planning/layered_graph.hpp"
 #include "continuum/planning/lookup_table.hpp"
 #include "continuum/planning/motion_checked_search.hpp"
+#include "continuum/planning/outcome.hpp"
 #include "continuum/planning/population.hpp"
 #include "continuum/planning/timed_path.hpp"
 
@@ -80,15 +81,19 @@ TimeMetric timeMetricOf(const ArmModel& arm, const PlannerOptions& options);
 
 enum class PlanStatus { Planned, Failed };
 
-/// Outcome of planOnCubePath. A failure is a status with a reason, never an exception.
+/// Outcome of planOnCubePath. A failure is an outcome with diagnostics, never an exception;
+/// status, reason and the flags below are derived from the diagnostics.
 struct PlanResult {
+  /// Planned, or why not: Stopped, InvalidStart, InvalidGoal, EmptyLayer, BlockedMotion or
+  /// UnjoinedLayers, with the layer and cubes concerned.
+  PlanDiagnostics diagnostics;
   PlanStatus status = PlanStatus::Failed;
-  std::string reason;        ///< why it failed (empty when planned)
-  int failed_layer = -1;     ///< the layer (cube index in the path) that failed, or -1
-  bool stopped = false;      ///< should_stop fired
-  bool layer_empty = false;  ///< the failure is an empty layer (else: layers not joined)
-  /// The failure is that no collision-free motion joins layer failed_layer - 1 to failed_layer
-  /// (the layers are joined only through motions in collision).
+  std::string reason;        ///< diagnostics.message() (empty when planned)
+  int failed_layer = -1;     ///< diagnostics.layer: the layer (cube index) that failed, or -1
+  bool stopped = false;      ///< outcome Stopped: should_stop fired
+  bool layer_empty = false;  ///< outcome EmptyLayer
+  /// Outcome BlockedMotion: no collision-free motion joins layer failed_layer - 1 to
+  /// failed_layer (the layers are joined only through motions in collision).
   bool motions_blocked = false;
   int bf_neighbourhood = 0;             ///< BF: the neighbourhood used (0 for IK planners)
   std::vector<int> layer_counts;        ///< configurations per layer (after validity)

@@ -28,6 +28,7 @@
 
 #include "continuum/model/arm_model.hpp"
 #include "continuum/planning/lookup_table.hpp"
+#include "continuum/planning/outcome.hpp"
 #include "continuum/planning/planner.hpp"
 #include "continuum/workspace/collision.hpp"
 #include "continuum/workspace/cube_path.hpp"
@@ -152,10 +153,15 @@ struct TraceOptions {
 
 enum class TraceStatus { Planned, NoPath };
 
-/// Outcome of planTrace. Planning failures are a status with a reason; never an exception.
+/// Outcome of planTrace. Planning failures are an outcome with diagnostics, never an exception.
 struct TraceResult {
+  /// Planned, or why not (every PlanOutcome but NotRun): the cube-path outcomes name the target
+  /// point, the layer outcomes the layer and its cubes. After cube repairs: the first failure's
+  /// when no cube path leads around the banned cubes, the last one's when it cannot be repaired
+  /// or the repairs ran out, Stopped when the stop ended them. status and reason derive from it.
+  PlanDiagnostics diagnostics;
   TraceStatus status = TraceStatus::NoPath;
-  std::string reason;        ///< why there is no path (empty when planned)
+  std::string reason;        ///< diagnostics.message(): why there is no path (empty when planned)
   CubePath cube_path;        ///< the cube path (its status says whether it was found)
   PlanResult plan;           ///< layers, search and trajectory (when a cube path exists)
   int cube_repairs = 0;      ///< cubes banned and the cube path re-planned
@@ -182,6 +188,7 @@ struct TraceResult {
   std::uint64_t tube_checks = 0;      ///< motions checked against the tube
   std::uint64_t tube_rejections = 0;  ///< of them leaving it (unusable edges)
   bool planned() const { return status == TraceStatus::Planned; }
+  PlanOutcome outcome() const { return diagnostics.outcome; }
 };
 
 /// Plans @p request. The IK planners need @p reach (built on a grid of origin 0 and cube size
