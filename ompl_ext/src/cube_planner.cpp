@@ -231,6 +231,40 @@ std::vector<Configuration> goalStates(const ob::SpaceInformationPtr& si, const o
 
 }  // namespace
 
+ob::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome) {
+  using continuum::PlanOutcome;
+  switch (outcome) {
+    case PlanOutcome::Planned: return ob::PlannerStatus::EXACT_SOLUTION;
+    case PlanOutcome::Stopped: return ob::PlannerStatus::TIMEOUT;
+    case PlanOutcome::InvalidStart: return ob::PlannerStatus::INVALID_START;
+    case PlanOutcome::InvalidGoal:
+    case PlanOutcome::UnreachableWaypoint:
+    case PlanOutcome::WaypointInObstacle:
+    case PlanOutcome::NoCubePath: return ob::PlannerStatus::INVALID_GOAL;
+    case PlanOutcome::EmptyLayer:
+    case PlanOutcome::BlockedMotion:
+    case PlanOutcome::UnjoinedLayers:
+    case PlanOutcome::OutsideTube: return ob::PlannerStatus::ABORT;
+    case PlanOutcome::NotRun: break;
+  }
+  return ob::PlannerStatus::UNKNOWN;
+}
+
+namespace {
+
+// What lastRun().message puts before the reason of a road without a path.
+std::string messagePrefix(continuum::PlanOutcome outcome) {
+  using continuum::PlanOutcome;
+  if (outcome == PlanOutcome::Stopped) return "time limit hit: ";
+  if (outcome == PlanOutcome::UnreachableWaypoint || outcome == PlanOutcome::WaypointInObstacle ||
+      outcome == PlanOutcome::NoCubePath) {
+    return "no cube path: ";
+  }
+  return "";
+}
+
+}  // namespace
+
 bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRequest& request,
                                   ob::PlannerStatus& status, std::string& message) {
   const continuum::ArmModel& model = arm();
@@ -477,12 +511,8 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   const continuum::TraceResult& result = *failed;
   recordRun(result);
   if (!result.planned()) {
-    if (result.plan.stopped || ptc.eval()) {
-      last_run_.message = "time limit hit: " + result.reason;
-      return ob::PlannerStatus::TIMEOUT;
-    }
-    last_run_.message = (result.cube_path.ok() ? "" : "no cube path: ") + result.reason;
-    return result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL;
+    last_run_.message = messagePrefix(result.outcome()) + result.reason;
+    return plannerStatusOf(result.outcome());
   }
   return addApproximate(result, request);
 }

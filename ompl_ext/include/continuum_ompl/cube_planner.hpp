@@ -52,6 +52,13 @@ struct CubeRunInfo {
   std::uint64_t seed = 0;             ///< the seed of the first road run of the solve
 };
 
+/// The PlannerStatus of a road's outcome: EXACT_SOLUTION for Planned; TIMEOUT for Stopped;
+/// INVALID_START for InvalidStart; INVALID_GOAL for InvalidGoal and the cube-path outcomes
+/// (UnreachableWaypoint, WaypointInObstacle, NoCubePath: the cube graph does not reach the
+/// goal); ABORT for the layer outcomes (EmptyLayer, BlockedMotion, UnjoinedLayers,
+/// OutsideTube); UNKNOWN for NotRun.
+ompl::base::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome);
+
 /// Base class of CubeIKSequential, CubeIKGlobal and CubeBruteForce.
 ///
 /// solve(ptc) is a thin adapter over the one planning road, continuum::planTrace (trace.hpp):
@@ -80,9 +87,8 @@ struct CubeRunInfo {
 ///     one road run, its solutions added as above. Any other objective is refused (ABORT,
 ///     with the reason): the road minimises the time rule only;
 ///  7. when no solution satisfies the goal exactly, the road's path is added as approximate
-///     (with the goal distance). A road that finds no path adds nothing: TIMEOUT when ptc
-///     fired, INVALID_GOAL when no cube path exists, ABORT otherwise, with the reason in
-///     lastRun().message.
+///     (with the goal distance). A road that finds no path adds nothing; its status is
+///     plannerStatusOf(the road's outcome), with the reason in lastRun().message.
 ///
 /// solve() may be called again without clear(): for the same start and goal it continues
 /// (further road runs with new seeds; only solutions better under the objective are added),
