@@ -88,8 +88,9 @@ void registerTrace(CLI::App& app, Context& context) {
       }
       std::cout << out.str();
       if (!result.planned()) {
-        std::cerr << "continuum-plan: no path: " << result.reason << '\n';
-        return kExitNotConverged;
+        std::cerr << "continuum-plan: no path (" << continuum::toString(result.outcome())
+                  << "): " << result.reason << '\n';
+        return kExitNotConverged;  // every outcome but planned
       }
       if (written == kExitDsf) {
         std::cerr << "continuum-plan: retime: no timing passes the validation (DSF)\n";

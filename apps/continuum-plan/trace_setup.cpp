@@ -259,7 +259,12 @@ void startTheClock(TraceSetup& setup) {
 nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResult& result) {
   nlohmann::json j;
   j["status"] = result.planned() ? "planned" : "no_path";
-  if (!result.planned()) j["reason"] = result.reason;
+  j["outcome"] = continuum::toString(result.outcome());
+  if (!result.planned()) {
+    j["reason"] = result.reason;
+    if (result.diagnostics.waypoint >= 0) j["failed_waypoint"] = result.diagnostics.waypoint;
+    if (result.diagnostics.layer >= 0) j["failed_layer"] = result.diagnostics.layer;
+  }
   j["target"] = setup.target_name;
   j["planner"] = continuum::toString(setup.options.planner.kind);
   j["metric"] = continuum::toString(setup.options.planner.metric);
@@ -308,6 +313,7 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
 std::string formatTraceSummary(const nlohmann::json& j) {
   std::ostringstream out;
   out << "status " << j["status"].get<std::string>() << '\n';
+  if (j["outcome"] != "planned") out << "outcome " << j["outcome"].get<std::string>() << '\n';
   if (j.contains("reason")) out << "reason " << j["reason"].get<std::string>() << '\n';
   out << "target " << j["target"].get<std::string>() << " (" << j["waypoints"].get<int>()
       << " waypoints, " << j["obstacles"].get<int>() << " obstacles)\n"

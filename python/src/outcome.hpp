@@ -1,6 +1,6 @@
 /// @file outcome.hpp
-/// A planner outcome for Python, read from what planTrace reports (its status, the cube path's
-/// status and the plan's flags), so that callers need not match reason texts.
+/// A planner outcome for Python: planTrace's PlanDiagnostics by name, so that callers need not
+/// match reason texts.
 #pragma once
 
 #include <string>
@@ -11,10 +11,11 @@ namespace continuum_py {
 
 /// Why planTrace did or did not plan, with where it failed.
 struct Outcome {
-  /// "planned", "stopped", "unreachable_waypoint", "waypoint_in_obstacle", "no_cube_path",
-  /// "invalid_start", "empty_layer", "blocked_motion" or "no_path" (none of these).
-  std::string name = "no_path";
-  int failed_waypoint = -1;  ///< 0-based waypoint of a cube-path failure, else -1
+  /// continuum::toString(PlanOutcome): "planned", "stopped", "unreachable_waypoint",
+  /// "waypoint_in_obstacle", "no_cube_path", "invalid_start", "invalid_goal", "empty_layer",
+  /// "blocked_motion", "unjoined_layers" or "outside_tube".
+  std::string name = "not_run";
+  int failed_waypoint = -1;  ///< 0-based target point of a cube-path failure, else -1
   int failed_layer = -1;     ///< 0-based layer (cube of the path) that failed, else -1
 };
 

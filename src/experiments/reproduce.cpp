@@ -79,8 +79,7 @@ void planCell(const ArmModel& arm, ReproduceResult& r, ReproduceCell& cell,
   request.obstacles = scenario.obstacles;
   request.point_to_point = scenario.group == ScenarioGroup::Obstacles;
   cell.trace = planTrace(arm, request, cellTraceOptions(r, cell, start), &reach, &table);
-  if (!cell.trace.planned() && start &&
-      cell.trace.reason.find("start configuration collides") != std::string::npos) {
+  if (start && cell.trace.outcome() == PlanOutcome::InvalidStart) {
     start.reset();
     r.start_notes[cell.scenario] = "no common start (it collides with an obstacle)";
     cell.trace = planTrace(arm, request, cellTraceOptions(r, cell, start), &reach, &table);
