@@ -91,10 +91,14 @@ TEST_F(TraceCli, BruteForceWithATinyTable) {
 
 TEST_F(TraceCli, UnreachableWaypointIsExitThreeAndWritesNothing) {
   const std::string out = dir() + "/never.csv";
-  const auto r =
-      runCli("trace --shape circle --centre 0 0 1.5 --size 0.05 " + cache() + "--out " + out);
+  const auto r = runCli("trace --shape circle --centre 0 0 1.5 --size 0.05 " + cache() +
+                        "--out " + out + " --json");
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_NE(r.err.find("waypoint"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no path (unreachable_waypoint)"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "no_path");
+  EXPECT_EQ(j["outcome"], "unreachable_waypoint");
+  EXPECT_EQ(j["failed_waypoint"], 0);
   EXPECT_FALSE(exists(out));
 }
 

@@ -143,9 +143,13 @@ TEST(Planner, UnreachableCubeFailsWithItsLayer) {
   o.max_extra_solves = 20;
   const PlanResult r = planOnCubePath(kArm, path, kSize, {}, o);
   EXPECT_FALSE(r.planned());
+  EXPECT_EQ(r.diagnostics.outcome, continuum::PlanOutcome::EmptyLayer) << r.reason;
+  EXPECT_EQ(r.diagnostics.layer, 3);
   EXPECT_EQ(r.failed_layer, 3);
+  ASSERT_EQ(r.diagnostics.cube_centres_m.size(), 1u);
+  EXPECT_EQ(r.diagnostics.cube_centres_m[0], path[3]);
+  EXPECT_EQ(r.reason, r.diagnostics.message());
   EXPECT_NE(r.reason.find("layer 3"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("is empty"), std::string::npos) << r.reason;
   EXPECT_EQ(r.layer_counts.back(), 0);
 }
 
@@ -155,7 +159,34 @@ TEST(Planner, CollidingStartFails) {
   const Validity valid = [](const Configuration& q) { return q.norm() > 1e-3; };
   const PlanResult r = planOnCubePath(kArm, circlePath(0.15, 0.6, 3), kSize, valid, o);
   EXPECT_FALSE(r.planned());
-  EXPECT_NE(r.reason.find("start"), std::string::npos);
+  EXPECT_EQ(r.diagnostics.outcome, continuum::PlanOutcome::InvalidStart) << r.reason;
+  EXPECT_EQ(r.diagnostics.layer, -1);
+}
+
+TEST(Planner, OutcomesOfAStopAndOfCollidingGoalsAndMotions) {
+  const std::vector<Vector3> path = circlePath(0.15, 0.6, 3);
+  PlannerOptions o;
+  o.per_cube = 10;
+  o.should_stop = [] { return true; };
+  const PlanResult stopped = planOnCubePath(kArm, path, kSize, {}, o);
+  EXPECT_EQ(stopped.diagnostics.outcome, continuum::PlanOutcome::Stopped) << stopped.reason;
+  EXPECT_TRUE(stopped.stopped);
+  o.should_stop = {};
+  Configuration goal = Configuration::Constant(0.001);
+  o.goal_layer = {goal};
+  const Validity not_goal = [goal](const Configuration& q) { return !(q == goal); };
+  const PlanResult no_goal = planOnCubePath(kArm, path, kSize, not_goal, o);
+  EXPECT_EQ(no_goal.diagnostics.outcome, continuum::PlanOutcome::InvalidGoal) << no_goal.reason;
+  o.goal_layer.clear();
+  o.motion_valid = [](const Configuration&, const Configuration&) { return false; };
+  const PlanResult blocked = planOnCubePath(kArm, path, kSize, {}, o);
+  EXPECT_EQ(blocked.diagnostics.outcome, continuum::PlanOutcome::BlockedMotion) << blocked.reason;
+  EXPECT_EQ(blocked.diagnostics.layer, 1);
+  EXPECT_EQ(blocked.diagnostics.cube_centres_m, (std::vector<Vector3>{path[0], path[1]}));
+  EXPECT_TRUE(blocked.motions_blocked);
+  o.motion_valid = {};
+  const PlanResult planned = planOnCubePath(kArm, path, kSize, {}, o);
+  EXPECT_EQ(planned.diagnostics.outcome, continuum::PlanOutcome::Planned) << planned.reason;
 }
 
 TEST(Planner, BruteForcePlansThroughTableCubes) {
@@ -191,7 +222,8 @@ TEST(Planner, BruteForcePlansThroughTableCubes) {
     checkPlan(one, path, {}, o, size);
     EXPECT_GE(one.metric_cost, r.metric_cost * (1 - 1e-12));
   } else {
-    EXPECT_NE(one.reason.find("no path reaches"), std::string::npos) << one.reason;
+    EXPECT_EQ(one.diagnostics.outcome, continuum::PlanOutcome::UnjoinedLayers) << one.reason;
+    EXPECT_GT(one.diagnostics.layer, 0);
   }
   // Automatic neighbourhood: the smallest that plans, never wider than needed.
   o.bf_neighbourhood = 0;
@@ -221,6 +253,8 @@ TEST(Planner, BruteForcePlansThroughTableCubes) {
   std::vector<Vector3> bad{path[0], Vector3(2.0, 0, 0)};
   const PlanResult f = planOnCubePath(kArm, bad, size, {}, o);
   EXPECT_FALSE(f.planned());
+  EXPECT_EQ(f.diagnostics.outcome, continuum::PlanOutcome::EmptyLayer) << f.reason;
+  EXPECT_EQ(f.diagnostics.layer, 1);
   EXPECT_NE(f.reason.find("holds no configuration"), std::string::npos) << f.reason;
   EXPECT_TRUE(f.layer_empty);
   o.table = nullptr;

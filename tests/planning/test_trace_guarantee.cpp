@@ -360,7 +360,7 @@ TEST(TraceGuarantee, BlockedLayersGiveANoPathNamingTheCubes) {
   const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
   // The start itself collides with the sphere on its body: a clear no-path.
   EXPECT_FALSE(res.planned());
-  EXPECT_NE(res.reason.find("start"), std::string::npos) << res.reason;
+  EXPECT_EQ(res.outcome(), continuum::PlanOutcome::InvalidStart) << res.reason;
 }
 
 TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
