@@ -20,7 +20,7 @@ using GridCoordinates = std::array<int, kConfigurationSize>;
 // The stop hook, latched: once it fired every later poll says stop (thread-safe).
 class StopLatch {
  public:
-  explicit StopLatch(const std::function<bool()>& should_stop) : should_stop_(should_stop) {}
+  explicit StopLatch(const StopCondition& should_stop) : should_stop_(should_stop) {}
   bool operator()() {
     if (stopped_.load(std::memory_order_relaxed)) return true;
     if (should_stop_ && should_stop_()) stopped_ = true;
@@ -29,7 +29,7 @@ class StopLatch {
   bool fired() const { return stopped_.load(std::memory_order_relaxed); }
 
  private:
-  const std::function<bool()>& should_stop_;
+  const StopCondition& should_stop_;
   std::atomic<bool> stopped_{false};
 };
 
@@ -110,7 +110,7 @@ std::vector<std::uint32_t> nearByOffsets(const LookupTable& table,
 
 BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Vector3>& centres,
                                   double cube_size_m, const Validity& valid, int neighbourhood,
-                                  int threads, const std::function<bool()>& should_stop) {
+                                  int threads, const StopCondition& should_stop) {
   if (centres.empty()) throw InputError("the cube path is empty");
   if (!(std::abs(cube_size_m - table.cubeSize()) <= 1e-12 * table.cubeSize())) {
     throw InputError("cube size " + std::to_string(cube_size_m) +

@@ -36,7 +36,7 @@ std::vector<AdjacencyList>& materialize(LayeredGraph& graph, std::size_t k) {
 // the slower ones are dropped unchecked. Polls @p stop per vertex; false when it fired.
 bool checkPairCompletely(LayeredGraph& graph, std::size_t k, const MotionValidity& motion_valid,
                          const std::unordered_set<std::uint64_t>& known_good, int per_vertex,
-                         const std::function<bool()>& stop, int threads, MotionCheckStats& stats) {
+                         const StopCondition& stop, int threads, MotionCheckStats& stats) {
   auto& lists = materialize(graph, k);
   std::vector<std::uint64_t> checked(lists.size(), 0), rejected(lists.size(), 0);
   std::atomic<bool> stopped{false};

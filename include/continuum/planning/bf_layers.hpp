@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/planning/layered_graph.hpp"
 #include "continuum/planning/lookup_table.hpp"
@@ -32,6 +33,6 @@ struct BruteForceLayers {
 BruteForceLayers bruteForceLayers(const LookupTable& table,
                                   const std::vector<Vector3>& cube_centres_m, double cube_size_m,
                                   const Validity& valid, int neighbourhood = 1, int threads = 0,
-                                  const std::function<bool()>& should_stop = {});
+                                  const StopCondition& should_stop = {});
 
 }  // namespace continuum

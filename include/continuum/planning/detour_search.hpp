@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/planning/goal_configuration.hpp"
@@ -39,7 +40,7 @@ struct DetourOptions {
   std::uint64_t seed = 1;           ///< seed of the samples (the result is deterministic)
   /// Polled before every motion check; once true the best path so far is returned. Empty =
   /// never.
-  std::function<bool()> should_stop;
+  StopCondition should_stop;
 };
 
 /// Outcome of searchDetours.

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
@@ -62,7 +63,7 @@ struct GoalConfigurationOptions {
   std::uint64_t seed = 1;   ///< seed of the random starts (the result is deterministic)
   /// Polled before every IK solve; once true the search ends with the best solution so far
   /// (found = false when there is none). Empty = never.
-  std::function<bool()> should_stop;
+  StopCondition should_stop;
 };
 
 /// Outcome of timeOptimalGoalConfiguration.

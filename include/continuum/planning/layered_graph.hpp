@@ -32,6 +32,7 @@
 #include <optional>
 #include <vector>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 
@@ -104,7 +105,7 @@ struct LayeredSearchOptions {
   int table_min_states = 64;
   /// Polled on the calling thread before each layer; once it returns true the search gives up
   /// and returns found = false with stopped = true. Empty = never.
-  std::function<bool()> should_stop;
+  StopCondition should_stop;
 };
 
 /// The optimum path of a layered graph.

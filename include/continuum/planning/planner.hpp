@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
@@ -70,10 +71,10 @@ struct PlannerOptions : LayerFillOptions {
   bool keep_layers = false;
   /// Lazy motion checks: a layer pair is checked completely after this many rejected edges.
   int full_check_after = 1;
-  /// Polled between IK solves (thread-safe; IK planners) and before each layer of the search;
-  /// when it returns true planOnCubePath returns Failed with PlanResult::stopped set.
-  /// Empty = never.
-  std::function<bool()> should_stop;
+  /// Polled between IK solves (IK planners) and before each layer of the search; when it
+  /// fires planOnCubePath returns outcome Stopped. Default: never. planTrace hands it to every
+  /// stage it runs.
+  StopCondition should_stop;
 };
 
 /// The time metric @p options describe for @p arm (defaults filled in, validated).

@@ -23,6 +23,7 @@
 #include <optional>
 #include <vector>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
@@ -68,7 +69,7 @@ struct PopulationOptions : LayerFillOptions {
   int threads = 0;         ///< worker threads, 0 = all cores
   /// Polled (from any worker thread, so it must be thread-safe) between IK solves; once it
   /// returns true the population stops early and Population::stopped is set. Empty = never.
-  std::function<bool()> should_stop;
+  StopCondition should_stop;
 };
 
 /// What happened in one layer.

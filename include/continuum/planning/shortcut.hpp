@@ -27,6 +27,7 @@
 #include <functional>
 #include <vector>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/planning/layered_graph.hpp"
 
@@ -49,7 +50,7 @@ struct ShortcutOptions {
   std::uint64_t seed = 1;  ///< seed of pass 2's pairs (the result is deterministic)
   /// Polled before every predicate call; once it returns true the best path so far is returned
   /// with stopped = true. Empty = never.
-  std::function<bool()> should_stop;
+  StopCondition should_stop;
 };
 
 /// Outcome of shortcutPath.
