@@ -470,13 +470,8 @@ int run(const Settings& s) {
           options.improve_until_stopped = s.anytime;
           options.detour_threads = s.threads;
           if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
-          const auto deadline = std::chrono::steady_clock::now() +
-                                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(s.time_limit_s -
-                                                                  s.stop_margin_s));
-          options.planner.should_stop = [deadline] {
-            return std::chrono::steady_clock::now() >= deadline;
-          };
+          options.planner.should_stop =
+              continuum::StopCondition::after(s.time_limit_s - s.stop_margin_s);
           if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
             options.planner.should_stop = nullptr;
             options.improve_until_stopped = false;

@@ -290,16 +290,13 @@ int main(int argc, char** argv) {
     options.planner.bf_neighbourhood = static_cast<int>(problem_rng.below(4));  // 0 = automatic
     // Random stop conditions: none, after K polls, or a wall-clock deadline.
     const std::uint64_t stop_kind = problem_rng.below(4);
-    auto polls = std::make_shared<std::atomic<long>>(0);
-    const long stop_after = static_cast<long>(problem_rng.below(400));
+    const std::uint64_t stop_after = problem_rng.below(400);
     const auto deadline =
         std::chrono::steady_clock::now() + std::chrono::microseconds(problem_rng.below(200'000));
     if (stop_kind == 1) {
-      options.planner.should_stop = [polls, stop_after] { return ++*polls > stop_after; };
+      options.planner.should_stop = continuum::StopCondition::afterPolls(stop_after);
     } else if (stop_kind == 2) {
-      options.planner.should_stop = [deadline] {
-        return std::chrono::steady_clock::now() > deadline;
-      };
+      options.planner.should_stop = continuum::StopCondition::at(deadline);
     }
     ++t.problems;
     try {

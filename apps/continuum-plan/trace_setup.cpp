@@ -248,12 +248,7 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
 
 void startTheClock(TraceSetup& setup) {
   if (!(setup.time_limit_s > 0.0)) return;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(setup.time_limit_s));
-  setup.options.planner.should_stop = [deadline] {
-    return std::chrono::steady_clock::now() >= deadline;
-  };
+  setup.options.planner.should_stop = continuum::StopCondition::after(setup.time_limit_s);
 }
 
 nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResult& result) {

@@ -339,7 +339,7 @@ bool CubePlannerBase::roadValidity(continuum::TraceRequest& request,
 }
 
 continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
-                                                    const std::function<bool()>& stop,
+                                                    const continuum::StopCondition& stop,
                                                     continuum::TraceRequest& request) const {
   continuum::TraceOptions options;
   options.cube_size_m = cube_size_m_;
@@ -461,7 +461,9 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
                                             const ob::OptimizationObjectivePtr& objective,
                                             bool optimizing) {
   threshold_met_ = false;
-  const std::function<bool()> stop = [this, &ptc] { return threshold_met_.load() || ptc.eval(); };
+  // OMPL's termination condition wrapped into the road's stop, with the met cost threshold.
+  const continuum::StopCondition stop = continuum::StopCondition::onFlag(threshold_met_) |
+                                        continuum::StopCondition([&ptc] { return ptc.eval(); });
   continuum::TraceOptions options = roadOptions(start, stop, request);
   options.improve_until_stopped = optimizing;
   std::shared_ptr<const continuum::ReachabilityMap> reach;

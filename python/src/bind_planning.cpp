@@ -90,12 +90,9 @@ continuum::TraceResult planWithoutGil(const ArmHandle& arm, TraceProblem& p, dou
   const auto planning_started = std::chrono::steady_clock::now();
   setup_time_s = std::chrono::duration<double>(planning_started - t0).count();
   if (time_limit_s > 0.0) {  // the clock starts after the setup, as in the CLI
-    const auto deadline =
+    p.options.planner.should_stop = continuum::StopCondition::at(
         planning_started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                               std::chrono::duration<double>(time_limit_s));
-    p.options.planner.should_stop = [deadline] {
-      return std::chrono::steady_clock::now() >= deadline;
-    };
+                               std::chrono::duration<double>(time_limit_s)));
   }
   return continuum::planTrace(arm.model(), p.request, p.options, reach.get(), table.get());
 }

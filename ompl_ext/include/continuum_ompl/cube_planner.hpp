@@ -274,7 +274,7 @@ class CubePlannerBase : public ompl::base::Planner {
   /// The planTrace options of one solve from @p start: the parameters, the stop by @p ptc (kept
   /// by reference) and the space's validity (also the obstacles of @p request).
   continuum::TraceOptions roadOptions(const continuum::Configuration& start,
-                                      const std::function<bool()>& stop,
+                                      const continuum::StopCondition& stop,
                                       continuum::TraceRequest& request) const;
   /// The road's validity from the space's checker; true when it is a ContinuumValidityChecker
   /// (thread-safe checks, ours), false for another (through the SpaceInformation).
