@@ -245,6 +245,24 @@ std::string blockedReason(std::size_t k, const std::vector<Vector3>& centres,
          std::to_string(w) + " step" + (w == 1 ? "" : "s") + "; a wider BF neighbourhood may help)";
 }
 
+// Records that no path reaches cube k of the path (k = the number of cubes: the goal layer):
+// BlockedMotion when motions were rejected, else UnjoinedLayers.
+void failUnjoined(int k, const std::vector<Vector3>& centres, const PlannerOptions& options,
+                  PlanResult& result) {
+  const bool blocked = result.motion.edges_rejected > 0;
+  const PlanOutcome outcome = blocked ? PlanOutcome::BlockedMotion : PlanOutcome::UnjoinedLayers;
+  const auto layer = static_cast<std::size_t>(k);
+  if (layer >= centres.size()) {
+    fail(result, outcome,
+         "no collision-free motion joins " + describeCube(layer - 1, centres[layer - 1]) +
+             " to a goal configuration",
+         -1, {centres[layer - 1]});
+    return;
+  }
+  fail(result, outcome, blockedReason(layer, centres, options, blocked), k,
+       cubesAt(centres, layer));
+}
+
 // Merges consecutive identical configurations (zero-time steps) and times the path by the rule.
 void timeChosenPath(const ArmModel& arm, const std::vector<Configuration>& path,
                     const TimeMetric& metric, PlanResult& result) {
@@ -308,19 +326,8 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
     return result;
   }
   if (!best.found) {
-    const auto k =
-        static_cast<std::size_t>(std::max(best.blocked_layer - static_cast<int>(shift), 0));
-    const bool blocked = result.motion.edges_rejected > 0;
-    const PlanOutcome outcome = blocked ? PlanOutcome::BlockedMotion : PlanOutcome::UnjoinedLayers;
-    if (k >= centres.size()) {  // the goal layer
-      fail(result, outcome,
-           "no collision-free motion joins " + describeCube(k - 1, centres[k - 1]) +
-               " to a goal configuration",
-           -1, {centres[k - 1]});
-      return result;
-    }
-    fail(result, outcome, blockedReason(k, centres, options, blocked), static_cast<int>(k),
-         cubesAt(centres, k));
+    failUnjoined(std::max(best.blocked_layer - static_cast<int>(shift), 0), centres, options,
+                 result);
     return result;
   }
 

@@ -121,6 +121,16 @@ CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
   };
 }
 
+// Replaces the plan's trajectory by @p q, timed by the time rule.
+void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q,
+             PlanResult& plan) {
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(q);
+  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
+
 // One local IK step from the path's last configuration onto the last target, kept when valid,
 // collision-free in motion and nearer the target; the path is re-timed.
 void endOnTarget(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
@@ -142,12 +152,7 @@ void endOnTarget(const ArmModel& arm, const TraceRequest& request, const Planner
   }
   std::vector<Configuration> q = plan.path.q;
   q.push_back(step.q);
-  const TimeMetric metric = timeMetricOf(arm, planner);
-  std::vector<double> t{0.0};
-  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
-  plan.cost_s = t.back();
-  plan.euclidean_length_m = pathEuclideanLength(q);
-  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+  setPath(arm, timeMetricOf(arm, planner), std::move(q), plan);
 }
 
 // The time-optimal goal configuration for the last layer (point to point with a start).
@@ -192,21 +197,7 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
     if (g.cost_after_s < r.cost_after_s) r = std::move(g);
   }
   if (!(r.cost_after_s < plan.cost_s)) return;
-  std::vector<double> t{0.0};
-  for (double s : pathStepTimes(r.path, o.time)) t.push_back(t.back() + s);
-  plan.cost_s = t.back();
-  plan.euclidean_length_m = pathEuclideanLength(r.path);
-  plan.path = makeTimedPath(arm, r.path, std::move(t));
-}
-
-// Replaces the plan's trajectory by @p q, timed by the time rule.
-void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q,
-             PlanResult& plan) {
-  std::vector<double> t{0.0};
-  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
-  plan.cost_s = t.back();
-  plan.euclidean_length_m = pathEuclideanLength(q);
-  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+  setPath(arm, o.time, std::move(r.path), plan);
 }
 
 // A detour search (searchDetours) from the start to the goal, every motion checked.
@@ -508,12 +499,10 @@ class TraceRun {
     PlannerOptions layered = planner_;
     if (use_detours_ && insurance_.found && options_.layered_budget_s > 0.0 &&
         planner_.should_stop) {
-      const auto deadline =
-          started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>(options_.layered_budget_s));
-      layered.should_stop = [user = planner_.should_stop, deadline] {
-        return (user && user()) || std::chrono::steady_clock::now() >= deadline;
-      };
+      layered.should_stop =
+          planner_.should_stop |
+          StopCondition::at(started_ + std::chrono::duration_cast<StopCondition::Clock::duration>(
+                                           std::chrono::duration<double>(options_.layered_budget_s)));
     }
     return layered;
   }
@@ -534,15 +523,7 @@ class TraceRun {
               : traceCubePath(grid_, route, classify_, path_options_);
       result_.cube_path_time_s += secondsSince(path_started);
       if (!cube_path.ok()) {
-        if (first_failure.empty()) {  // no cube path at all
-          result_.cube_path = cube_path;
-          result_.diagnostics = cubePathDiagnostics(cube_path);
-        } else {  // the first failure stands, with why the repairs ended
-          result_.diagnostics = first_diagnostics;
-          result_.diagnostics.detail = first_failure + "; no way around it after " +
-                                       std::to_string(result_.cube_repairs) + " cube repairs (" +
-                                       cube_path.reason + ")";
-        }
+        noCubePath(cube_path, first_failure, first_diagnostics);
         break;
       }
       result_.cube_path = std::move(cube_path);
@@ -567,23 +548,46 @@ class TraceRun {
         first_diagnostics = result_.plan.diagnostics;
       }
       result_.diagnostics = result_.plan.diagnostics;
-      const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
-                                                           options_.max_cube_repairs_with_insurance)
-                                               : options_.max_cube_repairs;
-      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) break;
-      if (layered.should_stop && layered.should_stop()) {  // a repair might have planned
-        result_.diagnostics = diagnose(PlanOutcome::Stopped, "stopped after " +
-                                                                 std::to_string(result_.cube_repairs) +
-                                                                 " cube repairs: " +
-                                                                 result_.plan.reason);
-        break;
-      }
+      if (!repairNext(layered)) break;
       banned_.insert(result_.cube_path.cubes[static_cast<std::size_t>(result_.plan.failed_layer)]);
       ++result_.cube_repairs;
     }
     result_.plan.motion = motion;
     result_.plan.population_time_s = population_s;
     result_.plan.search_time_s = search_s;
+  }
+
+  // No cube path: the cube path's own diagnostics, or after repairs the first failure's, with
+  // why the repairs ended.
+  void noCubePath(const CubePath& cube_path, const std::string& first_failure,
+                  const PlanDiagnostics& first_diagnostics) {
+    if (first_failure.empty()) {  // no cube path at all
+      result_.cube_path = cube_path;
+      result_.diagnostics = cubePathDiagnostics(cube_path);
+      return;
+    }
+    result_.diagnostics = first_diagnostics;
+    result_.diagnostics.detail = first_failure + "; no way around it after " +
+                                 std::to_string(result_.cube_repairs) + " cube repairs (" +
+                                 cube_path.reason + ")";
+  }
+
+  // Whether the failed plan's cube is to be banned and the cube path re-planned; a stop that
+  // ends the repairs makes the outcome Stopped (a repair might have planned).
+  bool repairNext(const PlannerOptions& layered) {
+    const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
+                                                         options_.max_cube_repairs_with_insurance)
+                                             : options_.max_cube_repairs;
+    if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) {
+      return false;
+    }
+    if (layered.should_stop && layered.should_stop()) {
+      result_.diagnostics = diagnose(
+          PlanOutcome::Stopped, "stopped after " + std::to_string(result_.cube_repairs) +
+                                    " cube repairs: " + result_.plan.reason);
+      return false;
+    }
+    return true;
   }
 
   // Improves the faster of the layered path and the insurance (the other one's end is one more
