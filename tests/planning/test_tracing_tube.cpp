@@ -261,6 +261,8 @@ TEST(TracingTube, TooNarrowATubeIsANoPathNamingTheCubes) {
               res.cube_path_time_s, res.total_time_s, res.plan.population_time_s, res.plan.search_time_s,
               static_cast<unsigned long long>(res.tube_checks), res.reason.c_str());
   ASSERT_FALSE(res.planned());
+  EXPECT_EQ(res.outcome(), continuum::PlanOutcome::BlockedMotion) << res.reason;
+  EXPECT_EQ(res.diagnostics.cube_centres_m.size(), 2u);
   EXPECT_NE(res.reason.find("tracing tube"), std::string::npos) << res.reason;
   EXPECT_NE(res.reason.find("cube centre"), std::string::npos) << res.reason;
   o.tube_radius_m = -1.0;
