@@ -10,6 +10,7 @@
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/problem.hpp"
 #include "continuum/workspace/reachability.hpp"
+#include "support/small_road.hpp"
 
 using continuum::Configuration;
 using continuum::PlanningProblem;
@@ -19,21 +20,9 @@ namespace {
 
 const continuum::ArmModel kArm;
 
-const continuum::ReachabilityMap& reach() {
-  static const continuum::ReachabilityMap map = [] {
-    continuum::ReachabilityOptions o;
-    o.samples = 300000;
-    return continuum::ReachabilityMap::build(kArm, continuum::WorkspaceGrid(0.01), o);
-  }();
-  return map;
-}
+const continuum::ReachabilityMap& reach() { return continuum_test::smallReach(kArm); }
 
-continuum::TraceOptions fastOptions() {
-  continuum::TraceOptions o;
-  o.planner.per_cube = 10;
-  o.planner.threads = 2;
-  return o;
-}
+continuum::TraceOptions fastOptions() { return continuum_test::smallTraceOptions(); }
 
 Configuration bentStart() {
   Configuration q;
