@@ -18,6 +18,7 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 #include "continuum/workspace/cube_path.hpp"
 #include "continuum_ompl/length_state_space.hpp"
@@ -276,10 +277,10 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
     request.goal_tolerance_m = waypoint_tolerance_m_;
     return true;
   }
-  request.point_to_point = true;
   if (const auto* tip_goal = dynamic_cast<const TipPositionGoal*>(goal)) {
-    request.waypoints_m.push_back(tip_goal->target());
-    request.goal_tolerance_m = tip_goal->tolerance();
+    request = continuum::traceRequestOf(
+        model, continuum::PlanningProblem::toGoalTip(start, tip_goal->target(), {},
+                                                     tip_goal->tolerance()));
     return true;
   }
   if (dynamic_cast<const ob::GoalSampleableRegion*>(goal) == nullptr) {
@@ -293,13 +294,9 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
     message = "the goal has no valid state (none given, or none sampled)";
     return false;
   }
-  // Head for the tip of the goal state the slowest actuator reaches first.
-  std::stable_sort(states.begin(), states.end(),
-                   [&](const Configuration& a, const Configuration& b) {
-                     return (a - start).cwiseAbs().maxCoeff() < (b - start).cwiseAbs().maxCoeff();
-                   });
-  request.waypoints_m.push_back(continuum::tipPosition(model, states.front()));
-  request.goal_configurations = std::move(states);
+  // The cube path heads for the tip of the goal state the slowest actuator reaches first.
+  request = continuum::traceRequestOf(
+      model, continuum::PlanningProblem::toGoalConfigurations(start, std::move(states)));
   return true;
 }
 
