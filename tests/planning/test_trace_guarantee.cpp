@@ -229,10 +229,9 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 
-// The stop hook of the anytime tests: fires after @p polls calls (deterministic, unlike a clock).
-std::function<bool()> stopAfterPolls(long polls) {
-  auto count = std::make_shared<std::atomic<long>>(0);
-  return [count, polls] { return ++*count > polls; };
+// The stop of the anytime tests: fires after @p polls polls (deterministic, unlike a clock).
+continuum::StopCondition stopAfterPolls(std::uint64_t polls) {
+  return continuum::StopCondition::afterPolls(polls);
 }
 
 TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
