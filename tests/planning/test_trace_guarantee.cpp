@@ -229,10 +229,9 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 
-// The stop hook of the anytime tests: fires after @p polls calls (deterministic, unlike a clock).
-std::function<bool()> stopAfterPolls(long polls) {
-  auto count = std::make_shared<std::atomic<long>>(0);
-  return [count, polls] { return ++*count > polls; };
+// The stop of the anytime tests: fires after @p polls polls (deterministic, unlike a clock).
+continuum::StopCondition stopAfterPolls(std::uint64_t polls) {
+  return continuum::StopCondition::afterPolls(polls);
 }
 
 TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
@@ -360,7 +359,7 @@ TEST(TraceGuarantee, BlockedLayersGiveANoPathNamingTheCubes) {
   const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
   // The start itself collides with the sphere on its body: a clear no-path.
   EXPECT_FALSE(res.planned());
-  EXPECT_NE(res.reason.find("start"), std::string::npos) << res.reason;
+  EXPECT_EQ(res.outcome(), continuum::PlanOutcome::InvalidStart) << res.reason;
 }
 
 TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
