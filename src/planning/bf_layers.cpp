@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "common/parallel.hpp"
@@ -64,47 +65,58 @@ void fillLayers(const LookupTable& table, const std::vector<Vector3>& centres, d
   }
 }
 
-// The vertices of @p prev (sorted table indices) within @p w grid steps of @p g in every
-// coordinate, by scanning @p prev.
-std::vector<std::uint32_t> nearByScan(const std::vector<GridCoordinates>& prev_grid,
-                                      const GridCoordinates& g, int w) {
-  std::vector<std::uint32_t> list;
-  for (std::size_t u = 0; u < prev_grid.size(); ++u) {
-    bool near = true;
-    for (std::size_t j = 0; j < static_cast<std::size_t>(kConfigurationSize) && near; ++j) {
-      near = std::abs(prev_grid[u][j] - g[j]) <= w;
-    }
-    if (near) list.push_back(static_cast<std::uint32_t>(u));
-  }
-  return list;
-}
+// The vertices of one layer bucketed by their first three grid coordinates (a counting sort),
+// so that a vertex's grid neighbours are found among (2w + 1)^3 buckets instead of by scanning
+// the layer or by looking up all (2w + 1)^6 grid offsets.
+class NeighbourBuckets {
+ public:
+  explicit NeighbourBuckets(int samples) : m_(static_cast<std::size_t>(samples)) {}
 
-// The same by enumerating the (2w + 1)^6 grid offsets and looking each up (for large layers).
-std::vector<std::uint32_t> nearByOffsets(const LookupTable& table,
-                                         const std::vector<std::uint32_t>& prev,
-                                         const GridCoordinates& g, int w) {
-  std::vector<std::uint32_t> list;
-  GridCoordinates d{};
-  d.fill(-w);
-  for (;;) {
-    GridCoordinates n;
-    for (std::size_t j = 0; j < static_cast<std::size_t>(kConfigurationSize); ++j)
-      n[j] = g[j] + d[j];
-    const std::int64_t index = table.indexOf(n);
-    if (index >= 0) {
-      const auto it = std::lower_bound(prev.begin(), prev.end(), static_cast<std::uint32_t>(index));
-      if (it != prev.end() && *it == static_cast<std::uint32_t>(index)) {
-        list.push_back(static_cast<std::uint32_t>(it - prev.begin()));
+  void assign(const std::vector<GridCoordinates>& layer) {
+    layer_ = &layer;
+    start_.assign(m_ * m_ * m_ + 1, 0);
+    for (const GridCoordinates& g : layer) ++start_[bucket(g[0], g[1], g[2]) + 1];
+    for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
+    members_.resize(layer.size());
+    std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
+    for (std::size_t u = 0; u < layer.size(); ++u) {
+      const GridCoordinates& g = layer[u];
+      members_[next[bucket(g[0], g[1], g[2])]++] = static_cast<std::uint32_t>(u);
+    }
+  }
+
+  // The vertices within @p w grid steps of @p g in every coordinate, ascending.
+  std::vector<std::uint32_t> near(const GridCoordinates& g, int w) const {
+    std::vector<std::uint32_t> list;
+    const int last = static_cast<int>(m_) - 1;
+    for (int a = std::max(0, g[0] - w); a <= std::min(last, g[0] + w); ++a) {
+      for (int b = std::max(0, g[1] - w); b <= std::min(last, g[1] + w); ++b) {
+        for (int c = std::max(0, g[2] - w); c <= std::min(last, g[2] + w); ++c) {
+          const std::size_t key = bucket(a, b, c);
+          for (std::uint32_t i = start_[key]; i < start_[key + 1]; ++i) {
+            const GridCoordinates& h = (*layer_)[members_[i]];
+            if (std::abs(h[3] - g[3]) <= w && std::abs(h[4] - g[4]) <= w &&
+                std::abs(h[5] - g[5]) <= w) {
+              list.push_back(members_[i]);
+            }
+          }
+        }
       }
     }
-    int j = kConfigurationSize - 1;
-    while (j >= 0 && d[static_cast<std::size_t>(j)] == w) d[static_cast<std::size_t>(j--)] = -w;
-    if (j < 0) break;
-    ++d[static_cast<std::size_t>(j)];
+    std::sort(list.begin(), list.end());
+    return list;
   }
-  std::sort(list.begin(), list.end());
-  return list;
-}
+
+ private:
+  std::size_t bucket(int a, int b, int c) const {
+    return (static_cast<std::size_t>(a) * m_ + static_cast<std::size_t>(b)) * m_ +
+           static_cast<std::size_t>(c);
+  }
+
+  std::size_t m_;
+  const std::vector<GridCoordinates>* layer_ = nullptr;
+  std::vector<std::uint32_t> start_, members_;
+};
 
 }  // namespace
 
@@ -127,22 +139,21 @@ BruteForceLayers bruteForceLayers(const LookupTable& table, const std::vector<Ve
   StopLatch stop(should_stop);
   fillLayers(table, centres, cube_size_m, valid, threads, stop, out);
   const int w = neighbourhood;
-  std::size_t offsets = 1;
-  for (int j = 0; j < kConfigurationSize; ++j) offsets *= static_cast<std::size_t>(2 * w + 1);
+  NeighbourBuckets buckets(table.samplesPerCoordinate());
+  std::vector<GridCoordinates> prev_grid;
   for (std::size_t k = 1; k < K && !stop(); ++k) {
     const auto& prev = out.indices[k - 1];
     const auto& cur = out.indices[k];
-    std::vector<GridCoordinates> prev_grid(prev.size());
+    prev_grid.resize(prev.size());
     for (std::size_t u = 0; u < prev.size(); ++u) prev_grid[u] = table.gridCoordinates(prev[u]);
+    buckets.assign(prev_grid);
     auto& pred = out.graph.predecessors[k];
     pred.assign(cur.size(), {});
-    const bool scan = prev.size() <= offsets;
     detail::parallelFor(
         cur.size(), threads,
         [&](std::size_t v) {
           if (stop()) return;
-          const GridCoordinates g = table.gridCoordinates(cur[v]);
-          pred[v] = scan ? nearByScan(prev_grid, g, w) : nearByOffsets(table, prev, g, w);
+          pred[v] = buckets.near(table.gridCoordinates(cur[v]), w);
         },
         16);
   }

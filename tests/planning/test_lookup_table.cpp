@@ -386,6 +386,49 @@ TEST(BruteForce, WiderNeighbourhoodJoinsMore) {
   EXPECT_THROW(bruteForceLayers(t, centres, size, {}, 0), InputError);
 }
 
+// The adjacency equals a plain scan of the previous layer (every pair of vertices compared by
+// their grid coordinates), for several neighbourhoods, large and small layers and both thread
+// counts; the scan itself rejects a pair one step too far.
+TEST(BruteForce, AdjacencyEqualsAPlainScanOfThePreviousLayer) {
+  const double size = 0.08;
+  const LookupTable t = LookupTable::build(kArm, 13, size, 2);
+  Rng rng(23);
+  const Validity valid = [](const Configuration& q) { return q[2] > -0.02; };
+  std::size_t edges = 0, largest_layer = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const auto walk = smallCubeWalk(t, 4, trial % 2 == 0 ? 60 : 5000, rng);
+    ASSERT_EQ(walk.size(), 4u);
+    std::vector<Vector3> centres;
+    for (const auto& c : walk) centres.push_back(continuum::WorkspaceGrid(size).centre(c));
+    const int w = 1 + trial % 3;
+    const BruteForceLayers bf = bruteForceLayers(t, centres, size, valid, w, 1 + trial % 2);
+    for (std::size_t k = 1; k < walk.size(); ++k) {
+      const auto& prev = bf.indices[k - 1];
+      const auto& cur = bf.indices[k];
+      largest_layer = std::max(largest_layer, prev.size());
+      ASSERT_EQ(bf.graph.predecessors[k].size(), cur.size());
+      for (std::size_t v = 0; v < cur.size(); ++v) {
+        const auto g = t.gridCoordinates(cur[v]);
+        std::vector<std::uint32_t> expected;
+        for (std::size_t u = 0; u < prev.size(); ++u) {
+          const auto h = t.gridCoordinates(prev[u]);
+          int distance = 0;
+          for (std::size_t j = 0; j < 6; ++j) distance = std::max(distance, std::abs(h[j] - g[j]));
+          if (distance <= w) expected.push_back(static_cast<std::uint32_t>(u));
+          if (distance == w + 1) {
+            const auto& l = bf.graph.predecessors[k][v];
+            EXPECT_EQ(std::find(l.begin(), l.end(), static_cast<std::uint32_t>(u)), l.end());
+          }
+        }
+        ASSERT_EQ(bf.graph.predecessors[k][v], expected) << "trial " << trial << " layer " << k;
+        edges += expected.size();
+      }
+    }
+  }
+  EXPECT_GT(edges, 1000u);
+  EXPECT_GT(largest_layer, 800u) << largest_layer;  // some layers are large
+}
+
 TEST(BruteForce, StopHookStopsTheLayersAndANeverFiringOneChangesNothing) {
   const double size = 0.06;
   const LookupTable t = LookupTable::build(kArm, 6, size, 2);
