@@ -57,7 +57,7 @@ TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cel
   options.planner.per_cube = r.settings.per_cube;
   options.planner.min_per_cube = std::min(options.planner.min_per_cube, r.settings.per_cube);
   options.planner.seed = cell.seed;
-  options.planner.threads = r.settings.threads;
+  options.planner.threads = 1;  // planAll runs the scenarios in parallel instead
   options.planner.bf_neighbourhood = r.options.bf_neighbourhood;
   options.planner.start = start;
   // Table II: the seed columns are the seed's point-to-point method (as --pure-seed); the
@@ -111,49 +111,72 @@ std::string plannedLine(const ReproduceResult& r, const ReproduceCell& cell) {
          ", planning " + formatFixed(t.total_time_s, 2) + " s";
 }
 
-// Planning: one cell at a time, each planner on all threads (results independent of them). IK
-// planners once per seed; BF, which draws nothing at random, once.
+// The cells of scenario @p s in planning order: BF once, then IK-Global and IK-Seq once per
+// seed (the table's cells), then the "ours" cells of an obstacle trial (after the table's).
+std::vector<std::size_t> scenarioCells(ReproduceResult& r, std::size_t s, std::size_t& next_ours) {
+  const auto seeds = static_cast<std::size_t>(r.options.seeds);
+  std::vector<std::size_t> order;
+  for (int p = 0; p < kReproducePlannerCount; ++p) {
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const std::size_t index = (s * 3 + static_cast<std::size_t>(p)) * seeds + k;
+      ReproduceCell& cell = r.cells[index];
+      cell.scenario = s;
+      cell.planner = p;
+      cell.run = static_cast<int>(k);
+      cell.seed = r.options.seed + k;
+      if (p == 0 && k > 0) continue;  // BF: one run (it draws nothing at random)
+      cell.used = true;
+      order.push_back(index);
+    }
+  }
+  if (!r.options.ours || r.scenarios[s].group != ScenarioGroup::Obstacles) return order;
+  for (std::size_t k = 0; k < seeds; ++k) {  // the project's own road, beside the seed's columns
+    ReproduceCell& cell = r.cells[next_ours];
+    cell.scenario = s;
+    cell.planner = 2;
+    cell.run = static_cast<int>(k);
+    cell.seed = r.options.seed + k;
+    cell.used = cell.ours = true;
+    order.push_back(next_ours++);
+  }
+  return order;
+}
+
+// Planning: the scenarios over the worker pool, the longest target first, each scenario's cells
+// one after another on its worker with one planner thread (a planner's result does not depend
+// on its thread count, so the cells are those of a planner on all threads). A scenario's cells
+// share its common start, which a collision drops for the later ones (planCell).
 void planAll(const ArmModel& arm, ReproduceResult& r, const ReachabilityMap& reach,
              const LookupTable& table, const ReproduceProgressFn& progress) {
-  const int seeds = r.options.seeds;
-  const std::size_t ours = r.cells.size() - r.scenarios.size() * 3 * static_cast<std::size_t>(seeds);
-  const std::size_t to_plan = r.scenarios.size() * (1 + 2 * static_cast<std::size_t>(seeds)) + ours;
-  std::size_t planned = 0;
-  std::size_t next_ours = r.scenarios.size() * 3 * static_cast<std::size_t>(seeds);
-  for (std::size_t s = 0; s < r.scenarios.size(); ++s) {
+  const std::size_t n = r.scenarios.size();
+  std::vector<std::vector<std::size_t>> order(n);
+  std::size_t next_ours = n * 3 * static_cast<std::size_t>(r.options.seeds), to_plan = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    order[s] = scenarioCells(r, s, next_ours);
+    to_plan += order[s].size();
+  }
+  std::vector<std::size_t> by_length(n);
+  std::vector<double> length(n, 0.0);
+  for (std::size_t s = 0; s < n; ++s) {
+    by_length[s] = s;
+    const std::vector<Vector3> w = r.scenarios[s].waypoints();
+    for (std::size_t i = 1; i < w.size(); ++i) length[s] += (w[i] - w[i - 1]).norm();
+  }
+  std::stable_sort(by_length.begin(), by_length.end(),
+                   [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
+  std::atomic<std::size_t> planned{0};
+  detail::parallelFor(n, r.settings.threads, [&](std::size_t i) {
+    const std::size_t s = by_length[i];
     std::optional<Configuration> start;
     if (r.options.common_start) start = commonStart(arm, r.scenarios[s], r.start_notes[s]);
-    for (int p = 0; p < kReproducePlannerCount; ++p) {
-      for (int k = 0; k < seeds; ++k) {
-        ReproduceCell& cell =
-            r.cells[(s * 3 + static_cast<std::size_t>(p)) * static_cast<std::size_t>(seeds) +
-                    static_cast<std::size_t>(k)];
-        cell.scenario = s;
-        cell.planner = p;
-        cell.run = k;
-        cell.seed = r.options.seed + static_cast<std::uint64_t>(k);
-        if (p == 0 && k > 0) continue;  // BF: one run
-        cell.used = true;
-        planCell(arm, r, cell, start, reach, table);
-        if (progress) {
-          progress({ReproduceProgress::Phase::Planning, ++planned, to_plan, plannedLine(r, cell)});
-        }
-      }
-    }
-    if (!r.options.ours || r.scenarios[s].group != ScenarioGroup::Obstacles) continue;
-    for (int k = 0; k < seeds; ++k) {  // the project's own road, beside the seed's columns
-      ReproduceCell& cell = r.cells[next_ours++];
-      cell.scenario = s;
-      cell.planner = 2;
-      cell.run = k;
-      cell.seed = r.options.seed + static_cast<std::uint64_t>(k);
-      cell.used = cell.ours = true;
+    for (std::size_t index : order[s]) {
+      ReproduceCell& cell = r.cells[index];
       planCell(arm, r, cell, start, reach, table);
       if (progress) {
         progress({ReproduceProgress::Phase::Planning, ++planned, to_plan, plannedLine(r, cell)});
       }
     }
-  }
+  });
 }
 
 bool samePath(const TimedPath& a, const TimedPath& b) {
