@@ -129,26 +129,44 @@ class TipKeys {
     }
   }
 
+  /// The first two sections' transform of row s01 = s0 S + s1.
+  struct Row {
+    Vector3 p;
+    Matrix3 r;
+  };
+  Row row(std::size_t s01) const {
+    const std::size_t s0 = s01 / S_, s1 = s01 % S_;
+    return {P_[s0] + R_[s0] * P_[s1], R_[s0] * R_[s1]};
+  }
+
+  // The cube key of configuration (row, s2): the same arithmetic wherever it is called, so that
+  // every pass bins a configuration into the same cube.
+  std::uint32_t key(const Row& row, std::size_t s2) const {
+    const Vector3 tip = row.p + row.r * P_[s2];
+    const auto i = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv_)) - lo_[0]);
+    const auto j = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv_)) - lo_[1]);
+    const auto k = static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv_)) - lo_[2]);
+    return (i * static_cast<std::uint32_t>(dims_[1]) + j) * static_cast<std::uint32_t>(dims_[2]) + k;
+  }
+
   // Calls fn(index, key) for the configurations of the rows s01 in [begin, end), in index order.
   template <typename F>
   void forRows(std::size_t begin, std::size_t end, F&& fn) const {
     for (std::size_t s01 = begin; s01 < end; ++s01) {
-      const std::size_t s0 = s01 / S_, s1 = s01 % S_;
-      const Vector3 p01 = P_[s0] + R_[s0] * P_[s1];
-      const Matrix3 r01 = R_[s0] * R_[s1];
-      for (std::size_t s2 = 0; s2 < S_; ++s2) {
-        const Vector3 tip = p01 + r01 * P_[s2];
-        const auto i =
-            static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.x() * inv_)) - lo_[0]);
-        const auto j =
-            static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.y() * inv_)) - lo_[1]);
-        const auto k =
-            static_cast<std::uint32_t>(static_cast<int>(std::floor(tip.z() * inv_)) - lo_[2]);
-        fn(s01 * S_ + s2,
-           (i * static_cast<std::uint32_t>(dims_[1]) + j) * static_cast<std::uint32_t>(dims_[2]) +
-               k);
-      }
+      const Row r = row(s01);
+      for (std::size_t s2 = 0; s2 < S_; ++s2) fn(s01 * S_ + s2, key(r, s2));
     }
+  }
+
+  // The key of configuration @p index; @p cached (the row of the last call) saves the row's
+  // transform when consecutive calls share a row.
+  std::uint32_t keyOf(std::uint32_t index, std::size_t& cached_row, Row& cached) const {
+    const std::size_t s01 = index / S_;
+    if (s01 != cached_row) {
+      cached = row(s01);
+      cached_row = s01;
+    }
+    return key(cached, index % S_);
   }
 
  private:
@@ -159,26 +177,63 @@ class TipKeys {
   std::array<int, 3> lo_, dims_;
 };
 
+// A non-empty cube of a bucket: its key and its number of configurations.
+struct CubeCount {
+  std::uint32_t key;
+  std::uint32_t count;
+};
+
+// Sorts each bucket's slice of @p indices (ascending indices, partitioned by bucket) by cube
+// key, keeping the index order within a cube (a counting sort in the slice, which fits in the
+// cache); @p cubes[q] receives bucket q's non-empty cubes in key order.
+void sortBuckets(const TipKeys& keys, const std::vector<std::uint64_t>& bucket_begin, int shift,
+                 int threads, std::uint32_t* indices, std::vector<std::vector<CubeCount>>& cubes) {
+  const std::size_t buckets = bucket_begin.size() - 1;
+  const std::size_t span = std::size_t{1} << shift;
+  const int workers = detail::resolveThreads(threads);
+  struct Scratch {
+    std::vector<std::uint32_t> copy, local, next;
+  };
+  std::vector<Scratch> scratch(static_cast<std::size_t>(workers));
+  cubes.assign(buckets, {});
+  detail::parallelForWorker(buckets, workers, [&](std::size_t q, int w) {
+    const std::size_t begin = bucket_begin[q], end = bucket_begin[q + 1];
+    if (begin == end) return;
+    Scratch& sc = scratch[static_cast<std::size_t>(w)];
+    sc.copy.assign(indices + begin, indices + end);
+    sc.local.resize(sc.copy.size());
+    sc.next.assign(span, 0);
+    const std::size_t first_key = q << shift;
+    std::size_t cached_row = std::numeric_limits<std::size_t>::max();
+    TipKeys::Row row{Vector3::Zero(), Matrix3::Zero()};
+    for (std::size_t i = 0; i < sc.copy.size(); ++i) {
+      sc.local[i] = static_cast<std::uint32_t>(keys.keyOf(sc.copy[i], cached_row, row) - first_key);
+      ++sc.next[sc.local[i]];
+    }
+    std::uint32_t slot = static_cast<std::uint32_t>(begin);
+    for (std::size_t k = 0; k < span; ++k) {  // counts -> first slots
+      const std::uint32_t n = sc.next[k];
+      if (n == 0) continue;
+      cubes[q].push_back({static_cast<std::uint32_t>(first_key + k), n});
+      sc.next[k] = slot;
+      slot += n;
+    }
+    for (std::size_t i = 0; i < sc.copy.size(); ++i) indices[sc.next[sc.local[i]]++] = sc.copy[i];
+  });
+}
+
 }  // namespace
 
-void LookupTable::assignOffsets(std::vector<std::vector<std::uint32_t>>& position,
-                                std::size_t cells) {
-  const std::size_t B = position.size();
-  offsets_.push_back(0);
-  std::uint64_t running = 0;
-  for (std::size_t c = 0; c < cells; ++c) {
-    std::uint64_t total = 0;
-    for (std::size_t b = 0; b < B; ++b) total += position[b][c];
-    if (total == 0) continue;
-    cube_keys_.push_back(static_cast<std::uint32_t>(c));
-    for (std::size_t b = 0; b < B; ++b) {
-      const std::uint32_t n = position[b][c];
-      position[b][c] = static_cast<std::uint32_t>(running);
-      running += n;
-    }
-    offsets_.push_back(running);
-  }
+namespace {
+
+// The bucket of a cube key: 2^shift consecutive keys, about 4096 buckets over the box.
+int bucketShift(std::size_t cells) {
+  int shift = 0;
+  while ((cells >> shift) > 4096) ++shift;
+  return shift;
 }
+
+}  // namespace
 
 LookupTable LookupTable::build(const ArmModel& arm, int samples, double cube_size_m, int threads) {
   LookupTable t;
@@ -186,30 +241,53 @@ LookupTable LookupTable::build(const ArmModel& arm, int samples, double cube_siz
   const std::size_t S = t.section_states_.size();
   const TipKeys keys(arm, t.section_states_, t.length_limit_m_, samples, cube_size_m, t.box_lo_,
                      t.box_dims_);
-  // Two-pass counting sort over B contiguous blocks of indices (B independent histograms, so the
-  // passes run in parallel); the keys are recomputed in the second pass instead of stored. The
-  // layout (indices ascending within a cube) does not depend on B.
+  // A two-level counting sort by cube key, the keys recomputed in each pass instead of stored:
+  // (1) the configurations per bucket (a range of 2^shift keys) in B contiguous blocks of
+  // indices, so that the pass runs in parallel; (2) the indices partitioned by bucket (a few
+  // thousand sequential write streams); (3) each bucket's slice sorted by key in the cache.
+  // Every write stays local; the layout (cubes by key, indices ascending within a cube) depends
+  // neither on B nor on the buckets.
   const auto& dims = t.box_dims_;
   const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   const std::size_t rows = S * S;
-  const std::size_t max_blocks = std::max<std::size_t>(1, (std::size_t{1} << 28) / cells);
   const std::size_t B =
-      std::min({static_cast<std::size_t>(detail::resolveThreads(threads)), max_blocks, rows});
-  std::vector<std::vector<std::uint32_t>> position(B);
+      std::min(static_cast<std::size_t>(detail::resolveThreads(threads)), rows);
+  const int shift = bucketShift(cells);
+  const std::size_t buckets = ((cells - 1) >> shift) + 1;
+  std::vector<std::vector<std::uint64_t>> in_bucket(B);  // block b's configurations per bucket
   detail::parallelFor(B, threads, [&](std::size_t b) {
-    auto& hist = position[b];
-    hist.assign(cells, 0);
+    in_bucket[b].assign(buckets, 0);
     keys.forRows(rows * b / B, rows * (b + 1) / B,
-                 [&](std::size_t, std::uint32_t key) { ++hist[key]; });
+                 [&](std::size_t, std::uint32_t key) { ++in_bucket[b][key >> shift]; });
   });
-  t.assignOffsets(position, cells);
+  // Slot of block b's first configuration of each bucket: the buckets in key order, within a
+  // bucket the blocks in index order.
+  std::vector<std::uint64_t> bucket_begin(buckets + 1, 0);
+  std::vector<std::vector<std::uint32_t>> next(B, std::vector<std::uint32_t>(buckets));
+  for (std::size_t q = 0; q < buckets; ++q) {
+    std::uint64_t slot = bucket_begin[q];
+    for (std::size_t b = 0; b < B; ++b) {
+      next[b][q] = static_cast<std::uint32_t>(slot);
+      slot += in_bucket[b][q];
+    }
+    bucket_begin[q + 1] = slot;
+  }
   t.indices_.resize(static_cast<std::size_t>(t.configuration_count_));
   detail::parallelFor(B, threads, [&](std::size_t b) {
-    auto& next = position[b];
+    auto& cursor = next[b];
     keys.forRows(rows * b / B, rows * (b + 1) / B, [&](std::size_t index, std::uint32_t key) {
-      t.indices_[next[key]++] = static_cast<std::uint32_t>(index);
+      t.indices_[cursor[key >> shift]++] = static_cast<std::uint32_t>(index);
     });
   });
+  std::vector<std::vector<CubeCount>> cubes;
+  sortBuckets(keys, bucket_begin, shift, threads, t.indices_.data(), cubes);
+  t.offsets_.push_back(0);
+  for (const auto& in : cubes) {
+    for (const CubeCount& c : in) {
+      t.cube_keys_.push_back(c.key);
+      t.offsets_.push_back(t.offsets_.back() + c.count);
+    }
+  }
   return t;
 }
 

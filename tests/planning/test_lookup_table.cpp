@@ -87,15 +87,17 @@ TEST(LookupTable, GridCoordinatesOutsideTheHexagonHaveNoIndex) {
   EXPECT_EQ(straight, Configuration::Zero());
 }
 
-TEST(LookupTable, IdenticalForOneAndTwoThreads) {
+TEST(LookupTable, IdenticalForOneTwoAndThreeThreads) {
   const LookupTable a = LookupTable::build(kArm, 7, 0.03, 1);
-  const LookupTable b = LookupTable::build(kArm, 7, 0.03, 2);
-  ASSERT_EQ(a.cubeCount(), b.cubeCount());
-  for (std::size_t c = 0; c < a.cubeCount(); ++c) {
-    ASSERT_EQ(a.cube(c), b.cube(c));
-    const IndexSpan x = a.configurationsOfCube(c), y = b.configurationsOfCube(c);
-    ASSERT_EQ(x.size, y.size);
-    EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin()));
+  for (int threads : {2, 3}) {
+    const LookupTable b = LookupTable::build(kArm, 7, 0.03, threads);
+    ASSERT_EQ(a.cubeCount(), b.cubeCount());
+    for (std::size_t c = 0; c < a.cubeCount(); ++c) {
+      ASSERT_EQ(a.cube(c), b.cube(c));
+      const IndexSpan x = a.configurationsOfCube(c), y = b.configurationsOfCube(c);
+      ASSERT_EQ(x.size, y.size);
+      EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin()));
+    }
   }
 }
 

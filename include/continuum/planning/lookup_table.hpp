@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "continuum/common/large_array_allocator.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
@@ -107,8 +108,6 @@ class LookupTable {
  private:
   LookupTable() = default;
   void initGrid(const ArmModel& arm, int samples, double cube_size_m);
-  // The counting sort's prefix sums: cube keys, offsets, and each block's first slot per cube.
-  void assignOffsets(std::vector<std::vector<std::uint32_t>>& position, std::size_t cells);
   std::int64_t findCube(const CubeIndex& cube) const;
 
   int samples_ = 0;
@@ -122,7 +121,8 @@ class LookupTable {
   std::array<int, 3> box_dims_{};
   std::vector<std::uint32_t> cube_keys_;  // linear keys in the box, ascending
   std::vector<std::uint64_t> offsets_;    // cubeCount() + 1
-  std::vector<std::uint32_t> indices_;    // configurationCount()
+  // configurationCount(); not zero-filled before the build writes it
+  std::vector<std::uint32_t, detail::LargeArrayAllocator<std::uint32_t>> indices_;
 };
 
 /// Samples per coordinate of the paper-scale table: 31 (721 states per section, 374,805,361
