@@ -66,7 +66,7 @@ void fillLayers(const LookupTable& table, const std::vector<Vector3>& centres, d
 }
 
 // The vertices of one layer bucketed by their first three grid coordinates (a counting sort),
-// so that a vertex's grid neighbours are found among (2w + 1)^3 buckets instead of by scanning
+// so that a vertex's grid neighbours are found in (2w + 1)^2 ranges of buckets instead of by scanning
 // the layer or by looking up all (2w + 1)^6 grid offsets.
 class NeighbourBuckets {
  public:
@@ -85,20 +85,20 @@ class NeighbourBuckets {
     }
   }
 
-  // The vertices within @p w grid steps of @p g in every coordinate, ascending.
+  // The vertices within @p w grid steps of @p g in every coordinate, ascending. The buckets of
+  // consecutive third coordinates are adjacent, so each (first, second) pair is one range.
   std::vector<std::uint32_t> near(const GridCoordinates& g, int w) const {
     std::vector<std::uint32_t> list;
     const int last = static_cast<int>(m_) - 1;
+    const int c_lo = std::max(0, g[2] - w), c_hi = std::min(last, g[2] + w);
     for (int a = std::max(0, g[0] - w); a <= std::min(last, g[0] + w); ++a) {
       for (int b = std::max(0, g[1] - w); b <= std::min(last, g[1] + w); ++b) {
-        for (int c = std::max(0, g[2] - w); c <= std::min(last, g[2] + w); ++c) {
-          const std::size_t key = bucket(a, b, c);
-          for (std::uint32_t i = start_[key]; i < start_[key + 1]; ++i) {
-            const GridCoordinates& h = (*layer_)[members_[i]];
-            if (std::abs(h[3] - g[3]) <= w && std::abs(h[4] - g[4]) <= w &&
-                std::abs(h[5] - g[5]) <= w) {
-              list.push_back(members_[i]);
-            }
+        const std::uint32_t end = start_[bucket(a, b, c_hi) + 1];
+        for (std::uint32_t i = start_[bucket(a, b, c_lo)]; i < end; ++i) {
+          const GridCoordinates& h = (*layer_)[members_[i]];
+          if (std::abs(h[3] - g[3]) <= w && std::abs(h[4] - g[4]) <= w &&
+              std::abs(h[5] - g[5]) <= w) {
+            list.push_back(members_[i]);
           }
         }
       }
