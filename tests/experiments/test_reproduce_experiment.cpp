@@ -112,20 +112,32 @@ TEST(ReproduceExperiment, CellsStatusesAndSummariesAgreeWithTheRuns) {
   EXPECT_EQ(rows, 5u);
 }
 
+// The scenarios are planned in parallel (one planner thread per cell): every cell's trajectory
+// is the one of a sequential run, bit for bit.
 TEST(ReproduceExperiment, ResultDoesNotDependOnTheThreadCount) {
   const Inputs& in = inputs();
   ReproduceOptions o = quickOptions();
+  o.scenario_ids = {"small-circle-2", "obstacle-trial-2"};
   o.seeds = 1;
   o.threads = 1;
   const ReproduceResult one = runReproduce(in.arm, o, in.reach, in.table);
-  o.threads = 2;
-  const ReproduceResult two = runReproduce(in.arm, o, in.reach, in.table);
-  ASSERT_EQ(one.cells.size(), two.cells.size());
+  o.threads = 3;
+  const ReproduceResult three = runReproduce(in.arm, o, in.reach, in.table);
+  ASSERT_EQ(one.cells.size(), three.cells.size());
+  std::size_t planned = 0;
   for (std::size_t k = 0; k < one.cells.size(); ++k) {
-    EXPECT_EQ(one.cells[k].status, two.cells[k].status);
-    EXPECT_EQ(one.cells[k].trace.plan.cost_s, two.cells[k].trace.plan.cost_s);
-    EXPECT_EQ(one.cells[k].validation.duration_s, two.cells[k].validation.duration_s);
+    const ReproduceCell &a = one.cells[k], &b = three.cells[k];
+    EXPECT_EQ(a.used, b.used);
+    EXPECT_EQ(a.ours, b.ours);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.trace.plan.cost_s, b.trace.plan.cost_s);
+    EXPECT_EQ(a.trace.plan.path.q, b.trace.plan.path.q);
+    EXPECT_EQ(a.trace.plan.path.time_s, b.trace.plan.path.time_s);
+    EXPECT_EQ(a.validation.duration_s, b.validation.duration_s);
+    planned += a.used && a.trace.planned();
   }
+  EXPECT_GE(planned, 4u);
+  EXPECT_EQ(one.start_notes, three.start_notes);
 }
 
 TEST(ReproduceExperiment, ProgressReportsEveryCellAndValidation) {
