@@ -295,7 +295,8 @@ void plannedDeviationTable(const ReproduceResult& r, TableWriter& w) {
 }
 
 void planningTable(const ReproduceResult& r, TableWriter& w) {
-  w.out() << "\nPlanning time (s, wall, mean over the runs; varies between runs).\n\n"
+  w.out() << "\nPlanning time (s, wall, one planner thread, mean over the runs; varies between "
+             "runs).\n\n"
           << "| Scenario | BF plan | IK-Global plan | IK-Seq plan |\n"
           << "| --- | ---: | ---: | ---: |\n";
   for (std::size_t s = 0; s < r.scenarios.size(); ++s) {

@@ -87,6 +87,12 @@ double TracingTube::nearDeviation(const Configuration& q) const {
 }
 
 double TracingTube::deviation(const Configuration& q) const {
+  // Within the radius the grid's cell lists the nearest segment (the same distances, so the same
+  // minimum); elsewhere the whole polyline is scanned.
+  if (polyline_m_.size() > 1) {
+    const double near = nearDeviation(q);
+    if (near <= radius_m_) return near;
+  }
   return polylineDistance(tipPosition(arm_, q), polyline_m_);
 }
 

@@ -75,6 +75,34 @@ TEST(TracingTube, DistanceAndContainsMatchAnIndependentDistance) {
   EXPECT_THROW(TracingTube(kArm, line, 0.02, -1.0), continuum::InputError);
 }
 
+// deviation() answers from the grid inside the tube and by a scan outside: the same value, bit
+// for bit, as the plain distance to every segment, on both sides of the radius.
+TEST(TracingTube, DeviationEqualsThePlainPolylineDistanceExactly) {
+  continuum::Rng rng(17);
+  std::vector<Vector3> line;
+  for (int i = 0; i < 60; ++i) {
+    line.push_back(Vector3(0.25 * std::cos(0.11 * i), 0.2 * std::sin(0.22 * i), 0.55 + 0.001 * i));
+  }
+  const TracingTube tube(kArm, line, 0.015);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 1500; ++i) {
+    Configuration q = continuum::sampleFeasible(kArm.lengthLimit(), rng);
+    if (i % 2 == 0) {  // near the line
+      const Vector3 target = line[static_cast<std::size_t>(rng.uniform(0.0, 59.99))] +
+                             Vector3(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02),
+                                     rng.uniform(-0.02, 0.02));
+      const continuum::IkResult ik = continuum::solveIk(kArm, Configuration::Zero(), target);
+      if (ik.status != continuum::IkStatus::Converged) continue;
+      q = ik.q;
+    }
+    const double plain = continuum::polylineDistance(continuum::tipPosition(kArm, q), line);
+    ASSERT_EQ(tube.deviation(q), plain) << i;
+    (plain <= 0.015 ? inside : outside) += 1;
+  }
+  EXPECT_GT(inside, 200);
+  EXPECT_GT(outside, 200);
+}
+
 // Random straight motions between two IK solutions near a random line: accepted ones stay in
 // the tube (dense independent sampling), and every motion the sampling sees leave it by more
 // than the tolerance is rejected.
