@@ -16,6 +16,11 @@ target_link_libraries(continuum-bench-dynamics PRIVATE continuum continuum_warni
 add_executable(continuum-bench-planning bench_planning.cpp)
 target_link_libraries(continuum-bench-planning PRIVATE continuum continuum_warnings CLI11::CLI11)
 
+# The default reproduce run's map, BF table and planning phases: wall and CPU time of each.
+add_executable(continuum-bench-reproduce-phases bench_reproduce_phases.cpp)
+target_link_libraries(continuum-bench-reproduce-phases PRIVATE continuum continuum_warnings
+  CLI11::CLI11)
+
 # The programs that compare with OMPL's planners need the adapter.
 if(CONTINUUM_WITH_OMPL)
   # OMPL Benchmark of the cube planners against RRT, RRTConnect and PRM (scripts/benchmark_ompl.sh).
