@@ -389,7 +389,7 @@ class SearchBase {
         result_(result),
         planned_(path.duration()) {
     sim_ = options.simulation;
-    sim_.record = false;
+    sim_.record = options.record_answer;
     sim_.abort_above_rms_m = abort_factor * options.rms_limit_m;
     result_.planned_duration_s = planned_;
   }
@@ -398,10 +398,17 @@ class SearchBase {
   // Simulates at @p scale x the planned duration; true when it passes. @p known: the RMS is
   // the whole run's (not a lower bound of an aborted or diverged run).
   bool run(double scale, double& rms, bool* known = nullptr) {
-    const SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
+    SimulationResult r = simulateTrajectory(dynamics_, plant_, path_, scale * planned_, sim_);
     const bool passed = !r.aborted && !r.diverged && r.rms_m < o_.rms_limit_m;
+    // Every pass is below the passes before it (both searches only try below a pass), so the
+    // latest pass's samples are the answer's.
+    if (passed && o_.record_answer) {
+      result_.samples = std::move(r.samples);
+      samples_scale_ = scale;
+    }
     result_.trials.push_back(
-        {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m});
+        {scale * planned_, r.rms_m, passed, r.max_error_m, r.max_target_deviation_m,
+         !r.aborted && !r.diverged});
     ++result_.simulations;
     rms = r.rms_m;
     if (known) *known = !r.aborted && !r.diverged;
@@ -418,6 +425,7 @@ class SearchBase {
   }
 
   void finishPass() {
+    if (samples_scale_ != pass_scale_) result_.samples.clear();
     result_.passed = true;
     result_.scale = pass_scale_;
     result_.duration_s = pass_scale_ * planned_;
@@ -438,6 +446,7 @@ class SearchBase {
   const double planned_;
   SimulationOptions sim_;
   double pass_scale_ = 0.0, pass_rms_ = 0.0, fail_scale_ = 0.0;
+  double samples_scale_ = -1.0;  // the scale of the trial whose samples result_ keeps
 };
 
 // ValidationOptions::Search::Bisection: a bracket grown or shrunk by the bracket factor from

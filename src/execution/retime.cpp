@@ -55,6 +55,7 @@ struct Candidate {
   TimedPath shape;
   double duration_s = std::numeric_limits<double>::infinity();
   bool uniform = false;
+  ErrorSamples errors;  // the simulated tip error at duration_s (empty: not recorded)
 };
 
 // The retiming of one trajectory (retimeTrajectory's stages as methods).
@@ -84,7 +85,18 @@ class Retimer {
     if (first.duration() > cap_s_) first = scaled(first, cap_s_ / first.duration());
     const Candidate model = modelShape(first, limit);
     result_.estimate_s = model.duration_s;
-    Candidate best = searchScale(model.shape, model.duration_s / model.shape.duration(), 1.15);
+    // The model's bias on this path, measured where the simulation's answer is known: the
+    // input's validated duration against the model's duration for the input's own timing.
+    double initial_s = model.duration_s;
+    if (std::isfinite(uniform_.duration_s)) {
+      const double bias = uniform_.duration_s / modelDuration(pieces, limit);
+      if (std::isfinite(bias) && bias > 0.0) initial_s *= std::clamp(bias, 0.25, 4.0);
+    }
+    Candidate best = searchBelow(model.shape, initial_s, ceiling(uniform_), 1.15);
+    if (!std::isfinite(best.duration_s) && std::isfinite(uniform_.duration_s)) {
+      best = uniform_;  // refine the input's own timing instead
+      best.uniform = false;
+    }
     refine(best);
     choose(best);
     return result_;
@@ -105,7 +117,7 @@ class Retimer {
     if (!result_.input_validation.passed) return;
     if (o_.rms_margin > 0.0) {
       // The uniform stretch as a candidate must keep the same headroom as the retimed shapes.
-      uniform_ = searchScale(input_, result_.input_validation.scale, 1.1);
+      uniform_ = searchBelow(input_, result_.input_validation.duration_s, cap_s_, 1.1);
     } else {
       uniform_.shape = input_;
       uniform_.duration_s = result_.input_validation.duration_s;
@@ -113,19 +125,41 @@ class Retimer {
     uniform_.uniform = true;
   }
 
-  // The shortest passing duration of @p shape's global scale, searched from @p initial.
-  Candidate searchScale(const TimedPath& shape, double initial, double bracket) {
+  // The longest duration worth searching up to: @p best's (a shape that fails there cannot
+  // improve on it), or the cap if there is no best yet.
+  double ceiling(const Candidate& best) const {
+    return std::isfinite(best.duration_s) ? best.duration_s : cap_s_;
+  }
+
+  // The shortest passing duration of @p shape's global scale up to @p ceiling_s, searched from
+  // @p initial_s (none passes at the ceiling: an infinite duration, after one simulation when
+  // the first trial is the ceiling). Keeps the answer's simulated errors.
+  Candidate searchBelow(const TimedPath& shape, double initial_s, double ceiling_s,
+                        double bracket) {
     ValidationOptions v = o_.validation;
     v.rms_limit_m = (1.0 - o_.rms_margin) * o_.validation.rms_limit_m;
-    v.min_scale = 1.0 / 16.0;
-    v.max_scale = std::max(1.0, cap_s_ / shape.duration());
-    v.initial_scale = std::clamp(initial, v.min_scale, v.max_scale);
+    v.min_scale = 1.0 / 32.0;
+    v.max_scale = 1.0;
+    v.initial_scale = std::clamp(initial_s / ceiling_s, v.min_scale, v.max_scale);
     v.bracket_factor = bracket;
-    const ValidationResult r = validate(shape, v);
+    v.record_answer = true;
     Candidate c;
-    c.shape = shape;
-    if (r.passed) c.duration_s = r.duration_s;
+    c.shape = scaled(shape, ceiling_s / shape.duration());
+    const ValidationResult r = validate(c.shape, v);
+    if (!r.passed) return c;
+    c.duration_s = r.duration_s;
+    c.errors = errorSamples(r.samples, r.rms_m);
     return c;
+  }
+
+  static ErrorSamples errorSamples(const std::vector<SimulationSample>& samples, double rms_m) {
+    ErrorSamples out;
+    for (const SimulationSample& x : samples) {
+      out.t_s.push_back(x.t_s);
+      out.error_m.push_back((x.tip_m - x.ref_tip_m).norm());
+    }
+    out.rms_m = rms_m;
+    return out;
   }
 
   ErrorSamples simulatedErrors(const TimedPath& shape, double duration_s) {
@@ -135,13 +169,7 @@ class Retimer {
     const SimulationResult s =
         simulateTrajectory(dynamics_, plantDynamics(), shape, duration_s, sim);
     ++result_.simulations;
-    ErrorSamples out;
-    for (const SimulationSample& x : s.samples) {
-      out.t_s.push_back(x.t_s);
-      out.error_m.push_back((x.tip_m - x.ref_tip_m).norm());
-    }
-    out.rms_m = s.rms_m;
-    return out;
+    return errorSamples(s.samples, s.rms_m);
   }
 
   ErrorSamples modelErrors(const TimedPath& shape, double duration_s) const {
@@ -166,14 +194,14 @@ class Retimer {
   // Rounds of reshaping by the lag model's own errors (cheap): the estimate and the first shape
   // for the simulation.
   Candidate modelShape(const TimedPath& first, double limit_m) {
-    Candidate best{first, modelDuration(first, limit_m), false};
+    Candidate best{first, modelDuration(first, limit_m), false, {}};
     double gain = o_.refinement_gain;
     for (int round = 0; round < kModelRounds; ++round) {
       const TimedPath shape =
           reshaped(best.shape, best.duration_s, modelErrors(best.shape, best.duration_s), gain);
       const double t = modelDuration(shape, limit_m);
       if (t < best.duration_s) {
-        best = {shape, t, false};
+        best = {shape, t, false, {}};
       } else {
         gain *= 0.5;
       }
@@ -216,15 +244,15 @@ class Retimer {
   }
 
   // Rounds of reshaping by the simulated error; a round is kept when its shape validates
-  // shorter.
+  // shorter (a round whose shape fails at the best duration costs that one simulation).
   void refine(Candidate& best) {
     double gain = o_.refinement_gain;
     for (int round = 0; round < o_.refinement_rounds && std::isfinite(best.duration_s); ++round) {
-      const TimedPath shape =
-          reshaped(best.shape, best.duration_s, simulatedErrors(best.shape, best.duration_s), gain);
-      const Candidate next = searchScale(shape, best.duration_s / shape.duration(), 1.1);
+      if (best.errors.t_s.empty()) best.errors = simulatedErrors(best.shape, best.duration_s);
+      const TimedPath shape = reshaped(best.shape, best.duration_s, best.errors, gain);
+      Candidate next = searchBelow(shape, ceiling(best), ceiling(best), 1.1);
       if (next.duration_s < best.duration_s) {
-        best = next;
+        best = std::move(next);
         ++result_.rounds_improved;
       } else {
         gain *= 0.5;

@@ -216,13 +216,17 @@ void validateCell(const ArmModel& arm, const ArmModel& plant, const ReproduceRes
     cell.robust_done = true;
     return;
   }
+  const bool record = r.options.record_tips && cell.run == 0;
+  validation.record_answer = record;  // the plots' tip: the answer's own simulation
   cell.validation = validateTrajectory(arm, path, validation);
   cell.status = cell.validation.passed ? RunStatus::Pass : RunStatus::Dsf;
-  if (!r.options.record_tips || cell.run != 0) return;
+  if (!record) return;
+  for (const auto& sample : cell.validation.samples) cell.simulated_tip_m.push_back(sample.tip_m);
+  std::vector<SimulationSample>().swap(cell.validation.samples);
+  if (cell.validation.passed) return;
   SimulationOptions sim = r.settings.validation.simulation;
   sim.record = true;
-  const double duration = cell.validation.passed ? cell.validation.duration_s : path.duration();
-  for (const auto& sample : simulateTrajectory(arm, path, duration, sim).samples) {
+  for (const auto& sample : simulateTrajectory(arm, path, path.duration(), sim).samples) {
     cell.simulated_tip_m.push_back(sample.tip_m);
   }
 }

@@ -29,15 +29,26 @@ std::size_t earlierTwin(const std::vector<ReproduceCell>& cells, std::size_t k) 
 void retimeCell(const ArmModel& arm, const ArmModel& plant, const ReproduceResult& r,
                 ReproduceCell& cell, bool robustness) {
   if (robustness) {
-    SimulationOptions sim = r.settings.validation.simulation;
-    sim.target = r.scenarios[cell.scenario].waypoints();
-    const ArmDynamics nominal(arm), mismatched(plant);
-    cell.retimed_on_mismatch =
-        simulateTrajectory(nominal, mismatched, cell.retimed.path, cell.retimed.duration_s, sim);
+    // The search's first trial, at the nominal-tuned timing (scale 1), is when complete the
+    // nominal-tuned timing's run on the mismatched plant (no second simulation of it).
     ValidationOptions v = r.settings.validation;
-    v.simulation.target = sim.target;
+    v.simulation.target = r.scenarios[cell.scenario].waypoints();
     cell.retimed_robust = validateTrajectory(arm, plant, cell.retimed.path, v);
     cell.retimed_robust_done = true;
+    cell.retimed_on_mismatch = SimulationResult{};
+    for (const ValidationTrial& t : cell.retimed_robust.trials) {
+      if (t.duration_s == cell.retimed.path.duration() && t.complete) {
+        cell.retimed_on_mismatch.duration_s = t.duration_s;
+        cell.retimed_on_mismatch.rms_m = t.rms_m;
+        cell.retimed_on_mismatch.max_error_m = t.max_error_m;
+        cell.retimed_on_mismatch.max_target_deviation_m = t.max_target_deviation_m;
+        return;
+      }
+    }
+    const ArmDynamics nominal(arm), mismatched(plant);
+    cell.retimed_on_mismatch =
+        simulateTrajectory(nominal, mismatched, cell.retimed.path, cell.retimed.duration_s,
+                           v.simulation);
     return;
   }
   RetimeOptions o;

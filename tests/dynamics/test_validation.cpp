@@ -308,6 +308,35 @@ TEST(Validation, SearchFromAKnownScaleAgreesAndSavesSimulations) {
   EXPECT_THROW(validateTrajectory(arm, path, bad), InputError);
 }
 
+// record_answer keeps the answer's own simulation: the samples equal those of a separate
+// recorded run at the answer's duration, and the same search without it gives the same answer.
+TEST(Validation, RecordedAnswerIsTheAnswersSimulation) {
+  const ArmModel arm;
+  for (std::uint64_t seed : {5u, 6u}) {
+    const TimedPath path = walkPath(arm, seed, 30, 0.02 / 3);
+    ValidationOptions o;
+    o.record_answer = true;
+    const ValidationResult r = validateTrajectory(arm, path, o);
+    const ValidationResult plain = validateTrajectory(arm, path);
+    ASSERT_TRUE(r.passed);
+    EXPECT_EQ(r.duration_s, plain.duration_s);
+    EXPECT_EQ(r.simulations, plain.simulations);
+    EXPECT_TRUE(plain.samples.empty());
+    SimulationOptions rec;
+    rec.record = true;
+    const SimulationResult s = simulateTrajectory(arm, path, r.duration_s, rec);
+    ASSERT_EQ(r.samples.size(), s.samples.size());
+    for (std::size_t k = 0; k < s.samples.size(); ++k) {
+      EXPECT_EQ(r.samples[k].tip_m, s.samples[k].tip_m) << k;
+      EXPECT_EQ(r.samples[k].t_s, s.samples[k].t_s) << k;
+    }
+    EXPECT_NEAR(s.rms_m, r.rms_m, 1e-15);
+    // Another duration's samples differ: the check can tell them apart.
+    const SimulationResult other = simulateTrajectory(arm, path, 1.02 * r.duration_s, rec);
+    EXPECT_NE(other.samples[other.samples.size() / 2].tip_m, r.samples[r.samples.size() / 2].tip_m);
+  }
+}
+
 TEST(Validation, RejectsBadInput) {
   const ArmModel arm;
   TimedPath empty;

@@ -139,7 +139,11 @@ struct ValidationOptions {
     Bisection,
   };
   Search search = Search::Interpolating;
-  SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set to the limit)
+  /// Keep the simulated time series of the answer (the passing trial at duration_s) in
+  /// ValidationResult::samples: every trial records, so that no extra simulation is needed.
+  bool record_answer = false;
+  SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set by the search;
+                                 ///< record by record_answer)
 };
 
 /// One simulation of a search.
@@ -149,6 +153,7 @@ struct ValidationTrial {
   bool passed;
   double max_error_m;             ///< largest tip error so far (whole run if not aborted) [m]
   double max_target_deviation_m;  ///< from the target polyline (-1 without one) [m]
+  bool complete;  ///< run to its end (not aborted, not diverged): rms_m is the whole run's
 };
 
 /// The outcome of a duration search.
@@ -165,6 +170,9 @@ struct ValidationResult {
   bool at_floor = false;  ///< even min_scale passed: duration_s is the floor, not a limit
   int simulations = 0;    ///< simulations run
   std::vector<ValidationTrial> trials;  ///< in the order run
+  /// With ValidationOptions::record_answer and a pass: the samples of the simulation at
+  /// duration_s (SimulationResult::samples of that trial).
+  std::vector<SimulationSample> samples;
 };
 
 /// Searches the shortest duration whose RMS tip error is below the limit, starting at
