@@ -148,6 +148,8 @@ BENCHMARK(BM_TrackingAccuracy)
     ->Arg(2)
     ->Arg(4)
     ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

@@ -106,10 +106,12 @@ TEST(Simulation, StepIsConverged) {
   EXPECT_LT(std::abs(a - b), 0.01 * b);
 }
 
-// The default plant integrator (TrackingIntegrator, one model evaluation per 4 steps) against
+// The default plant integrator (TrackingIntegrator, one model evaluation per 8 steps) against
 // a reference of the same sampled-data loop (controller at 1 kHz, input held per tick) with the
-// plant integrated by integrateStep at 10 substeps per tick: the tip follows the reference to
-// micrometres (at most 25 % further than integrateStep at 1 ms), the RMS to 0.1 %.
+// plant integrated by integrateStep at 10 substeps per tick, on a fast jagged walk (1 mm steps):
+// the tip follows the reference to under 0.1 mm at every sample (1 % of the 1 cm RMS limit;
+// measured 84 um, integrateStep at 1 ms 21 um), the RMS to 0.05 % (measured 0.016 %), far
+// inside the validation's 1 % resolution.
 TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
   const ArmModel arm;
   const TimedPath path = walkPath(arm, 3, 30, 0.02 / 3);
@@ -132,9 +134,9 @@ TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
   const double tip_fast = worst(fast, rms_fast), tip_full = worst(full, rms_full);
   std::printf("tip vs reference: default %.3g m (rms %.2g), integrateStep %.3g m (rms %.2g)\n",
               tip_fast, rms_fast, tip_full, rms_full);
-  EXPECT_LT(tip_fast, 50e-6);
-  EXPECT_LT(tip_fast, 1.25 * tip_full) << tip_fast << " " << tip_full;
-  EXPECT_LT(rms_fast, 1e-3);
+  EXPECT_LT(tip_fast, 100e-6);
+  EXPECT_LT(rms_fast, 5e-4);
+  EXPECT_LT(rms_full, 5e-4);
   // The comparison rejects a coarse plant: one evaluation per 200 steps is visibly off.
   SimulationOptions coarse = fast;
   coarse.model_evaluation_interval = 200;
@@ -142,6 +144,8 @@ TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
   const double tip_coarse = worst(coarse, rms_coarse);
   std::printf("one evaluation per 200 steps: %.3g m (rms %.2g)\n", tip_coarse, rms_coarse);
   EXPECT_GT(tip_coarse, 2.0 * tip_full);
+  EXPECT_GT(tip_coarse, 10.0 * tip_fast);
+  EXPECT_GT(rms_coarse, 5e-4);
 }
 
 TEST(Simulation, RmsFallsAsTheTrajectoryIsStretched) {

@@ -49,7 +49,7 @@ struct SimulationOptions {
   Integrator integrator = Integrator::Extrapolated;
   /// Integrator::Extrapolated: plant steps per full model evaluation (>= 1; see
   /// TrackingIntegrator).
-  int model_evaluation_interval = 4;
+  int model_evaluation_interval = 8;
   /// Plant integration steps per control period (>= 1; the input stays held over all of
   /// them). More than 1 only to obtain reference solutions of the same sampled-data loop.
   int plant_substeps = 1;
