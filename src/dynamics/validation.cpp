@@ -317,6 +317,16 @@ class TrackingSimulation {
     // Aborted runs divide by the full sample count: a lower bound of the full run's RMS.
     result_.rms_m = std::sqrt(
         sum_sq_ / static_cast<double>(result_.aborted ? total_samples_ : result_.sample_count));
+    result_.projected_rms_m = result_.rms_m;
+    result_.completed_fraction =
+        static_cast<double>(result_.sample_count) / static_cast<double>(total_samples_);
+    if (result_.aborted && result_.sample_count > 0) {
+      const double n = result_.sample_count;
+      const double motion = std::floor(duration_s_ / (h_ * steps_per_sample_)) + 1.0;
+      const double rest = std::max(0.0, motion - n);
+      result_.projected_rms_m =
+          std::sqrt((sum_sq_ + sum_sq_ / n * rest) / static_cast<double>(total_samples_));
+    }
   }
 
   const ArmDynamics& nominal_;
@@ -412,6 +422,11 @@ class SearchBase {
     ++result_.simulations;
     rms = r.rms_m;
     if (known) *known = !r.aborted && !r.diverged;
+    if (known && r.aborted && !r.diverged && r.completed_fraction >= kProjectFrom) {
+      // Stopped once it could no longer pass: its projected RMS stands in for the aim.
+      rms = r.projected_rms_m;
+      *known = true;
+    }
     return passed;
   }
 
@@ -438,6 +453,9 @@ class SearchBase {
     }
   }
 
+  // An aborted trial's projected RMS is used for the next trial's aim when at least this
+  // fraction of it ran (earlier, the projection says little).
+  static constexpr double kProjectFrom = 0.3;
   const ArmDynamics& dynamics_;
   const ArmDynamics& plant_;
   const TimedPath& path_;
@@ -535,11 +553,13 @@ class BisectionSearch : SearchBase {
 // lag). A trial goes to s* (1 + 0.4 resolution) or s* / (1 + 0.4 resolution), on the side of
 // the bracket end farther from s*, so that a good estimate ends the search with one pass and
 // one fail; two trials in a row with the same outcome fall back to a geometric bisection step
-// (the secant's safeguard). Failing trials stop at kAbortFactor x the limit, so that those near
-// the threshold measure their whole RMS for the interpolation.
+// (the secant's safeguard). A failing trial stops as soon as it cannot pass any more (its
+// squared errors so far exceed limit^2 x the whole run's samples: exact, the verdict is that of
+// the whole run); its RMS projected to the end (SimulationResult::projected_rms_m) then serves
+// the interpolation. Only the aim depends on it, never a verdict.
 class InterpolatingSearch : SearchBase {
  public:
-  static constexpr double kAbortFactor = 3.0;
+  static constexpr double kAbortFactor = 1.0;
   InterpolatingSearch(const ArmDynamics& dynamics, const ArmDynamics& plant, const TimedPath& path,
                       const ValidationOptions& options, ValidationResult& result)
       : SearchBase(dynamics, plant, path, options, result, kAbortFactor) {}

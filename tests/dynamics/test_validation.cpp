@@ -173,6 +173,46 @@ TEST(Simulation, AbortGivesALowerBound) {
   EXPECT_LE(cut.rms_m, full.rms_m + 1e-15);
 }
 
+// The search's early stop (abort_above_rms_m = the limit) is exact: on seeded random walks
+// at durations around their threshold a stopped run is one whose whole run fails, a run that
+// is not stopped has the whole run's RMS, and the stopped runs save steps (the test would fail
+// if a stop came before the errors exceeded the limit's budget: the full run could pass).
+TEST(Simulation, EarlyStopHasTheWholeRunsVerdict) {
+  const ArmModel arm;
+  const double limit = 0.01;
+  int stopped = 0, passed = 0;
+  long steps_full = 0, steps_cut = 0;
+  for (std::uint64_t seed = 0; seed < 16; ++seed) {
+    const TimedPath path = walkPath(arm, 300 + seed, 10 + static_cast<int>(seed % 4) * 4, 0.004);
+    for (double scale : {0.5, 1.0, 1.5, 2.0, 3.0, 5.0}) {
+      const double d = scale * path.duration();
+      const SimulationResult full = simulateTrajectory(arm, path, d);
+      SimulationOptions o;
+      o.abort_above_rms_m = limit;
+      const SimulationResult cut = simulateTrajectory(arm, path, d, o);
+      ASSERT_EQ(cut.aborted, !(full.rms_m < limit)) << seed << " " << scale;
+      steps_full += full.steps;
+      steps_cut += cut.steps;
+      if (cut.aborted) {
+        ++stopped;
+        EXPECT_LE(cut.rms_m, full.rms_m * (1.0 + 1e-12));
+        EXPECT_GE(cut.rms_m, limit);
+        EXPECT_LT(cut.steps, full.steps);
+        EXPECT_LT(cut.completed_fraction, 1.0);
+        EXPECT_GE(cut.projected_rms_m, cut.rms_m);
+      } else {
+        ++passed;
+        EXPECT_EQ(cut.rms_m, full.rms_m);
+        EXPECT_EQ(cut.steps, full.steps);
+      }
+    }
+  }
+  std::printf("%d stopped, %d passed; steps %ld of %ld\n", stopped, passed, steps_cut, steps_full);
+  EXPECT_GT(stopped, 10);
+  EXPECT_GT(passed, 10);
+  EXPECT_LT(steps_cut, 0.9 * steps_full);
+}
+
 TEST(Validation, SlowSmoothTrajectoryPassesAndShorterDurationsAreSearched) {
   const ArmModel arm;
   // Planned slowly (0.5 mm/s on the fastest coordinate): the search compresses it.

@@ -75,6 +75,11 @@ struct SimulationResult {
   int sample_count = 0;   ///< samples in the RMS
   long steps = 0;         ///< integration steps taken
   bool aborted = false;   ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
+  /// An aborted run's RMS projected to its end: the mean square so far continued over the rest
+  /// of the motion, nothing over the tail (an estimate for a search's next trial, not a bound);
+  /// rms_m otherwise.
+  double projected_rms_m = 0.0;
+  double completed_fraction = 1.0;  ///< the fraction of the run's samples taken
   bool diverged = false;  ///< the state left the divergence bound or became non-finite
   std::vector<SimulationSample> samples;  ///< with `record`
 };
