@@ -33,3 +33,8 @@ if(CONTINUUM_WITH_OMPL)
   target_link_libraries(continuum-bench-time-limit PRIVATE continuum_ompl continuum continuum_warnings
     CLI11::CLI11)
 endif()
+
+# The reproduce run's validation and retiming phases on its written trajectories, one thread
+# (docs/performance.md).
+add_executable(continuum-bench-validation-phases bench_validation_phases.cpp)
+target_link_libraries(continuum-bench-validation-phases PRIVATE continuum continuum_warnings)

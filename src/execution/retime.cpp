@@ -111,8 +111,10 @@ class Retimer {
   }
 
   void validateInput() {
+    ValidationOptions v = o_.validation;
+    v.record_answer = true;  // its errors, if the refinement starts from the input's timing
     result_.input_validation =
-        o_.known_input_validation ? *o_.known_input_validation : validate(input_, o_.validation);
+        o_.known_input_validation ? *o_.known_input_validation : validate(input_, v);
     result_.input_validated = true;
     if (!result_.input_validation.passed) return;
     if (o_.rms_margin > 0.0) {
@@ -121,7 +123,10 @@ class Retimer {
     } else {
       uniform_.shape = input_;
       uniform_.duration_s = result_.input_validation.duration_s;
+      uniform_.errors =
+          errorSamples(result_.input_validation.samples, result_.input_validation.rms_m);
     }
+    std::vector<SimulationSample>().swap(result_.input_validation.samples);
     uniform_.uniform = true;
   }
 
