@@ -94,8 +94,8 @@ class Retimer {
     }
     Candidate best = searchBelow(model.shape, initial_s, ceiling(uniform_), 1.15);
     if (!std::isfinite(best.duration_s) && std::isfinite(uniform_.duration_s)) {
-      best = uniform_;  // refine the input's own timing instead
-      best.uniform = false;
+      best = uniform_;  // refine the input's own timing instead (still uniform unless a round
+                        // improves it)
     }
     refine(best);
     choose(best);
@@ -257,7 +257,7 @@ class Retimer {
       const TimedPath shape = reshaped(best.shape, best.duration_s, best.errors, gain);
       Candidate next = searchBelow(shape, ceiling(best), ceiling(best), 1.1);
       if (next.duration_s < best.duration_s) {
-        best = std::move(next);
+        best = std::move(next);  // a reshaped timing: not uniform
         ++result_.rounds_improved;
       } else {
         gain *= 0.5;
