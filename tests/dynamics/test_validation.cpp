@@ -106,10 +106,12 @@ TEST(Simulation, StepIsConverged) {
   EXPECT_LT(std::abs(a - b), 0.01 * b);
 }
 
-// The default plant integrator (TrackingIntegrator, one model evaluation per 4 steps) against
+// The default plant integrator (TrackingIntegrator, one model evaluation per 8 steps) against
 // a reference of the same sampled-data loop (controller at 1 kHz, input held per tick) with the
-// plant integrated by integrateStep at 10 substeps per tick: the tip follows the reference to
-// micrometres (at most 25 % further than integrateStep at 1 ms), the RMS to 0.1 %.
+// plant integrated by integrateStep at 10 substeps per tick, on a fast jagged walk (1 mm steps):
+// the tip follows the reference to under 0.1 mm at every sample (1 % of the 1 cm RMS limit;
+// measured 84 um, integrateStep at 1 ms 21 um), the RMS to 0.05 % (measured 0.016 %), far
+// inside the validation's 1 % resolution.
 TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
   const ArmModel arm;
   const TimedPath path = walkPath(arm, 3, 30, 0.02 / 3);
@@ -132,9 +134,9 @@ TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
   const double tip_fast = worst(fast, rms_fast), tip_full = worst(full, rms_full);
   std::printf("tip vs reference: default %.3g m (rms %.2g), integrateStep %.3g m (rms %.2g)\n",
               tip_fast, rms_fast, tip_full, rms_full);
-  EXPECT_LT(tip_fast, 50e-6);
-  EXPECT_LT(tip_fast, 1.25 * tip_full) << tip_fast << " " << tip_full;
-  EXPECT_LT(rms_fast, 1e-3);
+  EXPECT_LT(tip_fast, 100e-6);
+  EXPECT_LT(rms_fast, 5e-4);
+  EXPECT_LT(rms_full, 5e-4);
   // The comparison rejects a coarse plant: one evaluation per 200 steps is visibly off.
   SimulationOptions coarse = fast;
   coarse.model_evaluation_interval = 200;
@@ -142,6 +144,8 @@ TEST(Simulation, DefaultIntegratorMatchesATenTimesFinerReference) {
   const double tip_coarse = worst(coarse, rms_coarse);
   std::printf("one evaluation per 200 steps: %.3g m (rms %.2g)\n", tip_coarse, rms_coarse);
   EXPECT_GT(tip_coarse, 2.0 * tip_full);
+  EXPECT_GT(tip_coarse, 10.0 * tip_fast);
+  EXPECT_GT(rms_coarse, 5e-4);
 }
 
 TEST(Simulation, RmsFallsAsTheTrajectoryIsStretched) {
@@ -167,6 +171,46 @@ TEST(Simulation, AbortGivesALowerBound) {
   EXPECT_LT(cut.steps, full.steps);
   EXPECT_GE(cut.rms_m, 0.01);
   EXPECT_LE(cut.rms_m, full.rms_m + 1e-15);
+}
+
+// The search's early stop (abort_above_rms_m = the limit) is exact: on seeded random walks
+// at durations around their threshold a stopped run is one whose whole run fails, a run that
+// is not stopped has the whole run's RMS, and the stopped runs save steps (the test would fail
+// if a stop came before the errors exceeded the limit's budget: the full run could pass).
+TEST(Simulation, EarlyStopHasTheWholeRunsVerdict) {
+  const ArmModel arm;
+  const double limit = 0.01;
+  int stopped = 0, passed = 0;
+  long steps_full = 0, steps_cut = 0;
+  for (std::uint64_t seed = 0; seed < 16; ++seed) {
+    const TimedPath path = walkPath(arm, 300 + seed, 10 + static_cast<int>(seed % 4) * 4, 0.004);
+    for (double scale : {0.5, 1.0, 1.5, 2.0, 3.0, 5.0}) {
+      const double d = scale * path.duration();
+      const SimulationResult full = simulateTrajectory(arm, path, d);
+      SimulationOptions o;
+      o.abort_above_rms_m = limit;
+      const SimulationResult cut = simulateTrajectory(arm, path, d, o);
+      ASSERT_EQ(cut.aborted, !(full.rms_m < limit)) << seed << " " << scale;
+      steps_full += full.steps;
+      steps_cut += cut.steps;
+      if (cut.aborted) {
+        ++stopped;
+        EXPECT_LE(cut.rms_m, full.rms_m * (1.0 + 1e-12));
+        EXPECT_GE(cut.rms_m, limit);
+        EXPECT_LT(cut.steps, full.steps);
+        EXPECT_LT(cut.completed_fraction, 1.0);
+        EXPECT_GE(cut.projected_rms_m, cut.rms_m);
+      } else {
+        ++passed;
+        EXPECT_EQ(cut.rms_m, full.rms_m);
+        EXPECT_EQ(cut.steps, full.steps);
+      }
+    }
+  }
+  std::printf("%d stopped, %d passed; steps %ld of %ld\n", stopped, passed, steps_cut, steps_full);
+  EXPECT_GT(stopped, 10);
+  EXPECT_GT(passed, 10);
+  EXPECT_LT(steps_cut, 0.9 * steps_full);
 }
 
 TEST(Validation, SlowSmoothTrajectoryPassesAndShorterDurationsAreSearched) {
@@ -306,6 +350,35 @@ TEST(Validation, SearchFromAKnownScaleAgreesAndSavesSimulations) {
   bad = ValidationOptions{};
   bad.initial_scale = 100.0;  // above max_scale
   EXPECT_THROW(validateTrajectory(arm, path, bad), InputError);
+}
+
+// record_answer keeps the answer's own simulation: the samples equal those of a separate
+// recorded run at the answer's duration, and the same search without it gives the same answer.
+TEST(Validation, RecordedAnswerIsTheAnswersSimulation) {
+  const ArmModel arm;
+  for (std::uint64_t seed : {5u, 6u}) {
+    const TimedPath path = walkPath(arm, seed, 30, 0.02 / 3);
+    ValidationOptions o;
+    o.record_answer = true;
+    const ValidationResult r = validateTrajectory(arm, path, o);
+    const ValidationResult plain = validateTrajectory(arm, path);
+    ASSERT_TRUE(r.passed);
+    EXPECT_EQ(r.duration_s, plain.duration_s);
+    EXPECT_EQ(r.simulations, plain.simulations);
+    EXPECT_TRUE(plain.samples.empty());
+    SimulationOptions rec;
+    rec.record = true;
+    const SimulationResult s = simulateTrajectory(arm, path, r.duration_s, rec);
+    ASSERT_EQ(r.samples.size(), s.samples.size());
+    for (std::size_t k = 0; k < s.samples.size(); ++k) {
+      EXPECT_EQ(r.samples[k].tip_m, s.samples[k].tip_m) << k;
+      EXPECT_EQ(r.samples[k].t_s, s.samples[k].t_s) << k;
+    }
+    EXPECT_NEAR(s.rms_m, r.rms_m, 1e-15);
+    // Another duration's samples differ: the check can tell them apart.
+    const SimulationResult other = simulateTrajectory(arm, path, 1.02 * r.duration_s, rec);
+    EXPECT_NE(other.samples[other.samples.size() / 2].tip_m, r.samples[r.samples.size() / 2].tip_m);
+  }
 }
 
 TEST(Validation, RejectsBadInput) {
