@@ -8,6 +8,7 @@
 
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
+#include "continuum/model/feasible_set.hpp"
 
 namespace continuum {
 
@@ -103,6 +104,22 @@ class Work {
     return true;
   }
 
+  // Tries replacing the whole path by @p candidate (same ends); only its motions that are not
+  // motions of the current path are checked. True when done.
+  bool tryReplace(std::vector<Configuration> candidate) {
+    const std::vector<double> t = pathStepTimes(candidate, options_.time);
+    if (std::accumulate(t.begin(), t.end(), 0.0) >= cost() - options_.min_improvement_s) {
+      return false;
+    }
+    for (std::size_t k = 1; k < candidate.size(); ++k) {
+      const bool kept = k < p_.size() && candidate[k - 1] == p_[k - 1] && candidate[k] == p_[k];
+      if (!kept && !motionValid(candidate[k - 1], candidate[k])) return false;
+    }
+    p_ = std::move(candidate);
+    retime();
+    return true;
+  }
+
   // Tries moving vertex k to q; true when done.
   bool tryNudge(std::size_t k, const Configuration& q) {
     if (nudgeDelta(k, q) >= -options_.min_improvement_s) return false;
@@ -191,18 +208,112 @@ int nudgeVertices(Work& work, const ShortcutOptions& options) {
   return nudges;
 }
 
+// @p shape re-timed to @p target_s (>= the first-order time of its first configuration to
+// @p end) and ended on @p end: vertex k keeps its share of the time, each actuator clamped to
+// what the speed allows from the vertex before and to what can still reach the end in the time
+// left; interior vertices projected onto the feasible set.
+std::vector<Configuration> retimedPath(const std::vector<Configuration>& shape,
+                                       const Configuration& end, double target_s,
+                                       const ShortcutOptions& options) {
+  const std::vector<double> st = pathStepTimes(shape, options.time);
+  const double total = std::accumulate(st.begin(), st.end(), 0.0);
+  const double v = options.time.v_th_mps;
+  std::vector<Configuration> out{shape.front()};
+  double elapsed = 0.0;
+  for (std::size_t k = 1; k + 1 < shape.size(); ++k) {
+    const double dt = total > 0.0 ? target_s * st[k - 1] / total : 0.0;
+    elapsed += dt;
+    const double left = std::max(target_s - elapsed, 0.0);
+    Configuration x = shape[k];
+    for (int j = 0; j < kConfigurationSize; ++j) {
+      const double lo = std::max(out.back()[j] - v * dt, end[j] - v * left);
+      const double hi = std::min(out.back()[j] + v * dt, end[j] + v * left);
+      x[j] = lo <= hi ? std::clamp(x[j], lo, hi) : 0.5 * (lo + hi);
+    }
+    out.push_back(projectToFeasible(x, options.length_limit_m));
+  }
+  out.push_back(end);
+  return out;
+}
+
+// @p p with every motion split at its middle (more vertices for a short path to bend).
+std::vector<Configuration> subdivided(const std::vector<Configuration>& p) {
+  std::vector<Configuration> out{p.front()};
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    out.push_back(0.5 * (p[k - 1] + p[k]));
+    out.push_back(p[k]);
+  }
+  return out;
+}
+
+// The ends pass 4 tries, nearest first by the straight motion's time: the path's own end and
+// the alternative ends whose straight motion from the start beats @p cost_s.
+std::vector<std::pair<double, Configuration>> endsToTry(const std::vector<Configuration>& p,
+                                                        double cost_s,
+                                                        const ShortcutOptions& options) {
+  const double v = options.time.v_th_mps;
+  std::vector<std::pair<double, Configuration>> ends{
+      {(p.back() - p.front()).cwiseAbs().maxCoeff() / v, p.back()}};
+  for (const Configuration& e : options.alternative_ends) {
+    const double floor_s = (e - p.front()).cwiseAbs().maxCoeff() / v;
+    if ((e - p.back()).cwiseAbs().maxCoeff() > 1e-12 && floor_s < cost_s) {
+      ends.emplace_back(floor_s, e);
+    }
+  }
+  std::stable_sort(ends.begin(), ends.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  return ends;
+}
+
+// Pass 4: whole-path re-timings towards the straight motion's duration (to the path's end or
+// an alternative one), the first valid and faster candidate of each round taken.
+int tightenTimes(Work& work, const ShortcutOptions& options) {
+  if (!(options.length_limit_m > 0.0)) return 0;
+  int taken = 0;
+  for (int round = 0; round < options.tighten_rounds && !work.exhausted();
+       ++round) {
+    const double cost = work.cost();
+    bool changed = false;
+    for (const auto& [floor_s, end] : endsToTry(work.path(), cost, options)) {
+      if (!(cost > floor_s + options.min_improvement_s)) continue;
+      constexpr std::size_t kFewVertices = 6;
+      const std::vector<Configuration> shape =
+          work.path().size() < kFewVertices ? subdivided(work.path()) : work.path();
+      for (double fraction : {0.0, 0.5, 0.8, 0.95}) {
+        if (work.exhausted()) break;
+        const double target = floor_s + fraction * (cost - floor_s);
+        if (work.tryReplace(retimedPath(shape, end, target, options))) {
+          changed = true;
+          break;
+        }
+      }
+      if (changed || work.exhausted()) break;
+    }
+    if (!changed) break;
+    ++taken;
+  }
+  return taken;
+}
+
 void checkShortcutInputs(const std::vector<Configuration>& path, const ShortcutOptions& options) {
   validate(options.time);
   if (options.max_checks < 0 || options.random_pairs < 0 || options.partial_pairs < 0 ||
-      options.nudge_passes < 0) {
+      options.nudge_passes < 0 || options.tighten_rounds < 0) {
     throw InputError(
-        "shortcut: max_checks, random_pairs, partial_pairs and nudge_passes must be >= 0");
+        "shortcut: max_checks, random_pairs, partial_pairs, nudge_passes and tighten_rounds "
+        "must be >= 0");
+  }
+  if (!(options.length_limit_m >= 0.0) || !std::isfinite(options.length_limit_m)) {
+    throw InputError("shortcut: length_limit_m must be finite and >= 0");
   }
   if (!(options.min_improvement_s >= 0.0) || !std::isfinite(options.min_improvement_s)) {
     throw InputError("shortcut: min_improvement_s must be finite and >= 0");
   }
   for (const Configuration& q : path) {
     if (!q.allFinite()) throw InputError("shortcut: every configuration must be finite");
+  }
+  for (const Configuration& q : options.alternative_ends) {
+    if (!q.allFinite()) throw InputError("shortcut: every alternative end must be finite");
   }
 }
 
@@ -216,13 +327,18 @@ ShortcutResult shortcutPath(const std::vector<Configuration>& path,
   result.cost_before_s = std::accumulate(before.begin(), before.end(), 0.0);
   result.path = path;
   result.cost_after_s = result.cost_before_s;
-  if (path.size() < 3) return result;
+  if (path.size() < 2 || (path.size() < 3 && options.alternative_ends.empty())) return result;
 
   Work work(path, options, motion_valid);
   result.shortcuts = greedyJumps(work);
   Rng rng(childSeed(options.seed, 0x5C07));
   result.shortcuts += randomShortcuts(work, options, rng);
   result.nudges = nudgeVertices(work, options);
+  result.tightenings = tightenTimes(work, options);
+  if (result.tightenings > 0) {  // the re-timed path may have vertices to drop or move
+    result.shortcuts += greedyJumps(work);
+    result.nudges += nudgeVertices(work, options);
+  }
 
   result.checks = work.checks();
   result.stopped = work.stopped();
@@ -233,6 +349,7 @@ ShortcutResult shortcutPath(const std::vector<Configuration>& path,
   } else {
     result.shortcuts = 0;
     result.nudges = 0;
+    result.tightenings = 0;
   }
   return result;
 }

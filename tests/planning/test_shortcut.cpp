@@ -128,6 +128,51 @@ TEST(Shortcut, AmongCSpaceBallsNeverSlowerEndsKeptAndEveryMotionValid) {
   EXPECT_LT(ratio_sum / cases, 0.6);
 }
 
+// Pass 4 (time tightening) on the same kind of scenes: never slower than passes 1-3 alone, every
+// output motion valid and every vertex feasible, and faster on average.
+TEST(Shortcut, TimeTighteningIsValidAndFasterThanThePassesWithoutIt) {
+  Rng rng(12);
+  int cases = 0, tightened = 0;
+  double without_sum = 0.0, with_sum = 0.0;
+  for (int c = 0; c < 200 && cases < 40; ++c) {
+    const Configuration a = sampleFeasible(kLmax, rng);
+    const Configuration b = sampleFeasible(kLmax, rng);
+    std::vector<CBall> balls;
+    for (int k = 0; k < 3; ++k) {
+      Configuration off;
+      for (int m = 0; m < kConfigurationSize; ++m) off[m] = rng.uniform(-0.003, 0.003);
+      const CBall ball{a + rng.uniform(0.3, 0.7) * (b - a) + off, rng.uniform(0.002, 0.006)};
+      if ((ball.centre - a).norm() > ball.radius + 0.002 &&
+          (ball.centre - b).norm() > ball.radius + 0.002) {
+        balls.push_back(ball);
+      }
+    }
+    const MotionPredicate valid = ballPredicate(balls);
+    std::vector<Configuration> path;
+    if (!randomWalk(a, b, valid, rng, path)) continue;
+    ++cases;
+    ShortcutOptions o;
+    o.time = kTime;
+    const ShortcutResult plain = shortcutPath(path, valid, o);
+    o.length_limit_m = kLmax;
+    const ShortcutResult r = shortcutPath(path, valid, o);
+    EXPECT_EQ(r.path.front(), a);
+    EXPECT_EQ(r.path.back(), b);
+    EXPECT_LE(r.cost_after_s, plain.cost_after_s + 1e-12);
+    EXPECT_NEAR(r.cost_after_s, total(r.path), 1e-12);
+    EXPECT_GE(r.cost_after_s, straightTime(a, b) - 1e-12);
+    expectOutputMotionsValid(r, valid);
+    if (r.tightenings > 0) ++tightened;
+    without_sum += plain.cost_after_s / straightTime(a, b);
+    with_sum += r.cost_after_s / straightTime(a, b);
+  }
+  ASSERT_GE(cases, 30);
+  std::printf("%d cases, %d tightened: output / straight time %.4f without pass 4, %.4f with\n",
+              cases, tightened, without_sum / cases, with_sum / cases);
+  EXPECT_GT(tightened, 0);
+  EXPECT_LT(with_sum, without_sum);
+}
+
 TEST(Shortcut, AmongWorkspaceSpheresEveryOutputMotionIsCollisionFreeWhenCheckedDensely) {
   const std::vector<Sphere> spheres{
       {{0.15, 0.0, 0.65}, 0.06}, {{-0.1, 0.12, 0.6}, 0.05}, {{0.0, -0.15, 0.7}, 0.07}};
