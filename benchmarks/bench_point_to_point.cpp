@@ -27,6 +27,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -55,6 +56,7 @@
 #include "continuum/workspace/reachability.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
+#include "continuum_ompl/time_metric_objective.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -91,6 +93,7 @@ struct Settings {
   bool goal_jumps = true;          // +sc: the goal-aware pass
   int detour_checks = -1;          // TraceOptions::detour_checks (-1: the default)
   double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
+  long long evaluation_budget = -1;  // TraceOptions::max_evaluations_without_stop (-1: default)
   int trace_goal_jumps = -1;       // TraceOptions::goal_jumps (-1: the default)
   bool detours = true;             // TraceOptions::detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
@@ -336,10 +339,10 @@ int run(const Settings& s) {
     std::string p = strip(name, "+sc");
     if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
-        p != "witness") {
+        p != "RRTstar" && p != "witness") {
       throw continuum::InputError(
           "unknown planner \"" + name +
-          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, witness, "
+          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, "
           "each also with +sc)");
     }
   }
@@ -465,6 +468,10 @@ int run(const Settings& s) {
           options.planner.bf_neighbourhood = 0;
           if (s.detour_checks >= 0) options.detour_checks = s.detour_checks;
           if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
+          if (s.evaluation_budget >= 0) {
+            options.max_evaluations_without_stop =
+                static_cast<std::uint64_t>(s.evaluation_budget);
+          }
           if (s.trace_goal_jumps >= 0) options.goal_jumps = s.trace_goal_jumps;
           options.detours = s.detours;
           options.improve_until_stopped = s.anytime;
@@ -518,6 +525,11 @@ int run(const Settings& s) {
           const auto si = ss->getSpaceInformation();
           if (planner == "RRTConnect") {
             ss->setPlanner(std::make_shared<og::RRTConnect>(si));
+          } else if (planner == "RRTstar") {
+            // An independent optimizing planner: the whole limit on the first-order time metric.
+            ss->setPlanner(std::make_shared<og::RRTstar>(si));
+            ss->setOptimizationObjective(
+                std::make_shared<continuum_ompl::TimeMetricObjective>(si, metric));
           } else {
             ss->setPlanner(std::make_shared<og::PRM>(si));
             // Stop at the first solution (as RRTConnect does) instead of using all the time.
@@ -681,7 +693,8 @@ int main(int argc, char** argv) {
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
   app.add_option("--planners", s.planners,
-                 "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
+                 "planners: ik-seq ik-global bf RRTConnect PRM RRTstar (time-metric objective, the whole "
+                 "limit); witness (the scene's known path, "
                  "not a planner); ik-seq+gc ik-global+gc bf+gc: ending on the time-optimal goal "
                  "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
                  "appended, then shortcut")
@@ -716,6 +729,9 @@ int main(int argc, char** argv) {
   app.add_option("--detour-checks", s.detour_checks,
                  "our planners: motion checks of the improving detour search (-1: default)")
       ->capture_default_str();
+  app.add_option("--evaluation-budget", s.evaluation_budget,
+                 "our planners without a stop (--cli-default): clearance evaluations of the motion "
+                 "checks per call (TraceOptions::max_evaluations_without_stop; 0 = unbounded)");
   app.add_option("--layered-budget", s.layered_budget_s,
                  "our planners: time budget of the layered stage once insured [s] (-1: default)")
       ->capture_default_str();

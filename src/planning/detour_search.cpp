@@ -197,7 +197,7 @@ class DetourSearch {
   // Box-IK goal configurations around the start, the box a little wider than the nearest one.
   void sampleGoals() {
     if (!options_.sample_goal_configurations) return;
-    for (int k = 0; k < options_.goal_samples; ++k) {
+    for (int k = 0; k < options_.goal_samples && !stop(); ++k) {  // a box-IK solve per sample
       const double w = std::max(d0_, 1e-4) * rng_.uniform(1.0, 2.0);
       Configuration s = start_;
       for (int j = 0; j < kConfigurationSize; ++j) s[j] += rng_.uniform(-w, w);
@@ -225,7 +225,8 @@ class DetourSearch {
 
   // A via sample in the box of configurations that could still improve (L-infinity from the
   // start): near the straight motion to a goal configuration (40 %), near the best path (30 %),
-  // or anywhere in the box.
+  // in the set of via points that could still beat the best on the way to a goal configuration
+  // (15 %, once there is a best), or anywhere in the box.
   Configuration drawSample() {
     const double radius = std::isfinite(best_) ? best_ * v_th_ : 2.0 * d0_ + 0.25 * l_max_;
     Configuration v;
@@ -247,11 +248,29 @@ class DetourSearch {
       const double spread = 0.3 * radius * u * u;
       v = best_path_[k] + a * (best_path_[k + 1] - best_path_[k]);
       for (int j = 0; j < kConfigurationSize; ++j) v[j] += rng_.uniform(-spread, spread);
+    } else if (mode < 0.85 && !goals_.empty() && std::isfinite(best_)) {
+      v = coneSample(goals_[rng_.below(goals_.size())]);
     } else {
       v = start_;
       for (int j = 0; j < kConfigurationSize; ++j) v[j] += rng_.uniform(-radius, radius);
     }
     return projectToFeasible(v, l_max_);
+  }
+
+  // A configuration through which start -> v -> g takes no longer than the best path (first
+  // order): at a random fraction s of that time each actuator anywhere its speed allows from
+  // the start and still to g. Under the max-norm rule that set is wide across the actuators
+  // that do not dominate, where straight samples rarely go.
+  Configuration coneSample(const Configuration& g) {
+    const double reach = best_ * v_th_;  // the best time as actuator travel [m]
+    const double s = rng_.uniform01();
+    Configuration v;
+    for (int j = 0; j < kConfigurationSize; ++j) {
+      const double lo = std::max(start_[j] - s * reach, g[j] - (1.0 - s) * reach);
+      const double hi = std::min(start_[j] + s * reach, g[j] + (1.0 - s) * reach);
+      v[j] = lo <= hi ? rng_.uniform(lo, hi) : 0.5 * (lo + hi);
+    }
+    return v;
   }
 
   // Joins @p v to the tree nodes that reach it fastest (unless its optimistic time start -> v ->

@@ -138,7 +138,8 @@ LayeredPath searchWithMotionChecks(LayeredGraph& graph, const MotionValidity& mo
       }
     }
     if (clean) return best;
-    if (options.search.should_stop && options.search.should_stop()) {
+    if ((options.search.should_stop && options.search.should_stop()) ||
+        (options.out_of_work && options.out_of_work())) {
       LayeredPath stopped;
       stopped.stopped = true;
       return stopped;

@@ -282,6 +282,7 @@ PlanResult planOnCubePath(const ArmModel& arm, const std::vector<Vector3>& centr
   so.search.threads = options.threads;
   so.search.should_stop = options.should_stop;
   so.full_check_after = options.full_check_after;
+  so.out_of_work = options.out_of_work;
   const LayeredPath best = searchWithMotionChecks(graph, options.motion_valid, so, result.motion);
   result.search_time_s = secondsSince(t1);
   if (best.stopped) {

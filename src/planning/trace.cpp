@@ -73,6 +73,10 @@ struct Checks {
   std::optional<CollisionChecker> checker;  // owned when derived from the obstacles
   Validity valid;
   MotionValidity motion_valid;
+  // Clearance evaluations of motion_valid (derived from the obstacles only): the work measure
+  // of the budget without a stop hook.
+  std::shared_ptr<std::atomic<std::uint64_t>> evaluations =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
 void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
@@ -90,8 +94,11 @@ void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOpt
   const CollisionChecker* c = &*checks.checker;
   const double tolerance = options.motion_tolerance_m;
   checks.valid = [c](const Configuration& q) { return c->isValid(q); };
-  checks.motion_valid = [c, tolerance](const Configuration& a, const Configuration& b) {
-    return c->checkMotion(a, b, tolerance).valid;
+  checks.motion_valid = [c, tolerance, evaluations = checks.evaluations](const Configuration& a,
+                                                                        const Configuration& b) {
+    const MotionCheck m = c->checkMotion(a, b, tolerance);
+    evaluations->fetch_add(static_cast<std::uint64_t>(m.evaluations), std::memory_order_relaxed);
+    return m.valid;
   };
 }
 
@@ -173,6 +180,7 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
                   const std::optional<Configuration>& goal, PlanResult& plan) {
   ShortcutOptions o;
   o.time = timeMetricOf(arm, planner);
+  o.length_limit_m = arm.lengthLimit();
   o.seed = planner.seed;
   o.should_stop = planner.should_stop;
   MotionPredicate counted;
@@ -439,6 +447,22 @@ class TraceRun {
 
   bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
 
+  // The work bound without a stop hook: our checker's clearance evaluations are counted.
+  bool budgeted() const {
+    return !planner_.should_stop && checks_.checker && !options_.motion_valid &&
+           options_.max_evaluations_without_stop > 0;
+  }
+  // True once the call's motion checks have spent @p evaluations clearance evaluations.
+  std::function<bool()> workBound(std::uint64_t evaluations) const {
+    return [counter = checks_.evaluations, evaluations] { return counter->load() >= evaluations; };
+  }
+  // The improving rounds' stop: the caller's, or without one the work bound (the rounds run
+  // one search at a time then, so the count at each poll does not depend on the threads).
+  std::function<bool()> improvingStop() const {
+    if (budgeted()) return workBound(options_.max_evaluations_without_stop);
+    return planner_.should_stop;
+  }
+
   // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
   // insurance path before the layered stage, so that a short time limit ends with an improved
   // path; the road after the layered stage is the same as without them, and their path joins
@@ -470,6 +494,9 @@ class TraceRun {
   // The layered stage's own stop: the caller's, and with detours its time budget.
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
+    if (use_detours_ && insurance_.found && budgeted()) {
+      layered.out_of_work = workBound(options_.max_evaluations_without_stop / 2);
+    }
     if (use_detours_ && insurance_.found && options_.layered_budget_s > 0.0 &&
         planner_.should_stop) {
       const auto deadline =
@@ -604,13 +631,15 @@ class TraceRun {
     }
     ShortcutOptions so;
     so.time = timeMetricOf(arm_, planner_);
-    so.should_stop = planner_.should_stop;
+    so.length_limit_m = arm_.lengthLimit();
+    so.alternative_ends = detour_goals_;  // goal configurations: any may end the path
+    so.should_stop = improvingStop();
     std::vector<Configuration> current;
     const bool anytime = this->anytime();
     const int rounds =
         last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
     for (int round = first_round; round < rounds; ++round) {
-      if (planner_.should_stop && planner_.should_stop()) break;
+      if (so.should_stop && so.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
       const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
       result_.detour_time_s += secondsSince(detour_started);
@@ -642,9 +671,11 @@ class TraceRun {
     const int checks = options_.detour_checks / kRounds;
     const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
     std::vector<DetourResult> found(static_cast<std::size_t>(searches));
+    PlannerOptions planner = planner_;
+    planner.should_stop = improvingStop();
     detail::parallelFor(found.size(), searches, [&](std::size_t i) {
       const unsigned tag = 0xD2 + static_cast<unsigned>(round) + 0x100 * static_cast<unsigned>(i);
-      found[i] = detours(arm_, request_, planner_, checks_, detour_goals_, from, false, checks,
+      found[i] = detours(arm_, request_, planner, checks_, detour_goals_, from, false, checks,
                          childSeed(planner_.seed, tag));
     });
     std::size_t best = 0;

@@ -188,6 +188,37 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
   EXPECT_GE(insured, 5);
 }
 
+// Without a stop hook the improving rounds and the layered stage are bounded by a count of
+// clearance evaluations: the same paths for one and two planner threads, the guarantee kept,
+// and a smaller bound does less detour work.
+TEST(TraceGuarantee, TheWorkBoundWithoutAStopIsDeterministicAndIndependentOfTheThreads) {
+  int less_work = 0;
+  for (std::uint64_t seed = 41; seed <= 44; ++seed) {
+    const Scene s = randomScene(seed);
+    const continuum::TraceRequest r = requestFor(s);
+    std::vector<continuum::TraceResult> results;
+    for (std::uint64_t budget : {std::uint64_t{20000}, std::uint64_t{0}}) {
+      for (int threads : {1, 2}) {
+        continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
+        o.planner.start = s.start;
+        o.planner.threads = threads;
+        o.max_evaluations_without_stop = budget;
+        results.push_back(continuum::planTrace(kArm, r, o, &reach(), nullptr));
+        const continuum::TraceResult& res = results.back();
+        ASSERT_TRUE(res.planned()) << "seed " << seed;
+        const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
+        EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed;
+      }
+    }
+    EXPECT_EQ(results[0].plan.path.q, results[1].plan.path.q) << "seed " << seed << ", bounded";
+    EXPECT_EQ(results[0].detour_checks, results[1].detour_checks) << "seed " << seed;
+    EXPECT_EQ(results[2].plan.path.q, results[3].plan.path.q) << "seed " << seed << ", unbounded";
+    EXPECT_LE(results[0].detour_checks, results[2].detour_checks) << "seed " << seed;
+    less_work += results[0].detour_checks < results[2].detour_checks;
+  }
+  EXPECT_GE(less_work, 1);
+}
+
 TEST(TraceGuarantee, GoalJumpsKeepIt) {
   // Each detour round finished by shortcutToGoal (goal_jumps > 0) or by a plain shortcut (the
   // default); on these scenes neither is faster overall (printed).

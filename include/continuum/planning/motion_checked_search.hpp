@@ -56,6 +56,9 @@ struct MotionCheckedSearchOptions {
   /// optimum uses short motions; long ones are the expensive ones to certify (the conservative
   /// check's work grows with the motion's reach over the clearance). >= 0.
   int full_check_edges_per_vertex = 8;
+  /// Polled between rounds only (after every check of the round, on the calling thread); true
+  /// stops the search (stopped) like search.should_stop. Empty = never.
+  std::function<bool()> out_of_work;
 };
 
 /// The optimum path of @p graph (sources: every vertex of layer 0; put a start configuration in

@@ -73,6 +73,10 @@ struct PlannerOptions : LayerFillOptions {
   /// when it returns true planOnCubePath returns Failed with PlanResult::stopped set.
   /// Empty = never.
   std::function<bool()> should_stop;
+  /// A work bound, polled only between the rounds of the motion-checked search (on the calling
+  /// thread, after every check of the round), so that a count-based rule gives the same result
+  /// for any thread count; true stops the search like should_stop. Empty = never.
+  std::function<bool()> out_of_work;
 };
 
 /// The time metric @p options describe for @p arm (defaults filled in, validated).

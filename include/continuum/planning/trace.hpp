@@ -142,6 +142,14 @@ struct TraceOptions {
   /// thread-safe valid and motion_valid (ours are; OMPL's DiscreteMotionValidator is not).
   int detour_threads = 1;
   double layered_budget_s = 0.5;
+  /// The work bound without a caller's should_stop (e.g. the CLI without --time-limit), with
+  /// detours among obstacles and the obstacles' own checker: clearance evaluations of the
+  /// motion checks over the call (MotionCheck::evaluations, each a few microseconds). Once the
+  /// first detour search has a path, the layered stage is stopped between its searches when
+  /// half of it is spent, and the improving rounds end when all of it is. A count, polled only
+  /// where the work done so far does not depend on the threads, so the result depends neither
+  /// on the machine's speed nor on the thread count. 0 = unbounded.
+  std::uint64_t max_evaluations_without_stop = 200000;
   /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
   /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
   /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
