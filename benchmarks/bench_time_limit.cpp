@@ -32,6 +32,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -214,10 +215,12 @@ int run(const Settings& s) {
             // --diagnose: a termination condition of our own that records its polls, to find the
             // stages that do not poll (the largest gap between polls, and from the first poll
             // past the limit to the return).
-            double max_gap_s = 0.0, gap_at_s = 0.0, first_true_s = -1.0;
+            double max_gap_s = 0.0, gap_at_s = 0.0, first_true_s = -1.0, last_s = 0.0;
+            int polls_past = 0;
+            std::mutex polls;  // worker threads poll too
             if (s.diagnose) {
-              double last_s = 0.0;
               const ob::PlannerTerminationCondition ptc([&] {
+                const std::lock_guard<std::mutex> lock(polls);
                 const double now_s =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 if (now_s - last_s > max_gap_s) {
@@ -226,6 +229,7 @@ int run(const Settings& s) {
                 }
                 last_s = now_s;
                 if (now_s > limit && first_true_s < 0.0) first_true_s = now_s;
+                if (now_s > limit) ++polls_past;
                 return now_s > limit;
               });
               status = planner->solve(ptc);
@@ -237,9 +241,10 @@ int run(const Settings& s) {
             if (s.diagnose) {
               std::printf(
                   "  %s %s limit %.3f run %d: wall %.4f s, largest poll gap %.4f s from %.4f s, "
-                  "first poll past the limit at %.4f s; %s\n",
+                  "first poll past the limit at %.4f s, last poll at %.4f s (%d past it); %s\n",
                   name.c_str(), problem.name.c_str(), limit, r, cell.wall_s.back(), max_gap_s,
-                  gap_at_s, first_true_s, planner->lastRun().message.c_str());
+                  gap_at_s, first_true_s, last_s, polls_past,
+                  planner->lastRun().message.c_str());
             }
             if (status == ob::PlannerStatus::EXACT_SOLUTION)
               ++cell.exact;
