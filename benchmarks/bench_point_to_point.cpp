@@ -35,6 +35,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -106,6 +107,13 @@ struct Settings {
 
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of the whole process [s] (all its threads): the planning work, whatever the load.
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double duration(const std::vector<Configuration>& q, const continuum::TimeMetric& metric) {
@@ -291,6 +299,7 @@ struct Row {
   bool reached = false;
   double penetration_m = NAN;  // deepest penetration (<= 0 none; NaN free space / no path)
   double time_s = 0.0;
+  double cpu_s = 0.0;  // process CPU time of the planning call (all threads)
   double cost_s = NAN;
   double lb_s = NAN;
   std::size_t rows = 0;
@@ -495,8 +504,10 @@ int run(const Settings& s) {
           options.on_path = [&row, started](const std::vector<Configuration>&, double) {
             if (std::isnan(row.first_path_s)) row.first_path_s = seconds(started);
           };
+          const double cpu_started = processCpuSeconds();
           const continuum::TraceResult r =
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
+          row.cpu_s = processCpuSeconds() - cpu_started;
           row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
           row.planned = r.planned();
           if (row.planned)
@@ -538,6 +549,7 @@ int run(const Settings& s) {
             ss->setOptimizationObjective(objective);
           }
           const auto started = std::chrono::steady_clock::now();
+          const double cpu_started = processCpuSeconds();
           const ob::PlannerStatus status = ss->solve(s.time_limit_s);
           if (status == ob::PlannerStatus::EXACT_SOLUTION) {
             ss->simplifySolution(s.simplify_time_s);
@@ -552,6 +564,7 @@ int run(const Settings& s) {
             row.reason = status.asString();
           }
           row.time_s = seconds(started);
+          row.cpu_s = processCpuSeconds() - cpu_started;
         }
         return std::make_pair(row, path);
       };
@@ -597,7 +610,7 @@ int run(const Settings& s) {
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
            "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,"
            "repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,"
-           "shortcut_s,first_path_s,reason\n";
+           "shortcut_s,first_path_s,cpu_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
@@ -606,7 +619,7 @@ int run(const Settings& s) {
           << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs
           << ',' << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered
           << ',' << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s
-          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << r.first_path_s << ','
+          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << r.first_path_s << ',' << r.cpu_s << ','
           << csvEscape(r.reason) << '\n';
     }
   }
