@@ -24,6 +24,7 @@
 // Exit codes: 0 ok, 1 internal error, 2 bad input.
 #include <CLI/CLI.hpp>
 
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -77,6 +78,7 @@ struct Settings {
   // Our planners' stop hook fires this long before the limit, so that they return by it (the
   // stop is polled between motion checks, IK solves and layers: a few ms).
   double stop_margin_s = 0.01;
+  bool cpu_clock = false;  // limits on the calling thread's CPU time (one planner thread)
   double simplify_time_s = 0.2;
   double goal_tolerance_m = 0.001;
   double safety_margin_m = 0.01;
@@ -113,6 +115,13 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 double processCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// CPU time of the calling thread [s].
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
@@ -337,6 +346,9 @@ int run(const Settings& s) {
   if (!(s.time_limit_s > 0.0) || !(s.goal_tolerance_m > 0.0) || !(s.safety_margin_m >= 0.0)) {
     throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
   }
+  if (s.cpu_clock && s.threads != 1) {
+    throw continuum::InputError("--cpu-clock needs --threads 1 (the limit is the thread's CPU time)");
+  }
   if (!(s.stop_margin_s >= 0.0) || !(s.stop_margin_s < s.time_limit_s)) {
     throw continuum::InputError("--stop-margin must be in [0, --time-limit)");
   }
@@ -493,6 +505,12 @@ int run(const Settings& s) {
           options.planner.should_stop = [deadline] {
             return std::chrono::steady_clock::now() >= deadline;
           };
+          if (s.cpu_clock) {  // one planner thread: all its work is on this thread
+            const double cpu_deadline = threadCpuSeconds() + s.time_limit_s - s.stop_margin_s;
+            options.planner.should_stop = [cpu_deadline] {
+              return threadCpuSeconds() >= cpu_deadline;
+            };
+          }
           if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
             options.planner.should_stop = nullptr;
             options.improve_until_stopped = false;
@@ -550,7 +568,11 @@ int run(const Settings& s) {
           }
           const auto started = std::chrono::steady_clock::now();
           const double cpu_started = processCpuSeconds();
-          const ob::PlannerStatus status = ss->solve(s.time_limit_s);
+          const double cpu_deadline = threadCpuSeconds() + s.time_limit_s;
+          const ob::PlannerStatus status =
+              s.cpu_clock ? ss->solve(ob::PlannerTerminationCondition(
+                                [cpu_deadline] { return threadCpuSeconds() >= cpu_deadline; }))
+                          : ss->solve(s.time_limit_s);
           if (status == ob::PlannerStatus::EXACT_SOLUTION) {
             ss->simplifySolution(s.simplify_time_s);
             const og::PathGeometric& p = ss->getSolutionPath();
@@ -712,6 +734,10 @@ int main(int argc, char** argv) {
                  "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
                  "appended, then shortcut")
       ->capture_default_str();
+  app.add_flag("--cpu-clock", s.cpu_clock,
+               "time limits on the planning thread's CPU time instead of the wall clock (needs "
+               "--threads 1; RRTConnect too; OMPL's simplification keeps its wall-clock cap), so "
+               "that the figures do not depend on the machine's load");
   app.add_option("--stop-margin", s.stop_margin_s,
                  "our planners' stop fires this long before the time limit, so that they return "
                  "by it [s]")

@@ -85,6 +85,10 @@ class DetourSearch {
     for (const Configuration& g : given_goals_) addGoal(g, false);
     seedTree(initial_path);
     for (const Configuration& g : goals_) d0_ = std::min(d0_, linf(g, start_));
+    // The given goal configurations' straight motions first: a stop during the goal sampling
+    // then still leaves the cheapest path (in free space the final one).
+    const std::size_t given = goals_.size();
+    tryStraightMotions(0, given);
     sampleGoals();
     // No valid goal configuration yet (a goal among obstacles, where most IK solutions
     // collide): up to kExtraGoalRounds more rounds of samples before giving up.
@@ -94,7 +98,7 @@ class DetourSearch {
       result_.tree_size = static_cast<int>(tree_.size());
       return result_;
     }
-    tryStraightMotions();
+    tryStraightMotions(given, goals_.size());
     // Without a motion predicate the straight motion to the nearest goal configuration is the
     // fastest path to any of them: nothing to search.
     while (motion_valid_ && result_.samples < options_.max_samples && !exhausted() &&
@@ -206,10 +210,10 @@ class DetourSearch {
     }
   }
 
-  // The straight motion to each goal configuration, fastest first.
-  void tryStraightMotions() {
+  // The straight motion to each goal configuration of goals_[first, last), fastest first.
+  void tryStraightMotions(std::size_t first, std::size_t last) {
     std::vector<std::pair<double, std::size_t>> order;
-    for (std::size_t i = 0; i < goals_.size(); ++i) {
+    for (std::size_t i = first; i < last; ++i) {
       order.emplace_back(linf(goals_[i], start_) / v_th_, i);
     }
     std::sort(order.begin(), order.end());

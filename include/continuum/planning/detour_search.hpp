@@ -67,8 +67,9 @@ struct DetourResult {
 /// options.sample_goal_configurations, box-IK solutions of the goal around the start and the
 /// local IK solution from each new tree node. @p initial_path (may be empty; start first; its
 /// motions are taken as valid, they are not re-checked) seeds the tree and, when it ends on a
-/// configuration within the goal tolerance, the best cost. The first thing tried is the
-/// straight motion to each goal configuration in order of time. Deterministic. Throws
+/// configuration within the goal tolerance, the best cost. The first things tried are the
+/// straight motions to the given goal configurations in order of time (before any goal is
+/// sampled), then those to the sampled ones. Deterministic. Throws
 /// InputError for a non-finite or infeasible start, an initial path not starting at the start,
 /// a non-finite goal or bad options.
 DetourResult searchDetours(const ArmModel& arm, const Configuration& start, const Vector3& goal_m,
