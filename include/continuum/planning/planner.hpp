@@ -75,6 +75,10 @@ struct PlannerOptions : LayerFillOptions {
   /// fires planOnCubePath returns outcome Stopped. Default: never. planTrace hands it to every
   /// stage it runs.
   StopCondition should_stop;
+  /// A work bound, polled only between the rounds of the motion-checked search (on the calling
+  /// thread, after every check of the round), so that a count-based rule gives the same result
+  /// for any thread count; when it fires the search stops like should_stop. Default: never.
+  StopCondition out_of_work;
 };
 
 /// The time metric @p options describe for @p arm (defaults filled in, validated).
