@@ -56,6 +56,7 @@ if(CONTINUUM_BUILD_TESTS)
               # the consumer is built with this build's compiler flags (e.g. a sanitizer's)
               "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}" "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
               "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
-    set_tests_properties(install_consumer_${component} PROPERTIES TIMEOUT 300)
+    # COST: about its seconds, so that ctest -j starts it early (tests/ctest_costs.cmake).
+    set_tests_properties(install_consumer_${component} PROPERTIES TIMEOUT 300 COST 8)
   endforeach()
 endif()

@@ -64,13 +64,14 @@ if(CONTINUUM_BUILD_TESTS)
     add_test(NAME python_continuum_planner
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${PROJECT_SOURCE_DIR}/tests/python)
-    set_tests_properties(python_continuum_planner PROPERTIES TIMEOUT 600
+    set_tests_properties(python_continuum_planner PROPERTIES TIMEOUT 600 COST 11
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CONTINUUM_CLI=$<TARGET_FILE:continuum-plan>;CONTINUUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
     # The example script as a smoke test (exit status 0), writing into the build tree.
     add_test(NAME python_example_plan_and_validate
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/plan_and_validate.py
                      ${CMAKE_CURRENT_BINARY_DIR}/example_out)
-    set_tests_properties(python_example_plan_and_validate PROPERTIES TIMEOUT 300
+    # COST: seconds (tests/ctest_costs.cmake), so that ctest -j starts these two early.
+    set_tests_properties(python_example_plan_and_validate PROPERTIES TIMEOUT 300 COST 17
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   else()
     # Reported by ctest as skipped (exit 77), with the reason in its output.

@@ -63,6 +63,9 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${CONTINUUM_TEST_TIMEOUT})
 endforeach()
 
+# The longest tests first under `ctest -j` (a fresh build has no cost data of its own).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ctest_costs.cmake)
+
 # The core is free of OMPL (docs/architecture.md): no OMPL include anywhere in the core, and
 # its public headers need neither FCL nor Boost.
 add_test(NAME core_free_of_ompl
