@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest
   libjs-three chromium libpng-dev
+  clang libclang-rt-dev llvm
 )
 
 missing=()

@@ -1,7 +1,8 @@
 #!/bin/sh
 # AddressSanitizer + UndefinedBehaviorSanitizer build of the test suite in build-asan/ (-O1 -g1:
 # line tables for the reports' stack traces, no variable info; assertions on, ccache), then runs
-# ctest in it. UBSan halts on the first report
+# ctest in it. The compiler is clang++ (SANITIZE_CXX=g++ for GCC's sanitizers): with both
+# sanitizers on, GCC takes about twice clang's CPU time per file (docs/performance.md, "CI"). UBSan halts on the first report
 # (-fno-sanitize-recover=all); ASan's leak checker is on. The quick reproduce test runs one
 # scenario here (CONTINUUM_REPRODUCE_TEST_ONLY; the whole quick run takes ~13 min under ASan);
 # the install-consumer test builds its consumer with the same flags; CONTINUUM_SANITIZED_BUILD
@@ -20,9 +21,11 @@
 #
 #   scripts/sanitize.sh [ctest arguments...]      e.g. scripts/sanitize.sh -R 'Lookup|Cli'
 #   SANITIZE_ALL=1 SOAK_PROBLEMS=300 ASAN_BUILD_DIR=build-asan JOBS=2 scripts/sanitize.sh
+#   SANITIZE_CXX=g++ ASAN_BUILD_DIR=build-asan-gcc scripts/sanitize.sh
 set -eu
 cd "$(dirname "$0")/.."
 dir=${ASAN_BUILD_DIR:-build-asan}
+cxx=${SANITIZE_CXX:-clang++}
 jobs=${JOBS:-2}
 soak_problems=${SOAK_PROBLEMS:-200}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
@@ -38,12 +41,12 @@ fi
 probe=$(mktemp -d)
 trap 'rm -rf "$probe"' EXIT
 printf 'int main() { int* p = new int[4]; p[0] = 1; const int r = p[0] - 1; delete[] p; return r; }\n' > "$probe/p.cpp"
-if ! c++ $flags -fsanitize=address,undefined -o "$probe/p" "$probe/p.cpp" ||
+if ! "$cxx" $flags -o "$probe/p" "$probe/p.cpp" ||
    ! ASAN_OPTIONS=detect_leaks=1 "$probe/p"; then
   echo "sanitize.sh: the ASan/UBSan/LSan runtime does not work on this machine (above); skipped" >&2
   exit 77
 fi
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
