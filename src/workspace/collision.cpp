@@ -18,7 +18,7 @@ struct CollisionChecker::Impl {
   std::vector<Sphere> obstacles;
   CollisionOptions options;
   std::vector<double> grown_radius_m;  // radius + margin of each obstacle
-  double body_radius_m = 0.0;
+  double body_radius_m = 0.0;  // the checked radius: body plus the arc allowance
 
   Impl(const ArmModel& a, std::vector<Sphere> o, const CollisionOptions& opt)
       : arm(a), obstacles(std::move(o)), options(opt) {}
@@ -140,6 +140,22 @@ double fclClearance(const FclScene& scene) {
 
 }  // namespace
 
+double chordSagittaBound(const ArmModel& arm, int samples_per_section) {
+  if (samples_per_section < 1) {
+    throw InputError("collision: samples_per_section must be >= 1 (got " +
+                     std::to_string(samples_per_section) + ")");
+  }
+  // |w| = L kappa is a convex function of (l2, l3): its largest value on the hexagon is at a
+  // vertex, and every vertex gives 2 l_max / (sqrt(3) r).
+  const double kappa_max = 2.0 * arm.lengthLimit() /
+                           (std::sqrt(3.0) * arm.actuatorOffset() * arm.sectionLength());
+  const double h = arm.sectionLength() / samples_per_section;
+  const double angle = kappa_max * h;
+  if (angle > M_PI) return 0.5 * h;  // every arc point is within h / 2 of an end sample
+  if (angle < 1e-9) return 0.125 * kappa_max * h * h;
+  return (1.0 - std::cos(0.5 * angle)) / kappa_max;
+}
+
 std::string toString(CollisionBackend backend) {
   return backend == CollisionBackend::Analytic ? "analytic" : "fcl";
 }
@@ -167,6 +183,10 @@ CollisionChecker::CollisionChecker(const ArmModel& arm, std::vector<Sphere> obst
   }
   auto impl = std::make_shared<Impl>(arm, std::move(obstacles), options);
   impl->body_radius_m = arm.parameters().body_radius_m;
+  if (options.arc_allowance) {
+    impl->body_radius_m +=
+        chordSagittaBound(arm, options.samples_per_section) + kDefaultMotionTolerance_m;
+  }
   for (const Sphere& sphere : impl->obstacles) {
     impl->grown_radius_m.push_back(sphere.radius_m + options.margin_m);
   }
@@ -322,6 +342,7 @@ bool CollisionChecker::pointValid(const Vector3& point_m, double radius_m) const
   return true;
 }
 
+double CollisionChecker::checkedBodyRadius() const { return impl_->body_radius_m; }
 const std::vector<Sphere>& CollisionChecker::obstacles() const { return impl_->obstacles; }
 const ArmModel& CollisionChecker::arm() const { return impl_->arm; }
 const CollisionOptions& CollisionChecker::options() const { return impl_->options; }

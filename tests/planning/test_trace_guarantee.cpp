@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -49,6 +50,21 @@ const continuum::ReachabilityMap& reach() {
 const continuum::LookupTable& table() {  // a small table: BF on 3 cm cubes
   static const continuum::LookupTable t = continuum::LookupTable::build(kArm, 17, 0.03);
   return t;
+}
+
+// The independent check's own discretisation [m] for the rows @p q (trajectoryGap: 64 samples
+// per section, 24 states per motion). A sampled arc overestimates its distance d to a centre on
+// its convex side by at most t^2 (1 / d + kappa_max) / 2 for a sample within arc length t of the
+// nearest point: t = L / 128, d >= 0.05 m (spheres >= 3 cm, body 2 cm), kappa_max = 6.4 / m, so
+// 62 um. A state between two checked ones is at most 1/48 of its motion from one, which moves
+// no backbone point more than backboneDisplacementBound / 48. The guarantee: gap >= margin.
+double checkResolution(const std::vector<Configuration>& q) {
+  double motion = 0.0;
+  for (std::size_t k = 0; k + 1 < q.size(); ++k) {
+    motion = std::max(motion, continuum::backboneDisplacementBound(kArm, q[k + 1] - q[k]) / 48);
+  }
+  const double t = kArm.sectionLength() / 128;
+  return 0.5 * t * t * (1.0 / 0.05 + 6.4) + motion;
 }
 
 struct Scene {
@@ -143,8 +159,8 @@ TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
       EXPECT_EQ(r.plan.path.q.front(), s.start);
       const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
       EXPECT_GT(gap, 0.0) << "seed " << seed << " planner " << p;  // no penetration
-      EXPECT_GT(gap, kMargin - 1.2e-3)
-          << "seed " << seed << " planner " << p;  // the margin, up to chords
+      EXPECT_GT(gap, kMargin - checkResolution(r.plan.path.q))
+          << "seed " << seed << " planner " << p;  // the margin, up to the check's resolution
     }
   }
   std::printf("planned ik-seq %d ik-global %d bf %d of 16 scenes; edges rejected %d\n", planned[0],
@@ -179,7 +195,7 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
         EXPECT_TRUE(res.detour_path);
       }
       const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
-      EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed << (starve ? " starved" : "");
+      EXPECT_GT(gap, kMargin - checkResolution(res.plan.path.q)) << "seed " << seed << (starve ? " starved" : "");
     }
   }
   std::printf("detour paths returned: %d of 20 plans; %d plans by the insurance alone\n",
@@ -206,7 +222,8 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
       planned = planned && res.planned();
       if (!res.planned()) continue;
       EXPECT_TRUE(res.on_target);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres),
+              kMargin - checkResolution(res.plan.path.q))
           << "seed " << seed << ", goal jumps " << jumps;
       cost[jumps == 0] = res.plan.cost_s;
     }
@@ -259,7 +276,8 @@ TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
     ++cases;
     EXPECT_TRUE(res[1].on_target);
     EXPECT_LE(res[1].plan.cost_s, res[0].plan.cost_s + 1e-9) << "seed " << seed;
-    EXPECT_GT(continuum_test::trajectoryGap(kArm, res[1].plan.path.q, s.spheres), kMargin - 1.2e-3)
+    EXPECT_GT(continuum_test::trajectoryGap(kArm, res[1].plan.path.q, s.spheres),
+              kMargin - checkResolution(res[1].plan.path.q))
         << "seed " << seed;
     faster += res[1].plan.cost_s < res[0].plan.cost_s - 1e-9;
     EXPECT_GE(res[1].detour_checks, res[0].detour_checks) << "seed " << seed;
@@ -298,7 +316,8 @@ TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
     ++planned;
     EXPECT_TRUE(res.on_target);
     EXPECT_GT(res.detour_checks, 0);
-    EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
+    EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres),
+              kMargin - checkResolution(res.plan.path.q))
         << "seed " << seed;
     if (!CONTINUUM_SANITIZED_BUILD) {
       EXPECT_LT(res.total_time_s, limit_s + 1.5) << "seed " << seed;  // generous: a loaded machine
@@ -333,7 +352,7 @@ TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
     const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, false, true);
     if (!r.planned()) continue;
     const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
-    if (gap < kMargin - 1.2e-3) ++penetrating;
+    if (gap < kMargin - checkResolution(r.plan.path.q)) ++penetrating;
     if (gap < 0.0) ++inside;
     deepest = std::min(deepest, gap);
   }
@@ -397,7 +416,7 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
       ASSERT_EQ(res.exit_code, 0) << res.err;
       ++planned;
       const continuum::TimedPath path = continuum::readTimedPathCsv(out, kArm);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - 1.2e-3)
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - checkResolution(path.q))
           << seed << planner;
       if (std::string(planner).find("--time-limit") != std::string::npos) {
         const auto j = nlohmann::json::parse(res.out);
@@ -446,7 +465,7 @@ TEST(TraceGuarantee, EveryReportedPathIsCheckedFasterThanTheLastAndTheLastIsRetu
                 request.goal_tolerance_m + 1e-12);
       const std::vector<double> steps = continuum::pathStepTimes(q, continuum::defaultTimeMetric(kArm));
       EXPECT_NEAR(cost, std::accumulate(steps.begin(), steps.end(), 0.0), 1e-9);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, q, s.spheres), kMargin - 1.2e-3)
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, q, s.spheres), kMargin - checkResolution(q))
           << "seed " << seed << " report " << k;
       if (k > 0) {
         EXPECT_LT(cost, reports[k - 1].second) << "seed " << seed;

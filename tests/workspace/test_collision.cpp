@@ -71,17 +71,23 @@ TEST(Collision, StraightArmKnownClearance) {
   const std::vector<Sphere> spheres{{Vector3(0.2, 0, 0.4), 0.05}};
   for (CollisionBackend backend : {CollisionBackend::Analytic, CollisionBackend::Fcl}) {
     SCOPED_TRACE(toString(backend));
-    EXPECT_NEAR(CollisionChecker(arm, spheres, withBackend(backend)).clearance(q), 0.13, 1e-9);
-    EXPECT_NEAR(CollisionChecker(arm, spheres, withBackend(backend, 0.01)).clearance(q), 0.12,
-                1e-9);
+    // The capsules are grown by the arc allowance: the sagitta bound plus the motion tolerance.
+    const double allowance = chordSagittaBound(arm, 8) + kDefaultMotionTolerance_m;
+    EXPECT_NEAR(CollisionChecker(arm, spheres, withBackend(backend)).checkedBodyRadius(),
+                0.02 + allowance, 1e-15);
+    EXPECT_NEAR(CollisionChecker(arm, spheres, withBackend(backend)).clearance(q),
+                0.13 - allowance, 1e-9);
+    EXPECT_NEAR(CollisionChecker(arm, spheres, withBackend(backend, 0.01)).clearance(q),
+                0.12 - allowance, 1e-9);
     // Penetrating by 0.03 m: the sphere of radius 0.2 at distance 0.19 reaches 0.21 > 0.19-0.02.
     const std::vector<Sphere> deep{{Vector3(0.19, 0, 0.4), 0.2}};
     const CollisionChecker checker(arm, deep, withBackend(backend));
     EXPECT_FALSE(checker.isValid(q));
-    EXPECT_NEAR(checker.clearance(q), 0.19 - 0.2 - 0.02, 1e-9);
+    EXPECT_NEAR(checker.clearance(q), 0.19 - 0.2 - 0.02 - allowance, 1e-9);
     // Beyond the tip: distance measured to the tip point.
     const std::vector<Sphere> above{{Vector3(0, 0, 0.834 + 0.1), 0.05}};
-    EXPECT_NEAR(CollisionChecker(arm, above, withBackend(backend)).clearance(q), 0.03, 1e-9);
+    EXPECT_NEAR(CollisionChecker(arm, above, withBackend(backend)).clearance(q), 0.03 - allowance,
+                1e-9);
     EXPECT_TRUE(CollisionChecker(arm, above, withBackend(backend)).isValid(q));
   }
 }

@@ -1,7 +1,10 @@
 /// @file collision.hpp
-/// Collision checking of the arm's body against sphere obstacles. The body is the sampled
-/// backbone (backbonePoints) with consecutive points joined by capsules of radius
-/// ArmParameters::body_radius_m. FCL is used inside the implementation only.
+/// Collision checking of the arm's body against sphere obstacles. The body is checked as the
+/// sampled backbone (backbonePoints) with consecutive points joined by capsules of the checked
+/// radius: ArmParameters::body_radius_m plus chordSagittaBound (the exact arc between two
+/// samples stays that close to their chord) plus kDefaultMotionTolerance_m. So the real body
+/// (radius body_radius_m around the exact arc) is at least the margin from every sphere in every
+/// accepted state and every state of an accepted motion. FCL is used inside the implementation only.
 #pragma once
 
 #include <memory>
@@ -31,12 +34,28 @@ enum class CollisionBackend {
 /// "analytic" or "fcl".
 std::string toString(CollisionBackend backend);
 
+/// The motion tolerance [m] CollisionChecker's checked radius allows for: checkMotion with a
+/// tolerance up to this keeps the real body at least the margin from every sphere.
+inline constexpr double kDefaultMotionTolerance_m = 1e-4;
+
 /// Options of CollisionChecker.
 struct CollisionOptions {
   int samples_per_section = 8;  ///< backbone samples per section (capsules per section)
   double margin_m = 0.0;        ///< safety margin added to every obstacle's radius [m]
   CollisionBackend backend = CollisionBackend::Analytic;  ///< distance computation
+  /// Grow the capsules by chordSagittaBound + kDefaultMotionTolerance_m (the guarantee for the
+  /// real arc body). false checks bare capsules of the body radius: for tests only (their
+  /// negative controls); the chords then cut up to the sagitta into the margin.
+  bool arc_allowance = true;
 };
+
+/// Bound [m] on the distance of the exact backbone (a circular arc in each section) from the
+/// chord joining consecutive backbone samples, @p samples_per_section (>= 1) per section: the
+/// sagitta (1 - cos(kappa h / 2)) / kappa of an arc of length h = L / N at the largest curvature
+/// kappa_max the feasible set allows (at the hexagon's vertices, |w| = 2 l_max / (sqrt(3) r),
+/// kappa_max = |w| / L); h / 2 if kappa_max h > pi. At most kappa_max h^2 / 8. Default arm,
+/// 8 samples: 0.965 mm. Throws InputError for samples_per_section < 1.
+double chordSagittaBound(const ArmModel& arm, int samples_per_section);
 
 /// Upper bound [m] on how far any backbone point (and so any point of the body's capsule axes)
 /// moves along the straight C-space motion q -> q + @p dq [m]:
@@ -73,11 +92,14 @@ class CollisionChecker {
   CollisionChecker(const ArmModel& arm, std::vector<Sphere> obstacles,
                    CollisionOptions options = {});
 
-  /// True when no capsule of the body touches any (margin-grown) obstacle.
+  /// True when no capsule of the checked radius touches any (margin-grown) obstacle; then the
+  /// real body is more than margin + kDefaultMotionTolerance_m from every sphere.
   bool isValid(const Configuration& q) const;
 
-  /// Smallest signed distance [m] between the body's surface and a (margin-grown) obstacle's
-  /// surface: negative when penetrating; +infinity without obstacles.
+  /// Smallest signed distance [m] between the surface of the capsules of the checked radius
+  /// and a (margin-grown) obstacle's surface: negative when penetrating; +infinity without
+  /// obstacles. A conservative bound on the real body's distance: below it by at most
+  /// checkedBodyRadius() - body_radius_m.
   double clearance(const Configuration& q) const;
 
   /// Checks the straight motion @p from -> @p to [m] (both feasible) against the grown
@@ -87,8 +109,10 @@ class CollisionChecker {
   /// move little, allow long steps), so the check steps by the smallest such part and needs no
   /// fixed resolution. Where the clearance is
   /// below @p tolerance_m [m] (> 0) it steps by the tolerance instead, so an accepted motion's
-  /// body may come at most @p tolerance_m closer than the margin to an obstacle, never nearer;
-  /// every evaluated state must have clearance > 0. @p ordered: walk from @p from only (gives
+  /// capsules may come at most @p tolerance_m closer than the margin to an obstacle, never nearer;
+  /// every evaluated state must have clearance > 0. With the checked radius's allowance, a
+  /// @p tolerance_m up to kDefaultMotionTolerance_m keeps the real body at least the margin
+  /// from every sphere along the whole accepted motion. @p ordered: walk from @p from only (gives
   /// last_valid_fraction); else from both ends (fewer evaluations). Thread-safe.
   MotionCheck checkMotion(const Configuration& from, const Configuration& to,
                           double tolerance_m = 1e-4, bool ordered = false) const;
@@ -105,6 +129,10 @@ class CollisionChecker {
   /// True when a ball of radius @p radius_m [m] at @p point_m [m] is clear of every
   /// (margin-grown) obstacle (distance of centres > sum of radii).
   bool pointValid(const Vector3& point_m, double radius_m = 0.0) const;
+
+  /// The capsules' radius [m]: body_radius_m, plus chordSagittaBound and
+  /// kDefaultMotionTolerance_m when the options' arc_allowance is on.
+  double checkedBodyRadius() const;
 
   const std::vector<Sphere>& obstacles() const;
   const ArmModel& arm() const;
