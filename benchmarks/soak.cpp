@@ -7,12 +7,16 @@
 // arm's body to every sphere at every row and at densely interpolated states between rows
 // (backbone points from continuum::backbonePoints, linear interpolation in q), as the distance
 // of the points to each sphere's centre minus the sphere's radius and the body radius. Below 0
-// is a collision; below the safety margin a margin violation. Counts are printed, not hidden.
+// is a collision; below the safety margin a margin violation: both are failures, since the
+// collision checker guarantees the real body at least the margin from every sphere at every row
+// and interpolated state (the sampled check may miss a violation by its resolution, never
+// invent one). Counts are printed, not hidden.
 //
 //   continuum-soak [--problems N] [--seed S] [--threads T] [--report-every K] [--quiet]
 //
 // Exit status: 0 when no problem failed (an unexpected exception or an invalid trajectory) and
-// no row or interpolated state is in collision; 1 otherwise (violations are reported either way).
+// no row or interpolated state is in collision or inside the safety margin; 1 otherwise
+// (violations are reported either way).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -356,6 +360,9 @@ int main(int argc, char** argv) {
       currentRssMb(), peakRssMb(),
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const bool ok = t.failures == 0 && t.invalid_trajectories == 0 && t.row_collisions == 0 &&
-                  t.between_collisions == 0;
+                  t.between_collisions == 0 && t.row_margin == 0 && t.between_margin == 0;
+  std::printf("soak: %s (failures, invalid trajectories, collisions and margin violations all "
+              "count)\n",
+              ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }
