@@ -70,8 +70,15 @@ TEST(MotionCheck, AcceptsOnlyMotionsThatStayClearAndRejectsThoseThatCut) {
     if (both.valid) {
       ++accepted;
       EXPECT_GT(dense, -tolerance) << n;  // never deeper than the tolerance into a grown sphere
-      // The real body (dense exact backbone) keeps the margin up to chord error and tolerance.
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, {a, b}, c.obstacles(), 100), 0.01 - 1.2e-3)
+      // The real body (exact backbone, 64 points per section, 100 states) keeps the margin, up
+      // to that check's own resolution: a state is within 1/200 of the motion of a checked one,
+      // and the samples (L / 128 from any arc point) overestimate a distance d >= 0.04 m by at
+      // most t^2 (1 / d + kappa_max) / 2 = 74 um.
+      const double t = kArm.sectionLength() / 128;
+      const double resolution = continuum::backboneDisplacementBound(kArm, b - a) / 200 +
+                                0.5 * t * t * (1.0 / 0.04 + 6.4);
+      EXPECT_GT(continuum_test::trajectoryGap(kArm, {a, b}, c.obstacles(), 100),
+                0.01 - resolution)
           << n;
     } else {
       ++rejected;
