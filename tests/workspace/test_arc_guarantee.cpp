@@ -61,7 +61,7 @@ TEST(CollisionArcGuarantee, SagittaBoundValueAndTightness) {
   const double h = 0.278 / 8;
   EXPECT_NEAR(chordSagittaBound(arm, 8), (1 - std::cos(kappa * h / 2)) / kappa, 1e-15);
   EXPECT_LE(chordSagittaBound(arm, 8), kappa * h * h / 8);
-  EXPECT_NEAR(chordSagittaBound(arm, 8), 0.965e-3, 0.5e-6);
+  EXPECT_NEAR(chordSagittaBound(arm, 8), 0.9636e-3, 0.1e-6);
   EXPECT_LT(chordSagittaBound(arm, 16), chordSagittaBound(arm, 8) / 3.9);
   EXPECT_THROW(chordSagittaBound(arm, 0), InputError);
   // Independent: the dense arc's distance from the 8 chords per section, on random and vertex

@@ -54,7 +54,7 @@ struct CollisionOptions {
 /// sagitta (1 - cos(kappa h / 2)) / kappa of an arc of length h = L / N at the largest curvature
 /// kappa_max the feasible set allows (at the hexagon's vertices, |w| = 2 l_max / (sqrt(3) r),
 /// kappa_max = |w| / L); h / 2 if kappa_max h > pi. At most kappa_max h^2 / 8. Default arm,
-/// 8 samples: 0.965 mm. Throws InputError for samples_per_section < 1.
+/// 8 samples: 0.964 mm. Throws InputError for samples_per_section < 1.
 double chordSagittaBound(const ArmModel& arm, int samples_per_section);
 
 /// Upper bound [m] on how far any backbone point (and so any point of the body's capsule axes)
