@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <fstream>
@@ -52,19 +53,26 @@ const continuum::LookupTable& table() {  // a small table: BF on 3 cm cubes
   return t;
 }
 
-// The independent check's own discretisation [m] for the rows @p q (trajectoryGap: 64 samples
-// per section, 24 states per motion). A sampled arc overestimates its distance d to a centre on
-// its convex side by at most t^2 (1 / d + kappa_max) / 2 for a sample within arc length t of the
-// nearest point: t = L / 128, d >= 0.05 m (spheres >= 3 cm, body 2 cm), kappa_max = 6.4 / m, so
-// 62 um. A state between two checked ones is at most 1/48 of its motion from one, which moves
-// no backbone point more than backboneDisplacementBound / 48. The guarantee: gap >= margin.
-double checkResolution(const std::vector<Configuration>& q) {
-  double motion = 0.0;
+// The independent check, dense enough for the guarantee: the exact backbone at 64 points per
+// section at every row and at states so close along each motion that no backbone point of any
+// state is more than kMotionStep_m from its place in a checked one (backboneDisplacementBound).
+// Its own resolution: the motion step plus the sampled arc's overestimate of its distance d to a
+// centre, t^2 (1 / d + kappa_max) / 2 for t = L / 128, d >= 0.05 m (spheres >= 3 cm, body 2 cm),
+// kappa_max = 6.4 / m: 62 um. The guarantee is gap >= margin; the tests allow that resolution.
+constexpr double kMotionStep_m = 25e-6;
+constexpr double kCheckResolution_m = kMotionStep_m + 62e-6;
+
+double denseGap(const std::vector<Configuration>& q, const std::vector<Sphere>& spheres) {
+  double gap = continuum_test::bodyGap(kArm, q.front(), spheres);
   for (std::size_t k = 0; k + 1 < q.size(); ++k) {
-    motion = std::max(motion, continuum::backboneDisplacementBound(kArm, q[k + 1] - q[k]) / 48);
+    const Configuration dq = q[k + 1] - q[k];
+    const double reach = continuum::backboneDisplacementBound(kArm, dq);
+    const int n = std::max(1, static_cast<int>(std::ceil(reach / (2.0 * kMotionStep_m))));
+    for (int i = 1; i <= n; ++i) {
+      gap = std::min(gap, continuum_test::bodyGap(kArm, q[k] + (double(i) / n) * dq, spheres));
+    }
   }
-  const double t = kArm.sectionLength() / 128;
-  return 0.5 * t * t * (1.0 / 0.05 + 6.4) + motion;
+  return gap;
 }
 
 struct Scene {
@@ -157,9 +165,9 @@ TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
       ++planned[p];
       rejected_edges += static_cast<int>(r.plan.motion.edges_rejected);
       EXPECT_EQ(r.plan.path.q.front(), s.start);
-      const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
+      const double gap = denseGap(r.plan.path.q, s.spheres);
       EXPECT_GT(gap, 0.0) << "seed " << seed << " planner " << p;  // no penetration
-      EXPECT_GT(gap, kMargin - checkResolution(r.plan.path.q))
+      EXPECT_GT(gap, kMargin - kCheckResolution_m)
           << "seed " << seed << " planner " << p;  // the margin, up to the check's resolution
     }
   }
@@ -194,8 +202,8 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
         ++insured;
         EXPECT_TRUE(res.detour_path);
       }
-      const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
-      EXPECT_GT(gap, kMargin - checkResolution(res.plan.path.q)) << "seed " << seed << (starve ? " starved" : "");
+      const double gap = denseGap(res.plan.path.q, s.spheres);
+      EXPECT_GT(gap, kMargin - kCheckResolution_m) << "seed " << seed << (starve ? " starved" : "");
     }
   }
   std::printf("detour paths returned: %d of 20 plans; %d plans by the insurance alone\n",
@@ -222,8 +230,8 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
       planned = planned && res.planned();
       if (!res.planned()) continue;
       EXPECT_TRUE(res.on_target);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres),
-              kMargin - checkResolution(res.plan.path.q))
+      EXPECT_GT(denseGap(res.plan.path.q, s.spheres),
+              kMargin - kCheckResolution_m)
           << "seed " << seed << ", goal jumps " << jumps;
       cost[jumps == 0] = res.plan.cost_s;
     }
@@ -276,8 +284,8 @@ TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
     ++cases;
     EXPECT_TRUE(res[1].on_target);
     EXPECT_LE(res[1].plan.cost_s, res[0].plan.cost_s + 1e-9) << "seed " << seed;
-    EXPECT_GT(continuum_test::trajectoryGap(kArm, res[1].plan.path.q, s.spheres),
-              kMargin - checkResolution(res[1].plan.path.q))
+    EXPECT_GT(denseGap(res[1].plan.path.q, s.spheres),
+              kMargin - kCheckResolution_m)
         << "seed " << seed;
     faster += res[1].plan.cost_s < res[0].plan.cost_s - 1e-9;
     EXPECT_GE(res[1].detour_checks, res[0].detour_checks) << "seed " << seed;
@@ -316,8 +324,8 @@ TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
     ++planned;
     EXPECT_TRUE(res.on_target);
     EXPECT_GT(res.detour_checks, 0);
-    EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres),
-              kMargin - checkResolution(res.plan.path.q))
+    EXPECT_GT(denseGap(res.plan.path.q, s.spheres),
+              kMargin - kCheckResolution_m)
         << "seed " << seed;
     if (!CONTINUUM_SANITIZED_BUILD) {
       EXPECT_LT(res.total_time_s, limit_s + 1.5) << "seed " << seed;  // generous: a loaded machine
@@ -351,8 +359,8 @@ TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
     const Scene s = randomScene(seed);
     const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, false, true);
     if (!r.planned()) continue;
-    const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
-    if (gap < kMargin - checkResolution(r.plan.path.q)) ++penetrating;
+    const double gap = denseGap(r.plan.path.q, s.spheres);
+    if (gap < kMargin - kCheckResolution_m) ++penetrating;
     if (gap < 0.0) ++inside;
     deepest = std::min(deepest, gap);
   }
@@ -416,7 +424,7 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
       ASSERT_EQ(res.exit_code, 0) << res.err;
       ++planned;
       const continuum::TimedPath path = continuum::readTimedPathCsv(out, kArm);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - checkResolution(path.q))
+      EXPECT_GT(denseGap(path.q, s.spheres), kMargin - kCheckResolution_m)
           << seed << planner;
       if (std::string(planner).find("--time-limit") != std::string::npos) {
         const auto j = nlohmann::json::parse(res.out);
@@ -465,7 +473,7 @@ TEST(TraceGuarantee, EveryReportedPathIsCheckedFasterThanTheLastAndTheLastIsRetu
                 request.goal_tolerance_m + 1e-12);
       const std::vector<double> steps = continuum::pathStepTimes(q, continuum::defaultTimeMetric(kArm));
       EXPECT_NEAR(cost, std::accumulate(steps.begin(), steps.end(), 0.0), 1e-9);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, q, s.spheres), kMargin - checkResolution(q))
+      EXPECT_GT(denseGap(q, s.spheres), kMargin - kCheckResolution_m)
           << "seed " << seed << " report " << k;
       if (k > 0) {
         EXPECT_LT(cost, reports[k - 1].second) << "seed " << seed;
