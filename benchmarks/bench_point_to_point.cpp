@@ -24,9 +24,11 @@
 // Exit codes: 0 ok, 1 internal error, 2 bad input.
 #include <CLI/CLI.hpp>
 
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -34,6 +36,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -55,6 +58,7 @@
 #include "continuum/workspace/reachability.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
+#include "continuum_ompl/time_metric_objective.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -74,6 +78,7 @@ struct Settings {
   // Our planners' stop hook fires this long before the limit, so that they return by it (the
   // stop is polled between motion checks, IK solves and layers: a few ms).
   double stop_margin_s = 0.01;
+  bool cpu_clock = false;  // limits on the calling thread's CPU time (one planner thread)
   double simplify_time_s = 0.2;
   double goal_tolerance_m = 0.001;
   double safety_margin_m = 0.01;
@@ -91,6 +96,7 @@ struct Settings {
   bool goal_jumps = true;          // +sc: the goal-aware pass
   int detour_checks = -1;          // TraceOptions::detour_checks (-1: the default)
   double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
+  long long evaluation_budget = -1;  // TraceOptions::max_evaluations_without_stop (-1: default)
   int trace_goal_jumps = -1;       // TraceOptions::goal_jumps (-1: the default)
   bool detours = true;             // TraceOptions::detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
@@ -103,6 +109,20 @@ struct Settings {
 
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of the whole process [s] (all its threads): the planning work, whatever the load.
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// CPU time of the calling thread [s].
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double duration(const std::vector<Configuration>& q, const continuum::TimeMetric& metric) {
@@ -288,6 +308,7 @@ struct Row {
   bool reached = false;
   double penetration_m = NAN;  // deepest penetration (<= 0 none; NaN free space / no path)
   double time_s = 0.0;
+  double cpu_s = 0.0;  // process CPU time of the planning call (all threads)
   double cost_s = NAN;
   double lb_s = NAN;
   std::size_t rows = 0;
@@ -325,6 +346,9 @@ int run(const Settings& s) {
   if (!(s.time_limit_s > 0.0) || !(s.goal_tolerance_m > 0.0) || !(s.safety_margin_m >= 0.0)) {
     throw continuum::InputError("--time-limit and --goal-tol must be positive, --margin >= 0");
   }
+  if (s.cpu_clock && s.threads != 1) {
+    throw continuum::InputError("--cpu-clock needs --threads 1 (the limit is the thread's CPU time)");
+  }
   if (!(s.stop_margin_s >= 0.0) || !(s.stop_margin_s < s.time_limit_s)) {
     throw continuum::InputError("--stop-margin must be in [0, --time-limit)");
   }
@@ -336,10 +360,10 @@ int run(const Settings& s) {
     std::string p = strip(name, "+sc");
     if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
-        p != "witness") {
+        p != "RRTstar" && p != "witness") {
       throw continuum::InputError(
           "unknown planner \"" + name +
-          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, witness, "
+          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, "
           "each also with +sc)");
     }
   }
@@ -465,18 +489,23 @@ int run(const Settings& s) {
           options.planner.bf_neighbourhood = 0;
           if (s.detour_checks >= 0) options.detour_checks = s.detour_checks;
           if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
+          if (s.evaluation_budget >= 0) {
+            options.max_evaluations_without_stop =
+                static_cast<std::uint64_t>(s.evaluation_budget);
+          }
           if (s.trace_goal_jumps >= 0) options.goal_jumps = s.trace_goal_jumps;
           options.detours = s.detours;
           options.improve_until_stopped = s.anytime;
           options.detour_threads = s.threads;
           if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
-          const auto deadline = std::chrono::steady_clock::now() +
-                                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(s.time_limit_s -
-                                                                  s.stop_margin_s));
-          options.planner.should_stop = [deadline] {
-            return std::chrono::steady_clock::now() >= deadline;
-          };
+          options.planner.should_stop =
+              continuum::StopCondition::after(s.time_limit_s - s.stop_margin_s);
+          if (s.cpu_clock) {  // one planner thread: all its work is on this thread
+            const double cpu_deadline = threadCpuSeconds() + s.time_limit_s - s.stop_margin_s;
+            options.planner.should_stop = [cpu_deadline] {
+              return threadCpuSeconds() >= cpu_deadline;
+            };
+          }
           if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
             options.planner.should_stop = nullptr;
             options.improve_until_stopped = false;
@@ -488,8 +517,10 @@ int run(const Settings& s) {
           options.on_path = [&row, started](const std::vector<Configuration>&, double) {
             if (std::isnan(row.first_path_s)) row.first_path_s = seconds(started);
           };
+          const double cpu_started = processCpuSeconds();
           const continuum::TraceResult r =
               continuum::planTrace(arm, request, options, bf ? nullptr : &reach, table.get());
+          row.cpu_s = processCpuSeconds() - cpu_started;
           row.time_s = seconds(started) + (goal_configuration ? lb_seconds : 0.0);
           row.planned = r.planned();
           if (row.planned)
@@ -518,6 +549,11 @@ int run(const Settings& s) {
           const auto si = ss->getSpaceInformation();
           if (planner == "RRTConnect") {
             ss->setPlanner(std::make_shared<og::RRTConnect>(si));
+          } else if (planner == "RRTstar") {
+            // An independent optimizing planner: the whole limit on the first-order time metric.
+            ss->setPlanner(std::make_shared<og::RRTstar>(si));
+            ss->setOptimizationObjective(
+                std::make_shared<continuum_ompl::TimeMetricObjective>(si, metric));
           } else {
             ss->setPlanner(std::make_shared<og::PRM>(si));
             // Stop at the first solution (as RRTConnect does) instead of using all the time.
@@ -526,7 +562,12 @@ int run(const Settings& s) {
             ss->setOptimizationObjective(objective);
           }
           const auto started = std::chrono::steady_clock::now();
-          const ob::PlannerStatus status = ss->solve(s.time_limit_s);
+          const double cpu_started = processCpuSeconds();
+          const double cpu_deadline = threadCpuSeconds() + s.time_limit_s;
+          const ob::PlannerStatus status =
+              s.cpu_clock ? ss->solve(ob::PlannerTerminationCondition(
+                                [cpu_deadline] { return threadCpuSeconds() >= cpu_deadline; }))
+                          : ss->solve(s.time_limit_s);
           if (status == ob::PlannerStatus::EXACT_SOLUTION) {
             ss->simplifySolution(s.simplify_time_s);
             const og::PathGeometric& p = ss->getSolutionPath();
@@ -540,6 +581,7 @@ int run(const Settings& s) {
             row.reason = status.asString();
           }
           row.time_s = seconds(started);
+          row.cpu_s = processCpuSeconds() - cpu_started;
         }
         return std::make_pair(row, path);
       };
@@ -585,7 +627,7 @@ int run(const Settings& s) {
     out << "case,mode,planner,planned,reached,penetration_m,success,tip_error_m,time_s,cost_s,"
            "lb_s,cost_over_lb,rows,searches,edges_checked,edges_rejected,pairs_checked_fully,"
            "repairs,search_s,check_s,layered,detour,population_s,cube_path_s,goal_s,detour_s,"
-           "shortcut_s,first_path_s,reason\n";
+           "shortcut_s,first_path_s,cpu_s,reason\n";
     for (const Row& r : rows) {
       out << r.case_index << ',' << r.mode << ',' << r.planner << ',' << r.planned << ','
           << r.reached << ',' << r.penetration_m << ',' << r.success() << ',' << r.tip_error_m
@@ -594,7 +636,7 @@ int run(const Settings& s) {
           << r.motion.edges_rejected << ',' << r.motion.pairs_checked_fully << ',' << r.repairs
           << ',' << r.motion.search_time_s << ',' << r.motion.check_time_s << ',' << r.layered
           << ',' << r.detour << ',' << r.population_s << ',' << r.cube_path_s << ',' << r.goal_s
-          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << r.first_path_s << ','
+          << ',' << r.detour_s << ',' << r.shortcut_s << ',' << r.first_path_s << ',' << r.cpu_s << ','
           << csvEscape(r.reason) << '\n';
     }
   }
@@ -681,11 +723,16 @@ int main(int argc, char** argv) {
   app.add_flag("--obstacles", obstacles_only, "three-sphere scenes only");
   app.add_flag("--both", both, "free space and three-sphere scenes (default)");
   app.add_option("--planners", s.planners,
-                 "planners: ik-seq ik-global bf RRTConnect PRM; witness (the scene's known path, "
+                 "planners: ik-seq ik-global bf RRTConnect PRM RRTstar (time-metric objective, the whole "
+                 "limit); witness (the scene's known path, "
                  "not a planner); ik-seq+gc ik-global+gc bf+gc: ending on the time-optimal goal "
                  "configuration; NAME+sc: NAME's path with the time-optimal goal configuration "
                  "appended, then shortcut")
       ->capture_default_str();
+  app.add_flag("--cpu-clock", s.cpu_clock,
+               "time limits on the planning thread's CPU time instead of the wall clock (needs "
+               "--threads 1; RRTConnect too; OMPL's simplification keeps its wall-clock cap), so "
+               "that the figures do not depend on the machine's load");
   app.add_option("--stop-margin", s.stop_margin_s,
                  "our planners' stop fires this long before the time limit, so that they return "
                  "by it [s]")
@@ -716,6 +763,9 @@ int main(int argc, char** argv) {
   app.add_option("--detour-checks", s.detour_checks,
                  "our planners: motion checks of the improving detour search (-1: default)")
       ->capture_default_str();
+  app.add_option("--evaluation-budget", s.evaluation_budget,
+                 "our planners without a stop (--cli-default): clearance evaluations of the motion "
+                 "checks per call (TraceOptions::max_evaluations_without_stop; 0 = unbounded)");
   app.add_option("--layered-budget", s.layered_budget_s,
                  "our planners: time budget of the layered stage once insured [s] (-1: default)")
       ->capture_default_str();

@@ -248,18 +248,18 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
 
 void startTheClock(TraceSetup& setup) {
   if (!(setup.time_limit_s > 0.0)) return;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(setup.time_limit_s));
-  setup.options.planner.should_stop = [deadline] {
-    return std::chrono::steady_clock::now() >= deadline;
-  };
+  setup.options.planner.should_stop = continuum::StopCondition::after(setup.time_limit_s);
 }
 
 nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResult& result) {
   nlohmann::json j;
   j["status"] = result.planned() ? "planned" : "no_path";
-  if (!result.planned()) j["reason"] = result.reason;
+  j["outcome"] = continuum::toString(result.outcome());
+  if (!result.planned()) {
+    j["reason"] = result.reason;
+    if (result.diagnostics.waypoint >= 0) j["failed_waypoint"] = result.diagnostics.waypoint;
+    if (result.diagnostics.layer >= 0) j["failed_layer"] = result.diagnostics.layer;
+  }
   j["target"] = setup.target_name;
   j["planner"] = continuum::toString(setup.options.planner.kind);
   j["metric"] = continuum::toString(setup.options.planner.metric);
@@ -308,6 +308,7 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
 std::string formatTraceSummary(const nlohmann::json& j) {
   std::ostringstream out;
   out << "status " << j["status"].get<std::string>() << '\n';
+  if (j["outcome"] != "planned") out << "outcome " << j["outcome"].get<std::string>() << '\n';
   if (j.contains("reason")) out << "reason " << j["reason"].get<std::string>() << '\n';
   out << "target " << j["target"].get<std::string>() << " (" << j["waypoints"].get<int>()
       << " waypoints, " << j["obstacles"].get<int>() << " obstacles)\n"

@@ -18,6 +18,7 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 #include "continuum/workspace/cube_path.hpp"
 #include "continuum_ompl/length_state_space.hpp"
@@ -231,6 +232,40 @@ std::vector<Configuration> goalStates(const ob::SpaceInformationPtr& si, const o
 
 }  // namespace
 
+ob::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome) {
+  using continuum::PlanOutcome;
+  switch (outcome) {
+    case PlanOutcome::Planned: return ob::PlannerStatus::EXACT_SOLUTION;
+    case PlanOutcome::Stopped: return ob::PlannerStatus::TIMEOUT;
+    case PlanOutcome::InvalidStart: return ob::PlannerStatus::INVALID_START;
+    case PlanOutcome::InvalidGoal:
+    case PlanOutcome::UnreachableWaypoint:
+    case PlanOutcome::WaypointInObstacle:
+    case PlanOutcome::NoCubePath: return ob::PlannerStatus::INVALID_GOAL;
+    case PlanOutcome::EmptyLayer:
+    case PlanOutcome::BlockedMotion:
+    case PlanOutcome::UnjoinedLayers:
+    case PlanOutcome::OutsideTube: return ob::PlannerStatus::ABORT;
+    case PlanOutcome::NotRun: break;
+  }
+  return ob::PlannerStatus::UNKNOWN;
+}
+
+namespace {
+
+// What lastRun().message puts before the reason of a road without a path.
+std::string messagePrefix(continuum::PlanOutcome outcome) {
+  using continuum::PlanOutcome;
+  if (outcome == PlanOutcome::Stopped) return "time limit hit: ";
+  if (outcome == PlanOutcome::UnreachableWaypoint || outcome == PlanOutcome::WaypointInObstacle ||
+      outcome == PlanOutcome::NoCubePath) {
+    return "no cube path: ";
+  }
+  return "";
+}
+
+}  // namespace
+
 bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRequest& request,
                                   ob::PlannerStatus& status, std::string& message) {
   const continuum::ArmModel& model = arm();
@@ -242,10 +277,10 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
     request.goal_tolerance_m = waypoint_tolerance_m_;
     return true;
   }
-  request.point_to_point = true;
   if (const auto* tip_goal = dynamic_cast<const TipPositionGoal*>(goal)) {
-    request.waypoints_m.push_back(tip_goal->target());
-    request.goal_tolerance_m = tip_goal->tolerance();
+    request = continuum::traceRequestOf(
+        model, continuum::PlanningProblem::toGoalTip(start, tip_goal->target(), {},
+                                                     tip_goal->tolerance()));
     return true;
   }
   if (dynamic_cast<const ob::GoalSampleableRegion*>(goal) == nullptr) {
@@ -259,13 +294,9 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
     message = "the goal has no valid state (none given, or none sampled)";
     return false;
   }
-  // Head for the tip of the goal state the slowest actuator reaches first.
-  std::stable_sort(states.begin(), states.end(),
-                   [&](const Configuration& a, const Configuration& b) {
-                     return (a - start).cwiseAbs().maxCoeff() < (b - start).cwiseAbs().maxCoeff();
-                   });
-  request.waypoints_m.push_back(continuum::tipPosition(model, states.front()));
-  request.goal_configurations = std::move(states);
+  // The cube path heads for the tip of the goal state the slowest actuator reaches first.
+  request = continuum::traceRequestOf(
+      model, continuum::PlanningProblem::toGoalConfigurations(start, std::move(states)));
   return true;
 }
 
@@ -305,7 +336,7 @@ bool CubePlannerBase::roadValidity(continuum::TraceRequest& request,
 }
 
 continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
-                                                    const std::function<bool()>& stop,
+                                                    const continuum::StopCondition& stop,
                                                     continuum::TraceRequest& request) const {
   continuum::TraceOptions options;
   options.cube_size_m = cube_size_m_;
@@ -427,7 +458,9 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
                                             const ob::OptimizationObjectivePtr& objective,
                                             bool optimizing) {
   threshold_met_ = false;
-  const std::function<bool()> stop = [this, &ptc] { return threshold_met_.load() || ptc.eval(); };
+  // OMPL's termination condition wrapped into the road's stop, with the met cost threshold.
+  const continuum::StopCondition stop = continuum::StopCondition::onFlag(threshold_met_) |
+                                        continuum::StopCondition([&ptc] { return ptc.eval(); });
   continuum::TraceOptions options = roadOptions(start, stop, request);
   options.improve_until_stopped = optimizing;
   std::shared_ptr<const continuum::ReachabilityMap> reach;
@@ -477,12 +510,8 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   const continuum::TraceResult& result = *failed;
   recordRun(result);
   if (!result.planned()) {
-    if (result.plan.stopped || ptc.eval()) {
-      last_run_.message = "time limit hit: " + result.reason;
-      return ob::PlannerStatus::TIMEOUT;
-    }
-    last_run_.message = (result.cube_path.ok() ? "" : "no cube path: ") + result.reason;
-    return result.cube_path.ok() ? ob::PlannerStatus::ABORT : ob::PlannerStatus::INVALID_GOAL;
+    last_run_.message = messagePrefix(result.outcome()) + result.reason;
+    return plannerStatusOf(result.outcome());
   }
   return addApproximate(result, request);
 }

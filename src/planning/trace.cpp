@@ -73,6 +73,10 @@ struct Checks {
   std::optional<CollisionChecker> checker;  // owned when derived from the obstacles
   Validity valid;
   MotionValidity motion_valid;
+  // Clearance evaluations of motion_valid (derived from the obstacles only): the work measure
+  // of the budget without a stop hook.
+  std::shared_ptr<std::atomic<std::uint64_t>> evaluations =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
 void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
@@ -90,8 +94,11 @@ void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOpt
   const CollisionChecker* c = &*checks.checker;
   const double tolerance = options.motion_tolerance_m;
   checks.valid = [c](const Configuration& q) { return c->isValid(q); };
-  checks.motion_valid = [c, tolerance](const Configuration& a, const Configuration& b) {
-    return c->checkMotion(a, b, tolerance).valid;
+  checks.motion_valid = [c, tolerance, evaluations = checks.evaluations](const Configuration& a,
+                                                                        const Configuration& b) {
+    const MotionCheck m = c->checkMotion(a, b, tolerance);
+    evaluations->fetch_add(static_cast<std::uint64_t>(m.evaluations), std::memory_order_relaxed);
+    return m.valid;
   };
 }
 
@@ -121,6 +128,16 @@ CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
   };
 }
 
+// Replaces the plan's trajectory by @p q, timed by the time rule.
+void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q,
+             PlanResult& plan) {
+  std::vector<double> t{0.0};
+  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
+  plan.cost_s = t.back();
+  plan.euclidean_length_m = pathEuclideanLength(q);
+  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+}
+
 // One local IK step from the path's last configuration onto the last target, kept when valid,
 // collision-free in motion and nearer the target; the path is re-timed.
 void endOnTarget(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
@@ -142,12 +159,7 @@ void endOnTarget(const ArmModel& arm, const TraceRequest& request, const Planner
   }
   std::vector<Configuration> q = plan.path.q;
   q.push_back(step.q);
-  const TimeMetric metric = timeMetricOf(arm, planner);
-  std::vector<double> t{0.0};
-  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
-  plan.cost_s = t.back();
-  plan.euclidean_length_m = pathEuclideanLength(q);
-  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+  setPath(arm, timeMetricOf(arm, planner), std::move(q), plan);
 }
 
 // The time-optimal goal configuration for the last layer (point to point with a start).
@@ -173,6 +185,7 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
                   const std::optional<Configuration>& goal, PlanResult& plan) {
   ShortcutOptions o;
   o.time = timeMetricOf(arm, planner);
+  o.length_limit_m = arm.lengthLimit();
   o.seed = planner.seed;
   o.should_stop = planner.should_stop;
   MotionPredicate counted;
@@ -192,21 +205,7 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
     if (g.cost_after_s < r.cost_after_s) r = std::move(g);
   }
   if (!(r.cost_after_s < plan.cost_s)) return;
-  std::vector<double> t{0.0};
-  for (double s : pathStepTimes(r.path, o.time)) t.push_back(t.back() + s);
-  plan.cost_s = t.back();
-  plan.euclidean_length_m = pathEuclideanLength(r.path);
-  plan.path = makeTimedPath(arm, r.path, std::move(t));
-}
-
-// Replaces the plan's trajectory by @p q, timed by the time rule.
-void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q,
-             PlanResult& plan) {
-  std::vector<double> t{0.0};
-  for (double s : pathStepTimes(q, metric)) t.push_back(t.back() + s);
-  plan.cost_s = t.back();
-  plan.euclidean_length_m = pathEuclideanLength(q);
-  plan.path = makeTimedPath(arm, std::move(q), std::move(t));
+  setPath(arm, o.time, std::move(r.path), plan);
 }
 
 // A detour search (searchDetours) from the start to the goal, every motion checked.
@@ -287,6 +286,20 @@ std::string tubeBlockedReason(const CubePath& path, int failed_layer, double rad
          " motions checked against the tube left it; a wider --tube or --tube off may plan)";
 }
 
+// The diagnostics of a failed cube-path query.
+PlanDiagnostics cubePathDiagnostics(const CubePath& path) {
+  PlanOutcome outcome = PlanOutcome::NoCubePath;
+  if (path.status == CubePathStatus::WaypointOutOfReach ||
+      path.status == CubePathStatus::WaypointUnusable) {
+    outcome = PlanOutcome::UnreachableWaypoint;
+  } else if (path.status == CubePathStatus::WaypointInObstacle) {
+    outcome = PlanOutcome::WaypointInObstacle;
+  }
+  PlanDiagnostics d = diagnose(outcome, path.reason);
+  d.waypoint = path.failed_waypoint;
+  return d;
+}
+
 // One planTrace call: the layered road with its cube repairs, then (point to point with a
 // start) the shortcut and the detour searches. Inputs are checked (checkRequest) before it is
 // made; it is used once and never moved (the classifier and the checks point into it).
@@ -342,8 +355,8 @@ class TraceRun {
       if (insurance_.found && anytime()) improveInsurance();
     }
     runLayeredStage(layeredOptions());
-    result_.layered_planned = result_.planned();
-    if (result_.planned()) {
+    result_.layered_planned = result_.diagnostics.planned();
+    if (result_.diagnostics.planned()) {
       if (request_.end_on_target && request_.goal_configurations.empty()) {
         Checks last_step{std::nullopt, checks_.valid, planner_.motion_valid};  // with the tube
         endOnTarget(arm_, request_, planner_, last_step, result_.plan);
@@ -363,10 +376,11 @@ class TraceRun {
  private:
   // The tip error and the on-target flag of the result, the last report, the total time.
   TraceResult finishRun() {
-    if (result_.planned() && !request_.point_to_point) measureDeviation();
+    if (result_.diagnostics.planned() && !request_.point_to_point) measureDeviation();
+    settleStatus();
     result_.tube_checks = tube_checks_.load();
     result_.tube_rejections = tube_rejections_.load();
-    if (result_.planned()) {
+    if (result_.diagnostics.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
       report(result_.plan.path.q, result_.plan.cost_s);
@@ -380,6 +394,24 @@ class TraceRun {
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
+  }
+
+  // The call and its plan hold a path.
+  void markPlanned() {
+    result_.diagnostics = PlanDiagnostics();
+    result_.diagnostics.outcome = PlanOutcome::Planned;
+    result_.plan.diagnostics = result_.diagnostics;
+    result_.plan.status = PlanStatus::Planned;
+    result_.plan.reason.clear();
+  }
+
+  // The status and reason, derived from the diagnostics (every road above sets them).
+  void settleStatus() {
+    if (result_.diagnostics.outcome == PlanOutcome::NotRun) {
+      throw InternalError("planTrace ended without an outcome");
+    }
+    result_.status = result_.diagnostics.planned() ? TraceStatus::Planned : TraceStatus::NoPath;
+    result_.reason = result_.diagnostics.planned() ? std::string() : result_.diagnostics.message();
   }
 
   // The tube's motion check before the collision check (it is the cheaper one); counted.
@@ -406,11 +438,15 @@ class TraceRun {
                                                     defaultTubeRadius(options_.cube_size_m));
     result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
     if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
-      result_.status = TraceStatus::NoPath;
+      result_.diagnostics = diagnose(PlanOutcome::OutsideTube,
+                                     "the one configuration of " +
+                                         describeLayer(result_.cube_path, 0) +
+                                         " has its tip outside the tracing tube");
+      result_.diagnostics.layer = 0;
+      result_.diagnostics.cube_centres_m = {result_.cube_path.centres_m[0]};
+      result_.plan.diagnostics = result_.diagnostics;
       result_.plan.status = PlanStatus::Failed;
-      result_.reason = "the one configuration of " + describeLayer(result_.cube_path, 0) +
-                       " has its tip outside the tracing tube";
-      result_.plan.reason = result_.reason;
+      result_.plan.reason = result_.diagnostics.message();
     }
   }
 
@@ -439,6 +475,22 @@ class TraceRun {
 
   bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
 
+  // The work bound without a stop hook: our checker's clearance evaluations are counted.
+  bool budgeted() const {
+    return !planner_.should_stop && checks_.checker && !options_.motion_valid &&
+           options_.max_evaluations_without_stop > 0;
+  }
+  // True once the call's motion checks have spent @p evaluations clearance evaluations.
+  StopCondition workBound(std::uint64_t evaluations) const {
+    return [counter = checks_.evaluations, evaluations] { return counter->load() >= evaluations; };
+  }
+  // The improving rounds' stop: the caller's, or without one the work bound (the rounds run
+  // one search at a time then, so the count at each poll does not depend on the threads).
+  StopCondition improvingStop() const {
+    if (budgeted()) return workBound(options_.max_evaluations_without_stop);
+    return planner_.should_stop;
+  }
+
   // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
   // insurance path before the layered stage, so that a short time limit ends with an improved
   // path; the road after the layered stage is the same as without them, and their path joins
@@ -460,8 +512,7 @@ class TraceRun {
 
   TraceResult finishAtLowerBound() {
     setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
-    result_.status = TraceStatus::Planned;
-    result_.plan.status = PlanStatus::Planned;
+    markPlanned();
     result_.detour_path = true;
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
     return finishRun();
@@ -470,14 +521,15 @@ class TraceRun {
   // The layered stage's own stop: the caller's, and with detours its time budget.
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
+    if (use_detours_ && insurance_.found && budgeted()) {
+      layered.out_of_work = workBound(options_.max_evaluations_without_stop / 2);
+    }
     if (use_detours_ && insurance_.found && options_.layered_budget_s > 0.0 &&
         planner_.should_stop) {
-      const auto deadline =
-          started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>(options_.layered_budget_s));
-      layered.should_stop = [user = planner_.should_stop, deadline] {
-        return (user && user()) || std::chrono::steady_clock::now() >= deadline;
-      };
+      layered.should_stop =
+          planner_.should_stop |
+          StopCondition::at(started_ + std::chrono::duration_cast<StopCondition::Clock::duration>(
+                                           std::chrono::duration<double>(options_.layered_budget_s)));
     }
     return layered;
   }
@@ -487,6 +539,7 @@ class TraceRun {
   void runLayeredStage(const PlannerOptions& layered) {
     const std::vector<Vector3> route = routeOf(arm_, grid_, request_, planner_);
     std::string first_failure;
+    PlanDiagnostics first_diagnostics;
     MotionCheckStats motion;  // over every attempt
     double population_s = 0.0, search_s = 0.0;
     for (;;) {
@@ -497,11 +550,7 @@ class TraceRun {
               : traceCubePath(grid_, route, classify_, path_options_);
       result_.cube_path_time_s += secondsSince(path_started);
       if (!cube_path.ok()) {
-        if (first_failure.empty()) result_.cube_path = cube_path;  // no cube path at all
-        result_.reason = first_failure.empty() ? cube_path.reason
-                                               : first_failure + "; no way around it after " +
-                                                     std::to_string(result_.cube_repairs) +
-                                                     " cube repairs (" + cube_path.reason + ")";
+        noCubePath(cube_path, first_failure, first_diagnostics);
         break;
       }
       result_.cube_path = std::move(cube_path);
@@ -512,24 +561,21 @@ class TraceRun {
         result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
                                                 tube_->radius(), !request_.obstacles.empty(),
                                                 tube_rejections_.load(), tube_checks_.load());
+        result_.plan.diagnostics.detail = result_.plan.reason;
       }
       population_s += result_.plan.population_time_s;
       search_s += result_.plan.search_time_s;
       motion += result_.plan.motion;
       if (result_.plan.planned()) {
-        result_.status = TraceStatus::Planned;
-        result_.reason.clear();
+        markPlanned();
         break;
       }
-      if (first_failure.empty()) first_failure = result_.plan.reason;
-      result_.reason = result_.plan.reason;
-      const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
-                                                           options_.max_cube_repairs_with_insurance)
-                                               : options_.max_cube_repairs;
-      if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs ||
-          (layered.should_stop && layered.should_stop())) {
-        break;
+      if (first_failure.empty()) {
+        first_failure = result_.plan.reason;
+        first_diagnostics = result_.plan.diagnostics;
       }
+      result_.diagnostics = result_.plan.diagnostics;
+      if (!repairNext(layered)) break;
       banned_.insert(result_.cube_path.cubes[static_cast<std::size_t>(result_.plan.failed_layer)]);
       ++result_.cube_repairs;
     }
@@ -538,11 +584,44 @@ class TraceRun {
     result_.plan.search_time_s = search_s;
   }
 
+  // No cube path: the cube path's own diagnostics, or after repairs the first failure's, with
+  // why the repairs ended.
+  void noCubePath(const CubePath& cube_path, const std::string& first_failure,
+                  const PlanDiagnostics& first_diagnostics) {
+    if (first_failure.empty()) {  // no cube path at all
+      result_.cube_path = cube_path;
+      result_.diagnostics = cubePathDiagnostics(cube_path);
+      return;
+    }
+    result_.diagnostics = first_diagnostics;
+    result_.diagnostics.detail = first_failure + "; no way around it after " +
+                                 std::to_string(result_.cube_repairs) + " cube repairs (" +
+                                 cube_path.reason + ")";
+  }
+
+  // Whether the failed plan's cube is to be banned and the cube path re-planned; a stop that
+  // ends the repairs makes the outcome Stopped (a repair might have planned).
+  bool repairNext(const PlannerOptions& layered) {
+    const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
+                                                         options_.max_cube_repairs_with_insurance)
+                                             : options_.max_cube_repairs;
+    if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) {
+      return false;
+    }
+    if (layered.should_stop && layered.should_stop()) {
+      result_.diagnostics = diagnose(
+          PlanOutcome::Stopped, "stopped after " + std::to_string(result_.cube_repairs) +
+                                    " cube repairs: " + result_.plan.reason);
+      return false;
+    }
+    return true;
+  }
+
   // Improves the faster of the layered path and the insurance (the other one's end is one more
   // goal configuration); a stopped or failed layered stage leaves the insurance.
   void refineWithDetours() {
     const bool layered_reaches =
-        result_.planned() &&
+        result_.diagnostics.planned() &&
         (tipPosition(arm_, result_.plan.path.q.back()) - request_.waypoints_m.back()).norm() <=
             0.5 * request_.goal_tolerance_m;
     std::vector<Configuration> initial;
@@ -570,7 +649,7 @@ class TraceRun {
       }
     }
     // The layered path stays when it is on target and no slower (it may have been reported).
-    const bool keep_layered = result_.planned() && reachesTarget(result_.plan.path.q);
+    const bool keep_layered = result_.diagnostics.planned() && reachesTarget(result_.plan.path.q);
     if (path.empty() && insurance_.found &&
         (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
       path = insurance_.path;  // no round ran (stopped) or none found a path
@@ -579,11 +658,9 @@ class TraceRun {
     if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
-      result_.status = TraceStatus::Planned;
-      result_.plan.status = PlanStatus::Planned;
-      result_.reason.clear();
-      result_.plan.reason.clear();
+      markPlanned();
       result_.plan.failed_layer = -1;
+      result_.plan.stopped = result_.plan.layer_empty = result_.plan.motions_blocked = false;
     }
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
   }
@@ -604,13 +681,15 @@ class TraceRun {
     }
     ShortcutOptions so;
     so.time = timeMetricOf(arm_, planner_);
-    so.should_stop = planner_.should_stop;
+    so.length_limit_m = arm_.lengthLimit();
+    so.alternative_ends = detour_goals_;  // goal configurations: any may end the path
+    so.should_stop = improvingStop();
     std::vector<Configuration> current;
     const bool anytime = this->anytime();
     const int rounds =
         last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
     for (int round = first_round; round < rounds; ++round) {
-      if (planner_.should_stop && planner_.should_stop()) break;
+      if (so.should_stop && so.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
       const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
       result_.detour_time_s += secondsSince(detour_started);
@@ -642,9 +721,11 @@ class TraceRun {
     const int checks = options_.detour_checks / kRounds;
     const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
     std::vector<DetourResult> found(static_cast<std::size_t>(searches));
+    PlannerOptions planner = planner_;
+    planner.should_stop = improvingStop();
     detail::parallelFor(found.size(), searches, [&](std::size_t i) {
       const unsigned tag = 0xD2 + static_cast<unsigned>(round) + 0x100 * static_cast<unsigned>(i);
-      found[i] = detours(arm_, request_, planner_, checks_, detour_goals_, from, false, checks,
+      found[i] = detours(arm_, request_, planner, checks_, detour_goals_, from, false, checks,
                          childSeed(planner_.seed, tag));
     });
     std::size_t best = 0;

@@ -49,7 +49,7 @@ struct SimulationOptions {
   Integrator integrator = Integrator::Extrapolated;
   /// Integrator::Extrapolated: plant steps per full model evaluation (>= 1; see
   /// TrackingIntegrator).
-  int model_evaluation_interval = 4;
+  int model_evaluation_interval = 8;
   /// Plant integration steps per control period (>= 1; the input stays held over all of
   /// them). More than 1 only to obtain reference solutions of the same sampled-data loop.
   int plant_substeps = 1;
@@ -75,6 +75,11 @@ struct SimulationResult {
   int sample_count = 0;   ///< samples in the RMS
   long steps = 0;         ///< integration steps taken
   bool aborted = false;   ///< stopped early by abort_above_rms_m (rms_m: a lower bound)
+  /// An aborted run's RMS projected to its end: the mean square so far continued over the rest
+  /// of the motion, nothing over the tail (an estimate for a search's next trial, not a bound);
+  /// rms_m otherwise.
+  double projected_rms_m = 0.0;
+  double completed_fraction = 1.0;  ///< the fraction of the run's samples taken
   bool diverged = false;  ///< the state left the divergence bound or became non-finite
   std::vector<SimulationSample> samples;  ///< with `record`
 };
@@ -139,7 +144,11 @@ struct ValidationOptions {
     Bisection,
   };
   Search search = Search::Interpolating;
-  SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set to the limit)
+  /// Keep the simulated time series of the answer (the passing trial at duration_s) in
+  /// ValidationResult::samples: every trial records, so that no extra simulation is needed.
+  bool record_answer = false;
+  SimulationOptions simulation;  ///< per simulation (abort_above_rms_m is set by the search;
+                                 ///< record by record_answer)
 };
 
 /// One simulation of a search.
@@ -149,6 +158,7 @@ struct ValidationTrial {
   bool passed;
   double max_error_m;             ///< largest tip error so far (whole run if not aborted) [m]
   double max_target_deviation_m;  ///< from the target polyline (-1 without one) [m]
+  bool complete;  ///< run to its end (not aborted, not diverged): rms_m is the whole run's
 };
 
 /// The outcome of a duration search.
@@ -165,6 +175,9 @@ struct ValidationResult {
   bool at_floor = false;  ///< even min_scale passed: duration_s is the floor, not a limit
   int simulations = 0;    ///< simulations run
   std::vector<ValidationTrial> trials;  ///< in the order run
+  /// With ValidationOptions::record_answer and a pass: the samples of the simulation at
+  /// duration_s (SimulationResult::samples of that trial).
+  std::vector<SimulationSample> samples;
 };
 
 /// Searches the shortest duration whose RMS tip error is below the limit, starting at

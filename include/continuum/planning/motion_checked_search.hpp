@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/planning/layered_graph.hpp"
 
@@ -56,6 +57,9 @@ struct MotionCheckedSearchOptions {
   /// optimum uses short motions; long ones are the expensive ones to certify (the conservative
   /// check's work grows with the motion's reach over the clearance). >= 0.
   int full_check_edges_per_vertex = 8;
+  /// Polled between rounds only (after every check of the round, on the calling thread); when
+  /// it fires the search stops (stopped) like search.should_stop. Default: never.
+  StopCondition out_of_work;
 };
 
 /// The optimum path of @p graph (sources: every vertex of layer 0; put a start configuration in

@@ -28,6 +28,7 @@
 
 #include "continuum/model/arm_model.hpp"
 #include "continuum/planning/lookup_table.hpp"
+#include "continuum/planning/outcome.hpp"
 #include "continuum/planning/planner.hpp"
 #include "continuum/workspace/collision.hpp"
 #include "continuum/workspace/cube_path.hpp"
@@ -142,6 +143,14 @@ struct TraceOptions {
   /// thread-safe valid and motion_valid (ours are; OMPL's DiscreteMotionValidator is not).
   int detour_threads = 1;
   double layered_budget_s = 0.5;
+  /// The work bound without a caller's should_stop (e.g. the CLI without --time-limit), with
+  /// detours among obstacles and the obstacles' own checker: clearance evaluations of the
+  /// motion checks over the call (MotionCheck::evaluations, each a few microseconds). Once the
+  /// first detour search has a path, the layered stage is stopped between its searches when
+  /// half of it is spent, and the improving rounds end when all of it is. A count, polled only
+  /// where the work done so far does not depend on the threads, so the result depends neither
+  /// on the machine's speed nor on the thread count. 0 = unbounded.
+  std::uint64_t max_evaluations_without_stop = 200000;
   /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
   /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
   /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
@@ -152,10 +161,15 @@ struct TraceOptions {
 
 enum class TraceStatus { Planned, NoPath };
 
-/// Outcome of planTrace. Planning failures are a status with a reason; never an exception.
+/// Outcome of planTrace. Planning failures are an outcome with diagnostics, never an exception.
 struct TraceResult {
+  /// Planned, or why not (every PlanOutcome but NotRun): the cube-path outcomes name the target
+  /// point, the layer outcomes the layer and its cubes. After cube repairs: the first failure's
+  /// when no cube path leads around the banned cubes, the last one's when it cannot be repaired
+  /// or the repairs ran out, Stopped when the stop ended them. status and reason derive from it.
+  PlanDiagnostics diagnostics;
   TraceStatus status = TraceStatus::NoPath;
-  std::string reason;        ///< why there is no path (empty when planned)
+  std::string reason;        ///< diagnostics.message(): why there is no path (empty when planned)
   CubePath cube_path;        ///< the cube path (its status says whether it was found)
   PlanResult plan;           ///< layers, search and trajectory (when a cube path exists)
   int cube_repairs = 0;      ///< cubes banned and the cube path re-planned
@@ -182,6 +196,7 @@ struct TraceResult {
   std::uint64_t tube_checks = 0;      ///< motions checked against the tube
   std::uint64_t tube_rejections = 0;  ///< of them leaving it (unusable edges)
   bool planned() const { return status == TraceStatus::Planned; }
+  PlanOutcome outcome() const { return diagnostics.outcome; }
 };
 
 /// Plans @p request. The IK planners need @p reach (built on a grid of origin 0 and cube size
