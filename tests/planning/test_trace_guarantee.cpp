@@ -230,8 +230,8 @@ TEST(TraceGuarantee, TheWorkBoundWithoutAStopIsDeterministicAndIndependentOfTheT
         results.push_back(continuum::planTrace(kArm, r, o, &reach(), nullptr));
         const continuum::TraceResult& res = results.back();
         ASSERT_TRUE(res.planned()) << "seed " << seed;
-        const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
-        EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed;
+        const double gap = denseGap(res.plan.path.q, s.spheres);
+        EXPECT_GT(gap, kMargin - kCheckResolution_m) << "seed " << seed;
       }
     }
     EXPECT_EQ(results[0].plan.path.q, results[1].plan.path.q) << "seed " << seed << ", bounded";
