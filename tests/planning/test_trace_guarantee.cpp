@@ -6,8 +6,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <fstream>
@@ -49,6 +51,28 @@ const continuum::ReachabilityMap& reach() {
 const continuum::LookupTable& table() {  // a small table: BF on 3 cm cubes
   static const continuum::LookupTable t = continuum::LookupTable::build(kArm, 17, 0.03);
   return t;
+}
+
+// The independent check, dense enough for the guarantee: the exact backbone at 64 points per
+// section at every row and at states so close along each motion that no backbone point of any
+// state is more than kMotionStep_m from its place in a checked one (backboneDisplacementBound).
+// Its own resolution: the motion step plus the sampled arc's overestimate of its distance d to a
+// centre, t^2 (1 / d + kappa_max) / 2 for t = L / 128, d >= 0.05 m (spheres >= 3 cm, body 2 cm),
+// kappa_max = 6.4 / m: 62 um. The guarantee is gap >= margin; the tests allow that resolution.
+constexpr double kMotionStep_m = 25e-6;
+constexpr double kCheckResolution_m = kMotionStep_m + 62e-6;
+
+double denseGap(const std::vector<Configuration>& q, const std::vector<Sphere>& spheres) {
+  double gap = continuum_test::bodyGap(kArm, q.front(), spheres);
+  for (std::size_t k = 0; k + 1 < q.size(); ++k) {
+    const Configuration dq = q[k + 1] - q[k];
+    const double reach = continuum::backboneDisplacementBound(kArm, dq);
+    const int n = std::max(1, static_cast<int>(std::ceil(reach / (2.0 * kMotionStep_m))));
+    for (int i = 1; i <= n; ++i) {
+      gap = std::min(gap, continuum_test::bodyGap(kArm, q[k] + (double(i) / n) * dq, spheres));
+    }
+  }
+  return gap;
 }
 
 struct Scene {
@@ -141,10 +165,10 @@ TEST(TraceGuarantee, NoPenetrationAtOrBetweenRowsForEveryPlanner) {
       ++planned[p];
       rejected_edges += static_cast<int>(r.plan.motion.edges_rejected);
       EXPECT_EQ(r.plan.path.q.front(), s.start);
-      const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
+      const double gap = denseGap(r.plan.path.q, s.spheres);
       EXPECT_GT(gap, 0.0) << "seed " << seed << " planner " << p;  // no penetration
-      EXPECT_GT(gap, kMargin - 1.2e-3)
-          << "seed " << seed << " planner " << p;  // the margin, up to chords
+      EXPECT_GT(gap, kMargin - kCheckResolution_m)
+          << "seed " << seed << " planner " << p;  // the margin, up to the check's resolution
     }
   }
   std::printf("planned ik-seq %d ik-global %d bf %d of 16 scenes; edges rejected %d\n", planned[0],
@@ -178,8 +202,8 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
         ++insured;
         EXPECT_TRUE(res.detour_path);
       }
-      const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
-      EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed << (starve ? " starved" : "");
+      const double gap = denseGap(res.plan.path.q, s.spheres);
+      EXPECT_GT(gap, kMargin - kCheckResolution_m) << "seed " << seed << (starve ? " starved" : "");
     }
   }
   std::printf("detour paths returned: %d of 20 plans; %d plans by the insurance alone\n",
@@ -206,8 +230,8 @@ TEST(TraceGuarantee, TheWorkBoundWithoutAStopIsDeterministicAndIndependentOfTheT
         results.push_back(continuum::planTrace(kArm, r, o, &reach(), nullptr));
         const continuum::TraceResult& res = results.back();
         ASSERT_TRUE(res.planned()) << "seed " << seed;
-        const double gap = continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres);
-        EXPECT_GT(gap, kMargin - 1.2e-3) << "seed " << seed;
+        const double gap = denseGap(res.plan.path.q, s.spheres);
+        EXPECT_GT(gap, kMargin - kCheckResolution_m) << "seed " << seed;
       }
     }
     EXPECT_EQ(results[0].plan.path.q, results[1].plan.path.q) << "seed " << seed << ", bounded";
@@ -237,7 +261,8 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
       planned = planned && res.planned();
       if (!res.planned()) continue;
       EXPECT_TRUE(res.on_target);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
+      EXPECT_GT(denseGap(res.plan.path.q, s.spheres),
+              kMargin - kCheckResolution_m)
           << "seed " << seed << ", goal jumps " << jumps;
       cost[jumps == 0] = res.plan.cost_s;
     }
@@ -289,7 +314,8 @@ TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
     ++cases;
     EXPECT_TRUE(res[1].on_target);
     EXPECT_LE(res[1].plan.cost_s, res[0].plan.cost_s + 1e-9) << "seed " << seed;
-    EXPECT_GT(continuum_test::trajectoryGap(kArm, res[1].plan.path.q, s.spheres), kMargin - 1.2e-3)
+    EXPECT_GT(denseGap(res[1].plan.path.q, s.spheres),
+              kMargin - kCheckResolution_m)
         << "seed " << seed;
     faster += res[1].plan.cost_s < res[0].plan.cost_s - 1e-9;
     EXPECT_GE(res[1].detour_checks, res[0].detour_checks) << "seed " << seed;
@@ -328,7 +354,8 @@ TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
     ++planned;
     EXPECT_TRUE(res.on_target);
     EXPECT_GT(res.detour_checks, 0);
-    EXPECT_GT(continuum_test::trajectoryGap(kArm, res.plan.path.q, s.spheres), kMargin - 1.2e-3)
+    EXPECT_GT(denseGap(res.plan.path.q, s.spheres),
+              kMargin - kCheckResolution_m)
         << "seed " << seed;
     if (!CONTINUUM_SANITIZED_BUILD) {
       EXPECT_LT(res.total_time_s, limit_s + 1.5) << "seed " << seed;  // generous: a loaded machine
@@ -362,8 +389,8 @@ TEST(TraceGuarantee, AVertexOnlyRoadCutsThroughSpheres) {
     const Scene s = randomScene(seed);
     const continuum::TraceResult r = plan(s, PlannerKind::IkSequential, false, true);
     if (!r.planned()) continue;
-    const double gap = continuum_test::trajectoryGap(kArm, r.plan.path.q, s.spheres);
-    if (gap < kMargin - 1.2e-3) ++penetrating;
+    const double gap = denseGap(r.plan.path.q, s.spheres);
+    if (gap < kMargin - kCheckResolution_m) ++penetrating;
     if (gap < 0.0) ++inside;
     deepest = std::min(deepest, gap);
   }
@@ -427,7 +454,7 @@ TEST(TraceGuarantee, TheCliKeepsTheGuaranteeToo) {
       ASSERT_EQ(res.exit_code, 0) << res.err;
       ++planned;
       const continuum::TimedPath path = continuum::readTimedPathCsv(out, kArm);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, path.q, s.spheres), kMargin - 1.2e-3)
+      EXPECT_GT(denseGap(path.q, s.spheres), kMargin - kCheckResolution_m)
           << seed << planner;
       if (std::string(planner).find("--time-limit") != std::string::npos) {
         const auto j = nlohmann::json::parse(res.out);
@@ -476,7 +503,7 @@ TEST(TraceGuarantee, EveryReportedPathIsCheckedFasterThanTheLastAndTheLastIsRetu
                 request.goal_tolerance_m + 1e-12);
       const std::vector<double> steps = continuum::pathStepTimes(q, continuum::defaultTimeMetric(kArm));
       EXPECT_NEAR(cost, std::accumulate(steps.begin(), steps.end(), 0.0), 1e-9);
-      EXPECT_GT(continuum_test::trajectoryGap(kArm, q, s.spheres), kMargin - 1.2e-3)
+      EXPECT_GT(denseGap(q, s.spheres), kMargin - kCheckResolution_m)
           << "seed " << seed << " report " << k;
       if (k > 0) {
         EXPECT_LT(cost, reports[k - 1].second) << "seed " << seed;
