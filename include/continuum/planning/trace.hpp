@@ -6,13 +6,12 @@
 /// timed trajectory. `continuum-plan trace`, `continuum-plan reproduce` and the OMPL planners
 /// CubeIKSequential, CubeIKGlobal and CubeBruteForce all call planTrace.
 ///
-/// Guarantee of a planned trajectory (obstacles given, default options): every row keeps the
-/// body's capsules out of every sphere grown by the safety margin, and so does every state of
-/// the straight (linearly interpolated) motion between consecutive rows, up to the motion
-/// tolerance (0.1 mm): no interpolated state's capsules come nearer a sphere than margin - 0.1
-/// mm. The capsules' axes are chords of the backbone arc, at most kappa_max h^2 / 8 from it (h
-/// the chord length; 0.96 mm for the default arm and 8 samples per section), so the real body
-/// keeps at least margin - 1.1 mm (8.9 mm with the defaults) from every sphere.
+/// Guarantee of a planned trajectory (obstacles given, default options): the real (arc) body
+/// keeps at least the safety margin from every sphere at every row and at every state of the
+/// straight (linearly interpolated) motion between consecutive rows. The collision checker's
+/// capsules are the body radius grown by chordSagittaBound (0.96 mm for the default arm and 8
+/// samples per section: the chords' largest distance from the arc) plus the motion tolerance
+/// (0.1 mm, the most an accepted motion's capsules come nearer than the grown spheres).
 ///
 /// Guarantee of a traced trajectory (not point to point; tracing_tube on, the default): every
 /// row and every state of the straight motion between consecutive rows keeps the tip within
