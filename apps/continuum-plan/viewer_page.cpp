@@ -10,6 +10,7 @@
 
 #include "continuum/common/error.hpp"
 #include "continuum/experiments/reproduce.hpp"
+#include "continuum/workspace/collision.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "viewer_assets.hpp"
@@ -61,8 +62,12 @@ json armJson(const continuum::ArmModel& arm, int collision_samples_per_section) 
           {"body_radius_m", p.body_radius_m},
           {"gravity_mps2", vectorJson(p.dynamics.gravity_mps2)},
           // The clearance readout uses the collision checker's body: capsules between this
-          // many backbone samples per section.
-          {"collision_samples_per_section", collision_samples_per_section}};
+          // many backbone samples per section, of the checker's radius (the body grown by the
+          // chords' sagitta bound and the motion tolerance).
+          {"collision_samples_per_section", collision_samples_per_section},
+          {"checked_body_radius_m",
+           p.body_radius_m + continuum::chordSagittaBound(arm, collision_samples_per_section) +
+               continuum::kDefaultMotionTolerance_m}};
 }
 
 json sceneJson(const continuum::ArmModel& arm, const ViewerScene& scene) {

@@ -97,7 +97,7 @@
     var best = { value: Infinity, sphere: -1 };
     data.obstacles.forEach(function (o, k) {
       for (var m = 0; m + 1 < points.length; m++) {
-        var d = segmentPointDistance(points[m], points[m + 1], o) - o[3] - BODY_R;
+        var d = segmentPointDistance(points[m], points[m + 1], o) - o[3] - arm.checked_body_radius_m;
         if (d < best.value) best = { value: d, sphere: k };
       }
     });
