@@ -11,6 +11,7 @@
 #include "continuum/experiments/shapes.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/planning/timed_path.hpp"
+#include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 #include "retime_report.hpp"
 #include "trace_setup.hpp"
@@ -68,8 +69,8 @@ void registerTrace(CLI::App& app, Context& context) {
       }
       TraceSetup setup = makeTraceSetup(arm, *options);
       startTheClock(setup);
-      const continuum::TraceResult result = continuum::planTrace(
-          arm, setup.request, setup.options, setup.reach.get(), setup.table.get());
+      const continuum::TraceResult result = continuum::solveProblem(
+          arm, setup.problem, setup.options, setup.reach.get(), setup.table.get());
       nlohmann::json summary = traceSummary(setup, result);
       const int written =
           result.planned() ? writeTrajectory(arm, result, *retime, options->out, summary) : kExitOk;
@@ -77,7 +78,7 @@ void registerTrace(CLI::App& app, Context& context) {
         writeViewerPage(
             *view, arm,
             traceScene(setup.target_name, continuum::toString(setup.options.planner.kind),
-                       result.plan.path, setup.request, setup.options));
+                       result.plan.path, setup.target_m, setup.problem.obstacles, setup.options));
       }
       std::ostringstream out;
       if (options->json) {

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "cli_common.hpp"
 #include "continuum/common/error.hpp"
@@ -150,44 +152,61 @@ std::vector<continuum::Vector3> shapeTarget(const TraceCliOptions& o) {
   return continuum::shapeWaypoints(spec);
 }
 
-// The target (exactly one of --scenario, --shape, --waypoints) and the obstacles into
-// @p setup's request; returns the safety margin [m].
-double readTarget(const TraceCliOptions& o, TraceSetup& setup) {
+// The target (exactly one of --scenario, --shape or --waypoints) into @p setup.target_m and the
+// obstacles into @p obstacles; returns whether to plan point to point and sets @p safety_margin.
+bool readTarget(const TraceCliOptions& o, TraceSetup& setup,
+                std::vector<continuum::Sphere>& obstacles, double& safety_margin) {
   const int targets = !o.scenario.empty() + !o.shape.empty() + !o.waypoints_file.empty();
   if (targets != 1) {
     throw InputError("give exactly one target: --scenario, --shape or --waypoints");
   }
-  double safety_margin = 0.01;
+  safety_margin = 0.01;
   bool point_to_point = o.point_to_point;
   if (!o.scenario.empty()) {
     const continuum::Scenario scenario = continuum::findScenario(o.scenario);
     setup.target_name = "scenario " + scenario.id;
-    setup.request.waypoints_m = scenario.waypoints();
-    setup.request.obstacles = scenario.obstacles;
+    setup.target_m = scenario.waypoints();
+    obstacles = scenario.obstacles;
     safety_margin = scenario.safety_margin_m;
     point_to_point = point_to_point || scenario.group == continuum::ScenarioGroup::Obstacles;
   } else if (!o.shape.empty()) {
     setup.target_name = "shape " + o.shape;
-    setup.request.waypoints_m = shapeTarget(o);
+    setup.target_m = shapeTarget(o);
   } else {
     setup.target_name = "waypoints " + o.waypoints_file;
-    setup.request.waypoints_m = continuum::readWaypointsCsv(o.waypoints_file);
+    setup.target_m = continuum::readWaypointsCsv(o.waypoints_file);
   }
   if (!o.obstacles_file.empty()) {
-    for (const auto& s : continuum::readObstaclesCsv(o.obstacles_file)) {
-      setup.request.obstacles.push_back(s);
-    }
+    for (const auto& s : continuum::readObstaclesCsv(o.obstacles_file)) obstacles.push_back(s);
   }
   if (!o.safety_margin.empty()) {
     safety_margin = parseNumber(o.safety_margin, "--safety-margin");
     if (safety_margin < 0.0) throw InputError("--safety-margin must be non-negative");
   }
-  setup.request.point_to_point = point_to_point;
-  setup.request.end_on_target = point_to_point;  // a goal point is reached exactly, not its cube
-  if (point_to_point && setup.request.waypoints_m.size() < 2) {
+  if (point_to_point && setup.target_m.size() < 2) {
     throw InputError("--point-to-point needs at least two waypoints (start and goal)");
   }
-  return safety_margin;
+  return point_to_point;
+}
+
+// The problem: trace the target, or point to point to its last waypoint (reached exactly, not
+// only its cube) from the start configuration, else from the first waypoint.
+continuum::PlanningProblem problemOf(const std::vector<continuum::Vector3>& target_m,
+                                     std::vector<continuum::Sphere> obstacles, bool point_to_point,
+                                     const std::optional<continuum::Configuration>& start) {
+  using continuum::PlanningProblem;
+  if (!point_to_point) return PlanningProblem::trace(target_m, std::move(obstacles), start);
+  if (start) return PlanningProblem::toGoalTip(*start, target_m.back(), std::move(obstacles));
+  return PlanningProblem::toGoalTip(target_m.front(), target_m.back(), std::move(obstacles));
+}
+
+// The --start configuration, checked feasible; none without --start.
+std::optional<continuum::Configuration> startOf(const continuum::ArmModel& arm,
+                                                const TraceCliOptions& o) {
+  if (o.start.empty()) return std::nullopt;
+  const continuum::Configuration start = parseConfiguration(o.start, "--start");
+  requireFeasible(arm, start, "--start");
+  return start;
 }
 
 continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const TraceCliOptions& o,
@@ -217,11 +236,6 @@ continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const Trace
     t.improve_until_stopped = true;
     t.detour_threads = o.threads;  // our collision checker is thread-safe
   }
-  if (!o.start.empty()) {
-    const continuum::Configuration start = parseConfiguration(o.start, "--start");
-    requireFeasible(arm, start, "--start");
-    t.planner.start = start;
-  }
   return t;
 }
 
@@ -229,8 +243,11 @@ continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const Trace
 
 TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions& o) {
   TraceSetup setup;
-  const double safety_margin = readTarget(o, setup);
+  std::vector<continuum::Sphere> obstacles;
+  double safety_margin = 0.0;
+  const bool point_to_point = readTarget(o, setup, obstacles, safety_margin);
   setup.options = traceOptions(arm, o, safety_margin);
+  setup.problem = problemOf(setup.target_m, std::move(obstacles), point_to_point, startOf(arm, o));
   if (!o.time_limit.empty()) {
     setup.time_limit_s = parsePositive(o.time_limit, "--time-limit");
     if (setup.time_limit_s > 3600.0) throw InputError("--time-limit must be at most 3600 s");
@@ -263,8 +280,8 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
   j["target"] = setup.target_name;
   j["planner"] = continuum::toString(setup.options.planner.kind);
   j["metric"] = continuum::toString(setup.options.planner.metric);
-  j["waypoints"] = setup.request.waypoints_m.size();
-  j["obstacles"] = setup.request.obstacles.size();
+  j["waypoints"] = setup.target_m.size();
+  j["obstacles"] = setup.problem.obstacles.size();
   j["cubes"] = result.cube_path.size();
   if (setup.options.planner.kind == continuum::PlannerKind::BruteForce &&
       result.plan.bf_neighbourhood > 0) {
@@ -298,7 +315,7 @@ nlohmann::json traceSummary(const TraceSetup& setup, const continuum::TraceResul
       j["max_target_deviation_m"] = result.max_target_deviation_m;
     }
   }
-  if (!setup.request.point_to_point) {
+  if (setup.problem.kind == continuum::TargetKind::Trace) {
     j["tube_radius_m"] = result.tube_radius_m;  // 0: off
     j["tube"] = {{"checked", result.tube_checks}, {"left", result.tube_rejections}};
   }

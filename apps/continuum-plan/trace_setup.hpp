@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 
 namespace cli {
@@ -54,8 +55,9 @@ void addTraceOptions(CLI::App& command, TraceCliOptions& options);
 /// A validated problem with the map or table it needs.
 struct TraceSetup {
   std::string target_name;  ///< "scenario X", "shape circle", "waypoints FILE"
-  continuum::TraceRequest request;
-  continuum::TraceOptions options;
+  std::vector<continuum::Vector3> target_m;  ///< the target polyline as given [m]
+  continuum::PlanningProblem problem;        ///< start, target and obstacles
+  continuum::TraceOptions options;           ///< the settings (the start is the problem's)
   std::shared_ptr<const continuum::ReachabilityMap> reach;  ///< IK planners
   std::shared_ptr<const continuum::LookupTable> table;      ///< BF
   double setup_time_s = 0.0;  ///< building/loading the map or table [s]
@@ -63,7 +65,7 @@ struct TraceSetup {
 };
 
 /// Sets setup.options.planner.should_stop to fire @p setup's time limit from now (nothing
-/// without a limit). Call it right before planTrace.
+/// without a limit). Call it right before solveProblem.
 void startTheClock(TraceSetup& setup);
 
 /// Validates @p cli and builds the problem; throws continuum::InputError naming the option.

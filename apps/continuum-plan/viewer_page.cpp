@@ -224,13 +224,15 @@ std::string viewerColour(std::size_t index, const std::string& name) {
 }
 
 ViewerScene traceScene(const std::string& title, const std::string& name,
-                       const continuum::TimedPath& path, const continuum::TraceRequest& request,
+                       const continuum::TimedPath& path,
+                       const std::vector<continuum::Vector3>& target_m,
+                       const std::vector<continuum::Sphere>& obstacles,
                        const continuum::TraceOptions& options) {
   ViewerScene scene;
   scene.title = title;
   scene.trajectories.push_back({name, viewerColour(0), "", path, {}, {}});
-  scene.obstacles = request.obstacles;
-  scene.target_m = request.waypoints_m;
+  scene.obstacles = obstacles;
+  scene.target_m = target_m;
   scene.safety_margin_m = options.safety_margin_m;
   scene.collision_samples_per_section = options.body_samples_per_section;
   return scene;

@@ -59,10 +59,12 @@ struct ViewerScene {
   int collision_samples_per_section = continuum::CollisionOptions{}.samples_per_section;
 };
 
-/// The scene of one planned trace: its path named @p name, the request's spheres and target
-/// polyline, and the options' safety margin and body samples.
+/// The scene of one planned trace: its path named @p name, the spheres @p obstacles, the target
+/// polyline @p target_m, and the options' safety margin and body samples.
 ViewerScene traceScene(const std::string& title, const std::string& name,
-                       const continuum::TimedPath& path, const continuum::TraceRequest& request,
+                       const continuum::TimedPath& path,
+                       const std::vector<continuum::Vector3>& target_m,
+                       const std::vector<continuum::Sphere>& obstacles,
                        const continuum::TraceOptions& options);
 
 /// The colour of trajectory @p index named @p name: the plots' colour of a planner named BF,
