@@ -1,14 +1,18 @@
-// plan_trace: one planning problem through continuum::planTrace, the GIL released meanwhile.
+// plan_trace: one planning problem through continuum::solveProblem, the GIL released meanwhile.
 #include <pybind11/stl.h>
 
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "arm_handle.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/planning/planner.hpp"
+#include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 #include "outcome.hpp"
 #include "trace_settings.hpp"
@@ -32,17 +36,27 @@ struct PlanAnswer {
   bool on_target = false, detour_path = false;
 };
 
+// Trace @p target_m, or point to point to its last waypoint (reached exactly, as in the CLI)
+// from @p start, else from the first waypoint.
+continuum::PlanningProblem problemOf(std::vector<continuum::Vector3> target_m,
+                                     std::vector<continuum::Sphere> obstacles, bool point_to_point,
+                                     const std::optional<continuum::Configuration>& start) {
+  using continuum::PlanningProblem;
+  if (!point_to_point)
+    return PlanningProblem::trace(std::move(target_m), std::move(obstacles), start);
+  if (start) return PlanningProblem::toGoalTip(*start, target_m.back(), std::move(obstacles));
+  return PlanningProblem::toGoalTip(target_m.front(), target_m.back(), std::move(obstacles));
+}
+
 // The problem from the arguments (GIL held: reads Python objects).
 TraceProblem problemFrom(const continuum::ArmModel& arm, const py::object& waypoints,
                          const py::object& obstacles, const std::string& planner,
                          const py::object& start, bool point_to_point, const py::object& time_limit,
                          std::uint64_t seed, int threads, const py::dict& settings) {
   TraceProblem p;
-  p.request.waypoints_m = pointsFrom(waypoints, "waypoints", 1);
-  p.request.obstacles = spheresFrom(obstacles, "obstacles");
-  p.request.point_to_point = point_to_point;
-  p.request.end_on_target = point_to_point;  // a goal point is reached exactly, as in the CLI
-  if (point_to_point && p.request.waypoints_m.size() < 2) {
+  std::vector<continuum::Vector3> target_m = pointsFrom(waypoints, "waypoints", 1);
+  std::vector<continuum::Sphere> spheres = spheresFrom(obstacles, "obstacles");
+  if (point_to_point && target_m.size() < 2) {
     throw InputError("point_to_point needs at least two waypoints (start and goal)");
   }
   if (threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
@@ -50,7 +64,9 @@ TraceProblem problemFrom(const continuum::ArmModel& arm, const py::object& waypo
   p.options.planner.seed = seed;
   p.options.planner.threads = threads;
   p.options.planner.bf_neighbourhood = 0;  // the smallest of 1, 2, 3 that plans, as in the CLI
-  if (!start.is_none()) p.options.planner.start = configurationFrom(arm, start, "start");
+  std::optional<continuum::Configuration> q0;
+  if (!start.is_none()) q0 = configurationFrom(arm, start, "start");
+  p.problem = problemOf(std::move(target_m), std::move(spheres), point_to_point, q0);
   if (!time_limit.is_none()) {
     p.options.improve_until_stopped = true;  // anytime, as `trace --time-limit`
     p.options.detour_threads = threads;      // the library's collision checks are thread-safe
@@ -69,6 +85,21 @@ double timeLimitFrom(const py::object& time_limit) {
     throw InputError("time_limit must be in (0, 3600] s (got " + std::to_string(limit) + ")");
   }
   return limit;
+}
+
+// solveProblem, or with an end_on_target setting that the problem does not take, planTrace on
+// the problem's request with that final step.
+continuum::TraceResult solve(const continuum::ArmModel& arm, const TraceProblem& p,
+                             const continuum::ReachabilityMap* reach,
+                             const continuum::LookupTable* table) {
+  continuum::TraceRequest request = continuum::traceRequestOf(arm, p.problem);
+  if (!p.end_on_target || *p.end_on_target == request.end_on_target) {
+    return continuum::solveProblem(arm, p.problem, p.options, reach, table);
+  }
+  request.end_on_target = *p.end_on_target;
+  continuum::TraceOptions options = p.options;
+  options.planner.start = p.problem.start;
+  return continuum::planTrace(arm, request, options, reach, table);
 }
 
 // Map or table, then the plan (GIL released).
@@ -94,7 +125,7 @@ continuum::TraceResult planWithoutGil(const ArmHandle& arm, TraceProblem& p, dou
         planning_started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(time_limit_s)));
   }
-  return continuum::planTrace(arm.model(), p.request, p.options, reach.get(), table.get());
+  return solve(arm.model(), p, reach.get(), table.get());
 }
 
 PlanAnswer answerOf(const continuum::TraceResult& r) {

@@ -163,6 +163,23 @@ def test_settings_reach_the_planner(arm, cli_json, tmp_path):
     assert "per_cube" in cp.plan_settings() and "safety_margin_m" in cp.plan_settings()
 
 
+def test_end_on_target_and_goal_tolerance_settings_reach_the_planner(arm):
+    """A trace ends in the last waypoint's cube, or on the waypoint with end_on_target; a goal
+    point is reached within goal_tolerance_m."""
+    waypoints = [[0.02, 0.0, 0.62], [0.03, 0.01, 0.61], [0.04, 0.02, 0.60]]
+    start = cp.solve_ik(arm, np.zeros(6), waypoints[0]).q
+    loose = plan(arm, waypoints, start=start)
+    exact = plan(arm, waypoints, start=start, end_on_target=True)
+    assert loose.planned and exact.planned
+    assert not loose.on_target and loose.tip_error_m > 1e-3
+    assert exact.on_target and exact.tip_error_m <= 1e-3
+    goal = [[0.02, 0.0, 0.62], [0.06, 0.03, 0.58]]
+    for tolerance_m in (1e-3, 5e-3):
+        r = plan(arm, goal, start=start, point_to_point=True, goal_tolerance_m=tolerance_m)
+        assert r.on_target and r.tip_error_m <= tolerance_m
+        np.testing.assert_array_equal(r.configurations[0], start)
+
+
 def test_the_tube_settings_reach_the_planner(arm, cli_json, tmp_path):
     """tracing_tube / tube_radius_m as the CLI's --tube: the same plan and the same measured
     deviation; a 20 mm tube keeps the tip within it (+ the 0.1 mm motion tolerance) where
