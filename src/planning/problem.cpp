@@ -69,6 +69,7 @@ TraceRequest pointToPointRequest(const ArmModel& arm, const PlanningProblem& pro
                                       : "a start and a goal point (without a start configuration)"));
     }
     r.waypoints_m.insert(r.waypoints_m.end(), problem.points_m.begin(), problem.points_m.end());
+    r.end_on_target = problem.end_on_target.value_or(true);
     return r;
   }
   if (!problem.start) throw InputError("a goal-configurations problem needs a start configuration");
@@ -96,6 +97,7 @@ TraceRequest traceRequestOf(const ArmModel& arm, const PlanningProblem& problem)
   r.waypoints_m = problem.points_m;
   r.obstacles = problem.obstacles;
   r.goal_tolerance_m = problem.goal_tolerance_m;
+  r.end_on_target = problem.end_on_target.value_or(false);
   return r;
 }
 

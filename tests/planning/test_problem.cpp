@@ -71,6 +71,24 @@ TEST(Problem, AGoalTipIsThePointToPointPlanTraceFromTheStart) {
   EXPECT_LE((seeds.plan.path.tip_m.back() - goal).norm(), 1e-3);
 }
 
+TEST(Problem, EndOnTargetIsTheKindsDefaultUnlessGiven) {
+  const Vector3 a(0.105, 0.005, 0.705), b(0.145, 0.015, 0.705);
+  PlanningProblem trace = PlanningProblem::trace({a, b});
+  PlanningProblem tip = PlanningProblem::toGoalTip(a, b);
+  EXPECT_FALSE(continuum::traceRequestOf(kArm, trace).end_on_target);
+  EXPECT_TRUE(continuum::traceRequestOf(kArm, tip).end_on_target);
+  trace.end_on_target = true;
+  tip.end_on_target = false;  // the seed's point to point: anywhere in the goal's cube
+  EXPECT_TRUE(continuum::traceRequestOf(kArm, trace).end_on_target);
+  EXPECT_FALSE(continuum::traceRequestOf(kArm, tip).end_on_target);
+  // The same plan as the hand-made request.
+  continuum::TraceRequest request;
+  request.waypoints_m = {a, b};
+  request.point_to_point = true;
+  const auto direct = continuum::planTrace(kArm, request, fastOptions(), &reach(), nullptr);
+  expectSamePath(direct, continuum::solveProblem(kArm, tip, fastOptions(), &reach(), nullptr));
+}
+
 TEST(Problem, GoalConfigurationsEndOnOneOfThem) {
   const Configuration start = bentStart();
   Configuration near_goal, far_goal;

@@ -32,6 +32,10 @@ struct PlanningProblem {
   std::vector<Configuration> goal_configurations;  ///< GoalConfigurations: the goals [m]
   std::vector<Sphere> obstacles;                   ///< sphere obstacles (may be empty)
   double goal_tolerance_m = 1e-3;                  ///< GoalTip: the tip's tolerance [m], > 0
+  /// Trace and GoalTip: end on the last point by a last local IK step (TraceRequest::
+  /// end_on_target), or not (a trace, and the seed's point to point, end in its cube). None:
+  /// GoalTip does, Trace does not. GoalConfigurations end on a goal regardless.
+  std::optional<bool> end_on_target;
 
   /// Trace @p waypoints_m (>= 1), from @p start when given.
   static PlanningProblem trace(std::vector<Vector3> waypoints_m, std::vector<Sphere> obstacles = {},
