@@ -17,6 +17,7 @@
 #include "continuum/common/random.hpp"
 #include "continuum/io/file_io.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/planning/problem.hpp"
 #include "continuum/planning/timed_path.hpp"
 #include "experiments/reproduce_retime.hpp"
 
@@ -48,8 +49,7 @@ std::optional<Configuration> commonStart(const ArmModel& arm, const Scenario& sc
   return std::nullopt;
 }
 
-TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cell,
-                              const std::optional<Configuration>& start) {
+TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cell) {
   TraceOptions options;
   options.cube_size_m = r.options.cube_size_m;
   options.safety_margin_m = r.scenarios[cell.scenario].safety_margin_m;
@@ -59,7 +59,6 @@ TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cel
   options.planner.seed = cell.seed;
   options.planner.threads = 1;  // planAll runs the scenarios in parallel instead
   options.planner.bf_neighbourhood = r.options.bf_neighbourhood;
-  options.planner.start = start;
   // Table II: the seed columns are the seed's point-to-point method (as --pure-seed); the
   // project's road only in the "ours" cells.
   options.time_optimal_goal = options.shortcut = cell.ours;
@@ -68,21 +67,32 @@ TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cel
   return options;
 }
 
+// The problem of a cell: Table I traces the scenario's shape; Table II goes point to point to
+// its last waypoint, ending anywhere in the goal's cube as the seed's method does.
+PlanningProblem cellProblem(const Scenario& scenario, const std::optional<Configuration>& start) {
+  const std::vector<Vector3> waypoints = scenario.waypoints();
+  if (scenario.group != ScenarioGroup::Obstacles) {
+    return PlanningProblem::trace(waypoints, scenario.obstacles, start);
+  }
+  PlanningProblem p =
+      start ? PlanningProblem::toGoalTip(*start, waypoints.back(), scenario.obstacles)
+            : PlanningProblem::toGoalTip(waypoints.front(), waypoints.back(), scenario.obstacles);
+  p.end_on_target = false;
+  return p;
+}
+
 // Plans one cell; drops the common start (for this and the scenario's later cells) when it
 // collides with an obstacle.
 void planCell(const ArmModel& arm, ReproduceResult& r, ReproduceCell& cell,
               std::optional<Configuration>& start, const ReachabilityMap& reach,
               const LookupTable& table) {
   const Scenario& scenario = r.scenarios[cell.scenario];
-  TraceRequest request;
-  request.waypoints_m = scenario.waypoints();
-  request.obstacles = scenario.obstacles;
-  request.point_to_point = scenario.group == ScenarioGroup::Obstacles;
-  cell.trace = planTrace(arm, request, cellTraceOptions(r, cell, start), &reach, &table);
+  const TraceOptions options = cellTraceOptions(r, cell);
+  cell.trace = solveProblem(arm, cellProblem(scenario, start), options, &reach, &table);
   if (start && cell.trace.outcome() == PlanOutcome::InvalidStart) {
     start.reset();
     r.start_notes[cell.scenario] = "no common start (it collides with an obstacle)";
-    cell.trace = planTrace(arm, request, cellTraceOptions(r, cell, start), &reach, &table);
+    cell.trace = solveProblem(arm, cellProblem(scenario, start), options, &reach, &table);
   }
   if (!cell.trace.planned()) {
     cell.status = RunStatus::Failure;

@@ -1,6 +1,6 @@
 /// @file reproduce.hpp
 /// The seed's Tables I and II as an experiment: every selected built-in scenario planned with
-/// BF, Global-IK and Sequential-IK (time metric) through planTrace, every planned trajectory
+/// BF, Global-IK and Sequential-IK (time metric) through solveProblem, every planned trajectory
 /// validated in the dynamic simulation (shortest passing duration, DSF, or Failure when there is
 /// no path), optionally once more against a mismatched plant, and the tables as Markdown and
 /// CSV. The CLI's `reproduce` parses its arguments, builds the reachability map and the BF table,
