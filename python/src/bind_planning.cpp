@@ -87,21 +87,6 @@ double timeLimitFrom(const py::object& time_limit) {
   return limit;
 }
 
-// solveProblem, or with an end_on_target setting that the problem does not take, planTrace on
-// the problem's request with that final step.
-continuum::TraceResult solve(const continuum::ArmModel& arm, const TraceProblem& p,
-                             const continuum::ReachabilityMap* reach,
-                             const continuum::LookupTable* table) {
-  continuum::TraceRequest request = continuum::traceRequestOf(arm, p.problem);
-  if (!p.end_on_target || *p.end_on_target == request.end_on_target) {
-    return continuum::solveProblem(arm, p.problem, p.options, reach, table);
-  }
-  request.end_on_target = *p.end_on_target;
-  continuum::TraceOptions options = p.options;
-  options.planner.start = p.problem.start;
-  return continuum::planTrace(arm, request, options, reach, table);
-}
-
 // Map or table, then the plan (GIL released).
 continuum::TraceResult planWithoutGil(const ArmHandle& arm, TraceProblem& p, double time_limit_s,
                                       double& setup_time_s, std::string& warning) {
@@ -125,7 +110,7 @@ continuum::TraceResult planWithoutGil(const ArmHandle& arm, TraceProblem& p, dou
         planning_started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(time_limit_s)));
   }
-  return solve(arm.model(), p, reach.get(), table.get());
+  return continuum::solveProblem(arm.model(), p.problem, p.options, reach.get(), table.get());
 }
 
 PlanAnswer answerOf(const continuum::TraceResult& r) {

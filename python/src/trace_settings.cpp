@@ -72,7 +72,7 @@ const std::map<std::string, Setter>& setters() {
       CONTINUUM_SETTING(ik_tolerance_m, double, p.options.planner.ik.tolerance_m),
       CONTINUUM_SETTING(ik_max_iterations, int, p.options.planner.ik.max_iterations),
       CONTINUUM_SETTING(goal_tolerance_m, double, p.problem.goal_tolerance_m),
-      CONTINUUM_SETTING(end_on_target, bool, p.end_on_target),
+      CONTINUUM_SETTING(end_on_target, bool, p.problem.end_on_target),
       CONTINUUM_SETTING(reach_samples, std::uint64_t, p.precompute.reach_samples),
       CONTINUUM_SETTING(reach_cache, std::string, p.precompute.reach_cache),
       CONTINUUM_SETTING(lut_samples, int, p.precompute.lut_samples),

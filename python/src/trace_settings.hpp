@@ -1,14 +1,12 @@
 /// @file trace_settings.hpp
 /// plan_trace's keyword settings: each name is a field of continuum::TraceOptions (or of its
-/// PlannerOptions, of the PlanningProblem, or TraceRequest::end_on_target), spelt as in C++, so a
-/// setting means what the C++ API documents. Unknown names and values of the wrong type are an
-/// InputError naming them.
+/// PlannerOptions, or of the PlanningProblem), spelt as in C++, so a setting means what the C++
+/// API documents. Unknown names and values of the wrong type are an InputError naming them.
 #pragma once
 
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,9 +27,6 @@ struct PrecomputeSettings {
 struct TraceProblem {
   continuum::PlanningProblem problem;  ///< start, target, obstacles, goal tolerance
   continuum::TraceOptions options;     ///< the settings (the start is the problem's)
-  /// The end_on_target setting when given: the final IK step onto the last waypoint, which a
-  /// PlanningProblem takes for point to point only (a goal tip) and never for a trace.
-  std::optional<bool> end_on_target;
   PrecomputeSettings precompute;
 };
 
