@@ -167,6 +167,7 @@ inline continuum::IkResult referenceSolveIk(const ArmModel& arm, const Configura
       for (int i = 0; i < 3; ++i) {
         const Eigen::MatrixXd b =
             referenceFreeDirections(l_max, result.q.segment<2>(2 * i), free.segment<2>(2 * i));
+        if (b.cols() == 0) continue;  // no free direction: no block (an empty one has no data)
         N.conservativeResize(6, N.cols() + b.cols());
         N.rightCols(b.cols()).setZero();
         N.block(2 * i, N.cols() - b.cols(), 2, b.cols()) = b;
