@@ -73,6 +73,11 @@ if(CONTINUUM_BUILD_TESTS)
     # COST: seconds (tests/ctest_costs.cmake), so that ctest -j starts these two early.
     set_tests_properties(python_example_plan_and_validate PROPERTIES TIMEOUT 300 COST 17
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+    # The newcomer's tour written from docs/python.md alone (about 1 s).
+    add_test(NAME python_example_01_first_steps
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/01_first_steps.py)
+    set_tests_properties(python_example_01_first_steps PROPERTIES TIMEOUT 120
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   else()
     # Reported by ctest as skipped (exit 77), with the reason in its output.
     add_test(NAME python_continuum_planner
