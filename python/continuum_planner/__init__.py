@@ -1,13 +1,14 @@
 """continuum_planner: smooth path planning for multisection continuum arms (docs/python.md).
 
 NumPy arrays in and out, SI units (metres, seconds). Bad input raises ValueError with the
-library's message; planning and validation release the GIL, so threads plan at once.
+library's message; planning, validation and retiming release the GIL, so threads plan at once.
 """
 
 from ._core import (
     ArmModel,
     IkResult,
     PlanResult,
+    RetimeResult,
     Scenario,
     Trajectory,
     ValidationResult,
@@ -15,6 +16,7 @@ from ._core import (
     plan_settings,
     plan_trace,
     read_trajectory,
+    retime,
     scenario,
     scenarios,
     solve_ik,
@@ -28,6 +30,7 @@ __all__ = [
     "ArmModel",
     "IkResult",
     "PlanResult",
+    "RetimeResult",
     "Scenario",
     "Trajectory",
     "ValidationResult",
@@ -35,6 +38,7 @@ __all__ = [
     "plan_settings",
     "plan_trace",
     "read_trajectory",
+    "retime",
     "scenario",
     "scenarios",
     "solve_ik",

@@ -9,7 +9,7 @@
 #include "bindings.hpp"
 #include "continuum/common/error.hpp"
 #include "continuum/dynamics/validation.hpp"
-#include "continuum/planning/timed_path.hpp"
+#include "trajectory_input.hpp"
 
 namespace continuum_py {
 
@@ -17,8 +17,7 @@ namespace {
 
 using continuum::InputError;
 
-constexpr double kMaxDuration_s = 3600.0;  ///< longest trajectory validated [s]
-constexpr double kMaxScale = 64.0;         ///< largest max_scale (the floor is 1/64)
+constexpr double kMaxScale = 64.0;  ///< largest max_scale (the floor is 1/64)
 
 // The outcome of validate, as Python sees it.
 struct ValidationAnswer {
@@ -29,26 +28,6 @@ struct ValidationAnswer {
   bool at_floor = false;
   std::vector<double> trial_durations_s, trial_rms_m;
 };
-
-// A trajectory of @p arm from times (N,) and configurations (N, 6): N >= 2, times from 0 and
-// strictly increasing, every configuration feasible.
-continuum::TimedPath pathFrom(const continuum::ArmModel& arm, const py::object& times,
-                              const py::object& configurations) {
-  std::vector<double> t = valuesFrom(times, "times");
-  std::vector<continuum::Configuration> q =
-      configurationsFrom(arm, configurations, "configurations", 2);
-  if (t.size() != q.size()) {
-    throw InputError("times (" + std::to_string(t.size()) + ") and configurations (" +
-                     std::to_string(q.size()) + " rows) differ in length");
-  }
-  requireTrajectoryTimes(t, "times");
-  // The search simulates up to max_scale x this: a longer one would run for hours.
-  if (t.back() > kMaxDuration_s) {
-    throw InputError("times: the trajectory lasts " + std::to_string(t.back()) +
-                     " s; validate simulates trajectories of at most 3600 s");
-  }
-  return continuum::makeTimedPath(arm, std::move(q), std::move(t));
-}
 
 ValidationAnswer answerOf(const continuum::ValidationResult& r) {
   ValidationAnswer a;
@@ -66,17 +45,6 @@ ValidationAnswer answerOf(const continuum::ValidationResult& r) {
     a.trial_rms_m.push_back(trial.rms_m);
   }
   return a;
-}
-
-// The plant: @p plant's arm, or @p arm with every factor off by @p mismatch, or none.
-std::optional<continuum::ArmModel> plantFrom(const ArmHandle& arm, const ArmHandle* plant,
-                                             const py::object& mismatch, std::uint64_t plant_seed) {
-  if (plant && !mismatch.is_none()) throw InputError("plant and plant_mismatch exclude each other");
-  if (plant) return plant->model();
-  if (mismatch.is_none()) return std::nullopt;
-  return continuum::ArmModel(continuum::scaledPlant(
-      arm.model().parameters(),
-      continuum::mismatchScale(numberFrom(mismatch, "plant_mismatch"), plant_seed)));
 }
 
 ValidationAnswer validate(const ArmHandle& arm, const py::object& times,

@@ -17,5 +17,6 @@ PYBIND11_MODULE(_core, m) {
   continuum_py::bindModel(m);
   continuum_py::bindPlanning(m);
   continuum_py::bindValidation(m);
+  continuum_py::bindRetime(m);
   continuum_py::bindFiles(m);
 }
