@@ -99,6 +99,15 @@ def validation_and_retime(arm, plan):
           f"validated: {v.duration_s:.2f} s (planned {v.planned_duration_s:.2f} s), "
           f"RMS {v.rms_m * 1e3:.2f} mm, {v.simulations} simulations")
     check(v.duration_s >= plan.cost_s - 1e-9, "the validated duration is at least the planned one")
+    r = cp.retime(arm, plan.times, plan.configurations)
+    check(r.passed and r.duration_s <= v.duration_s,
+          f"retimed over the same path: {r.duration_s:.2f} s ({r.added_rows} rows added), "
+          f"RMS {r.rms_m * 1e3:.2f} mm")
+    check(np.array_equal(r.configurations[0], plan.configurations[0])
+          and np.array_equal(r.configurations[-1], plan.configurations[-1]),
+          "the retimed trajectory starts and ends where the plan does")
+    again = cp.validate(arm, r.times, r.configurations)
+    check(again.passed, f"and passes the validation itself ({again.duration_s:.2f} s)")
 
 
 def files(arm, plan):
