@@ -64,7 +64,7 @@ if(CONTINUUM_BUILD_TESTS)
     add_test(NAME python_continuum_planner
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${PROJECT_SOURCE_DIR}/tests/python)
-    set_tests_properties(python_continuum_planner PROPERTIES TIMEOUT 600 COST 11
+    set_tests_properties(python_continuum_planner PROPERTIES TIMEOUT 600 COST 25
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CONTINUUM_CLI=$<TARGET_FILE:continuum-plan>;CONTINUUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
     # The example script as a smoke test (exit status 0), writing into the build tree.
     add_test(NAME python_example_plan_and_validate
