@@ -26,30 +26,43 @@ struct SectionBounds {
   double b[6];
 };
 
-/// Directions a section at @p l may move along without leaving its polygon, given the proposed
-/// step @p step: an edge the section lies on binds when the step points out through it. Returns
-/// the number of free directions: 2 (every direction), 1 (along @p tangent, a unit vector,
-/// written only then) or 0 (pinned at a vertex).
-int freeDirections(const SectionBounds& bounds, const Eigen::Vector2d& l,
-                   const Eigen::Vector2d& step, Eigen::Vector2d& tangent);
+/// The edges of each section's polygon that the section lies on (bit k: edge k), found once
+/// per configuration: they do not depend on the step, so each trial step of an iteration only
+/// checks its rates against them.
+struct BoundaryContacts {
+  unsigned edges[kSectionCount];  ///< bit k set: n_k . l >= b_k - 1e-12
+  bool any;                       ///< some section lies on an edge
+};
+
+/// The edges @p q's sections lie on.
+BoundaryContacts boundaryContacts(const SectionBounds (&sections)[kSectionCount],
+                                  const Configuration& q);
+
+/// Directions a section touching the edges @p edges (BoundaryContacts::edges) may move along
+/// without leaving its polygon, given the proposed step @p step: a touched edge binds when the
+/// step points out through it. Returns the number of free directions: 2 (every direction), 1
+/// (along @p tangent, a unit vector, written only then) or 0 (pinned at a vertex).
+int freeDirections(unsigned edges, const Eigen::Vector2d& step, Eigen::Vector2d& tangent);
 
 /// The free directions of every section at a configuration (freeDirections of each).
 struct ActiveSet {
   int free[kSectionCount];                 ///< 2, 1 or 0 free directions per section
   Eigen::Vector2d tangent[kSectionCount];  ///< the free direction where free == 1
   bool constrained;                        ///< some section lost a direction
-
-  /// The 2 x 2 projector onto section @p i's free directions.
-  Eigen::Matrix2d projector(int i) const {
-    if (free[i] == 2) return Eigen::Matrix2d::Identity();
-    if (free[i] == 1) return tangent[i] * tangent[i].transpose();
-    return Eigen::Matrix2d::Zero();
-  }
 };
 
-/// The active set of @p sections at @p q for the proposed step @p free_step.
-ActiveSet activeSet(const SectionBounds (&sections)[kSectionCount], const Configuration& q,
-                    const Configuration& free_step);
+/// The active set at a configuration touching @p contacts for the proposed step @p free_step.
+inline ActiveSet activeSet(const BoundaryContacts& contacts, const Configuration& free_step) {
+  ActiveSet active;
+  active.constrained = false;
+  for (int i = 0; i < kSectionCount; ++i) {
+    const unsigned edges = contacts.edges[i];
+    active.free[i] =
+        edges == 0 ? 2 : freeDirections(edges, free_step.segment<2>(2 * i), active.tangent[i]);
+    active.constrained = active.constrained || active.free[i] < 2;
+  }
+  return active;
+}
 
 /// x = A^-1 b for a symmetric positive definite 3 x 3 A, by its Cholesky factor A = L L^T
 /// (what Eigen::LLT computes, written out: the IK solves one or two per trial step, and Eigen's
@@ -70,23 +83,41 @@ inline Vector3 solveSpd3(const Matrix3& A, const Vector3& b) {
   return Vector3(x0, x1, x2);
 }
 
-/// The damped least-squares step dq = P J^T (J P J^T + lambda I)^-1 e, P the projector onto the
-/// free directions of the sections' polygons at @p q (the plain damped step, P = I, when none
-/// binds); @p JJt is J J^T. Fixed-size and heap-free.
-inline Configuration constrainedDampedStep(const SectionBounds (&sections)[kSectionCount],
-                                           const PointJacobian& J, const Matrix3& JJt,
-                                           const Vector3& error, const Configuration& q,
-                                           double lambda) {
-  const Matrix3 damping = lambda * Matrix3::Identity();
-  const Configuration free_step = J.transpose() * solveSpd3(JJt + damping, error);
-  const ActiveSet active = activeSet(sections, q, free_step);
-  if (!active.constrained) return free_step;
-  // J P, section by section (P is block diagonal; P = P^T = P^2).
+/// J P, P the block-diagonal projector onto the free directions of @p active (P = P^T = P^2):
+/// section by section, J's columns where both directions are free, zero where none is.
+inline PointJacobian projectedJacobian(const PointJacobian& J, const ActiveSet& active) {
   PointJacobian JP;
   for (int i = 0; i < kSectionCount; ++i) {
-    JP.middleCols<2>(2 * i) = J.middleCols<2>(2 * i) * active.projector(i);
+    if (active.free[i] == 2) {
+      JP.middleCols<2>(2 * i) = J.middleCols<2>(2 * i);
+    } else if (active.free[i] == 1) {
+      const Eigen::Matrix2d P = active.tangent[i] * active.tangent[i].transpose();
+      JP.middleCols<2>(2 * i) = J.middleCols<2>(2 * i) * P;
+    } else {
+      JP.middleCols<2>(2 * i).setZero();
+    }
   }
-  const Matrix3 JJ = JP * JP.transpose() + damping;
+  return JP;
+}
+
+/// A + lambda I.
+inline Matrix3 addDamping(Matrix3 A, double lambda) {
+  A.diagonal().array() += lambda;
+  return A;
+}
+
+/// The damped least-squares step dq = P J^T (J P J^T + lambda I)^-1 e, P the projector onto the
+/// free directions of the sections' polygons at the configuration touching @p contacts (the
+/// plain damped step, P = I, when none binds); @p JJt is J J^T. Fixed-size and heap-free.
+inline Configuration constrainedDampedStep(const BoundaryContacts& contacts,
+                                           const PointJacobian& J, const Matrix3& JJt,
+                                           const Vector3& error, double lambda) {
+  const Configuration free_step = J.transpose() * solveSpd3(addDamping(JJt, lambda), error);
+  if (!contacts.any) return free_step;
+  const ActiveSet active = activeSet(contacts, free_step);
+  if (!active.constrained) return free_step;
+  const PointJacobian JP = projectedJacobian(J, active);
+  const Matrix3 JJ = addDamping(JP * JP.transpose(), lambda);
   return JP.transpose() * solveSpd3(JJ, error);
 }
 
@@ -125,9 +156,10 @@ bool lmIteration(const ArmModel& arm, const Vector3& target_m,
   ++result.iterations;
   const double scale = J.rowwise().squaredNorm().maxCoeff();
   const Matrix3 JJt = J * J.transpose();
+  const BoundaryContacts contacts = boundaryContacts(sections, result.q);
   while (p.lambda_scale < kMaxLambdaScale) {
     const Configuration step =
-        constrainedDampedStep(sections, J, JJt, p.error, result.q, p.lambda_scale * scale);
+        constrainedDampedStep(contacts, J, JJt, p.error, p.lambda_scale * scale);
     const Configuration trial = project(result.q + step);
     const ArmShape trial_shape = armShape(arm, trial);
     const Vector3 trial_tip = shapePoint(trial_shape);

@@ -6,12 +6,6 @@
 
 namespace continuum {
 
-bool sectionFeasible(const Eigen::Vector2d& l23, double l_max, double tol) {
-  const double bound = l_max + tol;
-  return std::abs(l23.x()) <= bound && std::abs(l23.y()) <= bound &&
-         std::abs(l23.x() + l23.y()) <= bound;
-}
-
 bool isFeasible(const Configuration& q, double l_max, double tol) {
   if (!q.allFinite()) return false;
   for (int i = 0; i < kSectionCount; ++i) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "continuum/common/random.hpp"
 #include "continuum/common/types.hpp"
@@ -13,7 +14,12 @@
 namespace continuum {
 
 /// True when (l2, l3) [m] lies in the hexagon of half-width @p l_max [m], within @p tol [m].
-bool sectionFeasible(const Eigen::Vector2d& l23, double l_max, double tol = 1e-12);
+/// Inline: the IK's projection tests every section of every trial step.
+inline bool sectionFeasible(const Eigen::Vector2d& l23, double l_max, double tol = 1e-12) {
+  const double bound = l_max + tol;
+  return std::abs(l23.x()) <= bound && std::abs(l23.y()) <= bound &&
+         std::abs(l23.x() + l23.y()) <= bound;
+}
 
 /// True when every section of @p q [m] is feasible within @p tol [m]; false for NaN or inf.
 bool isFeasible(const Configuration& q, double l_max, double tol = 1e-12);
