@@ -100,6 +100,16 @@ inline PointJacobian projectedJacobian(const PointJacobian& J, const ActiveSet& 
   return JP;
 }
 
+/// J^T x, written out: x comes from scalar arithmetic (solveSpd3), and Eigen's packet product
+/// would reload it from the stack as pairs, a load that waits for the stores it overlaps.
+inline Configuration transposedTimes(const PointJacobian& J, const Vector3& x) {
+  Configuration out;
+  for (int c = 0; c < kConfigurationSize; ++c) {
+    out[c] = J(0, c) * x[0] + J(1, c) * x[1] + J(2, c) * x[2];
+  }
+  return out;
+}
+
 /// A + lambda I.
 inline Matrix3 addDamping(Matrix3 A, double lambda) {
   A.diagonal().array() += lambda;
@@ -112,13 +122,13 @@ inline Matrix3 addDamping(Matrix3 A, double lambda) {
 inline Configuration constrainedDampedStep(const BoundaryContacts& contacts,
                                            const PointJacobian& J, const Matrix3& JJt,
                                            const Vector3& error, double lambda) {
-  const Configuration free_step = J.transpose() * solveSpd3(addDamping(JJt, lambda), error);
+  const Configuration free_step = transposedTimes(J, solveSpd3(addDamping(JJt, lambda), error));
   if (!contacts.any) return free_step;
   const ActiveSet active = activeSet(contacts, free_step);
   if (!active.constrained) return free_step;
   const PointJacobian JP = projectedJacobian(J, active);
   const Matrix3 JJ = addDamping(JP * JP.transpose(), lambda);
-  return JP.transpose() * solveSpd3(JJ, error);
+  return transposedTimes(JP, solveSpd3(JJ, error));
 }
 
 /// Throws InputError for a non-positive or non-finite tolerance or damping, an iteration cap
