@@ -5,6 +5,14 @@
 #include <limits>
 
 namespace continuum {
+namespace {
+
+// The hexagon's vertices for l_max = 1, counter-clockwise; scaled by l_max (exactly: the entries
+// are 0 and +-1) where used, rather than a table built on the stack per call.
+const Eigen::Vector2d kUnitVertices[6] = {{1.0, 0.0},  {0.0, 1.0},  {-1.0, 1.0},
+                                          {-1.0, 0.0}, {0.0, -1.0}, {1.0, -1.0}};
+
+}  // namespace
 
 bool isFeasible(const Configuration& q, double l_max, double tol) {
   if (!q.allFinite()) return false;
@@ -20,16 +28,15 @@ Eigen::Vector2d projectSection(const Eigen::Vector2d& l23, double l_max) {
   // violates (x minus the nearest point lies in that point's normal cone): take the nearest of
   // those edges' nearest points.
   const double a = l_max;
-  const Eigen::Vector2d vertices[6] = {{a, 0.0}, {0.0, a}, {-a, a}, {-a, 0.0}, {0.0, -a}, {a, -a}};
   const double x = l23.x(), y = l23.y();
   // Edge k runs from vertex k to vertex k + 1.
   const bool violated[6] = {x + y > a, y > a, x < -a, x + y < -a, y < -a, x > a};
-  Eigen::Vector2d best = vertices[0];
+  Eigen::Vector2d best = a * kUnitVertices[0];
   double best_distance2 = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 6; ++k) {
     if (!violated[k]) continue;
-    const Eigen::Vector2d& p0 = vertices[k];
-    const Eigen::Vector2d edge = vertices[(k + 1) % 6] - p0;
+    const Eigen::Vector2d p0 = a * kUnitVertices[k];
+    const Eigen::Vector2d edge = a * kUnitVertices[(k + 1) % 6] - p0;
     const double t = std::clamp((l23 - p0).dot(edge) / edge.squaredNorm(), 0.0, 1.0);
     const Eigen::Vector2d candidate = p0 + t * edge;
     const double distance2 = (candidate - l23).squaredNorm();
