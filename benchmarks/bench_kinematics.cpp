@@ -41,6 +41,24 @@ void BM_TipJacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_TipJacobian);
 
+// The same evaluations made serially dependent, as in an iterative solver, where each one waits
+// for the previous result: the input takes a term 1e-300 x the previous tip (absorbed by
+// rounding, so q is unchanged, but the processor cannot start before it is known). Its time
+// per call is FK + J's latency; BM_TipJacobian's is its throughput (independent calls overlap).
+void BM_TipJacobianChained(benchmark::State& state) {
+  const ArmModel arm;
+  const auto qs = randomConfigurations(1024, 2);
+  std::size_t k = 0;
+  Vector3 tip = Vector3::Zero();
+  for (auto _ : state) {
+    Configuration q = qs[k++ & 1023];
+    q[0] += 1e-300 * tip.x();
+    benchmark::DoNotOptimize(tipJacobian(arm, q, &tip));
+  }
+  benchmark::DoNotOptimize(tip);
+}
+BENCHMARK(BM_TipJacobianChained);
+
 // Random feasible start to a random reachable target (the FK of another random configuration).
 void BM_InverseKinematics(benchmark::State& state) {
   const ArmModel arm;
