@@ -225,7 +225,12 @@ std::vector<Configuration> polish(const continuum::ArmModel& arm,
 
 Vector3 randomUnit(continuum::Rng& rng) {
   for (;;) {
-    const Vector3 v(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    // One draw per statement, z first: the order the benchmark's seeded cases were made with
+    // (three draws as one call's arguments would be evaluated in the compiler's order).
+    const double z = rng.uniform(-1, 1);
+    const double y = rng.uniform(-1, 1);
+    const double x = rng.uniform(-1, 1);
+    const Vector3 v(x, y, z);
     const double n = v.norm();
     if (n > 0.1 && n <= 1.0) return v / n;
   }
@@ -261,7 +266,8 @@ bool placeSpheres(const continuum::ArmModel& arm, Case& c, const Settings& s, co
       } else {
         anchor = tip0 + rng.uniform(0.2, 0.8) * (c.goal - tip0);
       }
-      sp.centre_m = anchor + (sp.radius_m + body + rng.uniform(-0.02, 0.04)) * randomUnit(rng);
+      const Vector3 direction = randomUnit(rng);  // drawn first, as the seeded cases were
+      sp.centre_m = anchor + (sp.radius_m + body + rng.uniform(-0.02, 0.04)) * direction;
       spheres.push_back(sp);
     }
     bool ends_clear = true;

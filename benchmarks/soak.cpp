@@ -92,9 +92,22 @@ Vector3 randomWorkspacePoint(const ArmModel& arm, Rng& rng) {
   return continuum::tipPosition(arm, continuum::sampleFeasible(arm.lengthLimit(), rng));
 }
 
+// The draws below are one per statement, in the order the soak's seeded runs were made with
+// (several draws as the arguments of one call would be evaluated in the compiler's order).
+
+// A point uniform in the cube [lo, hi)^3; z is drawn first, then y, then x.
+Vector3 uniformPoint(Rng& rng, double lo, double hi) {
+  const double z = rng.uniform(lo, hi);
+  const double y = rng.uniform(lo, hi);
+  const double x = rng.uniform(lo, hi);
+  return {x, y, z};
+}
+
 continuum::Matrix3 randomOrientation(Rng& rng) {
-  return continuum::rotationFromRollPitchYaw(rng.uniform(-M_PI, M_PI), rng.uniform(-M_PI, M_PI),
-                                             rng.uniform(-M_PI, M_PI));
+  const double yaw = rng.uniform(-M_PI, M_PI);
+  const double pitch = rng.uniform(-M_PI, M_PI);
+  const double roll = rng.uniform(-M_PI, M_PI);
+  return continuum::rotationFromRollPitchYaw(roll, pitch, yaw);
 }
 
 // A random target: shapes, random polylines, and the degenerate cases.
@@ -103,21 +116,27 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
   const double step = rng.uniform(0.003, 0.02);
   const Vector3 centre = randomWorkspacePoint(arm, rng);
   switch (rng.below(9)) {
-    case 0:
+    case 0: {
       *kind = "circle";
-      r.waypoints_m = continuum::circleWaypoints(centre, rng.uniform(0.005, 0.15),
-                                                 randomOrientation(rng), step);
+      const continuum::Matrix3 orientation = randomOrientation(rng);
+      r.waypoints_m =
+          continuum::circleWaypoints(centre, rng.uniform(0.005, 0.15), orientation, step);
       break;
-    case 1:
+    }
+    case 1: {
       *kind = "figure-8";
-      r.waypoints_m = continuum::figure8Waypoints(centre, rng.uniform(0.005, 0.12),
-                                                  randomOrientation(rng), step);
+      const continuum::Matrix3 orientation = randomOrientation(rng);
+      r.waypoints_m =
+          continuum::figure8Waypoints(centre, rng.uniform(0.005, 0.12), orientation, step);
       break;
-    case 2:
+    }
+    case 2: {
       *kind = "rotated-cube";
-      r.waypoints_m = continuum::rotatedCubeWaypoints(centre, rng.uniform(0.005, 0.1),
-                                                      randomOrientation(rng), step);
+      const continuum::Matrix3 orientation = randomOrientation(rng);
+      r.waypoints_m =
+          continuum::rotatedCubeWaypoints(centre, rng.uniform(0.005, 0.1), orientation, step);
       break;
+    }
     case 3: {
       *kind = "line";
       const Vector3 end = randomWorkspacePoint(arm, rng);
@@ -129,8 +148,7 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
     }
     case 4: {
       *kind = "repeated-waypoints";
-      const Vector3 other = centre + Vector3(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02),
-                                             rng.uniform(-0.02, 0.02));
+      const Vector3 other = centre + uniformPoint(rng, -0.02, 0.02);
       const int n = 1 + static_cast<int>(rng.below(6));
       for (int k = 0; k < n; ++k) r.waypoints_m.push_back(centre);  // zero-length segments
       for (int k = 0; k < n; ++k) r.waypoints_m.push_back(other);
@@ -139,7 +157,7 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
     case 5: {
       *kind = "outside-workspace";
       r.waypoints_m = {centre};
-      const Vector3 dir = Vector3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const Vector3 dir = uniformPoint(rng, -1, 1);
       const double d = rng.uniform(0.85, 3.0);
       r.waypoints_m.push_back(dir.norm() > 1e-9 ? Vector3(dir.normalized() * d)
                                                 : Vector3(0, 0, -d));
@@ -161,7 +179,7 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
       Vector3 p = centre;
       for (int k = 0; k < n; ++k) {
         r.waypoints_m.push_back(p);
-        p += Vector3(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
+        p += uniformPoint(rng, -0.03, 0.03);
       }
       break;
     }
@@ -170,9 +188,8 @@ continuum::TraceRequest randomRequest(const ArmModel& arm, Rng& rng, std::string
   const int count = static_cast<int>(rng.below(5));
   for (int k = 0; k < count; ++k) {
     Sphere s;
-    s.centre_m =
-        r.waypoints_m[rng.below(r.waypoints_m.size())] +
-        Vector3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
+    const Vector3 offset = uniformPoint(rng, -0.15, 0.15);
+    s.centre_m = r.waypoints_m[rng.below(r.waypoints_m.size())] + offset;
     s.radius_m = rng.uniform(0.005, 0.08);
     r.obstacles.push_back(s);
   }

@@ -68,7 +68,12 @@ std::vector<PointToPointProblem> randomObstacleScenes(const continuum::ArmModel&
         if (k == 0) {
           Vector3 offset;
           do {
-            offset = Vector3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+            // One draw per statement, z first (the order the seeded problems were made with;
+            // a call's arguments are evaluated in the compiler's order).
+            const double z = rng.uniform(-1, 1);
+            const double y = rng.uniform(-1, 1);
+            const double x = rng.uniform(-1, 1);
+            offset = Vector3(x, y, z);
           } while (offset.norm() > 1.0);
           s.centre_m = 0.5 * (a + b) + options.midpoint_offset_m * offset;
         } else {

@@ -177,7 +177,12 @@ std::vector<Sphere> generateObstacleTrial(const ArmModel& arm, const Vector3& st
       if (k == 0) {
         // The blocker: within half its radius of a point in the middle of the line.
         const Vector3 on_line = start_m + rng.uniform(0.3, 0.7) * (goal_m - start_m);
-        Vector3 direction(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        // One draw per statement, z first: the generator's order since the scenarios were
+        // pinned (several draws in one call's arguments would be in the compiler's order).
+        const double dz = rng.uniform(-1, 1);
+        const double dy = rng.uniform(-1, 1);
+        const double dx = rng.uniform(-1, 1);
+        Vector3 direction(dx, dy, dz);
         if (direction.norm() < 1e-9) direction = Vector3::UnitX();
         centre = on_line + direction.normalized() * rng.uniform(0.0, 0.5 * radius);
       } else {

@@ -60,7 +60,11 @@ Configuration projectToFeasible(const Configuration& q, double l_max) {
 
 Eigen::Vector2d sampleSection(double l_max, Rng& rng) {
   for (;;) {
-    const Eigen::Vector2d candidate(rng.uniform(-l_max, l_max), rng.uniform(-l_max, l_max));
+    // One draw per statement (y first, the order the seeded results were made with): the
+    // arguments of one call are evaluated in an order each compiler chooses.
+    const double y = rng.uniform(-l_max, l_max);
+    const double x = rng.uniform(-l_max, l_max);
+    const Eigen::Vector2d candidate(x, y);
     if (std::abs(candidate.x() + candidate.y()) <= l_max) return candidate;
   }
 }

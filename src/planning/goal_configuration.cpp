@@ -139,7 +139,11 @@ Configuration sampleRegion(const Region& region, Rng& rng) {
     Eigen::Vector2d x;
     int tries = 0;
     do {
-      x = Eigen::Vector2d(rng.uniform(x_lo, x_hi), rng.uniform(y_lo, y_hi));
+      // One draw per statement, y first (a call's arguments are evaluated in the compiler's
+      // order; this is the order the seeded results were made with).
+      const double py = rng.uniform(y_lo, y_hi);
+      const double px = rng.uniform(x_lo, x_hi);
+      x = Eigen::Vector2d(px, py);
     } while (!inside(p, x, 0.0) && ++tries < 64);
     q.segment<2>(2 * i) = projectPolygon(p, x);
   }

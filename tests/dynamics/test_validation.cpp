@@ -12,6 +12,7 @@
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/layered_graph.hpp"
+#include "support/random_point.hpp"
 
 namespace {
 
@@ -438,9 +439,9 @@ TEST(Simulation, PolylineDistanceEqualsThePlainScan) {
     std::vector<Vector3> poly;
     for (int k = 0; k < n; ++k) {
       const double a = 2.0 * M_PI * k / std::max(n, 1);
-      poly.emplace_back(0.2 * std::cos(a) + rng.uniform(-0.01, 0.01),
-                        0.2 * std::sin(a) + rng.uniform(-0.01, 0.01),
-                        0.5 + rng.uniform(-0.01, 0.01));
+      const Vector3 noise = continuum_test::uniformPoint(rng, -0.01, 0.01);
+      poly.emplace_back(0.2 * std::cos(a) + noise.x(), 0.2 * std::sin(a) + noise.y(),
+                        0.5 + noise.z());
     }
     PolylineDistance fast(poly);
     for (int q = 0; q < 2000; ++q) {

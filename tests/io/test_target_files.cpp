@@ -7,6 +7,7 @@
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/io/target_files.hpp"
+#include "support/random_point.hpp"
 
 using namespace continuum;
 
@@ -35,7 +36,8 @@ TEST(TargetFiles, WaypointsRoundTripExactly) {
   Rng rng(4);
   std::vector<Vector3> waypoints;
   for (int n = 0; n < 200; ++n) {
-    waypoints.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1) * 1e-7);
+    const Vector3 p = continuum_test::uniformPoint(rng, -1, 1);
+    waypoints.emplace_back(p.x(), p.y(), p.z() * 1e-7);
   }
   const std::string file = ::testing::TempDir() + "waypoints_roundtrip.csv";
   writeWaypointsCsv(file, waypoints);

@@ -13,7 +13,8 @@ constexpr double kLmax = 0.02;
 TEST(FeasibleSet, MembershipMatchesTheThreeActuatorLimits) {
   Rng rng(1);
   for (int k = 0; k < 20000; ++k) {
-    const Eigen::Vector2d l(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
+    const double ly = rng.uniform(-0.03, 0.03);  // one draw per statement: a fixed order
+    const Eigen::Vector2d l(rng.uniform(-0.03, 0.03), ly);
     const double l1 = redundantLength(l.x(), l.y());
     const bool expected =
         std::abs(l1) <= kLmax && std::abs(l.x()) <= kLmax && std::abs(l.y()) <= kLmax;
@@ -40,7 +41,8 @@ TEST(FeasibleSet, ProjectionIsTheNearestFeasiblePoint) {
   }
   Rng rng(2);
   for (int k = 0; k < 300; ++k) {
-    const Eigen::Vector2d l(rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06));
+    const double ly = rng.uniform(-0.06, 0.06);  // one draw per statement: a fixed order
+    const Eigen::Vector2d l(rng.uniform(-0.06, 0.06), ly);
     const Eigen::Vector2d p = projectSection(l, kLmax);
     EXPECT_TRUE(sectionFeasible(p, kLmax, 1e-15));
     EXPECT_NEAR((projectSection(p, kLmax) - p).norm(), 0.0, 1e-15);

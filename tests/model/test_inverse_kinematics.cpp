@@ -6,6 +6,7 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "support/random_point.hpp"
 #include "support/reference_ik.hpp"
 
 namespace continuum {
@@ -37,7 +38,7 @@ TEST(InverseKinematics, OutputIsFeasibleEvenFromInfeasibleStartsAndUnreachableTa
   for (int k = 0; k < 200; ++k) {
     Configuration start;
     for (int m = 0; m < kConfigurationSize; ++m) start[m] = rng.uniform(-0.1, 0.1);
-    const Vector3 target(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    const Vector3 target = continuum_test::uniformPoint(rng, -2, 2);
     const IkResult r = solveIk(kArm, start, target);
     EXPECT_TRUE(isFeasible(r.q, kArm.lengthLimit(), 1e-15));
   }

@@ -14,6 +14,7 @@
 #include "continuum/model/kinematics.hpp"
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/validity_checker.hpp"
+#include "support/random_point.hpp"
 
 namespace ob = ompl::base;
 using continuum::Configuration;
@@ -27,7 +28,8 @@ std::vector<Sphere> randomScene(continuum::Rng& rng) {
   std::vector<Sphere> spheres;
   for (int k = 0; k < 3; ++k) {
     Sphere s;
-    s.centre_m = Vector3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(0.2, 0.8));
+    s.centre_m =
+        continuum_test::uniformPoint(rng, Vector3(-0.5, -0.5, 0.2), Vector3(0.5, 0.5, 0.8));
     s.radius_m = rng.uniform(0.04, 0.15);
     spheres.push_back(s);
   }

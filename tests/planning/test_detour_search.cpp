@@ -17,6 +17,7 @@
 #include "continuum/planning/layered_graph.hpp"
 #include "continuum/workspace/collision.hpp"
 #include "support/independent_distance.hpp"
+#include "support/random_point.hpp"
 #include "support/wander.hpp"
 
 namespace continuum {
@@ -45,11 +46,10 @@ std::vector<DetourScene> detourScenes(std::uint64_t seed, int count, double marg
     for (int k = 0; k < 3; ++k) {
       Sphere sp;
       sp.radius_m = rng.uniform(0.03, 0.1);
-      const Vector3 dir =
-          Vector3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
-      sp.centre_m =
-          body[1 + rng.below(body.size() - 1)] +
-          (sp.radius_m + kArm.parameters().body_radius_m + rng.uniform(-0.01, 0.03)) * dir;
+      const Vector3 dir = continuum_test::uniformPoint(rng, -1, 1).normalized();
+      const double gap_m = rng.uniform(-0.01, 0.03);  // one draw per statement: a fixed order
+      const std::size_t at = 1 + rng.below(body.size() - 1);
+      sp.centre_m = body[at] + (sp.radius_m + kArm.parameters().body_radius_m + gap_m) * dir;
       s.spheres.push_back(sp);
     }
     const CollisionChecker checker(kArm, s.spheres, grown);

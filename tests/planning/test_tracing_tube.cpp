@@ -22,6 +22,7 @@
 #include "continuum/workspace/collision.hpp"
 #include "continuum/workspace/reachability.hpp"
 #include "support/independent_tip.hpp"
+#include "support/random_point.hpp"
 
 using continuum::Configuration;
 using continuum::PlannerKind;
@@ -59,8 +60,8 @@ TEST(TracingTube, DistanceAndContainsMatchAnIndependentDistance) {
   }
   // Configurations near the line: the grid's fast path answers them too.
   for (int i = 0; i < 300; ++i) {
-    const Vector3 target = line[static_cast<std::size_t>(rng.uniform(0.0, 39.99))] +
-                           Vector3(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02));
+    const Vector3 offset = continuum_test::uniformPoint(rng, -0.02, 0.02);
+    const Vector3 target = line[static_cast<std::size_t>(rng.uniform(0.0, 39.99))] + offset;
     const continuum::IkResult ik = continuum::solveIk(kArm, Configuration::Zero(), target);
     if (ik.status != continuum::IkStatus::Converged) continue;
     const double d = continuum_test::independentPolylineDistance(continuum_test::independentTip(kArm, ik.q), line);
@@ -88,9 +89,8 @@ TEST(TracingTube, DeviationEqualsThePlainPolylineDistanceExactly) {
   for (int i = 0; i < 1500; ++i) {
     Configuration q = continuum::sampleFeasible(kArm.lengthLimit(), rng);
     if (i % 2 == 0) {  // near the line
-      const Vector3 target = line[static_cast<std::size_t>(rng.uniform(0.0, 59.99))] +
-                             Vector3(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02),
-                                     rng.uniform(-0.02, 0.02));
+      const Vector3 offset = continuum_test::uniformPoint(rng, -0.02, 0.02);
+      const Vector3 target = line[static_cast<std::size_t>(rng.uniform(0.0, 59.99))] + offset;
       const continuum::IkResult ik = continuum::solveIk(kArm, Configuration::Zero(), target);
       if (ik.status != continuum::IkStatus::Converged) continue;
       q = ik.q;
@@ -112,7 +112,7 @@ TEST(TracingTube, MotionCheckIsConservativeAndRejectsSwings) {
   for (int trial = 0; trial < 300; ++trial) {
     const Configuration a = continuum::sampleFeasible(kArm.lengthLimit(), rng);
     const Vector3 pa = continuum::tipPosition(kArm, a);
-    const Vector3 goal = pa + Vector3(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
+    const Vector3 goal = pa + continuum_test::uniformPoint(rng, -0.05, 0.05);
     // Half the motions stay on their IK branch (local IK), half jump (random restart).
     const Configuration seed =
         trial % 2 == 0 ? a : continuum::sampleFeasible(kArm.lengthLimit(), rng);
@@ -194,14 +194,18 @@ std::vector<Vector3> randomShape(std::uint64_t seed, std::string& name) {
       break;
     case 1:
       s.kind = continuum::ShapeKind::Figure8;
-      s.centre_m = Vector3(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(0.65, 0.72));
+      s.centre_m =
+          continuum_test::uniformPoint(rng, Vector3(-0.03, -0.03, 0.65), Vector3(0.03, 0.03, 0.72));
       s.size_m = rng.uniform(0.30, 0.40);
       s.orientation = continuum::rotationFromRollPitchYaw(0.0, 0.0, yaw);
       name = "figure-8 across the axis";
       break;
     default:
       s.kind = continuum::ShapeKind::Circle;
-      s.centre_m = Vector3(rng.uniform(0.25, 0.40), 0.0, rng.uniform(0.45, 0.60));
+      {
+        const double z = rng.uniform(0.45, 0.60);  // one draw per statement: a fixed order
+        s.centre_m = Vector3(rng.uniform(0.25, 0.40), 0.0, z);
+      }
       s.size_m = rng.uniform(0.15, 0.25);
       s.orientation = continuum::rotationFromRollPitchYaw(rng.uniform(0.6, 1.2), 0.0, yaw);
       name = "tilted circle far out";

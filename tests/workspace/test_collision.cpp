@@ -13,6 +13,7 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/workspace/collision.hpp"
+#include "support/random_point.hpp"
 
 using namespace continuum;
 
@@ -33,8 +34,7 @@ std::vector<Sphere> randomScene(const ArmModel& arm, Rng& rng) {
     const Configuration q = sampleFeasible(arm.lengthLimit(), rng);
     const int section = static_cast<int>(rng.below(3));
     const Vector3 on_body = backbonePoint(arm, q, section, rng.uniform01());
-    const Vector3 offset(rng.uniform(-0.12, 0.12), rng.uniform(-0.12, 0.12),
-                         rng.uniform(-0.12, 0.12));
+    const Vector3 offset = continuum_test::uniformPoint(rng, -0.12, 0.12);
     spheres.push_back({on_body + offset, rng.uniform(0.01, 0.15)});
   }
   return spheres;

@@ -11,6 +11,7 @@
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/workspace/cube_path.hpp"
+#include "support/random_point.hpp"
 
 using namespace continuum;
 
@@ -156,9 +157,8 @@ TEST(CubePath, SegmentCubesAreAnExactFaceConnectedTraversal) {
   for (double size : {0.01, 0.013}) {
     const WorkspaceGrid grid(size, Vector3(0.0021, -0.0007, 0.0003));
     for (int trial = 0; trial < 300; ++trial) {
-      const Vector3 a(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
-      Vector3 b =
-          a + Vector3(rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08));
+      const Vector3 a = continuum_test::uniformPoint(rng, -0.1, 0.1);
+      Vector3 b = a + continuum_test::uniformPoint(rng, -0.08, 0.08);
       if (trial % 10 == 0) b.y() = a.y();  // axis-parallel components
       const std::vector<CubeIndex> cubes = segmentCubes(grid, a, b);
       ASSERT_EQ(cubes.front(), grid.cubeOf(a));

@@ -16,6 +16,7 @@
 #include "continuum/planning/motion_checked_search.hpp"
 #include "continuum/workspace/collision.hpp"
 #include "support/independent_distance.hpp"
+#include "support/random_point.hpp"
 
 using continuum::CollisionChecker;
 using continuum::CollisionOptions;
@@ -43,9 +44,8 @@ std::vector<Sphere> spheresNear(const Configuration& a, const Configuration& b,
   for (int s = 0; s < 3; ++s) {
     const auto body = continuum::backbonePoints(kArm, a + rng.uniform(0.2, 0.8) * (b - a), 8);
     Sphere sphere;
-    sphere.centre_m =
-        body[static_cast<std::size_t>(rng.uniform(8.0, 24.99))] +
-        Vector3(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
+    const Vector3 offset = continuum_test::uniformPoint(rng, -0.15, 0.15);
+    sphere.centre_m = body[static_cast<std::size_t>(rng.uniform(8.0, 24.99))] + offset;
     sphere.radius_m = rng.uniform(0.02, 0.05);
     spheres.push_back(sphere);
   }
@@ -57,8 +57,8 @@ TEST(MotionCheck, AcceptsOnlyMotionsThatStayClearAndRejectsThoseThatCut) {
   int accepted = 0, rejected = 0, cut_between_valid_ends = 0;
   for (int n = 0; n < 300; ++n) {
     const Configuration a = continuum::sampleFeasible(kArm.lengthLimit(), rng);
-    const Configuration b =
-        a + rng.uniform(0.05, 0.5) * (continuum::sampleFeasible(kArm.lengthLimit(), rng) - a);
+    const Configuration far = continuum::sampleFeasible(kArm.lengthLimit(), rng);
+    const Configuration b = a + rng.uniform(0.05, 0.5) * (far - a);  // drawn after far
     CollisionOptions o;
     o.margin_m = 0.01;
     const CollisionChecker c(kArm, spheresNear(a, b, rng), o);

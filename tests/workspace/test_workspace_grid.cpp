@@ -7,6 +7,7 @@
 #include "continuum/common/error.hpp"
 #include "continuum/common/random.hpp"
 #include "continuum/workspace/workspace_grid.hpp"
+#include "support/random_point.hpp"
 
 using namespace continuum;
 
@@ -15,7 +16,7 @@ TEST(WorkspaceGrid, PointsLieInTheirCubeAndCentresMapBack) {
   for (double size : {0.01, 0.0037, 0.05}) {
     const WorkspaceGrid grid(size, Vector3(0.001, -0.002, 0.0005));
     for (int n = 0; n < 2000; ++n) {
-      const Vector3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const Vector3 p = continuum_test::uniformPoint(rng, -1, 1);
       const CubeIndex c = grid.cubeOf(p);
       EXPECT_TRUE(grid.contains(c, p));
       EXPECT_LE((grid.centre(c) - p).cwiseAbs().maxCoeff(), 0.5 * size + 1e-12);
@@ -94,9 +95,7 @@ TEST(CubeObstacles, ExactTestMatchesDenseSampling) {
   Rng rng(7);
   int blocked = 0, free = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const Sphere s{
-        Vector3(rng.uniform(-0.03, 0.04), rng.uniform(-0.03, 0.04), rng.uniform(-0.03, 0.04)),
-        rng.uniform(0.002, 0.03)};
+    const Sphere s{continuum_test::uniformPoint(rng, -0.03, 0.04), rng.uniform(0.002, 0.03)};
     const double margin = rng.uniform(0.0, 0.01);
     const CubeObstacles obstacles(grid, {s}, margin);
     const CubeIndex c{0, 0, 0};
