@@ -104,14 +104,15 @@ def tip(q):
 
 def backbone(q, per_section=16):
     """Backbone points (N, 3*per_section+1, 3), base first."""
-    bases, rots, u, v, tipp = section_frames(q)
-    pts = [np.zeros((q.shape[0], 3))]
+    bases, rots, u, v, _ = section_frames(q)
+    n = q.shape[0]
+    xi = np.tile(np.arange(1, per_section + 1) / per_section, n)
+    pts = [np.zeros((n, 1, 3))]
     for k in range(3):
-        for j in range(1, per_section + 1):
-            xi = np.full(q.shape[0], j / per_section)
-            _, p = _local(u[:, k], v[:, k], xi)
-            pts.append(bases[:, k] + np.einsum("nij,nj->ni", rots[:, k], p))
-    return np.stack(pts, 1)
+        _, p = _local(np.repeat(u[:, k], per_section), np.repeat(v[:, k], per_section), xi)
+        p = p.reshape(n, per_section, 3)
+        pts.append(bases[:, k][:, None] + np.einsum("nij,nmj->nmi", rots[:, k], p))
+    return np.concatenate(pts, 1)
 
 
 def arc_distance(q, centre):

@@ -71,3 +71,19 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE
 add_test(NAME core_free_of_ompl
   COMMAND sh -c "! grep -rnE '#include <ompl/' include/continuum src && ! grep -rnE '#include <(fcl|boost)/' include/continuum"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The independent checker of trace trajectories (scripts/heldout_check.py, NumPy only): its
+# model and negative controls, and one CLI-planned trajectory through it (docs/hardening.md).
+set(CONTINUUM_HELDOUT_PYTHON /usr/bin/python3)
+if(DEFINED Python3_EXECUTABLE)
+  set(CONTINUUM_HELDOUT_PYTHON ${Python3_EXECUTABLE})
+endif()
+execute_process(COMMAND ${CONTINUUM_HELDOUT_PYTHON} -c "import numpy, pytest"
+                RESULT_VARIABLE CONTINUUM_HELDOUT_DEPS ERROR_QUIET OUTPUT_QUIET)
+if(CONTINUUM_HELDOUT_DEPS EQUAL 0)
+  add_test(NAME heldout_checker
+           COMMAND ${CONTINUUM_HELDOUT_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/heldout)
+  set_tests_properties(heldout_checker PROPERTIES TIMEOUT 300
+    ENVIRONMENT "CONTINUUM_CLI=$<TARGET_FILE:continuum-plan>")
+endif()
