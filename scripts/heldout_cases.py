@@ -137,17 +137,18 @@ def make_shape(rng, reach, kind, family):
 
 
 def spheres_near(rng, path, count, margin):
-    """Spheres beside the path: each centre off a random path point by more than its radius +
-    the body radius + the margin (so the point itself stays free), at most 5 cm more."""
+    """Spheres beside the path: every path point's cube stays clear of the sphere grown by the
+    body radius and the margin (the centre farther than that + half a cube diagonal from every
+    path point), at most 4 cm more from a random path point."""
     out = []
+    clear = hc.BODY_RADIUS_M + margin + CUBE_M * math.sqrt(3) / 2 + 0.001
     for _ in range(count):
         p = path[rng.integers(len(path))]
         r = rng.uniform(0.015, 0.05)
         d = rng.normal(size=3)
         d /= np.linalg.norm(d)
-        gap = r + hc.BODY_RADIUS_M + margin + rng.uniform(0.005, 0.05)
-        c = p + gap * d
-        if np.min(np.linalg.norm(path - c, axis=1)) > r + hc.BODY_RADIUS_M + margin + 0.002:
+        c = p + (r + clear + rng.uniform(0.001, 0.04)) * d
+        if np.min(np.linalg.norm(path - c, axis=1)) > r + clear:
             out.append([*c, r])
     return np.array(out).reshape(-1, 4)
 

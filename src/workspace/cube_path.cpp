@@ -413,7 +413,9 @@ CubePath checkWaypoint(const CubeIndex& c, const std::string& name, int index,
                      name + " is outside the arm's reach");
     case CubeState::InObstacle:
       return failure(CubePathStatus::WaypointInObstacle, index,
-                     name + " lies inside an obstacle (grown by the safety margin)");
+                     name + " is in a blocked cube: its cube reaches inside an obstacle grown "
+                            "by the body radius and the safety margin (a cube is blocked when "
+                            "any part of it is)");
     default:
       return failure(CubePathStatus::WaypointUnusable, index, name + " lies in an unusable cube");
   }

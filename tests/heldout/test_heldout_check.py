@@ -124,3 +124,25 @@ def test_a_planned_trajectory_passes_and_a_perturbed_one_fails(planned):
     assert hc.check(worse, wp, ob, 0.01, js["tube_radius_m"])["violations"]
     # the clearance measured plus 1 mm as the margin: rejected
     assert hc.check(traj, wp, ob, res["min_clearance_m"] + 0.0011, js["tube_radius_m"])["violations"]
+
+
+def test_a_waypoint_whose_cube_is_blocked_is_named_so(tmp_path):
+    """Held-out finding: a waypoint 6 mm clear of the grown sphere (body radius + margin) is
+    refused because its cube touches it; the reason says so instead of placing the waypoint
+    inside the obstacle."""
+    cli = os.environ.get("CONTINUUM_CLI")
+    if not cli or not os.path.exists(cli):
+        pytest.skip("CONTINUUM_CLI (the continuum-plan binary) not given")
+    wp = tmp_path / "wp.csv"
+    wp.write_text("x,y,z\n0.2501,0.0049,0.6549\n0.2501,0.0449,0.6549\n")
+    # 0.02 radius + 0.02 body + 0.01 margin + 0.006: the waypoint is outside the grown sphere,
+    # its cube [0.25, 0.26) x ... is not
+    ob = tmp_path / "ob.csv"
+    ob.write_text("x,y,z,radius\n0.3061,0.0049,0.6549,0.02\n")
+    out = tmp_path / "t.csv"
+    p = subprocess.run([cli, "trace", "--waypoints", str(wp), "--obstacles", str(ob),
+                        "--reach-samples", "200000", "--threads", "1", "--out", str(out)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 3
+    assert "waypoint_in_obstacle" in p.stderr and "blocked cube" in p.stderr, p.stderr
+    assert not out.exists()
