@@ -221,12 +221,12 @@ def run_case(args, case, workdir):
     return rec
 
 
-def build_cases(rng, reach, bf_count):
+def build_cases(rng, reach, bf_count, shapes_too=True):
     cases = []
     planners = ["ik-seq", "ik-global"]
     shapes = ["circle", "ellipse", "figure-8", "polygon", "helix"]
     k = 0
-    for family, per in (("rim", 3), ("axis", 2)):
+    for family, per in (("rim", 3), ("axis", 2)) if shapes_too else ():
         for kind in shapes:
             for i in range(per):
                 pts, size = make_shape(rng, reach, kind, family)
@@ -235,7 +235,7 @@ def build_cases(rng, reach, bf_count):
                 for with_spheres in (False, True):
                     c = {"name": "%s-%s-%d%s" % (family, kind, i, "-spheres" if with_spheres else ""),
                          "kind": "%s %s%s" % (family, "shape", " + spheres" if with_spheres else ""),
-                         "planner": planners[k % 2], "seed": int(rng.integers(1, 1000)),
+                         "planner": planners[(k // 2) % 2], "seed": int(rng.integers(1, 1000)),
                          "waypoints": pts, "size_m": size}
                     if with_spheres:
                         c["spheres"] = spheres_near(rng, pts, int(rng.integers(1, 4)), 0.01)
@@ -247,7 +247,7 @@ def build_cases(rng, reach, bf_count):
         pts = np.array([a, b])
         seg = a + np.linspace(0, 1, 50)[:, None] * (b - a)
         c = {"name": "p2p-%d" % i, "kind": "point to point + spheres" + (", --start" if i % 2 else ""),
-             "planner": planners[i % 2], "seed": int(rng.integers(1, 1000)), "waypoints": pts,
+             "planner": planners[(i // 2) % 2], "seed": int(rng.integers(1, 1000)), "waypoints": pts,
              "p2p": True, "spheres": spheres_near(rng, seg, int(rng.integers(1, 4)), 0.01)}
         if i % 2:
             c["start"] = q[0]
@@ -271,11 +271,12 @@ def main(argv):
     ap.add_argument("--bf-cases", type=int, default=6)
     ap.add_argument("--timeout", type=float, default=600)
     ap.add_argument("--limit", type=int)
+    ap.add_argument("--p2p-only", action="store_true", help="only the point-to-point cases")
     args = ap.parse_args(argv)
     os.makedirs(args.workdir, exist_ok=True)
     rng = np.random.default_rng(args.seed)
     reach = Reach(rng)
-    cases = build_cases(rng, reach, args.bf_cases)
+    cases = build_cases(rng, reach, args.bf_cases, not args.p2p_only)
     if args.only:
         cases = [c for c in cases if args.only in c["name"]]
     if args.limit:

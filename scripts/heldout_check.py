@@ -17,7 +17,7 @@ Checks of one trajectory CSV (t,l12,l13,l22,l23,l32,l33,x,y,z):
   - spheres: the body (backbone arcs of radius body_radius_m) keeps safety margin - 0.1 mm from
     every sphere at every row and densely along every motion (the safety guarantee);
   - the start / end on target (first tip near the first waypoint, point to point: last tip on
-    the goal within the reported tip error).
+    the goal within the reported tip error and the 1 mm goal tolerance).
 
 "Densely": each motion is sampled so that no backbone point (16 per section) moves more than
 STEP_M (0.05 mm) between consecutive samples. Every sampled state's distances are exact, so a
@@ -46,6 +46,7 @@ ZERO_STEP_M = 1e-12
 
 STEP_M = 5e-5            # largest backbone point displacement between samples of a motion
 MOTION_TOL_M = 1e-4      # the guarantees' stated motion tolerance
+GOAL_TOLERANCE_M = 1e-3  # point to point: the final tip's tolerance (trace.hpp goal_tolerance_m)
 SMALL_PHI = 1e-3
 HEADER = ["t", "l12", "l13", "l22", "l23", "l32", "l33", "x", "y", "z"]
 
@@ -237,6 +238,8 @@ def check(traj, waypoints=None, spheres=None, margin=0.01, tube=None, goal=None,
         allowed = (tip_error if tip_error is not None else 0.0) + 1e-6
         if err > allowed:
             v.append("last tip %.4g m from the goal (reported %s)" % (err, tip_error))
+        if err > GOAL_TOLERANCE_M + 1e-9:
+            v.append("last tip %.4g m from the goal, beyond the goal tolerance" % err)
     poly = None
     if waypoints is not None and tube is not None:
         poly = waypoints if start is None else np.vstack([tips[:1], waypoints])

@@ -146,3 +146,4 @@ def test_a_waypoint_whose_cube_is_blocked_is_named_so(tmp_path):
     assert p.returncode == 3
     assert "waypoint_in_obstacle" in p.stderr and "blocked cube" in p.stderr, p.stderr
     assert not out.exists()
+
