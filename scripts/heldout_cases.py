@@ -266,7 +266,7 @@ def main(argv):
     ap.add_argument("binary")
     ap.add_argument("workdir")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--only")
+    ap.add_argument("--only", help="only the cases whose name contains one of these (comma-separated)")
     ap.add_argument("--bf", type=int, default=11, help="BF table samples per coordinate (--lut-samples)")
     ap.add_argument("--bf-cases", type=int, default=6)
     ap.add_argument("--timeout", type=float, default=600)
@@ -278,7 +278,7 @@ def main(argv):
     reach = Reach(rng)
     cases = build_cases(rng, reach, args.bf_cases, not args.p2p_only)
     if args.only:
-        cases = [c for c in cases if args.only in c["name"]]
+        cases = [c for c in cases if any(o in c["name"] for o in args.only.split(","))]
     if args.limit:
         cases = cases[:args.limit]
     table = collections.defaultdict(collections.Counter)

@@ -26,7 +26,7 @@ reported violation is real; a violation narrower than the sampling could be miss
 Usage:
   heldout_check.py check TRAJ.csv [--waypoints W.csv] [--obstacles O.csv] [--margin M]
                    [--tube M] [--goal X Y Z] [--start Q1..Q6] [--tip-error E]
-  (exit 0: all guarantees hold, 1: a violation, printed as JSON)
+  (exit 0: all guarantees hold, 1: a violation, printed as JSON; 2: an unreadable file)
 """
 import argparse
 import json
@@ -286,9 +286,13 @@ def main(argv):
     c.add_argument("--start", type=float, nargs=6)
     c.add_argument("--tip-error", type=float)
     a = ap.parse_args(argv)
-    traj = read_csv(a.trajectory, HEADER)
-    wp = read_csv(a.waypoints, ["x", "y", "z"]) if a.waypoints else None
-    sp = read_csv(a.obstacles, ["x", "y", "z", "radius"]) if a.obstacles else None
+    try:
+        traj = read_csv(a.trajectory, HEADER)
+        wp = read_csv(a.waypoints, ["x", "y", "z"]) if a.waypoints else None
+        sp = read_csv(a.obstacles, ["x", "y", "z", "radius"]) if a.obstacles else None
+    except (OSError, ValueError) as e:
+        print("heldout_check: %s" % e, file=sys.stderr)
+        return 2
     r = check(traj, wp, sp, a.margin, a.tube, np.array(a.goal) if a.goal else None,
               np.array(a.start) if a.start else None, a.tip_error)
     print(json.dumps(r))
