@@ -138,11 +138,13 @@ def make_shape(rng, reach, kind, family):
 
 def spheres_near(rng, path, count, margin):
     """Spheres beside the path: every path point's cube stays clear of the sphere grown by the
-    body radius and the margin (the centre farther than that + half a cube diagonal from every
-    path point), at most 4 cm more from a random path point."""
+    body radius and the margin (the centre farther than that + a cube diagonal from every path
+    point: a point may sit in its cube's corner), at most 4 cm more from a random path point."""
     out = []
-    clear = hc.BODY_RADIUS_M + margin + CUBE_M * math.sqrt(3) / 2 + 0.001
-    for _ in range(count):
+    clear = hc.BODY_RADIUS_M + margin + CUBE_M * math.sqrt(3) + 0.001
+    for _ in range(50 * count):
+        if len(out) == count:
+            break
         p = path[rng.integers(len(path))]
         r = rng.uniform(0.015, 0.05)
         d = rng.normal(size=3)
