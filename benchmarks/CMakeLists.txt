@@ -29,7 +29,7 @@ if(CONTINUUM_WITH_OMPL)
     CLI11::CLI11)
 
   # Deng 2019's 1000-case point-to-point test: our planners vs RRTConnect and PRM (docs/performance.md).
-  add_executable(continuum-bench-p2p bench_point_to_point.cpp)
+  add_executable(continuum-bench-p2p bench_point_to_point.cpp p2p_oracle.cpp)
   target_link_libraries(continuum-bench-p2p PRIVATE continuum_ompl continuum continuum_warnings
     CLI11::CLI11)
 

@@ -59,6 +59,7 @@
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
 #include "continuum_ompl/time_metric_objective.hpp"
+#include "p2p_oracle.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -105,6 +106,9 @@ struct Settings {
   int first_case = 0;              // run cases first_case .. cases - 1
   std::vector<int> only_cases;     // non-empty: run these case indices only (each < cases)
   int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
+  int oracle_goals = 4000;         // oracle rows: goal configurations drawn
+  int oracle_vias = 40000;         // oracle row: one-via samples drawn
+  int oracle_detour_rounds = 6;    // oracle row: long detour rounds after the one-via search
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -360,7 +364,7 @@ int run(const Settings& s) {
     std::string p = strip(name, "+sc");
     if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
-        p != "RRTstar" && p != "witness") {
+        p != "RRTstar" && p != "witness" && p != "oracle" && p != "oracle-straight") {
       throw continuum::InputError(
           "unknown planner \"" + name +
           "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, "
@@ -464,6 +468,28 @@ int run(const Settings& s) {
           path = c.witness.empty() ? std::vector<Configuration>{c.start, c.goal_configuration}
                                    : c.witness;
           row.planned = true;
+        } else if (planner == "oracle" || planner == "oracle-straight") {
+          // Not a planner: the offline search of p2p_oracle.hpp (straight motions to a large
+          // goal set; "oracle" also one-via paths), as a reference for how near LB a path gets.
+          if (lb.found) {
+            bench::OracleOptions oracle;
+            oracle.tolerance_m = s.goal_tolerance_m;
+            oracle.seed = continuum::childSeed(s.seed, 4000000 + n);
+            oracle.goal_samples = s.oracle_goals;
+            oracle.via_samples = planner == "oracle" ? s.oracle_vias : 0;
+            oracle.detour_rounds = planner == "oracle" ? s.oracle_detour_rounds : 0;
+            const auto started = std::chrono::steady_clock::now();
+            const double cpu_started = processCpuSeconds();
+            const bench::OracleResult o =
+                bench::offlineBestPath(arm, c.start, c.goal, lb.q, checker, metric, oracle);
+            row.cpu_s = processCpuSeconds() - cpu_started;
+            row.time_s = seconds(started);
+            path = o.path;
+            row.planned = !path.empty();
+            if (!row.planned) row.reason = "no path found";
+          } else {
+            row.reason = "no LB goal configuration";
+          }
         } else if (planner.rfind("ik-seq", 0) == 0 || planner.rfind("ik-global", 0) == 0 ||
                    planner.rfind("bf", 0) == 0) {
           // "<planner>+gc": the path must end on the time-optimal goal configuration (the LB's
@@ -782,6 +808,14 @@ int main(int argc, char** argv) {
   app.add_option(
          "--lb-starts", s.lb_starts,
          "LB search: random IK starts, initially and per bisection step (16 in the planners)")
+      ->capture_default_str();
+  app.add_option("--oracle-goals", s.oracle_goals,
+                 "oracle rows: goal configurations drawn (p2p_oracle.hpp)")
+      ->capture_default_str();
+  app.add_option("--oracle-vias", s.oracle_vias, "oracle row: one-via samples drawn")
+      ->capture_default_str();
+  app.add_option("--oracle-detour-rounds", s.oracle_detour_rounds,
+                 "oracle row: rounds of 20,000-check detour searches after the one-via search")
       ->capture_default_str();
   app.add_option("--first-case", s.first_case, "first case index (cases first-case .. cases - 1)")
       ->capture_default_str();
