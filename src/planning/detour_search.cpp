@@ -30,10 +30,10 @@ void checkInputs(const ArmModel& arm, const Configuration& start, const Vector3&
   }
   if (options.goal_samples < 0 || options.max_checks < 0 || options.max_samples < 0 ||
       options.parents_per_sample < 1 || !(options.min_improvement_s >= 0.0) ||
-      !std::isfinite(options.min_improvement_s) || !(options.cost_bound_s > 0.0)) {
+      !std::isfinite(options.min_improvement_s)) {
     throw InputError(
-        "detours: goal_samples, max_checks, max_samples, min_improvement_s >= 0, "
-        "parents_per_sample >= 1 and cost_bound_s > 0 required");
+        "detours: goal_samples, max_checks, max_samples, min_improvement_s >= 0 and "
+        "parents_per_sample >= 1 required");
   }
   for (const Configuration& q : initial_path) {
     if (!isFeasible(q, l_max, 1e-12)) {
@@ -74,8 +74,7 @@ class DetourSearch {
         v_th_(options.time.v_th_mps),
         eps_(options.min_improvement_s),
         tol_(options.goal.tolerance_m),
-        rng_(childSeed(options.seed, 0xDE7001)),
-        best_(options.cost_bound_s) {
+        rng_(childSeed(options.seed, 0xDE7001)) {
     tree_.push_back({start, -1, 0.0, Configuration::Zero()});
     ik_.tolerance_m = tol_;
     ik_.max_iterations = options.goal.max_iterations;
@@ -194,11 +193,8 @@ class DetourSearch {
       u = addNode(u, initial_path[k]);
     }
     if (!isGoal(initial_path.back())) return;
-    initial_cost_ = node(u).cost;
-    if (initial_cost_ < best_) {
-      best_ = initial_cost_;
-      best_path_ = chain(u);
-    }
+    best_ = initial_cost_ = node(u).cost;
+    best_path_ = chain(u);
     if (options_.sample_goal_configurations) addGoal(initial_path.back(), false);
   }
 
@@ -348,7 +344,7 @@ class DetourSearch {
   std::vector<Node> tree_;
   std::vector<Configuration> goals_;
   double d0_ = l_max_;  // L-infinity distance of the nearest goal configuration from the start
-  double best_;  // the fastest path's duration so far, or the cost bound [s]
+  double best_ = std::numeric_limits<double>::infinity();
   double initial_cost_ = std::numeric_limits<double>::infinity();
   std::vector<Configuration> best_path_;
   std::vector<std::pair<double, int>> parents_;  // scratch of growTowards

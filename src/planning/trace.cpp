@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -17,7 +16,6 @@
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/detour_search.hpp"
 #include "continuum/planning/goal_configuration.hpp"
-#include "continuum/planning/goal_set.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/planning/tracing_tube.hpp"
@@ -215,8 +213,7 @@ DetourResult detours(const ArmModel& arm, const TraceRequest& request,
                      const PlannerOptions& planner, const Checks& checks,
                      const std::vector<Configuration>& goals,
                      const std::vector<Configuration>& initial, bool first_only, int max_checks,
-                     std::uint64_t seed,
-                     double bound_s = std::numeric_limits<double>::infinity()) {
+                     std::uint64_t seed) {
   DetourOptions o;
   o.time = timeMetricOf(arm, planner);
   o.goal.tolerance_m = 0.5 * request.goal_tolerance_m;
@@ -225,7 +222,6 @@ DetourResult detours(const ArmModel& arm, const TraceRequest& request,
   o.stop_at_first = first_only;
   o.seed = seed;
   o.should_stop = planner.should_stop;
-  o.cost_bound_s = bound_s;
   return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial,
                        checks.valid, checks.motion_valid, o);
 }
@@ -502,18 +498,6 @@ class TraceRun {
   void improveInsurance() {
     const auto started = std::chrono::steady_clock::now();
     early_cost_s_ = insurance_.cost_s;
-    if (std::getenv("CQ_GOALSET") && fast_goal_) {
-      GoalSetOptions g;
-      g.tolerance_m = 0.5 * request_.goal_tolerance_m;
-      g.max_size = std::atoi(std::getenv("CQ_GOALSET"));
-      g.seed = childSeed(planner_.seed, 0x6A);
-      g.should_stop = planner_.should_stop;
-      for (Configuration& q : diverseGoalConfigurations(arm_, *planner_.start,
-                                                        request_.waypoints_m.back(), *fast_goal_,
-                                                        g, checks_.valid)) {
-        detour_goals_.push_back(std::move(q));
-      }
-    }
     const int first = options_.max_detour_rounds;
     early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
     result_.detour_time_s += secondsSince(started);
@@ -707,14 +691,8 @@ class TraceRun {
     for (int round = first_round; round < rounds; ++round) {
       if (so.should_stop && so.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
-      const bool restart = anytime && round >= kRounds && std::getenv("CQ_RESTART") &&
-                           round % std::atoi(std::getenv("CQ_RESTART")) == 0 &&
-                           std::isfinite(cost);
-      const DetourResult better =
-          detourRound(restart ? std::vector<Configuration>{} : current.empty() ? initial : current,
-                      round, anytime, restart ? cost : std::numeric_limits<double>::infinity());
+      const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
       result_.detour_time_s += secondsSince(detour_started);
-      if (!better.found && restart) continue;
       if (!better.found) break;
       const auto shortcut_started = std::chrono::steady_clock::now();
       std::vector<Configuration> finished;
@@ -739,8 +717,7 @@ class TraceRun {
 
   // One round's detour search from @p from. Anytime rounds run one search per planner thread
   // (each with its own seed; the fastest path wins, the first on a tie); else one search.
-  DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime,
-                           double bound_s) {
+  DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
     const int checks = options_.detour_checks / kRounds;
     const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
     std::vector<DetourResult> found(static_cast<std::size_t>(searches));
@@ -749,7 +726,7 @@ class TraceRun {
     detail::parallelFor(found.size(), searches, [&](std::size_t i) {
       const unsigned tag = 0xD2 + static_cast<unsigned>(round) + 0x100 * static_cast<unsigned>(i);
       found[i] = detours(arm_, request_, planner, checks_, detour_goals_, from, false, checks,
-                         childSeed(planner_.seed, tag), bound_s);
+                         childSeed(planner_.seed, tag));
     });
     std::size_t best = 0;
     for (std::size_t i = 0; i < found.size(); ++i) {

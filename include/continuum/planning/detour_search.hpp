@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <limits>
 #include <vector>
 
 #include "continuum/common/stop.hpp"
@@ -38,10 +37,6 @@ struct DetourOptions {
   bool stop_at_first = false;
   int parents_per_sample = 3;       ///< tree nodes tried as the parent of a sample, >= 1
   double min_improvement_s = 1e-6;  ///< only paths faster by more than this count [s], >= 0
-  /// Only paths faster than this count [s], > 0 (infinity: any). A search without an initial
-  /// path but with the best duration known elsewhere prunes as if it held that path, so that
-  /// its tree may find a faster route away from it.
-  double cost_bound_s = std::numeric_limits<double>::infinity();
   std::uint64_t seed = 1;           ///< seed of the samples (the result is deterministic)
   /// Polled before every motion check; once true the best path so far is returned. Empty =
   /// never.
