@@ -486,6 +486,11 @@ int run(const Settings& s) {
             row.time_s = seconds(started);
             path = o.path;
             row.planned = !path.empty();
+            std::fprintf(stderr,
+                         "case %d %s: %d valid goal configurations, fastest straight motion "
+                         "%.4g LB, one via %.4g LB, after the detour rounds %.4g LB\n",
+                         n, planner.c_str(), o.goal_configurations, o.straight_s / lb.lower_bound_s,
+                         o.one_via_s / lb.lower_bound_s, o.detour_s / lb.lower_bound_s);
             if (!row.planned) row.reason = "no path found";
           } else {
             row.reason = "no LB goal configuration";

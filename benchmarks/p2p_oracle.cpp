@@ -163,7 +163,7 @@ OracleResult offlineBestPath(const continuum::ArmModel& arm, const Configuration
       }
     }
   }
-  result.one_via_s = best;
+  result.one_via_s = result.detour_s = best;
   if (o.detour_rounds > 0) longDetours(arm, start, goal_m, goals, checker, metric, o, result);
   return result;
 }
