@@ -9,7 +9,9 @@
 //
 // Extra rows: "witness" (the scene's known path, not a planner), "NAME+sc" (NAME's path finished
 // by continuum::shortcutToGoal), "ik-seq+gc" etc. (our planners ending on the time-optimal goal
-// configuration through TraceRequest::goal_configurations).
+// configuration through TraceRequest::goal_configurations), "oracle-straight" and "oracle"
+// (p2p_oracle.hpp: an offline search with the scene's checker and no time limit, not a planner;
+// the goal set's size and the fastest paths of its stages are printed per case).
 //
 // Scenes (--obstacles): sphere 1 is centred near the body of the straight C-space motion's
 // midpoint (start + goal configuration) / 2, spheres 2 and 3 near the straight tip segment from
