@@ -358,6 +358,9 @@ int run(const Settings& s) {
   if (!(s.stop_margin_s >= 0.0) || !(s.stop_margin_s < s.time_limit_s)) {
     throw continuum::InputError("--stop-margin must be in [0, --time-limit)");
   }
+  if (s.oracle_goals < 0 || s.oracle_vias < 0 || s.oracle_detour_rounds < 0) {
+    throw continuum::InputError("--oracle-goals, --oracle-vias and --oracle-detour-rounds must be >= 0");
+  }
   for (const std::string& name : s.planners) {
     auto strip = [](const std::string& x, const char* suffix) {
       return x.size() > 3 && x.compare(x.size() - 3, 3, suffix) == 0 ? x.substr(0, x.size() - 3)
@@ -369,8 +372,8 @@ int run(const Settings& s) {
         p != "RRTstar" && p != "witness" && p != "oracle" && p != "oracle-straight") {
       throw continuum::InputError(
           "unknown planner \"" + name +
-          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, "
-          "each also with +sc)");
+          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, oracle, "
+          "oracle-straight, each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
