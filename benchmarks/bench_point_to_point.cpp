@@ -359,7 +359,8 @@ int run(const Settings& s) {
     throw continuum::InputError("--stop-margin must be in [0, --time-limit)");
   }
   if (s.oracle_goals < 0 || s.oracle_vias < 0 || s.oracle_detour_rounds < 0) {
-    throw continuum::InputError("--oracle-goals, --oracle-vias and --oracle-detour-rounds must be >= 0");
+    throw continuum::InputError(
+        "--oracle-goals, --oracle-vias and --oracle-detour-rounds must be >= 0");
   }
   for (const std::string& name : s.planners) {
     auto strip = [](const std::string& x, const char* suffix) {

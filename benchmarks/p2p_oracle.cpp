@@ -68,14 +68,17 @@ void longDetours(const continuum::ArmModel& arm, const Configuration& start,
                  const continuum::CollisionChecker& checker, const continuum::TimeMetric& metric,
                  const OracleOptions& o, OracleResult& result) {
   const std::vector<Configuration> given(
-      goals.begin(), goals.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(goals.size(), 200)));
-  continuum::ConfigurationPredicate valid = [&](const Configuration& q) { return checker.isValid(q); };
+      goals.begin(),
+      goals.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(goals.size(), 200)));
+  continuum::ConfigurationPredicate valid = [&](const Configuration& q) {
+    return checker.isValid(q);
+  };
   continuum::MotionPredicate motion = [&](const Configuration& a, const Configuration& b) {
     ++result.checks;
     return checker.isValid(a) && checker.motionValid(a, b);
   };
-  double best = result.path.empty() ? std::numeric_limits<double>::infinity()
-                                     : duration(result.path, metric);
+  double best =
+      result.path.empty() ? std::numeric_limits<double>::infinity() : duration(result.path, metric);
   for (int round = 0; round < o.detour_rounds; ++round) {
     continuum::DetourOptions d;
     d.time = metric;
@@ -112,7 +115,8 @@ OracleResult offlineBestPath(const continuum::ArmModel& arm, const Configuration
   const double l_max = arm.lengthLimit();
   const double v = metric.v_th_mps;
   OracleResult result;
-  const std::vector<Configuration> goals = goalSet(arm, start, goal_m, nearest_goal, checker, o, rng);
+  const std::vector<Configuration> goals =
+      goalSet(arm, start, goal_m, nearest_goal, checker, o, rng);
   result.goal_configurations = static_cast<int>(goals.size());
   auto motion = [&](const Configuration& a, const Configuration& b) {
     ++result.checks;

@@ -15,10 +15,10 @@
 namespace bench {
 
 struct OracleOptions {
-  int goal_samples = 4000;   // IK solutions of the goal drawn (box IK around the start + global)
-  int via_samples = 40000;   // one-via samples drawn (most are pruned unchecked)
-  int goals_per_via = 3;     // motion checks from a via towards its fastest goal configurations
-  double tolerance_m = 1e-3; // goal tolerance [m]
+  int goal_samples = 4000;    // IK solutions of the goal drawn (box IK around the start + global)
+  int via_samples = 40000;    // one-via samples drawn (most are pruned unchecked)
+  int goals_per_via = 3;      // motion checks from a via towards its fastest goal configurations
+  double tolerance_m = 1e-3;  // goal tolerance [m]
   int detour_rounds = 6;      // then rounds of searchDetours from the best path (0: none)
   int detour_checks = 20000;  // motion checks per round
   std::uint64_t seed = 1;
@@ -26,9 +26,9 @@ struct OracleOptions {
 
 struct OracleResult {
   std::vector<continuum::Configuration> path;  // start first; empty when nothing was found
-  double straight_s = 0.0;  // the fastest collision-free straight motion to a goal config [s]
-  double one_via_s = 0.0;   // the fastest collision-free one-via path found [s]
-  double detour_s = 0.0;    // after the long detour rounds [s]
+  double straight_s = 0.0;      // the fastest collision-free straight motion to a goal config [s]
+  double one_via_s = 0.0;       // the fastest collision-free one-via path found [s]
+  double detour_s = 0.0;        // after the long detour rounds [s]
   int goal_configurations = 0;  // valid goal configurations in the set
   int checks = 0;               // motion checks
 };
