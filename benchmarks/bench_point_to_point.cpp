@@ -9,7 +9,9 @@
 //
 // Extra rows: "witness" (the scene's known path, not a planner), "NAME+sc" (NAME's path finished
 // by continuum::shortcutToGoal), "ik-seq+gc" etc. (our planners ending on the time-optimal goal
-// configuration through TraceRequest::goal_configurations).
+// configuration through TraceRequest::goal_configurations), "oracle-straight" and "oracle"
+// (p2p_oracle.hpp: an offline search with the scene's checker and no time limit, not a planner;
+// the goal set's size and the fastest paths of its stages are printed per case).
 //
 // Scenes (--obstacles): sphere 1 is centred near the body of the straight C-space motion's
 // midpoint (start + goal configuration) / 2, spheres 2 and 3 near the straight tip segment from
@@ -59,6 +61,7 @@
 #include "continuum_ompl/length_state_space.hpp"
 #include "continuum_ompl/problems.hpp"
 #include "continuum_ompl/time_metric_objective.hpp"
+#include "p2p_oracle.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -105,6 +108,9 @@ struct Settings {
   int first_case = 0;              // run cases first_case .. cases - 1
   std::vector<int> only_cases;     // non-empty: run these case indices only (each < cases)
   int lb_starts = 64;              // LB search: random starts (initial and per bisection step)
+  int oracle_goals = 4000;         // oracle rows: goal configurations drawn
+  int oracle_vias = 40000;         // oracle row: one-via samples drawn
+  int oracle_detour_rounds = 6;    // oracle row: long detour rounds after the one-via search
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -358,6 +364,10 @@ int run(const Settings& s) {
   if (!(s.stop_margin_s >= 0.0) || !(s.stop_margin_s < s.time_limit_s)) {
     throw continuum::InputError("--stop-margin must be in [0, --time-limit)");
   }
+  if (s.oracle_goals < 0 || s.oracle_vias < 0 || s.oracle_detour_rounds < 0) {
+    throw continuum::InputError(
+        "--oracle-goals, --oracle-vias and --oracle-detour-rounds must be >= 0");
+  }
   for (const std::string& name : s.planners) {
     auto strip = [](const std::string& x, const char* suffix) {
       return x.size() > 3 && x.compare(x.size() - 3, 3, suffix) == 0 ? x.substr(0, x.size() - 3)
@@ -366,11 +376,11 @@ int run(const Settings& s) {
     std::string p = strip(name, "+sc");
     if (p == "ik-seq+gc" || p == "ik-global+gc" || p == "bf+gc") p = strip(p, "+gc");
     if (p != "ik-seq" && p != "ik-global" && p != "bf" && p != "RRTConnect" && p != "PRM" &&
-        p != "RRTstar" && p != "witness") {
+        p != "RRTstar" && p != "witness" && p != "oracle" && p != "oracle-straight") {
       throw continuum::InputError(
           "unknown planner \"" + name +
-          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, "
-          "each also with +sc)");
+          "\" (ik-seq, ik-global, bf (each also +gc), RRTConnect, PRM, RRTstar, witness, oracle, "
+          "oracle-straight, each also with +sc)");
     }
   }
   const continuum::ArmModel arm;
@@ -470,6 +480,33 @@ int run(const Settings& s) {
           path = c.witness.empty() ? std::vector<Configuration>{c.start, c.goal_configuration}
                                    : c.witness;
           row.planned = true;
+        } else if (planner == "oracle" || planner == "oracle-straight") {
+          // Not a planner: the offline search of p2p_oracle.hpp (straight motions to a large
+          // goal set; "oracle" also one-via paths), as a reference for how near LB a path gets.
+          if (lb.found) {
+            bench::OracleOptions oracle;
+            oracle.tolerance_m = s.goal_tolerance_m;
+            oracle.seed = continuum::childSeed(s.seed, 4000000 + n);
+            oracle.goal_samples = s.oracle_goals;
+            oracle.via_samples = planner == "oracle" ? s.oracle_vias : 0;
+            oracle.detour_rounds = planner == "oracle" ? s.oracle_detour_rounds : 0;
+            const auto started = std::chrono::steady_clock::now();
+            const double cpu_started = processCpuSeconds();
+            const bench::OracleResult o =
+                bench::offlineBestPath(arm, c.start, c.goal, lb.q, checker, metric, oracle);
+            row.cpu_s = processCpuSeconds() - cpu_started;
+            row.time_s = seconds(started);
+            path = o.path;
+            row.planned = !path.empty();
+            std::fprintf(stderr,
+                         "case %d %s: %d valid goal configurations, fastest straight motion "
+                         "%.4g LB, one via %.4g LB, after the detour rounds %.4g LB\n",
+                         n, planner.c_str(), o.goal_configurations, o.straight_s / lb.lower_bound_s,
+                         o.one_via_s / lb.lower_bound_s, o.detour_s / lb.lower_bound_s);
+            if (!row.planned) row.reason = "no path found";
+          } else {
+            row.reason = "no LB goal configuration";
+          }
         } else if (planner.rfind("ik-seq", 0) == 0 || planner.rfind("ik-global", 0) == 0 ||
                    planner.rfind("bf", 0) == 0) {
           // "<planner>+gc": the path must end on the time-optimal goal configuration (the LB's
@@ -788,6 +825,14 @@ int main(int argc, char** argv) {
   app.add_option(
          "--lb-starts", s.lb_starts,
          "LB search: random IK starts, initially and per bisection step (16 in the planners)")
+      ->capture_default_str();
+  app.add_option("--oracle-goals", s.oracle_goals,
+                 "oracle rows: goal configurations drawn (p2p_oracle.hpp)")
+      ->capture_default_str();
+  app.add_option("--oracle-vias", s.oracle_vias, "oracle row: one-via samples drawn")
+      ->capture_default_str();
+  app.add_option("--oracle-detour-rounds", s.oracle_detour_rounds,
+                 "oracle row: rounds of 20,000-check detour searches after the one-via search")
       ->capture_default_str();
   app.add_option("--first-case", s.first_case, "first case index (cases first-case .. cases - 1)")
       ->capture_default_str();
