@@ -18,10 +18,12 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/obstacle_validity.hpp"
 #include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 #include "continuum/workspace/cube_path.hpp"
 #include "continuum_ompl/length_state_space.hpp"
+#include "continuum_ompl/space_validity.hpp"
 #include "continuum_ompl/time_metric_objective.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
@@ -300,39 +302,17 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
   return true;
 }
 
-bool CubePlannerBase::roadValidity(continuum::TraceRequest& request,
-                                   continuum::TraceOptions& options) const {
+std::shared_ptr<const continuum::ValidityChecker> CubePlannerBase::roadValidity(
+    continuum::TraceRequest& request, continuum::TraceOptions& options) const {
   const auto* ours =
       dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
-  if (ours != nullptr) {
-    const std::shared_ptr<const continuum::CollisionChecker> collision =
-        ours->collisionCheckerPtr();
-    request.obstacles = collision->obstacles();
-    options.safety_margin_m = collision->options().margin_m;
-    options.body_samples_per_section = collision->options().samples_per_section;
-    const double l_max = arm().lengthLimit();
-    const double tolerance = options.motion_tolerance_m;
-    options.valid = [collision, l_max](const Configuration& q) {
-      return continuum::isFeasible(q, l_max) && collision->isValid(q);
-    };
-    options.motion_valid = [collision, tolerance](const Configuration& a, const Configuration& b) {
-      return collision->checkMotion(a, b, tolerance).valid;
-    };
-    return true;
-  }
-  const ob::SpaceInformationPtr si = si_;
-  options.valid = [si](const Configuration& q) {
-    ob::ScopedState<> s(si);
-    fromConfiguration(q, s.get());
-    return si->isValid(s.get());
-  };
-  options.motion_valid = [si](const Configuration& a, const Configuration& b) {
-    ob::ScopedState<> sa(si), sb(si);
-    fromConfiguration(a, sa.get());
-    fromConfiguration(b, sb.get());
-    return si->checkMotion(sa.get(), sb.get());
-  };
-  return false;
+  if (ours == nullptr) return std::make_shared<const SpaceValidity>(si_);
+  const std::shared_ptr<const continuum::CollisionChecker> collision = ours->collisionCheckerPtr();
+  request.obstacles = collision->obstacles();
+  options.safety_margin_m = collision->options().margin_m;
+  options.body_samples_per_section = collision->options().samples_per_section;
+  return std::make_shared<const continuum::ObstacleValidity>(collision, options.motion_tolerance_m,
+                                                             arm().lengthLimit());
 }
 
 continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
@@ -350,9 +330,10 @@ continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
   options.planner.start = start;
   options.planner.keep_layers = true;
   options.planner.should_stop = stop;
-  // Anytime rounds (runRoads) run one detour search per thread when the checks are ours,
-  // which are thread-safe.
-  if (roadValidity(request, options)) options.detour_threads = threads_;
+  // Anytime rounds (runRoads) run one detour search per thread when the validity is
+  // thread-safe (ours; planTrace runs one at a time for the space's own checks).
+  options.validity = roadValidity(request, options);
+  options.detour_threads = threads_;
   return options;
 }
 

@@ -17,6 +17,7 @@
 #include "continuum/planning/detour_search.hpp"
 #include "continuum/planning/goal_configuration.hpp"
 #include "continuum/planning/goal_shortcut.hpp"
+#include "continuum/planning/obstacle_validity.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/planning/tracing_tube.hpp"
 
@@ -68,38 +69,33 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   }
 }
 
-// What the road checks configurations and motions with.
+// What the road checks configurations and motions with: the caller's validity, else the
+// obstacles' (none in free space), and its two hooks.
 struct Checks {
-  std::optional<CollisionChecker> checker;  // owned when derived from the obstacles
+  std::shared_ptr<const ValidityChecker> checker;  // null: every configuration and motion valid
+  // Derived from the obstacles: its clearance evaluations are the work measure of the budget
+  // without a stop condition.
+  std::shared_ptr<const ObstacleValidity> obstacles;
   Validity valid;
   MotionValidity motion_valid;
-  // Clearance evaluations of motion_valid (derived from the obstacles only): the work measure
-  // of the budget without a stop hook.
-  std::shared_ptr<std::atomic<std::uint64_t>> evaluations =
-      std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
-void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
-                Checks& checks) {
-  if (options.valid || options.motion_valid) {
-    checks.valid = options.valid;
-    checks.motion_valid = options.motion_valid;
-    return;
+Checks makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options) {
+  Checks checks;
+  if (options.validity) {
+    checks.checker = options.validity;
+  } else if (!request.obstacles.empty()) {
+    CollisionOptions collision;
+    collision.margin_m = options.safety_margin_m;
+    collision.samples_per_section = options.body_samples_per_section;
+    checks.obstacles = std::make_shared<const ObstacleValidity>(
+        std::make_shared<const CollisionChecker>(arm, request.obstacles, collision),
+        options.motion_tolerance_m);
+    checks.checker = checks.obstacles;
   }
-  if (request.obstacles.empty()) return;
-  CollisionOptions collision;
-  collision.margin_m = options.safety_margin_m;
-  collision.samples_per_section = options.body_samples_per_section;
-  checks.checker.emplace(arm, request.obstacles, collision);
-  const CollisionChecker* c = &*checks.checker;
-  const double tolerance = options.motion_tolerance_m;
-  checks.valid = [c](const Configuration& q) { return c->isValid(q); };
-  checks.motion_valid = [c, tolerance, evaluations = checks.evaluations](const Configuration& a,
-                                                                        const Configuration& b) {
-    const MotionCheck m = c->checkMotion(a, b, tolerance);
-    evaluations->fetch_add(static_cast<std::uint64_t>(m.evaluations), std::memory_order_relaxed);
-    return m.valid;
-  };
+  checks.valid = validityHook(checks.checker);
+  checks.motion_valid = motionHook(checks.checker);
+  return checks;
 }
 
 // The cube graph's classifier: the planner's usable cubes minus the grown obstacles and the
@@ -141,7 +137,7 @@ void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configur
 // One local IK step from the path's last configuration onto the last target, kept when valid,
 // collision-free in motion and nearer the target; the path is re-timed.
 void endOnTarget(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
-                 const Checks& checks, PlanResult& plan) {
+                 const Validity& valid, const MotionValidity& motion_valid, PlanResult& plan) {
   const Vector3& target = request.waypoints_m.back();
   const Configuration last = plan.path.q.back();
   IkOptions ik = planner.ik;
@@ -149,14 +145,13 @@ void endOnTarget(const ArmModel& arm, const TraceRequest& request, const Planner
   ik.max_restarts = 0;  // stay local: a small, smooth last move
   const IkResult step = solveIk(arm, last, target, ik);
   if (!(step.error_m < (tipPosition(arm, last) - target).norm())) return;
-  if (checks.valid && !checks.valid(step.q)) return;
-  if (checks.motion_valid) {
-    ++plan.motion.edges_checked;
-    if (!checks.motion_valid(last, step.q)) {
-      ++plan.motion.edges_rejected;
-      return;
-    }
-  }
+  if (valid && !valid(step.q)) return;
+  MotionCounts counts;
+  const MotionValidity counted = countedMotions(motion_valid, counts);
+  const bool moves = !counted || counted(last, step.q);
+  plan.motion.edges_checked += counts.checked;
+  plan.motion.edges_rejected += counts.rejected;
+  if (!moves) return;
   std::vector<Configuration> q = plan.path.q;
   q.push_back(step.q);
   setPath(arm, timeMetricOf(arm, planner), std::move(q), plan);
@@ -188,15 +183,8 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   o.length_limit_m = arm.lengthLimit();
   o.seed = planner.seed;
   o.should_stop = planner.should_stop;
-  MotionPredicate counted;
-  if (checks.motion_valid) {
-    counted = [&](const Configuration& a, const Configuration& b) {
-      ++plan.motion.edges_checked;
-      const bool ok = checks.motion_valid(a, b);
-      if (!ok) ++plan.motion.edges_rejected;
-      return ok;
-    };
-  }
+  MotionCounts counts;
+  const MotionValidity counted = countedMotions(checks.motion_valid, counts);
   ShortcutResult r = shortcutPath(plan.path.q, counted, o);
   if (goal && !(plan.path.q.back() == *goal) && (!counted || counted(plan.path.q.back(), *goal))) {
     std::vector<Configuration> to_goal = plan.path.q;
@@ -204,6 +192,8 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
     ShortcutResult g = shortcutPath(to_goal, counted, o);
     if (g.cost_after_s < r.cost_after_s) r = std::move(g);
   }
+  plan.motion.edges_checked += counts.checked;
+  plan.motion.edges_rejected += counts.rejected;
   if (!(r.cost_after_s < plan.cost_s)) return;
   setPath(arm, o.time, std::move(r.path), plan);
 }
@@ -321,7 +311,7 @@ class TraceRun {
     path_options_.connectivity = options.connectivity;
     classify_ = makeClassifier(arm, grid_, request.obstacles.empty() ? nullptr : &cube_obstacles_,
                                options, reach, table, &banned_, path_options_);
-    makeChecks(arm, request, options, checks_);
+    checks_ = makeChecks(arm, request, options);
     if (bf_) planner_.table = table;
     planner_.motion_valid = checks_.motion_valid;
     if (!request.point_to_point && options.tracing_tube) enforceTube();
@@ -358,8 +348,8 @@ class TraceRun {
     result_.layered_planned = result_.diagnostics.planned();
     if (result_.diagnostics.planned()) {
       if (request_.end_on_target && request_.goal_configurations.empty()) {
-        Checks last_step{std::nullopt, checks_.valid, planner_.motion_valid};  // with the tube
-        endOnTarget(arm_, request_, planner_, last_step, result_.plan);
+        // With the tube's check (planner_.motion_valid).
+        endOnTarget(arm_, request_, planner_, checks_.valid, planner_.motion_valid, result_.plan);
       }
       result_.seed_cost_s = result_.plan.cost_s;
       const auto shortcut_started = std::chrono::steady_clock::now();
@@ -477,12 +467,13 @@ class TraceRun {
 
   // The work bound without a stop hook: our checker's clearance evaluations are counted.
   bool budgeted() const {
-    return !planner_.should_stop && checks_.checker && !options_.motion_valid &&
-           options_.max_evaluations_without_stop > 0;
+    return !planner_.should_stop && checks_.obstacles && options_.max_evaluations_without_stop > 0;
   }
   // True once the call's motion checks have spent @p evaluations clearance evaluations.
   StopCondition workBound(std::uint64_t evaluations) const {
-    return [counter = checks_.evaluations, evaluations] { return counter->load() >= evaluations; };
+    return [checker = checks_.obstacles, evaluations] {
+      return checker->evaluations() >= evaluations;
+    };
   }
   // The improving rounds' stop: the caller's, or without one the work bound (the rounds run
   // one search at a time then, so the count at each poll does not depend on the threads).
@@ -672,13 +663,8 @@ class TraceRun {
   // path (empty: none) and its cost in @p cost.
   std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost,
                                          int first_round = 0, int last_round = -1) {
-    MotionPredicate counted;
-    if (checks_.motion_valid) {
-      counted = [this](const Configuration& a, const Configuration& b) {
-        ++result_.detour_checks;
-        return checks_.motion_valid(a, b);
-      };
-    }
+    MotionCounts counts;
+    const MotionValidity counted = countedMotions(checks_.motion_valid, counts);
     ShortcutOptions so;
     so.time = timeMetricOf(arm_, planner_);
     so.length_limit_m = arm_.lengthLimit();
@@ -712,6 +698,7 @@ class TraceRun {
       report(current, cost);
       if (!checks_.motion_valid) break;  // free space: the straight motion is final
     }
+    result_.detour_checks += static_cast<int>(counts.checked.load());
     return current;
   }
 
@@ -719,7 +706,8 @@ class TraceRun {
   // (each with its own seed; the fastest path wins, the first on a tie); else one search.
   DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
     const int checks = options_.detour_checks / kRounds;
-    const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
+    const bool parallel = anytime && (!checks_.checker || checks_.checker->threadSafe());
+    const int searches = parallel ? detail::resolveThreads(options_.detour_threads) : 1;
     std::vector<DetourResult> found(static_cast<std::size_t>(searches));
     PlannerOptions planner = planner_;
     planner.should_stop = improvingStop();
@@ -753,12 +741,7 @@ class TraceRun {
     go.goal.seed = planner_.seed;
     go.max_goal_jumps = options_.goal_jumps;
     go.goal.should_stop = planner_.should_stop;
-    ConfigurationPredicate valid = checks_.valid;
-    if (planner_.should_stop) {
-      valid = [this](const Configuration& q) {
-        return !planner_.should_stop() && (!checks_.valid || checks_.valid(q));
-      };
-    }
+    const Validity valid = stopAware(checks_.valid, planner_.should_stop);
     GoalShortcutResult r =
         shortcutToGoal(arm_, path, request_.waypoints_m.back(), valid, counted, go);
     if (!r.reaches_goal) {  // cannot happen for a detour path (it ends within the tolerance)

@@ -3,6 +3,7 @@
 // status and reason are derived from it; set up so that the failure is known in advance.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/outcome.hpp"
 #include "continuum/planning/trace.hpp"
+#include "continuum/planning/validity.hpp"
 #include "continuum/workspace/reachability.hpp"
 #include "support/small_road.hpp"
 
@@ -132,13 +134,15 @@ TEST(Outcome, GoalConfigurationsThatAllCollideAreInvalidGoal) {
   request.goal_configurations = {goal};
   continuum::TraceOptions o = fastOptions();
   o.planner.start = start;
-  o.valid = [goal](const Configuration& q) { return (q - goal).norm() > 1e-9; };
-  o.motion_valid = [](const Configuration&, const Configuration&) { return true; };
+  o.validity = std::make_shared<continuum::FunctionValidity>(
+      [goal](const Configuration& q) { return (q - goal).norm() > 1e-9; },
+      [](const Configuration&, const Configuration&) { return true; }, true);
   const continuum::TraceResult r = continuum::planTrace(kArm, request, o, &reach(), nullptr);
   expectConsistent(r);
   EXPECT_EQ(r.outcome(), PlanOutcome::InvalidGoal) << r.reason;
   // The check can fail: the same goal, valid, plans.
-  o.valid = {};
+  o.validity = std::make_shared<continuum::FunctionValidity>(
+      continuum::Validity{}, [](const Configuration&, const Configuration&) { return true; }, true);
   const continuum::TraceResult free = continuum::planTrace(kArm, request, o, &reach(), nullptr);
   expectConsistent(free);
   EXPECT_EQ(free.outcome(), PlanOutcome::Planned) << free.reason;
@@ -149,8 +153,9 @@ TEST(Outcome, MotionsThatAreAllRejectedAreABlockedMotionNamingTheCubes) {
   request.waypoints_m = shortLine();
   continuum::TraceOptions o = fastOptions();
   o.tracing_tube = false;
-  o.valid = [](const Configuration&) { return true; };
-  o.motion_valid = [](const Configuration&, const Configuration&) { return false; };
+  o.validity = std::make_shared<continuum::FunctionValidity>(
+      [](const Configuration&) { return true; },
+      [](const Configuration&, const Configuration&) { return false; }, true);
   const continuum::TraceResult r = continuum::planTrace(kArm, request, o, &reach(), nullptr);
   expectConsistent(r);
   ASSERT_EQ(r.outcome(), PlanOutcome::BlockedMotion) << r.reason;

@@ -114,8 +114,9 @@ continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks
     continuum::CollisionOptions c;
     c.margin_m = kMargin;
     auto checker = std::make_shared<continuum::CollisionChecker>(kArm, s.spheres, c);
-    o.valid = [checker](const Configuration& q) { return checker->isValid(q); };
-    o.motion_valid = [](const Configuration&, const Configuration&) { return true; };
+    o.validity = std::make_shared<continuum::FunctionValidity>(
+        [checker](const Configuration& q) { return checker->isValid(q); },
+        [](const Configuration&, const Configuration&) { return true; }, true);
   }
   const bool bf = kind == PlannerKind::BruteForce;
   return continuum::planTrace(kArm, r, o, bf ? nullptr : &reach(), bf ? &table() : nullptr);

@@ -29,11 +29,9 @@
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/planning/validity.hpp"
 
 namespace continuum {
-
-/// A configuration predicate (true = acceptable, e.g. collision-free). Empty = all acceptable.
-using ConfigurationPredicate = std::function<bool(const Configuration&)>;
 
 /// Solves tip IK like solveIk (projected Levenberg-Marquardt with an active set, no restarts),
 /// but within the box |q_j - centre_j| <= half_width_m intersected with the feasible set

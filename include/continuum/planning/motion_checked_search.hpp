@@ -18,13 +18,9 @@
 #include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/planning/layered_graph.hpp"
+#include "continuum/planning/validity.hpp"
 
 namespace continuum {
-
-/// Collision-free predicate over straight C-space motions from -> to [m] (both endpoints are
-/// valid configurations). Must be thread-safe, e.g. CollisionChecker::motionValid. Empty: every
-/// motion is free.
-using MotionValidity = std::function<bool(const Configuration&, const Configuration&)>;
 
 /// What the motion checks of one planning call did.
 struct MotionCheckStats {

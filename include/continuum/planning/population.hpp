@@ -27,12 +27,9 @@
 #include "continuum/common/types.hpp"
 #include "continuum/model/arm_model.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
+#include "continuum/planning/validity.hpp"
 
 namespace continuum {
-
-/// Collision-free predicate over configurations [m]. Must be thread-safe (it is called from
-/// several threads at once), e.g. CollisionChecker::isValid. An empty function accepts all.
-using Validity = std::function<bool(const Configuration&)>;
 
 /// Global-IK (random starts for every cube) or Sequential-IK (random starts for the first cube,
 /// then each configuration of the previous layer as a start).

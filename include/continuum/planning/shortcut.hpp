@@ -42,12 +42,9 @@
 #include "continuum/common/stop.hpp"
 #include "continuum/common/types.hpp"
 #include "continuum/planning/layered_graph.hpp"
+#include "continuum/planning/validity.hpp"
 
 namespace continuum {
-
-/// True when the straight C-space motion from the first to the second configuration (both ends
-/// included) is acceptable, e.g. collision-free along its whole length. Empty = always.
-using MotionPredicate = std::function<bool(const Configuration&, const Configuration&)>;
 
 /// Options of shortcutPath.
 struct ShortcutOptions {

@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "continuum/planning/lookup_table.hpp"
 #include "continuum/planning/outcome.hpp"
 #include "continuum/planning/planner.hpp"
+#include "continuum/planning/validity.hpp"
 #include "continuum/workspace/collision.hpp"
 #include "continuum/workspace/cube_path.hpp"
 #include "continuum/workspace/reachability.hpp"
@@ -138,8 +140,8 @@ struct TraceOptions {
   std::function<void(const std::vector<Configuration>& path, double cost_s)> on_path;
   int max_detour_rounds = 64;  ///< rounds at most with improve_until_stopped, >= 2
   /// With improve_until_stopped: independent detour searches per round (seeds of their own),
-  /// each on its own thread, the fastest path kept; 0 = one per core. More than 1 needs
-  /// thread-safe valid and motion_valid (ours are; OMPL's DiscreteMotionValidator is not).
+  /// each on its own thread, the fastest path kept; 0 = one per core. With a validity that is
+  /// not threadSafe() one search per round, whatever this says.
   int detour_threads = 1;
   double layered_budget_s = 0.5;
   /// The work bound without a caller's should_stop (e.g. the CLI without --time-limit), with
@@ -150,12 +152,13 @@ struct TraceOptions {
   /// where the work done so far does not depend on the threads, so the result depends neither
   /// on the machine's speed nor on the thread count. 0 = unbounded.
   std::uint64_t max_evaluations_without_stop = 200000;
-  /// Validity from outside (e.g. an OMPL validity checker), used instead of the obstacles'
-  /// CollisionChecker: valid (configurations) and motion_valid (straight motions), both
-  /// thread-safe. When set, request.obstacles only shape the cube graph. Empty: derived from
-  /// the obstacles and the margin.
-  Validity valid;
-  MotionValidity motion_valid;
+  /// Validity from outside (e.g. the OMPL adapter's), used instead of the obstacles' checker:
+  /// its configuration and motion checks; the detour searches run on several threads only
+  /// when it is threadSafe(). When set, request.obstacles only shape the cube graph, and the
+  /// work budget max_evaluations_without_stop does not apply (its evaluations are not ours to
+  /// count). Null: an ObstacleValidity of the obstacles, the margin and motion_tolerance_m
+  /// (none without obstacles: every configuration and motion valid).
+  std::shared_ptr<const ValidityChecker> validity;
 };
 
 enum class TraceStatus { Planned, NoPath };

@@ -276,9 +276,11 @@ class CubePlannerBase : public ompl::base::Planner {
   continuum::TraceOptions roadOptions(const continuum::Configuration& start,
                                       const continuum::StopCondition& stop,
                                       continuum::TraceRequest& request) const;
-  /// The road's validity from the space's checker; true when it is a ContinuumValidityChecker
-  /// (thread-safe checks, ours), false for another (through the SpaceInformation).
-  bool roadValidity(continuum::TraceRequest& request, continuum::TraceOptions& options) const;
+  /// The road's validity: for a ContinuumValidityChecker an ObstacleValidity of its collision
+  /// checker (thread-safe; its obstacles, margin and samples also set in @p request and
+  /// @p options), else a SpaceValidity through the SpaceInformation (not thread-safe).
+  std::shared_ptr<const continuum::ValidityChecker> roadValidity(
+      continuum::TraceRequest& request, continuum::TraceOptions& options) const;
   /// Copies what the road did into last_run_.
   void recordRun(const continuum::TraceResult& result);
   /// Adds the road's path as an approximate solution (it misses the goal, or a motion is
