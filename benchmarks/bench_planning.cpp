@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
         request.point_to_point = scenario.group == ScenarioGroup::Obstacles;
         request.obstacles = scenario.obstacles;
         TraceOptions options;
-        options.safety_margin_m = scenario.safety_margin_m;
+        options.validity.safety_margin_m = scenario.safety_margin_m;
         options.planner.kind = kind;
         options.planner.per_cube = per_cube;
         options.planner.threads = threads;

@@ -480,24 +480,25 @@ int run(const Settings& s) {
           request.goal_tolerance_m = s.goal_tolerance_m;
           if (goal_configuration && lb.found) request.goal_configurations = {lb.q};
           continuum::TraceOptions options;
-          options.safety_margin_m = s.safety_margin_m;
+          options.validity.safety_margin_m = s.safety_margin_m;
           options.planner.kind = continuum::parsePlannerKind(kind);
           options.planner.start = c.start;
           options.planner.per_cube = s.per_cube;
           options.planner.threads = s.threads;
           options.planner.seed = continuum::childSeed(s.seed, 2000000 + n);
           options.planner.bf_neighbourhood = 0;
-          if (s.detour_checks >= 0) options.detour_checks = s.detour_checks;
-          if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
+          if (s.detour_checks >= 0) options.refinement.detour_checks = s.detour_checks;
+          if (s.layered_budget_s >= 0.0) options.budget.layered_s = s.layered_budget_s;
           if (s.evaluation_budget >= 0) {
-            options.max_evaluations_without_stop =
+            options.budget.max_evaluations_without_stop =
                 static_cast<std::uint64_t>(s.evaluation_budget);
           }
-          if (s.trace_goal_jumps >= 0) options.goal_jumps = s.trace_goal_jumps;
-          options.detours = s.detours;
-          options.improve_until_stopped = s.anytime;
-          options.detour_threads = s.threads;
-          if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
+          if (s.trace_goal_jumps >= 0) options.refinement.goal_jumps = s.trace_goal_jumps;
+          options.refinement.detours = s.detours;
+          options.anytime.improve_until_stopped = s.anytime;
+          options.anytime.threads = s.threads;
+          if (s.pure_seed)
+            options.refinement.time_optimal_goal = options.refinement.shortcut = false;
           options.planner.should_stop =
               continuum::StopCondition::after(s.time_limit_s - s.stop_margin_s);
           if (s.cpu_clock) {  // one planner thread: all its work is on this thread
@@ -508,13 +509,13 @@ int run(const Settings& s) {
           }
           if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
             options.planner.should_stop = nullptr;
-            options.improve_until_stopped = false;
-            options.detour_threads = 1;
+            options.anytime.improve_until_stopped = false;
+            options.anytime.threads = 1;
           }
           const bool bf = kind == "bf";
-          options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
+          options.cube_path.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
-          options.on_path = [&row, started](const std::vector<Configuration>&, double) {
+          options.anytime.on_path = [&row, started](const std::vector<Configuration>&, double) {
             if (std::isnan(row.first_path_s)) row.first_path_s = seconds(started);
           };
           const double cpu_started = processCpuSeconds();

@@ -282,7 +282,8 @@ int main(int argc, char** argv) {
     std::string kind;
     const continuum::TraceRequest request = randomRequest(arm, problem_rng, &kind);
     continuum::TraceOptions options;
-    options.safety_margin_m = problem_rng.below(4) == 0 ? 0.0 : problem_rng.uniform(0.0, 0.02);
+    options.validity.safety_margin_m =
+        problem_rng.below(4) == 0 ? 0.0 : problem_rng.uniform(0.0, 0.02);
     const std::uint64_t planner = problem_rng.below(10);
     options.planner.kind = planner < 5   ? continuum::PlannerKind::IkSequential
                            : planner < 8 ? continuum::PlannerKind::IkGlobal
@@ -309,7 +310,7 @@ int main(int argc, char** argv) {
           options.planner.kind == continuum::PlannerKind::BruteForce ? &table : nullptr);
       if (result.planned()) {
         ++t.planned;
-        check(arm, result.plan.path, request.obstacles, options.safety_margin_m, t);
+        check(arm, result.plan.path, request.obstacles, options.validity.safety_margin_m, t);
       } else {
         ++t.no_path;
         if (result.plan.stopped) ++t.stopped;

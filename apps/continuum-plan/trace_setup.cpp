@@ -212,11 +212,11 @@ std::optional<continuum::Configuration> startOf(const continuum::ArmModel& arm,
 continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const TraceCliOptions& o,
                                      double safety_margin) {
   continuum::TraceOptions t;
-  t.cube_size_m = parsePositive(o.cube_size, "--cube-size");
-  if (t.cube_size_m > 0.2) throw InputError("--cube-size must be at most 0.2 m");
-  t.safety_margin_m = safety_margin;
-  t.time_optimal_goal = !o.pure_seed;
-  t.shortcut = !o.pure_seed;
+  t.cube_path.cube_size_m = parsePositive(o.cube_size, "--cube-size");
+  if (t.cube_path.cube_size_m > 0.2) throw InputError("--cube-size must be at most 0.2 m");
+  t.validity.safety_margin_m = safety_margin;
+  t.refinement.time_optimal_goal = !o.pure_seed;
+  t.refinement.shortcut = !o.pure_seed;
   t.planner.kind = continuum::parsePlannerKind(o.planner);
   t.planner.per_cube = o.per_cube;
   t.planner.min_per_cube = std::min(t.planner.min_per_cube, o.per_cube);
@@ -226,15 +226,15 @@ continuum::TraceOptions traceOptions(const continuum::ArmModel& arm, const Trace
   (void)continuum::timeMetricOf(arm, t.planner);  // validates V_th and V_delta
   if (!o.tube.empty()) {
     const std::optional<double> tube = parseTubeRadius(o.tube, "--tube");
-    t.tracing_tube = tube.has_value();
-    t.tube_radius_m = tube.value_or(0.0);
+    t.tube.enabled = tube.has_value();
+    t.tube.radius_m = tube.value_or(0.0);
   }
   t.planner.bf_neighbourhood = o.bf_neighbourhood;
   t.planner.seed = o.seed;
   t.planner.threads = o.threads;
   if (!o.time_limit.empty()) {
-    t.improve_until_stopped = true;
-    t.detour_threads = o.threads;  // our collision checker is thread-safe
+    t.anytime.improve_until_stopped = true;
+    t.anytime.threads = o.threads;  // our collision checker is thread-safe
   }
   return t;
 }
@@ -255,9 +255,10 @@ TraceSetup makeTraceSetup(const continuum::ArmModel& arm, const TraceCliOptions&
   const continuum::TraceOptions& t = setup.options;
   const auto t0 = std::chrono::steady_clock::now();
   if (t.planner.kind == continuum::PlannerKind::BruteForce) {
-    setup.table = lookupTableFor(arm, t.cube_size_m, o.lut_samples, o.lut_file, o.threads);
+    setup.table =
+        lookupTableFor(arm, t.cube_path.cube_size_m, o.lut_samples, o.lut_file, o.threads);
   } else {
-    setup.reach = reachabilityFor(arm, t.cube_size_m, o.reach_cache, o.reach_samples);
+    setup.reach = reachabilityFor(arm, t.cube_path.cube_size_m, o.reach_cache, o.reach_samples);
   }
   setup.setup_time_s = secondsSince(t0);
   return setup;

@@ -233,8 +233,8 @@ ViewerScene traceScene(const std::string& title, const std::string& name,
   scene.trajectories.push_back({name, viewerColour(0), "", path, {}, {}});
   scene.obstacles = obstacles;
   scene.target_m = target_m;
-  scene.safety_margin_m = options.safety_margin_m;
-  scene.collision_samples_per_section = options.body_samples_per_section;
+  scene.safety_margin_m = options.validity.safety_margin_m;
+  scene.collision_samples_per_section = options.validity.body_samples_per_section;
   return scene;
 }
 

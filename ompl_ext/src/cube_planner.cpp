@@ -309,18 +309,18 @@ std::shared_ptr<const continuum::ValidityChecker> CubePlannerBase::roadValidity(
   if (ours == nullptr) return std::make_shared<const SpaceValidity>(si_);
   const std::shared_ptr<const continuum::CollisionChecker> collision = ours->collisionCheckerPtr();
   request.obstacles = collision->obstacles();
-  options.safety_margin_m = collision->options().margin_m;
-  options.body_samples_per_section = collision->options().samples_per_section;
-  return std::make_shared<const continuum::ObstacleValidity>(collision, options.motion_tolerance_m,
-                                                             arm().lengthLimit());
+  options.validity.safety_margin_m = collision->options().margin_m;
+  options.validity.body_samples_per_section = collision->options().samples_per_section;
+  return std::make_shared<const continuum::ObstacleValidity>(
+      collision, options.validity.motion_tolerance_m, arm().lengthLimit());
 }
 
 continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
                                                     const continuum::StopCondition& stop,
                                                     continuum::TraceRequest& request) const {
   continuum::TraceOptions options;
-  options.cube_size_m = cube_size_m_;
-  options.max_cube_repairs = max_cube_repairs_;
+  options.cube_path.cube_size_m = cube_size_m_;
+  options.cube_path.max_repairs = max_cube_repairs_;
   options.planner.per_cube = configurations_per_cube_;
   options.planner.metric = continuum::parseEdgeMetric(metric_);
   options.planner.v_th_mps = v_th_mps_;
@@ -332,8 +332,8 @@ continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
   options.planner.should_stop = stop;
   // Anytime rounds (runRoads) run one detour search per thread when the validity is
   // thread-safe (ours; planTrace runs one at a time for the space's own checks).
-  options.validity = roadValidity(request, options);
-  options.detour_threads = threads_;
+  options.validity.checker = roadValidity(request, options);
+  options.anytime.threads = threads_;
   return options;
 }
 
@@ -443,7 +443,7 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   const continuum::StopCondition stop = continuum::StopCondition::onFlag(threshold_met_) |
                                         continuum::StopCondition([&ptc] { return ptc.eval(); });
   continuum::TraceOptions options = roadOptions(start, stop, request);
-  options.improve_until_stopped = optimizing;
+  options.anytime.improve_until_stopped = optimizing;
   std::shared_ptr<const continuum::ReachabilityMap> reach;
   std::shared_ptr<const continuum::LookupTable> table;
   configureRoad(options, reach, table);
@@ -452,7 +452,7 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   const ob::OptimizationObjectivePtr cost_objective =
       objective ? objective : std::make_shared<TimeMetricObjective>(si_, timeMetric());
   int added = 0;
-  options.on_path = [&](const std::vector<Configuration>& q, double /*cost_s*/) {
+  options.anytime.on_path = [&](const std::vector<Configuration>& q, double /*cost_s*/) {
     if (offerSolution(q, request, cost_objective)) ++added;
   };
   Continuation& c = continuation_;

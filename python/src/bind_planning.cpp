@@ -68,8 +68,8 @@ TraceProblem problemFrom(const continuum::ArmModel& arm, const py::object& waypo
   if (!start.is_none()) q0 = configurationFrom(arm, start, "start");
   p.problem = problemOf(std::move(target_m), std::move(spheres), point_to_point, q0);
   if (!time_limit.is_none()) {
-    p.options.improve_until_stopped = true;  // anytime, as `trace --time-limit`
-    p.options.detour_threads = threads;      // the library's collision checks are thread-safe
+    p.options.anytime.improve_until_stopped = true;  // anytime, as `trace --time-limit`
+    p.options.anytime.threads = threads;  // the library's collision checks are thread-safe
   }
   applySettings(settings, p);
   p.options.planner.min_per_cube =
@@ -97,11 +97,13 @@ continuum::TraceResult planWithoutGil(const ArmHandle& arm, TraceProblem& p, dou
   std::shared_ptr<const continuum::LookupTable> table;
   const int threads = o.planner.threads;
   if (o.planner.kind == continuum::PlannerKind::BruteForce) {
-    table = arm.lookupTable({o.cube_size_m, p.precompute.lut_samples, p.precompute.lut_file},
-                            threads, &warning);
+    table =
+        arm.lookupTable({o.cube_path.cube_size_m, p.precompute.lut_samples, p.precompute.lut_file},
+                        threads, &warning);
   } else {
-    reach = arm.reachability({o.cube_size_m, p.precompute.reach_samples, p.precompute.reach_cache},
-                             threads, &warning);
+    reach = arm.reachability(
+        {o.cube_path.cube_size_m, p.precompute.reach_samples, p.precompute.reach_cache}, threads,
+        &warning);
   }
   const auto planning_started = std::chrono::steady_clock::now();
   setup_time_s = std::chrono::duration<double>(planning_started - t0).count();

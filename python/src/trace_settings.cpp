@@ -41,26 +41,26 @@ T valueOf(const std::string& name, const py::handle& value) {
 
 const std::map<std::string, Setter>& setters() {
   static const std::map<std::string, Setter> table = {
-      CONTINUUM_SETTING(cube_size_m, double, p.options.cube_size_m),
-      CONTINUUM_SETTING(safety_margin_m, double, p.options.safety_margin_m),
-      CONTINUUM_SETTING(body_samples_per_section, int, p.options.body_samples_per_section),
-      CONTINUUM_SETTING(motion_tolerance_m, double, p.options.motion_tolerance_m),
-      CONTINUUM_SETTING(max_cube_repairs, int, p.options.max_cube_repairs),
+      CONTINUUM_SETTING(cube_size_m, double, p.options.cube_path.cube_size_m),
+      CONTINUUM_SETTING(safety_margin_m, double, p.options.validity.safety_margin_m),
+      CONTINUUM_SETTING(body_samples_per_section, int, p.options.validity.body_samples_per_section),
+      CONTINUUM_SETTING(motion_tolerance_m, double, p.options.validity.motion_tolerance_m),
+      CONTINUUM_SETTING(max_cube_repairs, int, p.options.cube_path.max_repairs),
       CONTINUUM_SETTING(max_cube_repairs_with_insurance, int,
-                        p.options.max_cube_repairs_with_insurance),
-      CONTINUUM_SETTING(tracing_tube, bool, p.options.tracing_tube),
-      CONTINUUM_SETTING(tube_radius_m, double, p.options.tube_radius_m),
-      CONTINUUM_SETTING(time_optimal_goal, bool, p.options.time_optimal_goal),
-      CONTINUUM_SETTING(shortcut, bool, p.options.shortcut),
-      CONTINUUM_SETTING(refined_cube_path_weight, double, p.options.refined_cube_path_weight),
-      CONTINUUM_SETTING(detours, bool, p.options.detours),
-      CONTINUUM_SETTING(goal_jumps, int, p.options.goal_jumps),
-      CONTINUUM_SETTING(detour_first_checks, int, p.options.detour_first_checks),
-      CONTINUUM_SETTING(detour_checks, int, p.options.detour_checks),
-      CONTINUUM_SETTING(improve_until_stopped, bool, p.options.improve_until_stopped),
-      CONTINUUM_SETTING(max_detour_rounds, int, p.options.max_detour_rounds),
-      CONTINUUM_SETTING(detour_threads, int, p.options.detour_threads),
-      CONTINUUM_SETTING(layered_budget_s, double, p.options.layered_budget_s),
+                        p.options.cube_path.max_repairs_with_insurance),
+      CONTINUUM_SETTING(tracing_tube, bool, p.options.tube.enabled),
+      CONTINUUM_SETTING(tube_radius_m, double, p.options.tube.radius_m),
+      CONTINUUM_SETTING(time_optimal_goal, bool, p.options.refinement.time_optimal_goal),
+      CONTINUUM_SETTING(shortcut, bool, p.options.refinement.shortcut),
+      CONTINUUM_SETTING(refined_cube_path_weight, double, p.options.cube_path.refined_weight),
+      CONTINUUM_SETTING(detours, bool, p.options.refinement.detours),
+      CONTINUUM_SETTING(goal_jumps, int, p.options.refinement.goal_jumps),
+      CONTINUUM_SETTING(detour_first_checks, int, p.options.refinement.detour_first_checks),
+      CONTINUUM_SETTING(detour_checks, int, p.options.refinement.detour_checks),
+      CONTINUUM_SETTING(improve_until_stopped, bool, p.options.anytime.improve_until_stopped),
+      CONTINUUM_SETTING(max_detour_rounds, int, p.options.anytime.max_rounds),
+      CONTINUUM_SETTING(detour_threads, int, p.options.anytime.threads),
+      CONTINUUM_SETTING(layered_budget_s, double, p.options.budget.layered_s),
       CONTINUUM_SETTING(per_cube, int, p.options.planner.per_cube),
       CONTINUUM_SETTING(min_per_cube, int, p.options.planner.min_per_cube),
       CONTINUUM_SETTING(max_extra_solves, int, p.options.planner.max_extra_solves),
@@ -84,8 +84,8 @@ const std::map<std::string, Setter>& setters() {
       {"pure_seed",
        [](TraceProblem& p, const py::handle& v) {
          const bool pure = valueOf<bool>("pure_seed", v);
-         p.options.time_optimal_goal = !pure;
-         p.options.shortcut = !pure;
+         p.options.refinement.time_optimal_goal = !pure;
+         p.options.refinement.shortcut = !pure;
        }},
   };
   return table;

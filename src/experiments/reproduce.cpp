@@ -51,8 +51,8 @@ std::optional<Configuration> commonStart(const ArmModel& arm, const Scenario& sc
 
 TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cell) {
   TraceOptions options;
-  options.cube_size_m = r.options.cube_size_m;
-  options.safety_margin_m = r.scenarios[cell.scenario].safety_margin_m;
+  options.cube_path.cube_size_m = r.options.cube_size_m;
+  options.validity.safety_margin_m = r.scenarios[cell.scenario].safety_margin_m;
   options.planner.kind = reproducePlanner(cell.planner);
   options.planner.per_cube = r.settings.per_cube;
   options.planner.min_per_cube = std::min(options.planner.min_per_cube, r.settings.per_cube);
@@ -61,9 +61,9 @@ TraceOptions cellTraceOptions(const ReproduceResult& r, const ReproduceCell& cel
   options.planner.bf_neighbourhood = r.options.bf_neighbourhood;
   // Table II: the seed columns are the seed's point-to-point method (as --pure-seed); the
   // project's road only in the "ours" cells.
-  options.time_optimal_goal = options.shortcut = cell.ours;
-  options.tracing_tube = r.options.tracing_tube;
-  options.tube_radius_m = r.options.tube_radius_m;
+  options.refinement.time_optimal_goal = options.refinement.shortcut = cell.ours;
+  options.tube.enabled = r.options.tracing_tube;
+  options.tube.radius_m = r.options.tube_radius_m;
   return options;
 }
 

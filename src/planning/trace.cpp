@@ -37,34 +37,37 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   if (!(request.goal_tolerance_m > 0.0) || !std::isfinite(request.goal_tolerance_m)) {
     throw InputError("the goal tolerance must be positive and finite [m]");
   }
-  if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
+  if (!(options.validity.motion_tolerance_m > 0.0) ||
+      !std::isfinite(options.validity.motion_tolerance_m)) {
     throw InputError("the motion tolerance must be positive and finite [m]");
   }
-  if (!(options.tube_radius_m >= 0.0) || !std::isfinite(options.tube_radius_m)) {
-    throw InputError("the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
-                     "diagonal), got " + std::to_string(options.tube_radius_m));
+  if (!(options.tube.radius_m >= 0.0) || !std::isfinite(options.tube.radius_m)) {
+    throw InputError(
+        "the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
+        "diagonal), got " +
+        std::to_string(options.tube.radius_m));
   }
-  if (options.max_cube_repairs < 0 || options.max_cube_repairs_with_insurance < 0) {
+  if (options.cube_path.max_repairs < 0 || options.cube_path.max_repairs_with_insurance < 0) {
     throw InputError("max_cube_repairs and max_cube_repairs_with_insurance must be >= 0");
   }
-  if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
-  if (options.improve_until_stopped && options.max_detour_rounds < 2) {
+  if (options.refinement.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
+  if (options.anytime.improve_until_stopped && options.anytime.max_rounds < 2) {
     throw InputError("max_detour_rounds must be >= 2, got " +
-                     std::to_string(options.max_detour_rounds));
+                     std::to_string(options.anytime.max_rounds));
   }
-  if (options.detour_threads < 0) {
+  if (options.anytime.threads < 0) {
     throw InputError("detour_threads must be >= 0 (0 = all cores), got " +
-                     std::to_string(options.detour_threads));
+                     std::to_string(options.anytime.threads));
   }
   const bool bf = options.planner.kind == PlannerKind::BruteForce;
   if (bf && table == nullptr) throw InputError("the bf planner needs a look-up table");
   if (!bf && reach == nullptr) throw InputError("the IK planners need a reachability map");
-  if (bf && std::abs(table->cubeSize() - options.cube_size_m) > 1e-12) {
+  if (bf && std::abs(table->cubeSize() - options.cube_path.cube_size_m) > 1e-12) {
     throw InputError("the look-up table was binned with cube size " +
                      std::to_string(table->cubeSize()) + " m, not " +
-                     std::to_string(options.cube_size_m) + " m");
+                     std::to_string(options.cube_path.cube_size_m) + " m");
   }
-  if (!bf && std::abs(reach->grid().cubeSize() - options.cube_size_m) > 1e-12) {
+  if (!bf && std::abs(reach->grid().cubeSize() - options.cube_path.cube_size_m) > 1e-12) {
     throw InputError("the reachability map's cube size differs from the planning cube size");
   }
 }
@@ -82,15 +85,15 @@ struct Checks {
 
 Checks makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options) {
   Checks checks;
-  if (options.validity) {
-    checks.checker = options.validity;
+  if (options.validity.checker) {
+    checks.checker = options.validity.checker;
   } else if (!request.obstacles.empty()) {
     CollisionOptions collision;
-    collision.margin_m = options.safety_margin_m;
-    collision.samples_per_section = options.body_samples_per_section;
+    collision.margin_m = options.validity.safety_margin_m;
+    collision.samples_per_section = options.validity.body_samples_per_section;
     checks.obstacles = std::make_shared<const ObstacleValidity>(
         std::make_shared<const CollisionChecker>(arm, request.obstacles, collision),
-        options.motion_tolerance_m);
+        options.validity.motion_tolerance_m);
     checks.checker = checks.obstacles;
   }
   checks.valid = validityHook(checks.checker);
@@ -302,24 +305,25 @@ class TraceRun {
         options_(options),
         started_(std::chrono::steady_clock::now()),
         bf_(options.planner.kind == PlannerKind::BruteForce),
-        grid_(bf_ ? WorkspaceGrid(options.cube_size_m) : reach->grid()),
-        cube_obstacles_(cubeObstaclesForArm(
-            grid_, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m)),
+        grid_(bf_ ? WorkspaceGrid(options.cube_path.cube_size_m) : reach->grid()),
+        cube_obstacles_(cubeObstaclesForArm(grid_, request.obstacles,
+                                            arm.parameters().body_radius_m,
+                                            options.validity.safety_margin_m)),
         planner_(options.planner),
         refine_(request.point_to_point && options.planner.start.has_value()),
-        use_detours_(refine_ && options.shortcut && options.detours) {
-    path_options_.connectivity = options.connectivity;
+        use_detours_(refine_ && options.refinement.shortcut && options.refinement.detours) {
+    path_options_.connectivity = options.cube_path.connectivity;
     classify_ = makeClassifier(arm, grid_, request.obstacles.empty() ? nullptr : &cube_obstacles_,
                                options, reach, table, &banned_, path_options_);
     checks_ = makeChecks(arm, request, options);
     if (bf_) planner_.table = table;
     planner_.motion_valid = checks_.motion_valid;
-    if (!request.point_to_point && options.tracing_tube) enforceTube();
+    if (!request.point_to_point && options.tube.enabled) enforceTube();
     planner_.goal_layer = request.goal_configurations;
-    if (refine_ && (options.time_optimal_goal || options.shortcut)) {
-      path_options_.heuristic_weight = options.refined_cube_path_weight;
+    if (refine_ && (options.refinement.time_optimal_goal || options.refinement.shortcut)) {
+      path_options_.heuristic_weight = options.cube_path.refined_weight;
     }
-    if (refine_ && options.shortcut && planner_.metric == EdgeMetric::Time) {
+    if (refine_ && options.refinement.shortcut && planner_.metric == EdgeMetric::Time) {
       // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
       // its first-order form, one state per vertex instead of up to 729 sign patterns.
       planner_.metric = EdgeMetric::TimeFirstOrder;
@@ -328,7 +332,7 @@ class TraceRun {
   }
 
   TraceResult run() {
-    if (refine_ && options_.time_optimal_goal && request_.goal_configurations.empty()) {
+    if (refine_ && options_.refinement.time_optimal_goal && request_.goal_configurations.empty()) {
       const auto goal_started = std::chrono::steady_clock::now();
       fast_goal_ = addTimeOptimalGoal(arm_, request_, checks_, planner_, result_);
       result_.goal_time_s = secondsSince(goal_started);
@@ -337,7 +341,7 @@ class TraceRun {
     if (use_detours_) {  // the insurance path
       const auto detour_started = std::chrono::steady_clock::now();
       insurance_ = detours(arm_, request_, planner_, checks_, detour_goals_, {}, true,
-                           options_.detour_first_checks, childSeed(planner_.seed, 0xD1));
+                           options_.refinement.detour_first_checks, childSeed(planner_.seed, 0xD1));
       result_.detour_checks += insurance_.checks;
       result_.detour_time_s += secondsSince(detour_started);
       if (insurance_.found) report(insurance_.path, insurance_.cost_s);
@@ -353,7 +357,7 @@ class TraceRun {
       }
       result_.seed_cost_s = result_.plan.cost_s;
       const auto shortcut_started = std::chrono::steady_clock::now();
-      if (refine_ && options_.shortcut) {
+      if (refine_ && options_.refinement.shortcut) {
         shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
       }
       result_.shortcut_time_s += secondsSince(shortcut_started);
@@ -406,9 +410,11 @@ class TraceRun {
 
   // The tube's motion check before the collision check (it is the cheaper one); counted.
   void enforceTube() {
-    const double radius = options_.tube_radius_m > 0.0 ? options_.tube_radius_m
-                                                       : defaultTubeRadius(options_.cube_size_m);
-    tube_.emplace(arm_, tubePolyline(arm_, request_, planner_), radius, options_.motion_tolerance_m);
+    const double radius = options_.tube.radius_m > 0.0
+                              ? options_.tube.radius_m
+                              : defaultTubeRadius(options_.cube_path.cube_size_m);
+    tube_.emplace(arm_, tubePolyline(arm_, request_, planner_), radius,
+                  options_.validity.motion_tolerance_m);
     result_.tube_radius_m = radius;
     planner_.motion_valid = [this](const Configuration& a, const Configuration& b) {
       ++tube_checks_;
@@ -423,9 +429,10 @@ class TraceRun {
   // The plan's largest deviation from the target (tube on or off); with the tube, a path of one
   // row (no motion checked) whose row is outside is no path.
   void measureDeviation() {
-    const TracingTube measure = tube_ ? *tube_
-                                      : TracingTube(arm_, tubePolyline(arm_, request_, planner_),
-                                                    defaultTubeRadius(options_.cube_size_m));
+    const TracingTube measure =
+        tube_ ? *tube_
+              : TracingTube(arm_, tubePolyline(arm_, request_, planner_),
+                            defaultTubeRadius(options_.cube_path.cube_size_m));
     result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
     if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
       result_.diagnostics = diagnose(PlanOutcome::OutsideTube,
@@ -460,14 +467,15 @@ class TraceRun {
     if (!(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
     reported_cost_s_ = cost_s;
     reported_path_ = path;
-    if (options_.on_path) options_.on_path(path, cost_s);
+    if (options_.anytime.on_path) options_.anytime.on_path(path, cost_s);
   }
 
-  bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
+  bool anytime() const { return options_.anytime.improve_until_stopped && planner_.should_stop; }
 
   // The work bound without a stop hook: our checker's clearance evaluations are counted.
   bool budgeted() const {
-    return !planner_.should_stop && checks_.obstacles && options_.max_evaluations_without_stop > 0;
+    return !planner_.should_stop && checks_.obstacles &&
+           options_.budget.max_evaluations_without_stop > 0;
   }
   // True once the call's motion checks have spent @p evaluations clearance evaluations.
   StopCondition workBound(std::uint64_t evaluations) const {
@@ -478,7 +486,7 @@ class TraceRun {
   // The improving rounds' stop: the caller's, or without one the work bound (the rounds run
   // one search at a time then, so the count at each poll does not depend on the threads).
   StopCondition improvingStop() const {
-    if (budgeted()) return workBound(options_.max_evaluations_without_stop);
+    if (budgeted()) return workBound(options_.budget.max_evaluations_without_stop);
     return planner_.should_stop;
   }
 
@@ -489,7 +497,7 @@ class TraceRun {
   void improveInsurance() {
     const auto started = std::chrono::steady_clock::now();
     early_cost_s_ = insurance_.cost_s;
-    const int first = options_.max_detour_rounds;
+    const int first = options_.anytime.max_rounds;
     early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
     result_.detour_time_s += secondsSince(started);
   }
@@ -513,14 +521,15 @@ class TraceRun {
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
     if (use_detours_ && insurance_.found && budgeted()) {
-      layered.out_of_work = workBound(options_.max_evaluations_without_stop / 2);
+      layered.out_of_work = workBound(options_.budget.max_evaluations_without_stop / 2);
     }
-    if (use_detours_ && insurance_.found && options_.layered_budget_s > 0.0 &&
+    if (use_detours_ && insurance_.found && options_.budget.layered_s > 0.0 &&
         planner_.should_stop) {
       layered.should_stop =
           planner_.should_stop |
-          StopCondition::at(started_ + std::chrono::duration_cast<StopCondition::Clock::duration>(
-                                           std::chrono::duration<double>(options_.layered_budget_s)));
+          StopCondition::at(started_ +
+                            std::chrono::duration_cast<StopCondition::Clock::duration>(
+                                std::chrono::duration<double>(options_.budget.layered_s)));
     }
     return layered;
   }
@@ -545,8 +554,8 @@ class TraceRun {
         break;
       }
       result_.cube_path = std::move(cube_path);
-      result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m, options_.cube_size_m,
-                                    checks_.valid, layered);
+      result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m,
+                                    options_.cube_path.cube_size_m, checks_.valid, layered);
       if (tube_ && !result_.plan.planned() && result_.plan.motions_blocked &&
           result_.plan.failed_layer >= 0 && tube_rejections_.load() > 0) {
         result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
@@ -593,9 +602,10 @@ class TraceRun {
   // Whether the failed plan's cube is to be banned and the cube path re-planned; a stop that
   // ends the repairs makes the outcome Stopped (a repair might have planned).
   bool repairNext(const PlannerOptions& layered) {
-    const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
-                                                         options_.max_cube_repairs_with_insurance)
-                                             : options_.max_cube_repairs;
+    const int max_repairs = insurance_.found
+                                ? std::min(options_.cube_path.max_repairs,
+                                           options_.cube_path.max_repairs_with_insurance)
+                                : options_.cube_path.max_repairs;
     if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) {
       return false;
     }
@@ -633,7 +643,7 @@ class TraceRun {
     if (anytime()) {  // further rounds from the best so far, while should_stop allows
       double more_cost = path.empty() ? std::numeric_limits<double>::infinity() : cost;
       std::vector<Configuration> more = detourRounds(path.empty() ? initial : path, more_cost,
-                                                     kRounds, options_.max_detour_rounds);
+                                                     kRounds, options_.anytime.max_rounds);
       if (!more.empty()) {
         path = std::move(more);
         cost = more_cost;
@@ -673,7 +683,7 @@ class TraceRun {
     std::vector<Configuration> current;
     const bool anytime = this->anytime();
     const int rounds =
-        last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
+        last_round >= 0 ? last_round : (anytime ? options_.anytime.max_rounds : kRounds);
     for (int round = first_round; round < rounds; ++round) {
       if (so.should_stop && so.should_stop()) break;
       const auto detour_started = std::chrono::steady_clock::now();
@@ -705,9 +715,9 @@ class TraceRun {
   // One round's detour search from @p from. Anytime rounds run one search per planner thread
   // (each with its own seed; the fastest path wins, the first on a tie); else one search.
   DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
-    const int checks = options_.detour_checks / kRounds;
+    const int checks = options_.refinement.detour_checks / kRounds;
     const bool parallel = anytime && (!checks_.checker || checks_.checker->threadSafe());
-    const int searches = parallel ? detail::resolveThreads(options_.detour_threads) : 1;
+    const int searches = parallel ? detail::resolveThreads(options_.anytime.threads) : 1;
     std::vector<DetourResult> found(static_cast<std::size_t>(searches));
     PlannerOptions planner = planner_;
     planner.should_stop = improvingStop();
@@ -729,7 +739,7 @@ class TraceRun {
   // to their own time-optimal goal configurations (goal configuration searches stop-aware).
   double finish(const std::vector<Configuration>& path, const MotionPredicate& counted,
                 const ShortcutOptions& so, std::vector<Configuration>& out) {
-    if (!request_.goal_configurations.empty() || options_.goal_jumps <= 0) {
+    if (!request_.goal_configurations.empty() || options_.refinement.goal_jumps <= 0) {
       ShortcutResult r = shortcutPath(path, counted, so);
       out = std::move(r.path);
       return r.cost_after_s;
@@ -739,7 +749,7 @@ class TraceRun {
     go.goal.tolerance_m = 0.5 * request_.goal_tolerance_m;
     go.goal.v_th_mps = so.time.v_th_mps;
     go.goal.seed = planner_.seed;
-    go.max_goal_jumps = options_.goal_jumps;
+    go.max_goal_jumps = options_.refinement.goal_jumps;
     go.goal.should_stop = planner_.should_stop;
     const Validity valid = stopAware(checks_.valid, planner_.should_stop);
     GoalShortcutResult r =

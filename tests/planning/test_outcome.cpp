@@ -117,7 +117,7 @@ TEST(Outcome, ACollidingStartIsInvalidStart) {
   request.obstacles = {s};
   continuum::TraceOptions o = fastOptions();
   o.planner.start = start;
-  o.max_cube_repairs = 0;
+  o.cube_path.max_repairs = 0;
   const continuum::TraceResult r = continuum::planTrace(kArm, request, o, &reach(), nullptr);
   expectConsistent(r);
   EXPECT_EQ(r.outcome(), PlanOutcome::InvalidStart) << r.reason;
@@ -134,14 +134,14 @@ TEST(Outcome, GoalConfigurationsThatAllCollideAreInvalidGoal) {
   request.goal_configurations = {goal};
   continuum::TraceOptions o = fastOptions();
   o.planner.start = start;
-  o.validity = std::make_shared<continuum::FunctionValidity>(
+  o.validity.checker = std::make_shared<continuum::FunctionValidity>(
       [goal](const Configuration& q) { return (q - goal).norm() > 1e-9; },
       [](const Configuration&, const Configuration&) { return true; }, true);
   const continuum::TraceResult r = continuum::planTrace(kArm, request, o, &reach(), nullptr);
   expectConsistent(r);
   EXPECT_EQ(r.outcome(), PlanOutcome::InvalidGoal) << r.reason;
   // The check can fail: the same goal, valid, plans.
-  o.validity = std::make_shared<continuum::FunctionValidity>(
+  o.validity.checker = std::make_shared<continuum::FunctionValidity>(
       continuum::Validity{}, [](const Configuration&, const Configuration&) { return true; }, true);
   const continuum::TraceResult free = continuum::planTrace(kArm, request, o, &reach(), nullptr);
   expectConsistent(free);
@@ -152,8 +152,8 @@ TEST(Outcome, MotionsThatAreAllRejectedAreABlockedMotionNamingTheCubes) {
   continuum::TraceRequest request;
   request.waypoints_m = shortLine();
   continuum::TraceOptions o = fastOptions();
-  o.tracing_tube = false;
-  o.validity = std::make_shared<continuum::FunctionValidity>(
+  o.tube.enabled = false;
+  o.validity.checker = std::make_shared<continuum::FunctionValidity>(
       [](const Configuration&) { return true; },
       [](const Configuration&, const Configuration&) { return false; }, true);
   const continuum::TraceResult r = continuum::planTrace(kArm, request, o, &reach(), nullptr);

@@ -86,9 +86,9 @@ continuum::TraceOptions optionsFor(PlannerKind kind) {
   o.planner.kind = kind;
   o.planner.per_cube = 30;
   o.planner.threads = 2;
-  o.safety_margin_m = kMargin;
+  o.validity.safety_margin_m = kMargin;
   if (kind == PlannerKind::BruteForce) {
-    o.cube_size_m = 0.03;
+    o.cube_path.cube_size_m = 0.03;
     o.planner.bf_neighbourhood = 0;
   }
   return o;
@@ -109,12 +109,12 @@ continuum::TraceResult plan(const Scene& s, PlannerKind kind, bool motion_checks
   const continuum::TraceRequest r = requestFor(s);
   continuum::TraceOptions o = optionsFor(kind);
   o.planner.start = s.start;
-  o.time_optimal_goal = o.shortcut = !pure_seed;
+  o.refinement.time_optimal_goal = o.refinement.shortcut = !pure_seed;
   if (!motion_checks) {  // the old vertex-only road, as a negative control
     continuum::CollisionOptions c;
     c.margin_m = kMargin;
     auto checker = std::make_shared<continuum::CollisionChecker>(kArm, s.spheres, c);
-    o.validity = std::make_shared<continuum::FunctionValidity>(
+    o.validity.checker = std::make_shared<continuum::FunctionValidity>(
         [checker](const Configuration& q) { return checker->isValid(q); },
         [](const Configuration&, const Configuration&) { return true; }, true);
   }
@@ -191,7 +191,7 @@ TEST(TraceGuarantee, TheDetourSearchesKeepItWhenTheyFinishOrReplaceTheLayeredSta
       continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
       o.planner.start = s.start;
       if (starve) {  // the budget applies under a caller's stop hook (a time limit)
-        o.layered_budget_s = 1e-9;
+        o.budget.layered_s = 1e-9;
         o.planner.should_stop = [] { return false; };
       }
       const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
@@ -227,7 +227,7 @@ TEST(TraceGuarantee, TheWorkBoundWithoutAStopIsDeterministicAndIndependentOfTheT
         continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
         o.planner.start = s.start;
         o.planner.threads = threads;
-        o.max_evaluations_without_stop = budget;
+        o.budget.max_evaluations_without_stop = budget;
         results.push_back(continuum::planTrace(kArm, r, o, &reach(), nullptr));
         const continuum::TraceResult& res = results.back();
         ASSERT_TRUE(res.planned()) << "seed " << seed;
@@ -257,7 +257,7 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
       const continuum::TraceRequest r = requestFor(s);
       continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
       o.planner.start = s.start;
-      o.goal_jumps = jumps;
+      o.refinement.goal_jumps = jumps;
       const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
       planned = planned && res.planned();
       if (!res.planned()) continue;
@@ -282,7 +282,7 @@ TEST(TraceGuarantee, GoalJumpsKeepIt) {
   r.waypoints_m = {Vector3(0.1, 0.1, 0.7), Vector3(0.1, -0.1, 0.7)};
   r.point_to_point = true;
   continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
-  o.goal_jumps = -1;
+  o.refinement.goal_jumps = -1;
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 
@@ -305,9 +305,9 @@ TEST(TraceGuarantee, AnytimeRoundsOnlyImproveTheTwoRoundsAndKeepIt) {
       o.planner.start = s.start;
       o.planner.threads = 1;  // the poll count, and so the stop, is then deterministic
       o.planner.should_stop = stopAfterPolls(2000000);
-      o.layered_budget_s = 0.0;  // no clock: only the hook stops
-      o.improve_until_stopped = anytime == 1;
-      o.max_detour_rounds = 6;
+      o.budget.layered_s = 0.0;  // no clock: only the hook stops
+      o.anytime.improve_until_stopped = anytime == 1;
+      o.anytime.max_rounds = 6;
       res[anytime] = continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
     }
     if (!res[0].planned()) continue;
@@ -341,8 +341,8 @@ TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
     const Scene s = randomScene(seed);
     continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
     o.planner.start = s.start;
-    o.improve_until_stopped = true;
-    o.detour_threads = 2;
+    o.anytime.improve_until_stopped = true;
+    o.anytime.threads = 2;
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::chrono::duration<double>(limit_s));
@@ -364,12 +364,12 @@ TEST(TraceGuarantee, ParallelAnytimeRoundsStopAtTheLimitAndKeepIt) {
   }
   EXPECT_GE(planned, 1);
   continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
-  o.improve_until_stopped = true;
-  o.max_detour_rounds = 1;
+  o.anytime.improve_until_stopped = true;
+  o.anytime.max_rounds = 1;
   const continuum::TraceRequest r = requestFor(randomScene(71));
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
-  o.max_detour_rounds = 8;
-  o.detour_threads = -1;
+  o.anytime.max_rounds = 8;
+  o.anytime.threads = -1;
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 
@@ -414,7 +414,7 @@ TEST(TraceGuarantee, BlockedLayersGiveANoPathNamingTheCubes) {
   r.obstacles = {wall};
   continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
   o.planner.start = s.start;
-  o.max_cube_repairs = 0;
+  o.cube_path.max_repairs = 0;
   const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
   // The start itself collides with the sphere on its body: a clear no-path.
   EXPECT_FALSE(res.planned());
@@ -480,11 +480,11 @@ TEST(TraceGuarantee, EveryReportedPathIsCheckedFasterThanTheLastAndTheLastIsRetu
     o.planner.start = s.start;
     o.planner.threads = 1;
     o.planner.should_stop = stopAfterPolls(2000000);
-    o.layered_budget_s = 0.0;
-    o.improve_until_stopped = true;
-    o.max_detour_rounds = 4;
+    o.budget.layered_s = 0.0;
+    o.anytime.improve_until_stopped = true;
+    o.anytime.max_rounds = 4;
     std::vector<std::pair<std::vector<Configuration>, double>> reports;
-    o.on_path = [&](const std::vector<Configuration>& q, double cost_s) {
+    o.anytime.on_path = [&](const std::vector<Configuration>& q, double cost_s) {
       reports.emplace_back(q, cost_s);
     };
     const continuum::TraceRequest request = requestFor(s);
@@ -526,7 +526,7 @@ TEST(TraceGuarantee, InFreeSpaceTheStraightMotionToTheTimeOptimalGoalIsFinal) {
     continuum::TraceOptions o = optionsFor(PlannerKind::IkSequential);
     o.planner.start = s.start;
     int reports = 0;
-    o.on_path = [&](const std::vector<Configuration>&, double) { ++reports; };
+    o.anytime.on_path = [&](const std::vector<Configuration>&, double) { ++reports; };
     const continuum::TraceResult r =
         continuum::planTrace(kArm, requestFor(s), o, &reach(), nullptr);
     ASSERT_TRUE(r.planned()) << k;

@@ -224,9 +224,9 @@ continuum::TraceResult traceShape(const std::vector<Vector3>& target, PlannerKin
   o.planner.min_per_cube = 5;
   o.planner.threads = 2;
   o.planner.seed = seed;
-  o.tracing_tube = tube;
+  o.tube.enabled = tube;
   const bool bf = kind == PlannerKind::BruteForce;
-  o.cube_size_m = bf ? 0.03 : kCube;
+  o.cube_path.cube_size_m = bf ? 0.03 : kCube;
   if (bf) o.planner.bf_neighbourhood = 0;
   return continuum::planTrace(kArm, r, o, bf ? nullptr : &reach(), bf ? &table() : nullptr);
 }
@@ -282,8 +282,8 @@ TEST(TracingTube, TooNarrowATubeIsANoPathNamingTheCubes) {
   continuum::TraceOptions o;
   o.planner.per_cube = 10;
   o.planner.threads = 2;
-  o.cube_size_m = kCube;
-  o.tube_radius_m = 1e-4;  // far below the cubes: no row is inside
+  o.cube_path.cube_size_m = kCube;
+  o.tube.radius_m = 1e-4;  // far below the cubes: no row is inside
   const continuum::TraceResult res = continuum::planTrace(kArm, r, o, &reach(), nullptr);
   std::printf("narrow: cube path %.2f s, %.2f s total, population %.2f s, search %.2f s, checks %llu, %s\n",
               res.cube_path_time_s, res.total_time_s, res.plan.population_time_s, res.plan.search_time_s,
@@ -293,7 +293,7 @@ TEST(TracingTube, TooNarrowATubeIsANoPathNamingTheCubes) {
   EXPECT_EQ(res.diagnostics.cube_centres_m.size(), 2u);
   EXPECT_NE(res.reason.find("tracing tube"), std::string::npos) << res.reason;
   EXPECT_NE(res.reason.find("cube centre"), std::string::npos) << res.reason;
-  o.tube_radius_m = -1.0;
+  o.tube.radius_m = -1.0;
   EXPECT_THROW(continuum::planTrace(kArm, r, o, &reach(), nullptr), continuum::InputError);
 }
 

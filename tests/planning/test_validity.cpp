@@ -176,11 +176,11 @@ continuum::TraceResult planRecordingThreads(bool thread_safe, int detour_threads
   o.planner.threads = 1;
   o.planner.start = start;
   o.planner.should_stop = continuum::StopCondition::afterPolls(1000000000);  // set, never fires
-  o.time_optimal_goal = false;
-  o.improve_until_stopped = true;
-  o.max_detour_rounds = 6;
-  o.detour_threads = detour_threads;
-  o.validity = std::make_shared<const FunctionValidity>(
+  o.refinement.time_optimal_goal = false;
+  o.anytime.improve_until_stopped = true;
+  o.anytime.max_rounds = 6;
+  o.anytime.threads = detour_threads;
+  o.validity.checker = std::make_shared<const FunctionValidity>(
       continuum::Validity{},
       [&record](const Configuration&, const Configuration&) {
         std::lock_guard<std::mutex> lock(record.mutex);

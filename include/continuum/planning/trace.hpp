@@ -57,61 +57,74 @@ struct TraceRequest {
   std::vector<Configuration> goal_configurations;
 };
 
-/// Options of planTrace.
-struct TraceOptions {
+/// The cube path: its grid, its graph, its search and its repairs.
+struct CubePathSettings {
   double cube_size_m = kSeedCubeSize_m;  ///< cube edge [m]
+  Connectivity connectivity = Connectivity::Full26;
+  /// Point to point, refined (time_optimal_goal or shortcut): weighted A* for the cube path
+  /// (CubePathOptions::heuristic_weight; the seed's shortest cube path with 1). Around the
+  /// unreachable middle of the workspace the shortest path explores up to ~10^5 cubes (0.7 s);
+  /// the shortcut replaces most of the path anyway.
+  double refined_weight = 2.0;
+  /// Cube repair, for point-to-point problems and problems with obstacles: when a cube's layer
+  /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
+  /// re-planned around it, at most this many times (0 = never).
+  int max_repairs = 30;
+  /// The work bound of the layered stage when the detour search's first path (the insurance,
+  /// RefinementSettings::detours) is already there: at most this many cube repairs (>= 0)
+  /// instead of max_repairs. A count, not a clock, so the result stays independent of the
+  /// machine's speed; the repairs re-fill every layer, and a stage that needs many of them
+  /// rarely gives the fastest path.
+  int max_repairs_with_insurance = 0;
+};
+
+/// What the plan must respect: the obstacles' margin and how the body and its motions are
+/// checked, or a checker from outside.
+struct ValiditySettings {
   /// Safety margin [m] added to every obstacle: configurations must keep their body this far
   /// from the spheres, and a cube is unusable when the margin- and body-radius-grown spheres
   /// reach into it (cubeObstaclesForArm).
   double safety_margin_m = 0.01;
   int body_samples_per_section = 8;  ///< backbone samples (capsules) per section for collisions
-  Connectivity connectivity = Connectivity::Full26;
-  PlannerOptions planner;  ///< which planner and its settings
   /// Motion checks: an accepted motion's capsules come at most this much nearer an obstacle
   /// than the margin (CollisionChecker::checkMotion) [m], > 0.
   double motion_tolerance_m = 1e-4;
-  /// Tracing (not point to point): the tracing tube (tracing_tube.hpp) is enforced inside the
-  /// layered search like the motion check: an edge whose straight motion takes the tip farther
-  /// than tube_radius_m (+ motion_tolerance_m) from the target polyline is unusable. false:
-  /// the seed's method as written (the trajectory's rows lie in the target's cubes, the motions
-  /// between them are not constrained).
-  bool tracing_tube = true;
-  double tube_radius_m = 0.0;  ///< [m], >= 0; 0 = one cube diagonal, sqrt(3) x cube_size_m
-  /// Cube repair, for point-to-point problems and problems with obstacles: when a cube's layer
-  /// is empty or no collision-free motion reaches it, the cube is banned and the cube path
-  /// re-planned around it, at most this many times (0 = never).
-  int max_cube_repairs = 30;
-  /// The work bound of the layered stage when the detour search's first path (the insurance,
-  /// `detours`) is already there: at most this many cube repairs (>= 0) instead of
-  /// max_cube_repairs. A count, not a clock, so the result stays independent of the machine's
-  /// speed; the repairs re-fill every layer, and a stage that needs many of them rarely gives
-  /// the fastest path.
-  int max_cube_repairs_with_insurance = 0;
-  /// Point to point with a start configuration, beyond the seed's method (both on by default;
-  /// `pure_seed` turns both off for the reproduction): the last cube's layer also holds the
-  /// time-optimal goal configuration (timeOptimalGoalConfiguration: the valid IK solution of the
-  /// goal nearest the start in max_j |q_j - q0_j|), and the planned path is shortcut under the
-  /// time metric (shortcutPath), every new motion checked like the layered graph's.
+  /// Validity from outside (e.g. the OMPL adapter's), used instead of the obstacles' checker:
+  /// its configuration and motion checks; the detour searches run on several threads only
+  /// when it is threadSafe(). When set, request.obstacles only shape the cube graph, and the
+  /// work budget WorkBudgetSettings::max_evaluations_without_stop does not apply (its
+  /// evaluations are not ours to count). Null: an ObstacleValidity of the obstacles, the
+  /// margin and motion_tolerance_m (none without obstacles: everything valid).
+  std::shared_ptr<const ValidityChecker> checker;
+};
+
+/// Tracing (not point to point): the tracing tube (tracing_tube.hpp) is enforced inside the
+/// layered search like the motion check: an edge whose straight motion takes the tip farther
+/// than radius_m (+ motion_tolerance_m) from the target polyline is unusable.
+struct TubeSettings {
+  /// false: the seed's method as written (the trajectory's rows lie in the target's cubes,
+  /// the motions between them are not constrained).
+  bool enabled = true;
+  double radius_m = 0.0;  ///< [m], >= 0; 0 = one cube diagonal, sqrt(3) x cube_size_m
+};
+
+/// Point to point with a start configuration, beyond the seed's method: the time-optimal goal,
+/// the shortcut, the detour searches and the goal jumps that refine the layered path.
+struct RefinementSettings {
+  /// Both on by default (`pure_seed` turns both off for the reproduction): the last cube's
+  /// layer also holds the time-optimal goal configuration (timeOptimalGoalConfiguration: the
+  /// valid IK solution of the goal nearest the start in max_j |q_j - q0_j|), and the planned
+  /// path is shortcut under the time metric (shortcutPath), every new motion checked like the
+  /// layered graph's.
   bool time_optimal_goal = true;
   bool shortcut = true;
-  /// Point to point, refined (time_optimal_goal or shortcut): weighted A* for the cube path
-  /// (CubePathOptions::heuristic_weight; the seed's shortest cube path with 1). Around the
-  /// unreachable middle of the workspace the shortest path explores up to ~10^5 cubes (0.7 s);
-  /// the shortcut replaces most of the path anyway.
-  double refined_cube_path_weight = 2.0;
-  /// Point to point with a start, with shortcut on: detour searches (searchDetours,
-  /// detour_search.hpp), every motion checked like the layered graph's. Before the layered
-  /// stage a first one, which stops at its first path (at most detour_first_checks motion
-  /// checks), insures against the layered stage running out of time: when that stage is
-  /// stopped or finds no path, its path is returned. After the layered stage and the shortcut,
-  /// a second one (at most detour_checks checks) improves the faster of the two paths; the
-  /// result is shortcut once more. false: the layered road alone (as before).
-  /// With detours and a caller's should_stop (a time limit), the layered stage (with its cube
-  /// repairs) is stopped once the call has run this long [s] when the first detour search found
-  /// a path (0 = only the caller's should_stop), leaving the rest of the time to the second
-  /// detour search; the layered path is rarely the fastest once refined. Without should_stop
-  /// (e.g. reproduce) the layered stage always runs to its end, so results do not depend on
-  /// the machine's speed.
+  /// With shortcut on: detour searches (searchDetours, detour_search.hpp), every motion checked
+  /// like the layered graph's. Before the layered stage a first one, which stops at its first
+  /// path (at most detour_first_checks motion checks), insures against the layered stage
+  /// running out of time: when that stage is stopped or finds no path, its path is returned.
+  /// After the layered stage and the shortcut, a second one (at most detour_checks checks)
+  /// improves the faster of the two paths; the result is shortcut once more. false: the
+  /// layered road alone.
   bool detours = true;
   /// With detours and a free end (no request.goal_configurations), > 0: each detour round's
   /// path is finished by shortcutToGoal (goal_shortcut.hpp) with at most this many goal jumps
@@ -125,11 +138,20 @@ struct TraceOptions {
   /// round searches from the last one's shortcut path); a round that brings no progress ends
   /// them.
   int detour_checks = 3000;
-  /// Anytime improvement, with detours and a caller's should_stop (a time limit): the rounds
-  /// go on, each with a fresh seed and from the best path so far, until should_stop fires or
-  /// max_detour_rounds have run, whether or not a round brings progress. The result then
-  /// depends on the machine's speed. false (default): the two rounds above.
+};
+
+/// Anytime improvement and the paths reported on the way.
+struct AnytimeSettings {
+  /// With detours and a caller's should_stop (a time limit): the rounds go on, each with a
+  /// fresh seed and from the best path so far, until should_stop fires or max_rounds have run,
+  /// whether or not a round brings progress. The result then depends on the machine's speed.
+  /// false (default): the two rounds of RefinementSettings::detour_checks.
   bool improve_until_stopped = false;
+  int max_rounds = 64;  ///< rounds at most with improve_until_stopped, >= 2
+  /// With improve_until_stopped: independent detour searches per round (seeds of their own),
+  /// each on its own thread, the fastest path kept; 0 = one per core. With a validity checker
+  /// that is not threadSafe() one search per round, whatever this says.
+  int threads = 1;
   /// Called on the calling thread each time the call holds a path faster than the last one it
   /// reported: the first path that reaches the target (tip within request.goal_tolerance_m of
   /// the last target point, or on a goal configuration) as soon as it is found, then every
@@ -138,12 +160,18 @@ struct TraceOptions {
   /// duration under the time rule [s]. The returned path is the last one reported whenever
   /// one was. Empty: not called.
   std::function<void(const std::vector<Configuration>& path, double cost_s)> on_path;
-  int max_detour_rounds = 64;  ///< rounds at most with improve_until_stopped, >= 2
-  /// With improve_until_stopped: independent detour searches per round (seeds of their own),
-  /// each on its own thread, the fastest path kept; 0 = one per core. With a validity that is
-  /// not threadSafe() one search per round, whatever this says.
-  int detour_threads = 1;
-  double layered_budget_s = 0.5;
+};
+
+/// How much work the layered stage and the improving rounds may spend once the detour search's
+/// first path insures the call.
+struct WorkBudgetSettings {
+  /// With detours and a caller's should_stop (a time limit), the layered stage (with its cube
+  /// repairs) is stopped once the call has run this long [s] when the first detour search found
+  /// a path (0 = only the caller's should_stop), leaving the rest of the time to the second
+  /// detour search; the layered path is rarely the fastest once refined. Without should_stop
+  /// (e.g. reproduce) the layered stage always runs to its end, so results do not depend on
+  /// the machine's speed.
+  double layered_s = 0.5;
   /// The work bound without a caller's should_stop (e.g. the CLI without --time-limit), with
   /// detours among obstacles and the obstacles' own checker: clearance evaluations of the
   /// motion checks over the call (MotionCheck::evaluations, each a few microseconds). Once the
@@ -152,14 +180,23 @@ struct TraceOptions {
   /// where the work done so far does not depend on the threads, so the result depends neither
   /// on the machine's speed nor on the thread count. 0 = unbounded.
   std::uint64_t max_evaluations_without_stop = 200000;
-  /// Validity from outside (e.g. the OMPL adapter's), used instead of the obstacles' checker:
-  /// its configuration and motion checks; the detour searches run on several threads only
-  /// when it is threadSafe(). When set, request.obstacles only shape the cube graph, and the
-  /// work budget max_evaluations_without_stop does not apply (its evaluations are not ours to
-  /// count). Null: an ObstacleValidity of the obstacles, the margin and motion_tolerance_m
-  /// (none without obstacles: every configuration and motion valid).
-  std::shared_ptr<const ValidityChecker> validity;
 };
+
+/// The settings of planTrace, one struct per stage (defaults in their members): a caller sets
+/// e.g. `settings.refinement.detours`. The problem itself is the TraceRequest (or a
+/// PlanningProblem); the start configuration and the stop condition are in planner.
+struct PlanSettings {
+  CubePathSettings cube_path;
+  ValiditySettings validity;
+  PlannerOptions planner;  ///< the layers (population or BF table) and the layered search
+  TubeSettings tube;
+  RefinementSettings refinement;
+  AnytimeSettings anytime;
+  WorkBudgetSettings budget;
+};
+
+/// The settings' earlier name.
+using TraceOptions = PlanSettings;
 
 enum class TraceStatus { Planned, NoPath };
 
