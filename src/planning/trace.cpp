@@ -7,19 +7,18 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <optional>
 #include <set>
 
 #include "continuum/common/error.hpp"
-#include "common/parallel.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/detour_search.hpp"
 #include "continuum/planning/goal_configuration.hpp"
-#include "continuum/planning/goal_shortcut.hpp"
 #include "continuum/planning/obstacle_validity.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/planning/tracing_tube.hpp"
+#include "planning/detour_rounds.hpp"
+#include "planning/path_reporter.hpp"
 
 namespace continuum {
 namespace {
@@ -201,24 +200,6 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   setPath(arm, o.time, std::move(r.path), plan);
 }
 
-// A detour search (searchDetours) from the start to the goal, every motion checked.
-DetourResult detours(const ArmModel& arm, const TraceRequest& request,
-                     const PlannerOptions& planner, const Checks& checks,
-                     const std::vector<Configuration>& goals,
-                     const std::vector<Configuration>& initial, bool first_only, int max_checks,
-                     std::uint64_t seed) {
-  DetourOptions o;
-  o.time = timeMetricOf(arm, planner);
-  o.goal.tolerance_m = 0.5 * request.goal_tolerance_m;
-  o.sample_goal_configurations = request.goal_configurations.empty();
-  o.max_checks = max_checks;
-  o.stop_at_first = first_only;
-  o.seed = seed;
-  o.should_stop = planner.should_stop;
-  return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial,
-                       checks.valid, checks.motion_valid, o);
-}
-
 // Whether a failed plan may be repaired by banning its failed cube and re-planning.
 bool repairable(const TraceRequest& request, const TraceResult& result,
                 const std::set<CubeIndex>& banned) {
@@ -311,7 +292,8 @@ class TraceRun {
                                             options.validity.safety_margin_m)),
         planner_(options.planner),
         refine_(request.point_to_point && options.planner.start.has_value()),
-        use_detours_(refine_ && options.refinement.shortcut && options.refinement.detours) {
+        use_detours_(refine_ && options.refinement.shortcut && options.refinement.detours),
+        reporter_(arm, request, options.anytime.on_path) {
     path_options_.connectivity = options.cube_path.connectivity;
     classify_ = makeClassifier(arm, grid_, request.obstacles.empty() ? nullptr : &cube_obstacles_,
                                options, reach, table, &banned_, path_options_);
@@ -340,11 +322,12 @@ class TraceRun {
     }
     if (use_detours_) {  // the insurance path
       const auto detour_started = std::chrono::steady_clock::now();
-      insurance_ = detours(arm_, request_, planner_, checks_, detour_goals_, {}, true,
-                           options_.refinement.detour_first_checks, childSeed(planner_.seed, 0xD1));
+      insurance_ = detail::searchFromStart(detourContext(), detour_goals_, {}, true,
+                                           options_.refinement.detour_first_checks,
+                                           childSeed(planner_.seed, 0xD1), planner_.should_stop);
       result_.detour_checks += insurance_.checks;
       result_.detour_time_s += secondsSince(detour_started);
-      if (insurance_.found) report(insurance_.path, insurance_.cost_s);
+      if (insurance_.found) reporter_.report(insurance_.path, insurance_.cost_s);
       if (insurance_.found && atLowerBound(insurance_.cost_s)) return finishAtLowerBound();
       if (insurance_.found && anytime()) improveInsurance();
     }
@@ -361,7 +344,7 @@ class TraceRun {
         shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
       }
       result_.shortcut_time_s += secondsSince(shortcut_started);
-      report(result_.plan.path.q, result_.plan.cost_s);
+      reporter_.report(result_.plan.path.q, result_.plan.cost_s);
     }
     if (use_detours_) refineWithDetours();
     return finishRun();
@@ -377,10 +360,11 @@ class TraceRun {
     if (result_.diagnostics.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
-      report(result_.plan.path.q, result_.plan.cost_s);
-      if (!reported_path_.empty() && !(reported_path_ == result_.plan.path.q)) {
+      reporter_.report(result_.plan.path.q, result_.plan.cost_s);
+      const std::vector<Configuration>& reported = reporter_.last();
+      if (!reported.empty() && !(reported == result_.plan.path.q)) {
         // A tie with the last reported path (faster ones are reported above): return that one.
-        setPath(arm_, timeMetricOf(arm_, planner_), reported_path_, result_.plan);
+        setPath(arm_, timeMetricOf(arm_, planner_), reported, result_.plan);
         result_.tip_error_m =
             (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
         result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
@@ -447,29 +431,6 @@ class TraceRun {
     }
   }
 
-  // Whether @p path ends on the target: on a given goal configuration, else with its tip within
-  // the goal tolerance of the last target point.
-  bool reachesTarget(const std::vector<Configuration>& path) const {
-    if (path.empty()) return false;
-    if (!request_.goal_configurations.empty()) {
-      for (const Configuration& g : request_.goal_configurations) {
-        if (path.back() == g) return true;
-      }
-      return false;
-    }
-    return (tipPosition(arm_, path.back()) - request_.waypoints_m.back()).norm() <=
-           request_.goal_tolerance_m;
-  }
-
-  // Hands @p path to options.on_path when it reaches the target and is faster than the last one.
-  void report(const std::vector<Configuration>& path, double cost_s) {
-    // Tracked with or without on_path, so that the result does not depend on it.
-    if (!(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
-    reported_cost_s_ = cost_s;
-    reported_path_ = path;
-    if (options_.anytime.on_path) options_.anytime.on_path(path, cost_s);
-  }
-
   bool anytime() const { return options_.anytime.improve_until_stopped && planner_.should_stop; }
 
   // The work bound without a stop hook: our checker's clearance evaluations are counted.
@@ -490,15 +451,15 @@ class TraceRun {
     return planner_.should_stop;
   }
 
-  // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
-  // insurance path before the layered stage, so that a short time limit ends with an improved
-  // path; the road after the layered stage is the same as without them, and their path joins
-  // it before the further anytime rounds.
+  // Anytime: kImprovingRounds improving rounds of their own (seeds after the anytime rounds') run
+  // on the insurance path before the layered stage, so that a short time limit ends with an
+  // improved path; the road after the layered stage is the same as without them, and their path
+  // joins it before the further anytime rounds.
   void improveInsurance() {
     const auto started = std::chrono::steady_clock::now();
     early_cost_s_ = insurance_.cost_s;
     const int first = options_.anytime.max_rounds;
-    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
+    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + detail::kImprovingRounds);
     result_.detour_time_s += secondsSince(started);
   }
 
@@ -634,7 +595,7 @@ class TraceRun {
       detour_goals_.push_back(result_.plan.path.q.back());
     }
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> path = detourRounds(initial, cost, 0, kRounds);
+    std::vector<Configuration> path = detourRounds(initial, cost, 0, detail::kImprovingRounds);
     if (!early_.empty()) detour_goals_.push_back(early_.back());
     if (!early_.empty() && (path.empty() || early_cost_s_ < cost)) {
       path = early_;  // the improved insurance is the best detour path so far
@@ -642,15 +603,17 @@ class TraceRun {
     }
     if (anytime()) {  // further rounds from the best so far, while should_stop allows
       double more_cost = path.empty() ? std::numeric_limits<double>::infinity() : cost;
-      std::vector<Configuration> more = detourRounds(path.empty() ? initial : path, more_cost,
-                                                     kRounds, options_.anytime.max_rounds);
+      std::vector<Configuration> more =
+          detourRounds(path.empty() ? initial : path, more_cost, detail::kImprovingRounds,
+                       options_.anytime.max_rounds);
       if (!more.empty()) {
         path = std::move(more);
         cost = more_cost;
       }
     }
     // The layered path stays when it is on target and no slower (it may have been reported).
-    const bool keep_layered = result_.diagnostics.planned() && reachesTarget(result_.plan.path.q);
+    const bool keep_layered =
+        result_.diagnostics.planned() && reporter_.reachesTarget(result_.plan.path.q);
     if (path.empty() && insurance_.found &&
         (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
       path = insurance_.path;  // no round ran (stopped) or none found a path
@@ -666,101 +629,29 @@ class TraceRun {
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
   }
 
-  static constexpr int kRounds = 2;  // the improving rounds without improve_until_stopped
+  // The detour searches' shared inputs (the call's planner options: the caller's stop).
+  detail::DetourContext detourContext() const {
+    return {arm_,
+            request_,
+            options_,
+            planner_,
+            checks_.valid,
+            checks_.motion_valid,
+            !checks_.checker || checks_.checker->threadSafe()};
+  }
 
-  // Rounds of detour search then shortcut, each round starting from the last one's path (the
-  // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
-  // path (empty: none) and its cost in @p cost.
+  // Detour rounds (detail::DetourRounds) from @p initial; their work counted in the result.
   std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost,
-                                         int first_round = 0, int last_round = -1) {
-    MotionCounts counts;
-    const MotionValidity counted = countedMotions(checks_.motion_valid, counts);
-    ShortcutOptions so;
-    so.time = timeMetricOf(arm_, planner_);
-    so.length_limit_m = arm_.lengthLimit();
-    so.alternative_ends = detour_goals_;  // goal configurations: any may end the path
-    so.should_stop = improvingStop();
-    std::vector<Configuration> current;
-    const bool anytime = this->anytime();
-    const int rounds =
-        last_round >= 0 ? last_round : (anytime ? options_.anytime.max_rounds : kRounds);
-    for (int round = first_round; round < rounds; ++round) {
-      if (so.should_stop && so.should_stop()) break;
-      const auto detour_started = std::chrono::steady_clock::now();
-      const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
-      result_.detour_time_s += secondsSince(detour_started);
-      if (!better.found) break;
-      const auto shortcut_started = std::chrono::steady_clock::now();
-      std::vector<Configuration> finished;
-      // Anytime rounds shortcut with fresh random draws; the first two as always.
-      so.seed = round < kRounds ? planner_.seed
-                                : childSeed(planner_.seed, 0x5C00 + static_cast<unsigned>(round));
-      const double finished_cost = finish(better.path, counted, so, finished);
-      result_.shortcut_time_s += secondsSince(shortcut_started);
-      const bool shorter = finished_cost < better.cost_s;
-      const double c = shorter ? finished_cost : better.cost_s;
-      if (!(c < cost - 1e-9)) {  // no progress
-        if (anytime) continue;
-        break;
-      }
-      current = shorter ? std::move(finished) : better.path;
-      cost = c;
-      report(current, cost);
-      if (!checks_.motion_valid) break;  // free space: the straight motion is final
-    }
-    result_.detour_checks += static_cast<int>(counts.checked.load());
-    return current;
-  }
-
-  // One round's detour search from @p from. Anytime rounds run one search per planner thread
-  // (each with its own seed; the fastest path wins, the first on a tie); else one search.
-  DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
-    const int checks = options_.refinement.detour_checks / kRounds;
-    const bool parallel = anytime && (!checks_.checker || checks_.checker->threadSafe());
-    const int searches = parallel ? detail::resolveThreads(options_.anytime.threads) : 1;
-    std::vector<DetourResult> found(static_cast<std::size_t>(searches));
-    PlannerOptions planner = planner_;
-    planner.should_stop = improvingStop();
-    detail::parallelFor(found.size(), searches, [&](std::size_t i) {
-      const unsigned tag = 0xD2 + static_cast<unsigned>(round) + 0x100 * static_cast<unsigned>(i);
-      found[i] = detours(arm_, request_, planner, checks_, detour_goals_, from, false, checks,
-                         childSeed(planner_.seed, tag));
-    });
-    std::size_t best = 0;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      result_.detour_checks += found[i].checks;
-      if (found[i].found && (!found[best].found || found[i].cost_s < found[best].cost_s)) best = i;
-    }
-    return std::move(found[best]);
-  }
-
-  // Shortcuts a detour path into @p out and returns its cost. With a free end (no given goal
-  // configurations) and goal_jumps > 0 through shortcutToGoal: also the jumps from its vertices
-  // to their own time-optimal goal configurations (goal configuration searches stop-aware).
-  double finish(const std::vector<Configuration>& path, const MotionPredicate& counted,
-                const ShortcutOptions& so, std::vector<Configuration>& out) {
-    if (!request_.goal_configurations.empty() || options_.refinement.goal_jumps <= 0) {
-      ShortcutResult r = shortcutPath(path, counted, so);
-      out = std::move(r.path);
-      return r.cost_after_s;
-    }
-    GoalShortcutOptions go;
-    go.shortcut = so;
-    go.goal.tolerance_m = 0.5 * request_.goal_tolerance_m;
-    go.goal.v_th_mps = so.time.v_th_mps;
-    go.goal.seed = planner_.seed;
-    go.max_goal_jumps = options_.refinement.goal_jumps;
-    go.goal.should_stop = planner_.should_stop;
-    const Validity valid = stopAware(checks_.valid, planner_.should_stop);
-    GoalShortcutResult r =
-        shortcutToGoal(arm_, path, request_.waypoints_m.back(), valid, counted, go);
-    if (!r.reaches_goal) {  // cannot happen for a detour path (it ends within the tolerance)
-      out = path;
-      const std::vector<double> t = pathStepTimes(path, so.time);
-      return std::accumulate(t.begin(), t.end(), 0.0);
-    }
-    out = std::move(r.path);
-    return r.cost_after_s;
+                                          int first_round = 0, int last_round = -1) {
+    const detail::DetourContext context = detourContext();
+    detail::DetourTally tally;
+    std::vector<Configuration> path =
+        detail::DetourRounds(context, detour_goals_, improvingStop(), anytime(), reporter_, tally)
+            .run(initial, cost, first_round, last_round);
+    result_.detour_checks += tally.checks;
+    result_.detour_time_s += tally.detour_time_s;
+    result_.shortcut_time_s += tally.shortcut_time_s;
+    return path;
   }
 
   const ArmModel& arm_;
@@ -782,8 +673,7 @@ class TraceRun {
   std::optional<TracingTube> tube_;  // tracing with the tube on
   std::atomic<std::uint64_t> tube_checks_{0}, tube_rejections_{0};
   TraceResult result_;
-  double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
-  std::vector<Configuration> reported_path_;  // the last on_path call's
+  detail::PathReporter reporter_;
   std::vector<Configuration> early_;  // anytime: the insurance improved before the layered stage
   double early_cost_s_ = 0.0;
 };
