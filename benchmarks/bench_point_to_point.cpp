@@ -94,11 +94,11 @@ struct Settings {
   int shortcut_checks = 300;       // +sc: motion-check budget per shortcut call
   int shortcut_partial = 200;      // +sc: partial-shortcut attempts per call
   bool goal_jumps = true;          // +sc: the goal-aware pass
-  int detour_checks = -1;          // TraceOptions::detour_checks (-1: the default)
-  double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
-  long long evaluation_budget = -1;  // TraceOptions::max_evaluations_without_stop (-1: default)
-  int trace_goal_jumps = -1;       // TraceOptions::goal_jumps (-1: the default)
-  bool detours = true;             // TraceOptions::detours
+  int detour_checks = -1;          // refinement.detour_checks (-1: the default)
+  double layered_budget_s = -1.0;  // budget.layered_s (-1: the default)
+  long long evaluation_budget = -1;  // budget.max_evaluations_without_stop (-1: default)
+  int trace_goal_jumps = -1;       // refinement.goal_jumps (-1: the default)
+  bool detours = true;             // refinement.detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
   bool anytime = true;             // our planners: improve until the time limit
   bool cli_default = false;        // our planners: no stop at all (the CLI without --time-limit)
@@ -319,7 +319,7 @@ struct Row {
   bool layered = false;  // the layered stage found a path
   bool detour = false;   // the returned path is the detour searches'
   double population_s = 0.0, cube_path_s = 0.0, goal_s = 0.0, detour_s = 0.0, shortcut_s = 0.0;
-  double first_path_s = NAN;  // our planners: when TraceOptions::on_path first reported a path
+  double first_path_s = NAN;  // our planners: when anytime.on_path first reported a path
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
 
@@ -766,7 +766,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--evaluation-budget", s.evaluation_budget,
                  "our planners without a stop (--cli-default): clearance evaluations of the motion "
-                 "checks per call (TraceOptions::max_evaluations_without_stop; 0 = unbounded)");
+                 "checks per call (PlanSettings::budget.max_evaluations_without_stop; 0 = unbounded)");
   app.add_option("--layered-budget", s.layered_budget_s,
                  "our planners: time budget of the layered stage once insured [s] (-1: default)")
       ->capture_default_str();
@@ -779,7 +779,7 @@ int main(int argc, char** argv) {
                "without --time-limit; --time-limit then only limits OMPL's planners)");
   app.add_flag("!--no-anytime", s.anytime,
                "our planners: stop improving after the two detour rounds instead of at the time "
-               "limit (TraceOptions::improve_until_stopped)");
+               "limit (PlanSettings::anytime.improve_until_stopped)");
   app.add_option(
          "--lb-starts", s.lb_starts,
          "LB search: random IK starts, initially and per bisection step (16 in the planners)")

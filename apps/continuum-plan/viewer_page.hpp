@@ -55,7 +55,7 @@ struct ViewerScene {
   std::vector<continuum::Vector3> target_m;    ///< target polyline [m]; may be empty
   std::vector<std::string> notes;              ///< lines shown under the title
   /// Backbone samples per section of the body's capsules for the clearance readout (the
-  /// planner's TraceOptions::body_samples_per_section).
+  /// planner's PlanSettings::validity.body_samples_per_section).
   int collision_samples_per_section = continuum::CollisionOptions{}.samples_per_section;
 };
 

@@ -496,7 +496,7 @@ class TraceRun {
   }
 
   // Cube path, layers and search; on a failed layer the cube is banned and the cube path
-  // re-planned around it (repairable, max_cube_repairs).
+  // re-planned around it (repairable, cube_path.max_repairs).
   void runLayeredStage(const PlannerOptions& layered) {
     const std::vector<Vector3> route = routeOf(arm_, grid_, request_, planner_);
     std::string first_failure;

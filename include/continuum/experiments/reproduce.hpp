@@ -62,7 +62,7 @@ struct ReproduceOptions {
   /// first seed's retimed trajectory against the mismatched plant: the "retimed" columns.
   /// 1 on, 0 off, < 0: on in the full mode, off with quick.
   int retime = -1;
-  /// Tracing scenarios (Table I): the tracing tube (TraceOptions::tracing_tube), radius
+  /// Tracing scenarios (Table I): the tracing tube (PlanSettings::tube.enabled), radius
   /// tube_radius_m (0: one cube diagonal). false: the seed's method as written.
   bool tracing_tube = true;
   double tube_radius_m = 0.0;

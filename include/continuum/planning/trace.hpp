@@ -13,9 +13,9 @@
 /// samples per section: the chords' largest distance from the arc) plus the motion tolerance
 /// (0.1 mm, the most an accepted motion's capsules come nearer than the grown spheres).
 ///
-/// Guarantee of a traced trajectory (not point to point; tracing_tube on, the default): every
+/// Guarantee of a traced trajectory (not point to point; tube.enabled, the default): every
 /// row and every state of the straight motion between consecutive rows keeps the tip within
-/// the tracing tube, radius tube_radius_m (one cube diagonal by default, 17.3 mm at 1 cm) around
+/// the tracing tube, radius tube.radius_m (one cube diagonal by default, 17.3 mm at 1 cm) around
 /// the target polyline (preceded by the start configuration's tip when a start is given), up
 /// to the motion tolerance (tracing_tube.hpp): no state's tip is farther than radius + 0.1 mm.
 #pragma once

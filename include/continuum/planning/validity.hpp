@@ -37,7 +37,7 @@ class ValidityChecker {
   /// Whether the straight motion @p from -> @p to [m] (both valid) is valid along its length.
   virtual bool isMotionValid(const Configuration& from, const Configuration& to) const = 0;
   /// Whether both checks may run on several threads at once. planTrace runs its parallel
-  /// detour searches (TraceOptions::detour_threads) only when true; populations call isValid
+  /// detour searches (PlanSettings::anytime.threads) only when true; populations call isValid
   /// from the worker pool regardless, so a checker that is not thread-safe needs threads = 1.
   /// (OMPL's DiscreteMotionValidator is not thread-safe: it keeps scratch states.)
   virtual bool threadSafe() const = 0;

@@ -74,7 +74,7 @@ ompl::base::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome);
 ///     isValid / checkMotion;
 ///  4. planTrace: cube path, layers, lazily motion-checked layered search, cube repair, the
 ///     final step; ptc is its stop hook (polled between IK solves and searches);
-///  5. every path the road reports (TraceOptions::on_path: the first one as soon as it is
+///  5. every path the road reports (PlanSettings::anytime.on_path: the first one as soon as it is
 ///     found, then each faster one) that satisfies the goal with every motion accepted by the
 ///     space's motion validator is added to the problem definition at once, as a
 ///     PlannerSolution with its cost under the problem's objective (marked optimized, and
@@ -82,7 +82,7 @@ ompl::base::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome);
 ///     definition's intermediate-solution callback;
 ///  6. with a TimeMetricObjective on the problem, the road keeps improving its path until ptc
 ///     fires or a solution meets the objective's cost threshold
-///     (TraceOptions::improve_until_stopped), and is run again with further seeds while time
+///     (PlanSettings::anytime.improve_until_stopped), and is run again with further seeds while time
 ///     remains (anytime). Without an objective (or with one whose threshold every path meets)
 ///     one road run, its solutions added as above. Any other objective is refused (ABORT,
 ///     with the reason): the road minimises the time rule only;
