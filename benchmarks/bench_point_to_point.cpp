@@ -766,7 +766,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--evaluation-budget", s.evaluation_budget,
                  "our planners without a stop (--cli-default): clearance evaluations of the motion "
-                 "checks per call (PlanSettings::budget.max_evaluations_without_stop; 0 = unbounded)");
+                 "checks per call (PlanSettings::budget.max_evaluations_without_stop; 0 = "
+                 "unbounded)");
   app.add_option("--layered-budget", s.layered_budget_s,
                  "our planners: time budget of the layered stage once insured [s] (-1: default)")
       ->capture_default_str();

@@ -82,8 +82,8 @@ ompl::base::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome);
 ///     definition's intermediate-solution callback;
 ///  6. with a TimeMetricObjective on the problem, the road keeps improving its path until ptc
 ///     fires or a solution meets the objective's cost threshold
-///     (PlanSettings::anytime.improve_until_stopped), and is run again with further seeds while time
-///     remains (anytime). Without an objective (or with one whose threshold every path meets)
+///     (PlanSettings::anytime.improve_until_stopped), and is run again with further seeds while
+///     time remains (anytime). Without an objective (or with one whose threshold every path meets)
 ///     one road run, its solutions added as above. Any other objective is refused (ABORT,
 ///     with the reason): the road minimises the time rule only;
 ///  7. when no solution satisfies the goal exactly, the road's path is added as approximate
