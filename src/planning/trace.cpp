@@ -4,11 +4,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
-#include <set>
 
 #include "continuum/common/error.hpp"
 #include "continuum/model/kinematics.hpp"
@@ -18,6 +16,7 @@
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/planning/tracing_tube.hpp"
 #include "planning/detour_rounds.hpp"
+#include "planning/layered_stage.hpp"
 #include "planning/path_reporter.hpp"
 
 namespace continuum {
@@ -100,32 +99,6 @@ Checks makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceO
   return checks;
 }
 
-// The cube graph's classifier: the planner's usable cubes minus the grown obstacles and the
-// banned cubes; the start configuration's own cube stays usable (the start is valid).
-CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
-                              const CubeObstacles* obstacles, const TraceOptions& options,
-                              const ReachabilityMap* reach, const LookupTable* table,
-                              const std::set<CubeIndex>* banned, CubePathOptions& path_options) {
-  CubeClassifier inner;
-  if (options.planner.kind == PlannerKind::BruteForce) {
-    inner = [table, obstacles](const CubeIndex& c) {
-      if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
-      return table->holdsConfigurations(c) ? CubeState::Usable : CubeState::OutOfReach;
-    };
-  } else {
-    inner = workspaceClassifier(*reach, obstacles);
-    path_options.limits = reach->bounds();
-    path_options.waypoint_fallback = ikWaypointFallback(arm, grid, options.planner.seed);
-  }
-  std::optional<CubeIndex> start_cube;
-  if (options.planner.start) start_cube = grid.cubeOf(tipPosition(arm, *options.planner.start));
-  return [inner, start_cube, banned](const CubeIndex& c) {
-    if (start_cube && c == *start_cube) return CubeState::Usable;
-    if (banned->count(c) != 0) return CubeState::Unusable;
-    return inner(c);
-  };
-}
-
 // Replaces the plan's trajectory by @p q, timed by the time rule.
 void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configuration> q,
              PlanResult& plan) {
@@ -200,32 +173,6 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   setPath(arm, o.time, std::move(r.path), plan);
 }
 
-// Whether a failed plan may be repaired by banning its failed cube and re-planning.
-bool repairable(const TraceRequest& request, const TraceResult& result,
-                const std::set<CubeIndex>& banned) {
-  const PlanResult& p = result.plan;
-  if (p.stopped || p.failed_layer < 0) return false;
-  if (!request.point_to_point && request.obstacles.empty())
-    return false;  // the seed's Table I as is
-  const CubeIndex& cube = result.cube_path.cubes[static_cast<std::size_t>(p.failed_layer)];
-  return p.failed_layer > 0 && banned.count(cube) == 0;
-}
-
-// The polyline the cube path follows: with a start configuration, point to point starts at its
-// tip, and a trace starts there when the tip is not in the first waypoint's cube.
-std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid,
-                             const TraceRequest& request, const PlannerOptions& planner) {
-  std::vector<Vector3> route = request.waypoints_m;
-  if (!planner.start) return route;
-  const Vector3 tip = tipPosition(arm, *planner.start);
-  if (request.point_to_point) {
-    route.front() = tip;
-  } else if (!(grid.cubeOf(tip) == grid.cubeOf(route.front()))) {
-    route.insert(route.begin(), tip);
-  }
-  return route;
-}
-
 // The tracing tube's polyline: the target, preceded by the start configuration's tip (the
 // trajectory begins there).
 std::vector<Vector3> tubePolyline(const ArmModel& arm, const TraceRequest& request,
@@ -236,42 +183,6 @@ std::vector<Vector3> tubePolyline(const ArmModel& arm, const TraceRequest& reque
     if (!(tip == line.front())) line.insert(line.begin(), tip);
   }
   return line;
-}
-
-std::string describeLayer(const CubePath& path, std::size_t k) {
-  const Vector3& c = path.centres_m[k];
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(),
-                c.y(), c.z());
-  return buffer;
-}
-
-// The reason of a layer pair that no motion joins inside the tube (and collision-free).
-std::string tubeBlockedReason(const CubePath& path, int failed_layer, double radius_m,
-                              bool obstacles, std::uint64_t left, std::uint64_t checked) {
-  const auto k = static_cast<std::size_t>(failed_layer);
-  char radius[32];
-  std::snprintf(radius, sizeof radius, "%.1f mm", radius_m * 1000.0);
-  return "no motion joins " +
-         (k == 0 ? std::string("the start configuration") : describeLayer(path, k - 1)) +
-         " to " + describeLayer(path, k) + " keeping the tip within the " + radius +
-         " tracing tube" + (obstacles ? " and clear of the obstacles" : "") + " (" +
-         std::to_string(left) + " of " + std::to_string(checked) +
-         " motions checked against the tube left it; a wider --tube or --tube off may plan)";
-}
-
-// The diagnostics of a failed cube-path query.
-PlanDiagnostics cubePathDiagnostics(const CubePath& path) {
-  PlanOutcome outcome = PlanOutcome::NoCubePath;
-  if (path.status == CubePathStatus::WaypointOutOfReach ||
-      path.status == CubePathStatus::WaypointUnusable) {
-    outcome = PlanOutcome::UnreachableWaypoint;
-  } else if (path.status == CubePathStatus::WaypointInObstacle) {
-    outcome = PlanOutcome::WaypointInObstacle;
-  }
-  PlanDiagnostics d = diagnose(outcome, path.reason);
-  d.waypoint = path.failed_waypoint;
-  return d;
 }
 
 // One planTrace call: the layered road with its cube repairs, then (point to point with a
@@ -286,25 +197,16 @@ class TraceRun {
         options_(options),
         started_(std::chrono::steady_clock::now()),
         bf_(options.planner.kind == PlannerKind::BruteForce),
-        grid_(bf_ ? WorkspaceGrid(options.cube_path.cube_size_m) : reach->grid()),
-        cube_obstacles_(cubeObstaclesForArm(grid_, request.obstacles,
-                                            arm.parameters().body_radius_m,
-                                            options.validity.safety_margin_m)),
+        layered_(arm, request, options, reach, table),
         planner_(options.planner),
         refine_(request.point_to_point && options.planner.start.has_value()),
         use_detours_(refine_ && options.refinement.shortcut && options.refinement.detours),
         reporter_(arm, request, options.anytime.on_path) {
-    path_options_.connectivity = options.cube_path.connectivity;
-    classify_ = makeClassifier(arm, grid_, request.obstacles.empty() ? nullptr : &cube_obstacles_,
-                               options, reach, table, &banned_, path_options_);
     checks_ = makeChecks(arm, request, options);
     if (bf_) planner_.table = table;
     planner_.motion_valid = checks_.motion_valid;
     if (!request.point_to_point && options.tube.enabled) enforceTube();
     planner_.goal_layer = request.goal_configurations;
-    if (refine_ && (options.refinement.time_optimal_goal || options.refinement.shortcut)) {
-      path_options_.heuristic_weight = options.cube_path.refined_weight;
-    }
     if (refine_ && options.refinement.shortcut && planner_.metric == EdgeMetric::Time) {
       // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
       // its first-order form, one state per vertex instead of up to 729 sign patterns.
@@ -374,15 +276,6 @@ class TraceRun {
     return std::move(result_);
   }
 
-  // The call and its plan hold a path.
-  void markPlanned() {
-    result_.diagnostics = PlanDiagnostics();
-    result_.diagnostics.outcome = PlanOutcome::Planned;
-    result_.plan.diagnostics = result_.diagnostics;
-    result_.plan.status = PlanStatus::Planned;
-    result_.plan.reason.clear();
-  }
-
   // The status and reason, derived from the diagnostics (every road above sets them).
   void settleStatus() {
     if (result_.diagnostics.outcome == PlanOutcome::NotRun) {
@@ -419,10 +312,10 @@ class TraceRun {
                             defaultTubeRadius(options_.cube_path.cube_size_m));
     result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
     if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
-      result_.diagnostics = diagnose(PlanOutcome::OutsideTube,
-                                     "the one configuration of " +
-                                         describeLayer(result_.cube_path, 0) +
-                                         " has its tip outside the tracing tube");
+      result_.diagnostics =
+          diagnose(PlanOutcome::OutsideTube, "the one configuration of " +
+                                                 detail::describeLayer(result_.cube_path, 0) +
+                                                 " has its tip outside the tracing tube");
       result_.diagnostics.layer = 0;
       result_.diagnostics.cube_centres_m = {result_.cube_path.centres_m[0]};
       result_.plan.diagnostics = result_.diagnostics;
@@ -472,7 +365,7 @@ class TraceRun {
 
   TraceResult finishAtLowerBound() {
     setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
-    markPlanned();
+    detail::markPlanned(result_);
     result_.detour_path = true;
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
     return finishRun();
@@ -495,88 +388,14 @@ class TraceRun {
     return layered;
   }
 
-  // Cube path, layers and search; on a failed layer the cube is banned and the cube path
-  // re-planned around it (repairable, cube_path.max_repairs).
+  // Cube path, layers and search with cube repairs (detail::LayeredStage); fewer repairs once
+  // the insurance path is there.
   void runLayeredStage(const PlannerOptions& layered) {
-    const std::vector<Vector3> route = routeOf(arm_, grid_, request_, planner_);
-    std::string first_failure;
-    PlanDiagnostics first_diagnostics;
-    MotionCheckStats motion;  // over every attempt
-    double population_s = 0.0, search_s = 0.0;
-    for (;;) {
-      const auto path_started = std::chrono::steady_clock::now();
-      CubePath cube_path =
-          request_.point_to_point
-              ? pointToPointCubePath(grid_, route.front(), route.back(), classify_, path_options_)
-              : traceCubePath(grid_, route, classify_, path_options_);
-      result_.cube_path_time_s += secondsSince(path_started);
-      if (!cube_path.ok()) {
-        noCubePath(cube_path, first_failure, first_diagnostics);
-        break;
-      }
-      result_.cube_path = std::move(cube_path);
-      result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m,
-                                    options_.cube_path.cube_size_m, checks_.valid, layered);
-      if (tube_ && !result_.plan.planned() && result_.plan.motions_blocked &&
-          result_.plan.failed_layer >= 0 && tube_rejections_.load() > 0) {
-        result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
-                                                tube_->radius(), !request_.obstacles.empty(),
-                                                tube_rejections_.load(), tube_checks_.load());
-        result_.plan.diagnostics.detail = result_.plan.reason;
-      }
-      population_s += result_.plan.population_time_s;
-      search_s += result_.plan.search_time_s;
-      motion += result_.plan.motion;
-      if (result_.plan.planned()) {
-        markPlanned();
-        break;
-      }
-      if (first_failure.empty()) {
-        first_failure = result_.plan.reason;
-        first_diagnostics = result_.plan.diagnostics;
-      }
-      result_.diagnostics = result_.plan.diagnostics;
-      if (!repairNext(layered)) break;
-      banned_.insert(result_.cube_path.cubes[static_cast<std::size_t>(result_.plan.failed_layer)]);
-      ++result_.cube_repairs;
-    }
-    result_.plan.motion = motion;
-    result_.plan.population_time_s = population_s;
-    result_.plan.search_time_s = search_s;
-  }
-
-  // No cube path: the cube path's own diagnostics, or after repairs the first failure's, with
-  // why the repairs ended.
-  void noCubePath(const CubePath& cube_path, const std::string& first_failure,
-                  const PlanDiagnostics& first_diagnostics) {
-    if (first_failure.empty()) {  // no cube path at all
-      result_.cube_path = cube_path;
-      result_.diagnostics = cubePathDiagnostics(cube_path);
-      return;
-    }
-    result_.diagnostics = first_diagnostics;
-    result_.diagnostics.detail = first_failure + "; no way around it after " +
-                                 std::to_string(result_.cube_repairs) + " cube repairs (" +
-                                 cube_path.reason + ")";
-  }
-
-  // Whether the failed plan's cube is to be banned and the cube path re-planned; a stop that
-  // ends the repairs makes the outcome Stopped (a repair might have planned).
-  bool repairNext(const PlannerOptions& layered) {
-    const int max_repairs = insurance_.found
-                                ? std::min(options_.cube_path.max_repairs,
-                                           options_.cube_path.max_repairs_with_insurance)
-                                : options_.cube_path.max_repairs;
-    if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) {
-      return false;
-    }
-    if (layered.should_stop && layered.should_stop()) {
-      result_.diagnostics = diagnose(
-          PlanOutcome::Stopped, "stopped after " + std::to_string(result_.cube_repairs) +
-                                    " cube repairs: " + result_.plan.reason);
-      return false;
-    }
-    return true;
+    const CubePathSettings& c = options_.cube_path;
+    const int max_repairs =
+        insurance_.found ? std::min(c.max_repairs, c.max_repairs_with_insurance) : c.max_repairs;
+    const detail::TubeCounts tube{tube_ ? &*tube_ : nullptr, &tube_checks_, &tube_rejections_};
+    layered_.run(layered, checks_.valid, max_repairs, tube, result_);
   }
 
   // Improves the faster of the layered path and the insurance (the other one's end is one more
@@ -622,7 +441,7 @@ class TraceRun {
     if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
-      markPlanned();
+      detail::markPlanned(result_);
       result_.plan.failed_layer = -1;
       result_.plan.stopped = result_.plan.layer_empty = result_.plan.motions_blocked = false;
     }
@@ -659,13 +478,9 @@ class TraceRun {
   const TraceOptions& options_;
   const std::chrono::steady_clock::time_point started_;
   const bool bf_;
-  const WorkspaceGrid grid_;
-  const CubeObstacles cube_obstacles_;
+  detail::LayeredStage layered_;  // the cube graph and the layered stage over it
   PlannerOptions planner_;
   const bool refine_, use_detours_;
-  std::set<CubeIndex> banned_;
-  CubePathOptions path_options_;
-  CubeClassifier classify_;
   Checks checks_;
   std::optional<Configuration> fast_goal_;
   std::vector<Configuration> detour_goals_;  // the detour searches' goal configurations
