@@ -97,11 +97,11 @@ struct Settings {
   int shortcut_checks = 300;       // +sc: motion-check budget per shortcut call
   int shortcut_partial = 200;      // +sc: partial-shortcut attempts per call
   bool goal_jumps = true;          // +sc: the goal-aware pass
-  int detour_checks = -1;          // TraceOptions::detour_checks (-1: the default)
-  double layered_budget_s = -1.0;  // TraceOptions::layered_budget_s (-1: the default)
-  long long evaluation_budget = -1;  // TraceOptions::max_evaluations_without_stop (-1: default)
-  int trace_goal_jumps = -1;       // TraceOptions::goal_jumps (-1: the default)
-  bool detours = true;             // TraceOptions::detours
+  int detour_checks = -1;          // refinement.detour_checks (-1: the default)
+  double layered_budget_s = -1.0;  // budget.layered_s (-1: the default)
+  long long evaluation_budget = -1;  // budget.max_evaluations_without_stop (-1: default)
+  int trace_goal_jumps = -1;       // refinement.goal_jumps (-1: the default)
+  bool detours = true;             // refinement.detours
   bool pure_seed = false;          // our planners: the seed's method alone (no refinement)
   bool anytime = true;             // our planners: improve until the time limit
   bool cli_default = false;        // our planners: no stop at all (the CLI without --time-limit)
@@ -331,7 +331,7 @@ struct Row {
   bool layered = false;  // the layered stage found a path
   bool detour = false;   // the returned path is the detour searches'
   double population_s = 0.0, cube_path_s = 0.0, goal_s = 0.0, detour_s = 0.0, shortcut_s = 0.0;
-  double first_path_s = NAN;  // our planners: when TraceOptions::on_path first reported a path
+  double first_path_s = NAN;  // our planners: when anytime.on_path first reported a path
   bool success() const { return planned && reached && !(penetration_m > 0.0); }
 };
 
@@ -523,24 +523,25 @@ int run(const Settings& s) {
           request.goal_tolerance_m = s.goal_tolerance_m;
           if (goal_configuration && lb.found) request.goal_configurations = {lb.q};
           continuum::TraceOptions options;
-          options.safety_margin_m = s.safety_margin_m;
+          options.validity.safety_margin_m = s.safety_margin_m;
           options.planner.kind = continuum::parsePlannerKind(kind);
           options.planner.start = c.start;
           options.planner.per_cube = s.per_cube;
           options.planner.threads = s.threads;
           options.planner.seed = continuum::childSeed(s.seed, 2000000 + n);
           options.planner.bf_neighbourhood = 0;
-          if (s.detour_checks >= 0) options.detour_checks = s.detour_checks;
-          if (s.layered_budget_s >= 0.0) options.layered_budget_s = s.layered_budget_s;
+          if (s.detour_checks >= 0) options.refinement.detour_checks = s.detour_checks;
+          if (s.layered_budget_s >= 0.0) options.budget.layered_s = s.layered_budget_s;
           if (s.evaluation_budget >= 0) {
-            options.max_evaluations_without_stop =
+            options.budget.max_evaluations_without_stop =
                 static_cast<std::uint64_t>(s.evaluation_budget);
           }
-          if (s.trace_goal_jumps >= 0) options.goal_jumps = s.trace_goal_jumps;
-          options.detours = s.detours;
-          options.improve_until_stopped = s.anytime;
-          options.detour_threads = s.threads;
-          if (s.pure_seed) options.time_optimal_goal = options.shortcut = false;
+          if (s.trace_goal_jumps >= 0) options.refinement.goal_jumps = s.trace_goal_jumps;
+          options.refinement.detours = s.detours;
+          options.anytime.improve_until_stopped = s.anytime;
+          options.anytime.threads = s.threads;
+          if (s.pure_seed)
+            options.refinement.time_optimal_goal = options.refinement.shortcut = false;
           options.planner.should_stop =
               continuum::StopCondition::after(s.time_limit_s - s.stop_margin_s);
           if (s.cpu_clock) {  // one planner thread: all its work is on this thread
@@ -551,13 +552,13 @@ int run(const Settings& s) {
           }
           if (s.cli_default) {  // what `continuum-plan trace` does without --time-limit
             options.planner.should_stop = nullptr;
-            options.improve_until_stopped = false;
-            options.detour_threads = 1;
+            options.anytime.improve_until_stopped = false;
+            options.anytime.threads = 1;
           }
           const bool bf = kind == "bf";
-          options.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
+          options.cube_path.cube_size_m = bf ? s.bf_cube_size_m : s.cube_size_m;
           const auto started = std::chrono::steady_clock::now();
-          options.on_path = [&row, started](const std::vector<Configuration>&, double) {
+          options.anytime.on_path = [&row, started](const std::vector<Configuration>&, double) {
             if (std::isnan(row.first_path_s)) row.first_path_s = seconds(started);
           };
           const double cpu_started = processCpuSeconds();
@@ -808,7 +809,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--evaluation-budget", s.evaluation_budget,
                  "our planners without a stop (--cli-default): clearance evaluations of the motion "
-                 "checks per call (TraceOptions::max_evaluations_without_stop; 0 = unbounded)");
+                 "checks per call (PlanSettings::budget.max_evaluations_without_stop; 0 = "
+                 "unbounded)");
   app.add_option("--layered-budget", s.layered_budget_s,
                  "our planners: time budget of the layered stage once insured [s] (-1: default)")
       ->capture_default_str();
@@ -821,7 +823,7 @@ int main(int argc, char** argv) {
                "without --time-limit; --time-limit then only limits OMPL's planners)");
   app.add_flag("!--no-anytime", s.anytime,
                "our planners: stop improving after the two detour rounds instead of at the time "
-               "limit (TraceOptions::improve_until_stopped)");
+               "limit (PlanSettings::anytime.improve_until_stopped)");
   app.add_option(
          "--lb-starts", s.lb_starts,
          "LB search: random IK starts, initially and per bisection step (16 in the planners)")

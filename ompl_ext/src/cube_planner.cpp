@@ -18,10 +18,12 @@
 #include "continuum/model/feasible_set.hpp"
 #include "continuum/model/inverse_kinematics.hpp"
 #include "continuum/model/kinematics.hpp"
+#include "continuum/planning/obstacle_validity.hpp"
 #include "continuum/planning/problem.hpp"
 #include "continuum/planning/trace.hpp"
 #include "continuum/workspace/cube_path.hpp"
 #include "continuum_ompl/length_state_space.hpp"
+#include "continuum_ompl/space_validity.hpp"
 #include "continuum_ompl/time_metric_objective.hpp"
 #include "continuum_ompl/tip_position_goal.hpp"
 #include "continuum_ompl/validity_checker.hpp"
@@ -300,47 +302,25 @@ bool CubePlannerBase::goalRequest(const Configuration& start, continuum::TraceRe
   return true;
 }
 
-bool CubePlannerBase::roadValidity(continuum::TraceRequest& request,
-                                   continuum::TraceOptions& options) const {
+std::shared_ptr<const continuum::ValidityChecker> CubePlannerBase::roadValidity(
+    continuum::TraceRequest& request, continuum::TraceOptions& options) const {
   const auto* ours =
       dynamic_cast<const ContinuumValidityChecker*>(si_->getStateValidityChecker().get());
-  if (ours != nullptr) {
-    const std::shared_ptr<const continuum::CollisionChecker> collision =
-        ours->collisionCheckerPtr();
-    request.obstacles = collision->obstacles();
-    options.safety_margin_m = collision->options().margin_m;
-    options.body_samples_per_section = collision->options().samples_per_section;
-    const double l_max = arm().lengthLimit();
-    const double tolerance = options.motion_tolerance_m;
-    options.valid = [collision, l_max](const Configuration& q) {
-      return continuum::isFeasible(q, l_max) && collision->isValid(q);
-    };
-    options.motion_valid = [collision, tolerance](const Configuration& a, const Configuration& b) {
-      return collision->checkMotion(a, b, tolerance).valid;
-    };
-    return true;
-  }
-  const ob::SpaceInformationPtr si = si_;
-  options.valid = [si](const Configuration& q) {
-    ob::ScopedState<> s(si);
-    fromConfiguration(q, s.get());
-    return si->isValid(s.get());
-  };
-  options.motion_valid = [si](const Configuration& a, const Configuration& b) {
-    ob::ScopedState<> sa(si), sb(si);
-    fromConfiguration(a, sa.get());
-    fromConfiguration(b, sb.get());
-    return si->checkMotion(sa.get(), sb.get());
-  };
-  return false;
+  if (ours == nullptr) return std::make_shared<const SpaceValidity>(si_);
+  const std::shared_ptr<const continuum::CollisionChecker> collision = ours->collisionCheckerPtr();
+  request.obstacles = collision->obstacles();
+  options.validity.safety_margin_m = collision->options().margin_m;
+  options.validity.body_samples_per_section = collision->options().samples_per_section;
+  return std::make_shared<const continuum::ObstacleValidity>(
+      collision, options.validity.motion_tolerance_m, arm().lengthLimit());
 }
 
 continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
                                                     const continuum::StopCondition& stop,
                                                     continuum::TraceRequest& request) const {
   continuum::TraceOptions options;
-  options.cube_size_m = cube_size_m_;
-  options.max_cube_repairs = max_cube_repairs_;
+  options.cube_path.cube_size_m = cube_size_m_;
+  options.cube_path.max_repairs = max_cube_repairs_;
   options.planner.per_cube = configurations_per_cube_;
   options.planner.metric = continuum::parseEdgeMetric(metric_);
   options.planner.v_th_mps = v_th_mps_;
@@ -350,9 +330,10 @@ continuum::TraceOptions CubePlannerBase::roadOptions(const Configuration& start,
   options.planner.start = start;
   options.planner.keep_layers = true;
   options.planner.should_stop = stop;
-  // Anytime rounds (runRoads) run one detour search per thread when the checks are ours,
-  // which are thread-safe.
-  if (roadValidity(request, options)) options.detour_threads = threads_;
+  // Anytime rounds (runRoads) run one detour search per thread when the validity is
+  // thread-safe (ours; planTrace runs one at a time for the space's own checks).
+  options.validity.checker = roadValidity(request, options);
+  options.anytime.threads = threads_;
   return options;
 }
 
@@ -462,7 +443,7 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   const continuum::StopCondition stop = continuum::StopCondition::onFlag(threshold_met_) |
                                         continuum::StopCondition([&ptc] { return ptc.eval(); });
   continuum::TraceOptions options = roadOptions(start, stop, request);
-  options.improve_until_stopped = optimizing;
+  options.anytime.improve_until_stopped = optimizing;
   std::shared_ptr<const continuum::ReachabilityMap> reach;
   std::shared_ptr<const continuum::LookupTable> table;
   configureRoad(options, reach, table);
@@ -471,7 +452,7 @@ ob::PlannerStatus CubePlannerBase::runRoads(const Configuration& start,
   const ob::OptimizationObjectivePtr cost_objective =
       objective ? objective : std::make_shared<TimeMetricObjective>(si_, timeMetric());
   int added = 0;
-  options.on_path = [&](const std::vector<Configuration>& q, double /*cost_s*/) {
+  options.anytime.on_path = [&](const std::vector<Configuration>& q, double /*cost_s*/) {
     if (offerSolution(q, request, cost_objective)) ++added;
   };
   Continuation& c = continuation_;

@@ -4,21 +4,20 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <optional>
-#include <set>
 
 #include "continuum/common/error.hpp"
-#include "common/parallel.hpp"
 #include "continuum/model/kinematics.hpp"
 #include "continuum/planning/detour_search.hpp"
 #include "continuum/planning/goal_configuration.hpp"
-#include "continuum/planning/goal_shortcut.hpp"
+#include "continuum/planning/obstacle_validity.hpp"
 #include "continuum/planning/shortcut.hpp"
 #include "continuum/planning/tracing_tube.hpp"
+#include "planning/detour_rounds.hpp"
+#include "planning/layered_stage.hpp"
+#include "planning/path_reporter.hpp"
 
 namespace continuum {
 namespace {
@@ -36,96 +35,68 @@ void checkRequest(const TraceRequest& request, const TraceOptions& options,
   if (!(request.goal_tolerance_m > 0.0) || !std::isfinite(request.goal_tolerance_m)) {
     throw InputError("the goal tolerance must be positive and finite [m]");
   }
-  if (!(options.motion_tolerance_m > 0.0) || !std::isfinite(options.motion_tolerance_m)) {
+  if (!(options.validity.motion_tolerance_m > 0.0) ||
+      !std::isfinite(options.validity.motion_tolerance_m)) {
     throw InputError("the motion tolerance must be positive and finite [m]");
   }
-  if (!(options.tube_radius_m >= 0.0) || !std::isfinite(options.tube_radius_m)) {
-    throw InputError("the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
-                     "diagonal), got " + std::to_string(options.tube_radius_m));
+  if (!(options.tube.radius_m >= 0.0) || !std::isfinite(options.tube.radius_m)) {
+    throw InputError(
+        "the tracing tube's radius must be >= 0 and finite [m] (0 = one cube "
+        "diagonal), got " +
+        std::to_string(options.tube.radius_m));
   }
-  if (options.max_cube_repairs < 0 || options.max_cube_repairs_with_insurance < 0) {
+  if (options.cube_path.max_repairs < 0 || options.cube_path.max_repairs_with_insurance < 0) {
     throw InputError("max_cube_repairs and max_cube_repairs_with_insurance must be >= 0");
   }
-  if (options.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
-  if (options.improve_until_stopped && options.max_detour_rounds < 2) {
+  if (options.refinement.goal_jumps < 0) throw InputError("goal_jumps must be >= 0");
+  if (options.anytime.improve_until_stopped && options.anytime.max_rounds < 2) {
     throw InputError("max_detour_rounds must be >= 2, got " +
-                     std::to_string(options.max_detour_rounds));
+                     std::to_string(options.anytime.max_rounds));
   }
-  if (options.detour_threads < 0) {
+  if (options.anytime.threads < 0) {
     throw InputError("detour_threads must be >= 0 (0 = all cores), got " +
-                     std::to_string(options.detour_threads));
+                     std::to_string(options.anytime.threads));
   }
   const bool bf = options.planner.kind == PlannerKind::BruteForce;
   if (bf && table == nullptr) throw InputError("the bf planner needs a look-up table");
   if (!bf && reach == nullptr) throw InputError("the IK planners need a reachability map");
-  if (bf && std::abs(table->cubeSize() - options.cube_size_m) > 1e-12) {
+  if (bf && std::abs(table->cubeSize() - options.cube_path.cube_size_m) > 1e-12) {
     throw InputError("the look-up table was binned with cube size " +
                      std::to_string(table->cubeSize()) + " m, not " +
-                     std::to_string(options.cube_size_m) + " m");
+                     std::to_string(options.cube_path.cube_size_m) + " m");
   }
-  if (!bf && std::abs(reach->grid().cubeSize() - options.cube_size_m) > 1e-12) {
+  if (!bf && std::abs(reach->grid().cubeSize() - options.cube_path.cube_size_m) > 1e-12) {
     throw InputError("the reachability map's cube size differs from the planning cube size");
   }
 }
 
-// What the road checks configurations and motions with.
+// What the road checks configurations and motions with: the caller's validity, else the
+// obstacles' (none in free space), and its two hooks.
 struct Checks {
-  std::optional<CollisionChecker> checker;  // owned when derived from the obstacles
+  std::shared_ptr<const ValidityChecker> checker;  // null: every configuration and motion valid
+  // Derived from the obstacles: its clearance evaluations are the work measure of the budget
+  // without a stop condition.
+  std::shared_ptr<const ObstacleValidity> obstacles;
   Validity valid;
   MotionValidity motion_valid;
-  // Clearance evaluations of motion_valid (derived from the obstacles only): the work measure
-  // of the budget without a stop hook.
-  std::shared_ptr<std::atomic<std::uint64_t>> evaluations =
-      std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
-void makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options,
-                Checks& checks) {
-  if (options.valid || options.motion_valid) {
-    checks.valid = options.valid;
-    checks.motion_valid = options.motion_valid;
-    return;
+Checks makeChecks(const ArmModel& arm, const TraceRequest& request, const TraceOptions& options) {
+  Checks checks;
+  if (options.validity.checker) {
+    checks.checker = options.validity.checker;
+  } else if (!request.obstacles.empty()) {
+    CollisionOptions collision;
+    collision.margin_m = options.validity.safety_margin_m;
+    collision.samples_per_section = options.validity.body_samples_per_section;
+    checks.obstacles = std::make_shared<const ObstacleValidity>(
+        std::make_shared<const CollisionChecker>(arm, request.obstacles, collision),
+        options.validity.motion_tolerance_m);
+    checks.checker = checks.obstacles;
   }
-  if (request.obstacles.empty()) return;
-  CollisionOptions collision;
-  collision.margin_m = options.safety_margin_m;
-  collision.samples_per_section = options.body_samples_per_section;
-  checks.checker.emplace(arm, request.obstacles, collision);
-  const CollisionChecker* c = &*checks.checker;
-  const double tolerance = options.motion_tolerance_m;
-  checks.valid = [c](const Configuration& q) { return c->isValid(q); };
-  checks.motion_valid = [c, tolerance, evaluations = checks.evaluations](const Configuration& a,
-                                                                        const Configuration& b) {
-    const MotionCheck m = c->checkMotion(a, b, tolerance);
-    evaluations->fetch_add(static_cast<std::uint64_t>(m.evaluations), std::memory_order_relaxed);
-    return m.valid;
-  };
-}
-
-// The cube graph's classifier: the planner's usable cubes minus the grown obstacles and the
-// banned cubes; the start configuration's own cube stays usable (the start is valid).
-CubeClassifier makeClassifier(const ArmModel& arm, const WorkspaceGrid& grid,
-                              const CubeObstacles* obstacles, const TraceOptions& options,
-                              const ReachabilityMap* reach, const LookupTable* table,
-                              const std::set<CubeIndex>* banned, CubePathOptions& path_options) {
-  CubeClassifier inner;
-  if (options.planner.kind == PlannerKind::BruteForce) {
-    inner = [table, obstacles](const CubeIndex& c) {
-      if (obstacles != nullptr && !obstacles->cubeFree(c)) return CubeState::InObstacle;
-      return table->holdsConfigurations(c) ? CubeState::Usable : CubeState::OutOfReach;
-    };
-  } else {
-    inner = workspaceClassifier(*reach, obstacles);
-    path_options.limits = reach->bounds();
-    path_options.waypoint_fallback = ikWaypointFallback(arm, grid, options.planner.seed);
-  }
-  std::optional<CubeIndex> start_cube;
-  if (options.planner.start) start_cube = grid.cubeOf(tipPosition(arm, *options.planner.start));
-  return [inner, start_cube, banned](const CubeIndex& c) {
-    if (start_cube && c == *start_cube) return CubeState::Usable;
-    if (banned->count(c) != 0) return CubeState::Unusable;
-    return inner(c);
-  };
+  checks.valid = validityHook(checks.checker);
+  checks.motion_valid = motionHook(checks.checker);
+  return checks;
 }
 
 // Replaces the plan's trajectory by @p q, timed by the time rule.
@@ -141,7 +112,7 @@ void setPath(const ArmModel& arm, const TimeMetric& metric, std::vector<Configur
 // One local IK step from the path's last configuration onto the last target, kept when valid,
 // collision-free in motion and nearer the target; the path is re-timed.
 void endOnTarget(const ArmModel& arm, const TraceRequest& request, const PlannerOptions& planner,
-                 const Checks& checks, PlanResult& plan) {
+                 const Validity& valid, const MotionValidity& motion_valid, PlanResult& plan) {
   const Vector3& target = request.waypoints_m.back();
   const Configuration last = plan.path.q.back();
   IkOptions ik = planner.ik;
@@ -149,14 +120,13 @@ void endOnTarget(const ArmModel& arm, const TraceRequest& request, const Planner
   ik.max_restarts = 0;  // stay local: a small, smooth last move
   const IkResult step = solveIk(arm, last, target, ik);
   if (!(step.error_m < (tipPosition(arm, last) - target).norm())) return;
-  if (checks.valid && !checks.valid(step.q)) return;
-  if (checks.motion_valid) {
-    ++plan.motion.edges_checked;
-    if (!checks.motion_valid(last, step.q)) {
-      ++plan.motion.edges_rejected;
-      return;
-    }
-  }
+  if (valid && !valid(step.q)) return;
+  MotionCounts counts;
+  const MotionValidity counted = countedMotions(motion_valid, counts);
+  const bool moves = !counted || counted(last, step.q);
+  plan.motion.edges_checked += counts.checked;
+  plan.motion.edges_rejected += counts.rejected;
+  if (!moves) return;
   std::vector<Configuration> q = plan.path.q;
   q.push_back(step.q);
   setPath(arm, timeMetricOf(arm, planner), std::move(q), plan);
@@ -188,15 +158,8 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
   o.length_limit_m = arm.lengthLimit();
   o.seed = planner.seed;
   o.should_stop = planner.should_stop;
-  MotionPredicate counted;
-  if (checks.motion_valid) {
-    counted = [&](const Configuration& a, const Configuration& b) {
-      ++plan.motion.edges_checked;
-      const bool ok = checks.motion_valid(a, b);
-      if (!ok) ++plan.motion.edges_rejected;
-      return ok;
-    };
-  }
+  MotionCounts counts;
+  const MotionValidity counted = countedMotions(checks.motion_valid, counts);
   ShortcutResult r = shortcutPath(plan.path.q, counted, o);
   if (goal && !(plan.path.q.back() == *goal) && (!counted || counted(plan.path.q.back(), *goal))) {
     std::vector<Configuration> to_goal = plan.path.q;
@@ -204,52 +167,10 @@ void shortcutPlan(const ArmModel& arm, const PlannerOptions& planner, const Chec
     ShortcutResult g = shortcutPath(to_goal, counted, o);
     if (g.cost_after_s < r.cost_after_s) r = std::move(g);
   }
+  plan.motion.edges_checked += counts.checked;
+  plan.motion.edges_rejected += counts.rejected;
   if (!(r.cost_after_s < plan.cost_s)) return;
   setPath(arm, o.time, std::move(r.path), plan);
-}
-
-// A detour search (searchDetours) from the start to the goal, every motion checked.
-DetourResult detours(const ArmModel& arm, const TraceRequest& request,
-                     const PlannerOptions& planner, const Checks& checks,
-                     const std::vector<Configuration>& goals,
-                     const std::vector<Configuration>& initial, bool first_only, int max_checks,
-                     std::uint64_t seed) {
-  DetourOptions o;
-  o.time = timeMetricOf(arm, planner);
-  o.goal.tolerance_m = 0.5 * request.goal_tolerance_m;
-  o.sample_goal_configurations = request.goal_configurations.empty();
-  o.max_checks = max_checks;
-  o.stop_at_first = first_only;
-  o.seed = seed;
-  o.should_stop = planner.should_stop;
-  return searchDetours(arm, *planner.start, request.waypoints_m.back(), goals, initial,
-                       checks.valid, checks.motion_valid, o);
-}
-
-// Whether a failed plan may be repaired by banning its failed cube and re-planning.
-bool repairable(const TraceRequest& request, const TraceResult& result,
-                const std::set<CubeIndex>& banned) {
-  const PlanResult& p = result.plan;
-  if (p.stopped || p.failed_layer < 0) return false;
-  if (!request.point_to_point && request.obstacles.empty())
-    return false;  // the seed's Table I as is
-  const CubeIndex& cube = result.cube_path.cubes[static_cast<std::size_t>(p.failed_layer)];
-  return p.failed_layer > 0 && banned.count(cube) == 0;
-}
-
-// The polyline the cube path follows: with a start configuration, point to point starts at its
-// tip, and a trace starts there when the tip is not in the first waypoint's cube.
-std::vector<Vector3> routeOf(const ArmModel& arm, const WorkspaceGrid& grid,
-                             const TraceRequest& request, const PlannerOptions& planner) {
-  std::vector<Vector3> route = request.waypoints_m;
-  if (!planner.start) return route;
-  const Vector3 tip = tipPosition(arm, *planner.start);
-  if (request.point_to_point) {
-    route.front() = tip;
-  } else if (!(grid.cubeOf(tip) == grid.cubeOf(route.front()))) {
-    route.insert(route.begin(), tip);
-  }
-  return route;
 }
 
 // The tracing tube's polyline: the target, preceded by the start configuration's tip (the
@@ -264,42 +185,6 @@ std::vector<Vector3> tubePolyline(const ArmModel& arm, const TraceRequest& reque
   return line;
 }
 
-std::string describeLayer(const CubePath& path, std::size_t k) {
-  const Vector3& c = path.centres_m[k];
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "layer %zu (cube centre (%.4g, %.4g, %.4g) m)", k, c.x(),
-                c.y(), c.z());
-  return buffer;
-}
-
-// The reason of a layer pair that no motion joins inside the tube (and collision-free).
-std::string tubeBlockedReason(const CubePath& path, int failed_layer, double radius_m,
-                              bool obstacles, std::uint64_t left, std::uint64_t checked) {
-  const auto k = static_cast<std::size_t>(failed_layer);
-  char radius[32];
-  std::snprintf(radius, sizeof radius, "%.1f mm", radius_m * 1000.0);
-  return "no motion joins " +
-         (k == 0 ? std::string("the start configuration") : describeLayer(path, k - 1)) +
-         " to " + describeLayer(path, k) + " keeping the tip within the " + radius +
-         " tracing tube" + (obstacles ? " and clear of the obstacles" : "") + " (" +
-         std::to_string(left) + " of " + std::to_string(checked) +
-         " motions checked against the tube left it; a wider --tube or --tube off may plan)";
-}
-
-// The diagnostics of a failed cube-path query.
-PlanDiagnostics cubePathDiagnostics(const CubePath& path) {
-  PlanOutcome outcome = PlanOutcome::NoCubePath;
-  if (path.status == CubePathStatus::WaypointOutOfReach ||
-      path.status == CubePathStatus::WaypointUnusable) {
-    outcome = PlanOutcome::UnreachableWaypoint;
-  } else if (path.status == CubePathStatus::WaypointInObstacle) {
-    outcome = PlanOutcome::WaypointInObstacle;
-  }
-  PlanDiagnostics d = diagnose(outcome, path.reason);
-  d.waypoint = path.failed_waypoint;
-  return d;
-}
-
 // One planTrace call: the layered road with its cube repairs, then (point to point with a
 // start) the shortcut and the detour searches. Inputs are checked (checkRequest) before it is
 // made; it is used once and never moved (the classifier and the checks point into it).
@@ -312,24 +197,17 @@ class TraceRun {
         options_(options),
         started_(std::chrono::steady_clock::now()),
         bf_(options.planner.kind == PlannerKind::BruteForce),
-        grid_(bf_ ? WorkspaceGrid(options.cube_size_m) : reach->grid()),
-        cube_obstacles_(cubeObstaclesForArm(
-            grid_, request.obstacles, arm.parameters().body_radius_m, options.safety_margin_m)),
+        layered_(arm, request, options, reach, table),
         planner_(options.planner),
         refine_(request.point_to_point && options.planner.start.has_value()),
-        use_detours_(refine_ && options.shortcut && options.detours) {
-    path_options_.connectivity = options.connectivity;
-    classify_ = makeClassifier(arm, grid_, request.obstacles.empty() ? nullptr : &cube_obstacles_,
-                               options, reach, table, &banned_, path_options_);
-    makeChecks(arm, request, options, checks_);
+        use_detours_(refine_ && options.refinement.shortcut && options.refinement.detours),
+        reporter_(arm, request, options.anytime.on_path) {
+    checks_ = makeChecks(arm, request, options);
     if (bf_) planner_.table = table;
     planner_.motion_valid = checks_.motion_valid;
-    if (!request.point_to_point && options.tracing_tube) enforceTube();
+    if (!request.point_to_point && options.tube.enabled) enforceTube();
     planner_.goal_layer = request.goal_configurations;
-    if (refine_ && (options.time_optimal_goal || options.shortcut)) {
-      path_options_.heuristic_weight = options.refined_cube_path_weight;
-    }
-    if (refine_ && options.shortcut && planner_.metric == EdgeMetric::Time) {
+    if (refine_ && options.refinement.shortcut && planner_.metric == EdgeMetric::Time) {
       // The shortcut re-times under the exact rule; the layered rounds (one per lazy check) use
       // its first-order form, one state per vertex instead of up to 729 sign patterns.
       planner_.metric = EdgeMetric::TimeFirstOrder;
@@ -338,7 +216,7 @@ class TraceRun {
   }
 
   TraceResult run() {
-    if (refine_ && options_.time_optimal_goal && request_.goal_configurations.empty()) {
+    if (refine_ && options_.refinement.time_optimal_goal && request_.goal_configurations.empty()) {
       const auto goal_started = std::chrono::steady_clock::now();
       fast_goal_ = addTimeOptimalGoal(arm_, request_, checks_, planner_, result_);
       result_.goal_time_s = secondsSince(goal_started);
@@ -346,11 +224,12 @@ class TraceRun {
     }
     if (use_detours_) {  // the insurance path
       const auto detour_started = std::chrono::steady_clock::now();
-      insurance_ = detours(arm_, request_, planner_, checks_, detour_goals_, {}, true,
-                           options_.detour_first_checks, childSeed(planner_.seed, 0xD1));
+      insurance_ = detail::searchFromStart(detourContext(), detour_goals_, {}, true,
+                                           options_.refinement.detour_first_checks,
+                                           childSeed(planner_.seed, 0xD1), planner_.should_stop);
       result_.detour_checks += insurance_.checks;
       result_.detour_time_s += secondsSince(detour_started);
-      if (insurance_.found) report(insurance_.path, insurance_.cost_s);
+      if (insurance_.found) reporter_.report(insurance_.path, insurance_.cost_s);
       if (insurance_.found && atLowerBound(insurance_.cost_s)) return finishAtLowerBound();
       if (insurance_.found && anytime()) improveInsurance();
     }
@@ -358,16 +237,16 @@ class TraceRun {
     result_.layered_planned = result_.diagnostics.planned();
     if (result_.diagnostics.planned()) {
       if (request_.end_on_target && request_.goal_configurations.empty()) {
-        Checks last_step{std::nullopt, checks_.valid, planner_.motion_valid};  // with the tube
-        endOnTarget(arm_, request_, planner_, last_step, result_.plan);
+        // With the tube's check (planner_.motion_valid).
+        endOnTarget(arm_, request_, planner_, checks_.valid, planner_.motion_valid, result_.plan);
       }
       result_.seed_cost_s = result_.plan.cost_s;
       const auto shortcut_started = std::chrono::steady_clock::now();
-      if (refine_ && options_.shortcut) {
+      if (refine_ && options_.refinement.shortcut) {
         shortcutPlan(arm_, planner_, checks_, fast_goal_, result_.plan);
       }
       result_.shortcut_time_s += secondsSince(shortcut_started);
-      report(result_.plan.path.q, result_.plan.cost_s);
+      reporter_.report(result_.plan.path.q, result_.plan.cost_s);
     }
     if (use_detours_) refineWithDetours();
     return finishRun();
@@ -383,10 +262,11 @@ class TraceRun {
     if (result_.diagnostics.planned()) {
       result_.tip_error_m = (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
       result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
-      report(result_.plan.path.q, result_.plan.cost_s);
-      if (!reported_path_.empty() && !(reported_path_ == result_.plan.path.q)) {
+      reporter_.report(result_.plan.path.q, result_.plan.cost_s);
+      const std::vector<Configuration>& reported = reporter_.last();
+      if (!reported.empty() && !(reported == result_.plan.path.q)) {
         // A tie with the last reported path (faster ones are reported above): return that one.
-        setPath(arm_, timeMetricOf(arm_, planner_), reported_path_, result_.plan);
+        setPath(arm_, timeMetricOf(arm_, planner_), reported, result_.plan);
         result_.tip_error_m =
             (result_.plan.path.tip_m.back() - request_.waypoints_m.back()).norm();
         result_.on_target = result_.tip_error_m <= request_.goal_tolerance_m;
@@ -394,15 +274,6 @@ class TraceRun {
     }
     result_.total_time_s = secondsSince(started_);
     return std::move(result_);
-  }
-
-  // The call and its plan hold a path.
-  void markPlanned() {
-    result_.diagnostics = PlanDiagnostics();
-    result_.diagnostics.outcome = PlanOutcome::Planned;
-    result_.plan.diagnostics = result_.diagnostics;
-    result_.plan.status = PlanStatus::Planned;
-    result_.plan.reason.clear();
   }
 
   // The status and reason, derived from the diagnostics (every road above sets them).
@@ -416,9 +287,11 @@ class TraceRun {
 
   // The tube's motion check before the collision check (it is the cheaper one); counted.
   void enforceTube() {
-    const double radius = options_.tube_radius_m > 0.0 ? options_.tube_radius_m
-                                                       : defaultTubeRadius(options_.cube_size_m);
-    tube_.emplace(arm_, tubePolyline(arm_, request_, planner_), radius, options_.motion_tolerance_m);
+    const double radius = options_.tube.radius_m > 0.0
+                              ? options_.tube.radius_m
+                              : defaultTubeRadius(options_.cube_path.cube_size_m);
+    tube_.emplace(arm_, tubePolyline(arm_, request_, planner_), radius,
+                  options_.validity.motion_tolerance_m);
     result_.tube_radius_m = radius;
     planner_.motion_valid = [this](const Configuration& a, const Configuration& b) {
       ++tube_checks_;
@@ -433,15 +306,16 @@ class TraceRun {
   // The plan's largest deviation from the target (tube on or off); with the tube, a path of one
   // row (no motion checked) whose row is outside is no path.
   void measureDeviation() {
-    const TracingTube measure = tube_ ? *tube_
-                                      : TracingTube(arm_, tubePolyline(arm_, request_, planner_),
-                                                    defaultTubeRadius(options_.cube_size_m));
+    const TracingTube measure =
+        tube_ ? *tube_
+              : TracingTube(arm_, tubePolyline(arm_, request_, planner_),
+                            defaultTubeRadius(options_.cube_path.cube_size_m));
     result_.max_target_deviation_m = measure.maxDeviation(result_.plan.path.q);
     if (tube_ && result_.plan.path.q.size() == 1 && !tube_->contains(result_.plan.path.q[0])) {
-      result_.diagnostics = diagnose(PlanOutcome::OutsideTube,
-                                     "the one configuration of " +
-                                         describeLayer(result_.cube_path, 0) +
-                                         " has its tip outside the tracing tube");
+      result_.diagnostics =
+          diagnose(PlanOutcome::OutsideTube, "the one configuration of " +
+                                                 detail::describeLayer(result_.cube_path, 0) +
+                                                 " has its tip outside the tracing tube");
       result_.diagnostics.layer = 0;
       result_.diagnostics.cube_centres_m = {result_.cube_path.centres_m[0]};
       result_.plan.diagnostics = result_.diagnostics;
@@ -450,56 +324,35 @@ class TraceRun {
     }
   }
 
-  // Whether @p path ends on the target: on a given goal configuration, else with its tip within
-  // the goal tolerance of the last target point.
-  bool reachesTarget(const std::vector<Configuration>& path) const {
-    if (path.empty()) return false;
-    if (!request_.goal_configurations.empty()) {
-      for (const Configuration& g : request_.goal_configurations) {
-        if (path.back() == g) return true;
-      }
-      return false;
-    }
-    return (tipPosition(arm_, path.back()) - request_.waypoints_m.back()).norm() <=
-           request_.goal_tolerance_m;
-  }
-
-  // Hands @p path to options.on_path when it reaches the target and is faster than the last one.
-  void report(const std::vector<Configuration>& path, double cost_s) {
-    // Tracked with or without on_path, so that the result does not depend on it.
-    if (!(cost_s < reported_cost_s_ - 1e-12) || !reachesTarget(path)) return;
-    reported_cost_s_ = cost_s;
-    reported_path_ = path;
-    if (options_.on_path) options_.on_path(path, cost_s);
-  }
-
-  bool anytime() const { return options_.improve_until_stopped && planner_.should_stop; }
+  bool anytime() const { return options_.anytime.improve_until_stopped && planner_.should_stop; }
 
   // The work bound without a stop hook: our checker's clearance evaluations are counted.
   bool budgeted() const {
-    return !planner_.should_stop && checks_.checker && !options_.motion_valid &&
-           options_.max_evaluations_without_stop > 0;
+    return !planner_.should_stop && checks_.obstacles &&
+           options_.budget.max_evaluations_without_stop > 0;
   }
   // True once the call's motion checks have spent @p evaluations clearance evaluations.
   StopCondition workBound(std::uint64_t evaluations) const {
-    return [counter = checks_.evaluations, evaluations] { return counter->load() >= evaluations; };
+    return [checker = checks_.obstacles, evaluations] {
+      return checker->evaluations() >= evaluations;
+    };
   }
   // The improving rounds' stop: the caller's, or without one the work bound (the rounds run
   // one search at a time then, so the count at each poll does not depend on the threads).
   StopCondition improvingStop() const {
-    if (budgeted()) return workBound(options_.max_evaluations_without_stop);
+    if (budgeted()) return workBound(options_.budget.max_evaluations_without_stop);
     return planner_.should_stop;
   }
 
-  // Anytime: kRounds improving rounds of their own (seeds after the anytime rounds') run on the
-  // insurance path before the layered stage, so that a short time limit ends with an improved
-  // path; the road after the layered stage is the same as without them, and their path joins
-  // it before the further anytime rounds.
+  // Anytime: kImprovingRounds improving rounds of their own (seeds after the anytime rounds') run
+  // on the insurance path before the layered stage, so that a short time limit ends with an
+  // improved path; the road after the layered stage is the same as without them, and their path
+  // joins it before the further anytime rounds.
   void improveInsurance() {
     const auto started = std::chrono::steady_clock::now();
     early_cost_s_ = insurance_.cost_s;
-    const int first = options_.max_detour_rounds;
-    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + kRounds);
+    const int first = options_.anytime.max_rounds;
+    early_ = detourRounds(insurance_.path, early_cost_s_, first, first + detail::kImprovingRounds);
     result_.detour_time_s += secondsSince(started);
   }
 
@@ -512,7 +365,7 @@ class TraceRun {
 
   TraceResult finishAtLowerBound() {
     setPath(arm_, timeMetricOf(arm_, planner_), insurance_.path, result_.plan);
-    markPlanned();
+    detail::markPlanned(result_);
     result_.detour_path = true;
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
     return finishRun();
@@ -522,99 +375,27 @@ class TraceRun {
   PlannerOptions layeredOptions() const {
     PlannerOptions layered = planner_;
     if (use_detours_ && insurance_.found && budgeted()) {
-      layered.out_of_work = workBound(options_.max_evaluations_without_stop / 2);
+      layered.out_of_work = workBound(options_.budget.max_evaluations_without_stop / 2);
     }
-    if (use_detours_ && insurance_.found && options_.layered_budget_s > 0.0 &&
+    if (use_detours_ && insurance_.found && options_.budget.layered_s > 0.0 &&
         planner_.should_stop) {
       layered.should_stop =
           planner_.should_stop |
-          StopCondition::at(started_ + std::chrono::duration_cast<StopCondition::Clock::duration>(
-                                           std::chrono::duration<double>(options_.layered_budget_s)));
+          StopCondition::at(started_ +
+                            std::chrono::duration_cast<StopCondition::Clock::duration>(
+                                std::chrono::duration<double>(options_.budget.layered_s)));
     }
     return layered;
   }
 
-  // Cube path, layers and search; on a failed layer the cube is banned and the cube path
-  // re-planned around it (repairable, max_cube_repairs).
+  // Cube path, layers and search with cube repairs (detail::LayeredStage); fewer repairs once
+  // the insurance path is there.
   void runLayeredStage(const PlannerOptions& layered) {
-    const std::vector<Vector3> route = routeOf(arm_, grid_, request_, planner_);
-    std::string first_failure;
-    PlanDiagnostics first_diagnostics;
-    MotionCheckStats motion;  // over every attempt
-    double population_s = 0.0, search_s = 0.0;
-    for (;;) {
-      const auto path_started = std::chrono::steady_clock::now();
-      CubePath cube_path =
-          request_.point_to_point
-              ? pointToPointCubePath(grid_, route.front(), route.back(), classify_, path_options_)
-              : traceCubePath(grid_, route, classify_, path_options_);
-      result_.cube_path_time_s += secondsSince(path_started);
-      if (!cube_path.ok()) {
-        noCubePath(cube_path, first_failure, first_diagnostics);
-        break;
-      }
-      result_.cube_path = std::move(cube_path);
-      result_.plan = planOnCubePath(arm_, result_.cube_path.centres_m, options_.cube_size_m,
-                                    checks_.valid, layered);
-      if (tube_ && !result_.plan.planned() && result_.plan.motions_blocked &&
-          result_.plan.failed_layer >= 0 && tube_rejections_.load() > 0) {
-        result_.plan.reason = tubeBlockedReason(result_.cube_path, result_.plan.failed_layer,
-                                                tube_->radius(), !request_.obstacles.empty(),
-                                                tube_rejections_.load(), tube_checks_.load());
-        result_.plan.diagnostics.detail = result_.plan.reason;
-      }
-      population_s += result_.plan.population_time_s;
-      search_s += result_.plan.search_time_s;
-      motion += result_.plan.motion;
-      if (result_.plan.planned()) {
-        markPlanned();
-        break;
-      }
-      if (first_failure.empty()) {
-        first_failure = result_.plan.reason;
-        first_diagnostics = result_.plan.diagnostics;
-      }
-      result_.diagnostics = result_.plan.diagnostics;
-      if (!repairNext(layered)) break;
-      banned_.insert(result_.cube_path.cubes[static_cast<std::size_t>(result_.plan.failed_layer)]);
-      ++result_.cube_repairs;
-    }
-    result_.plan.motion = motion;
-    result_.plan.population_time_s = population_s;
-    result_.plan.search_time_s = search_s;
-  }
-
-  // No cube path: the cube path's own diagnostics, or after repairs the first failure's, with
-  // why the repairs ended.
-  void noCubePath(const CubePath& cube_path, const std::string& first_failure,
-                  const PlanDiagnostics& first_diagnostics) {
-    if (first_failure.empty()) {  // no cube path at all
-      result_.cube_path = cube_path;
-      result_.diagnostics = cubePathDiagnostics(cube_path);
-      return;
-    }
-    result_.diagnostics = first_diagnostics;
-    result_.diagnostics.detail = first_failure + "; no way around it after " +
-                                 std::to_string(result_.cube_repairs) + " cube repairs (" +
-                                 cube_path.reason + ")";
-  }
-
-  // Whether the failed plan's cube is to be banned and the cube path re-planned; a stop that
-  // ends the repairs makes the outcome Stopped (a repair might have planned).
-  bool repairNext(const PlannerOptions& layered) {
-    const int max_repairs = insurance_.found ? std::min(options_.max_cube_repairs,
-                                                         options_.max_cube_repairs_with_insurance)
-                                             : options_.max_cube_repairs;
-    if (!repairable(request_, result_, banned_) || result_.cube_repairs >= max_repairs) {
-      return false;
-    }
-    if (layered.should_stop && layered.should_stop()) {
-      result_.diagnostics = diagnose(
-          PlanOutcome::Stopped, "stopped after " + std::to_string(result_.cube_repairs) +
-                                    " cube repairs: " + result_.plan.reason);
-      return false;
-    }
-    return true;
+    const CubePathSettings& c = options_.cube_path;
+    const int max_repairs =
+        insurance_.found ? std::min(c.max_repairs, c.max_repairs_with_insurance) : c.max_repairs;
+    const detail::TubeCounts tube{tube_ ? &*tube_ : nullptr, &tube_checks_, &tube_rejections_};
+    layered_.run(layered, checks_.valid, max_repairs, tube, result_);
   }
 
   // Improves the faster of the layered path and the insurance (the other one's end is one more
@@ -633,7 +414,7 @@ class TraceRun {
       detour_goals_.push_back(result_.plan.path.q.back());
     }
     double cost = std::numeric_limits<double>::infinity();
-    std::vector<Configuration> path = detourRounds(initial, cost, 0, kRounds);
+    std::vector<Configuration> path = detourRounds(initial, cost, 0, detail::kImprovingRounds);
     if (!early_.empty()) detour_goals_.push_back(early_.back());
     if (!early_.empty() && (path.empty() || early_cost_s_ < cost)) {
       path = early_;  // the improved insurance is the best detour path so far
@@ -641,15 +422,17 @@ class TraceRun {
     }
     if (anytime()) {  // further rounds from the best so far, while should_stop allows
       double more_cost = path.empty() ? std::numeric_limits<double>::infinity() : cost;
-      std::vector<Configuration> more = detourRounds(path.empty() ? initial : path, more_cost,
-                                                     kRounds, options_.max_detour_rounds);
+      std::vector<Configuration> more =
+          detourRounds(path.empty() ? initial : path, more_cost, detail::kImprovingRounds,
+                       options_.anytime.max_rounds);
       if (!more.empty()) {
         path = std::move(more);
         cost = more_cost;
       }
     }
     // The layered path stays when it is on target and no slower (it may have been reported).
-    const bool keep_layered = result_.diagnostics.planned() && reachesTarget(result_.plan.path.q);
+    const bool keep_layered =
+        result_.diagnostics.planned() && reporter_.reachesTarget(result_.plan.path.q);
     if (path.empty() && insurance_.found &&
         (!keep_layered || insurance_.cost_s < result_.plan.cost_s)) {
       path = insurance_.path;  // no round ran (stopped) or none found a path
@@ -658,116 +441,36 @@ class TraceRun {
     if (!path.empty() && (!keep_layered || cost < result_.plan.cost_s)) {
       setPath(arm_, timeMetricOf(arm_, planner_), std::move(path), result_.plan);
       result_.detour_path = true;
-      markPlanned();
+      detail::markPlanned(result_);
       result_.plan.failed_layer = -1;
       result_.plan.stopped = result_.plan.layer_empty = result_.plan.motions_blocked = false;
     }
     result_.plan.motion.edges_checked += static_cast<std::uint64_t>(result_.detour_checks);
   }
 
-  static constexpr int kRounds = 2;  // the improving rounds without improve_until_stopped
+  // The detour searches' shared inputs (the call's planner options: the caller's stop).
+  detail::DetourContext detourContext() const {
+    return {arm_,
+            request_,
+            options_,
+            planner_,
+            checks_.valid,
+            checks_.motion_valid,
+            !checks_.checker || checks_.checker->threadSafe()};
+  }
 
-  // Rounds of detour search then shortcut, each round starting from the last one's path (the
-  // shortcut's nudges and partial shortcuts move it off the tree's vertices). Returns the best
-  // path (empty: none) and its cost in @p cost.
+  // Detour rounds (detail::DetourRounds) from @p initial; their work counted in the result.
   std::vector<Configuration> detourRounds(const std::vector<Configuration>& initial, double& cost,
-                                         int first_round = 0, int last_round = -1) {
-    MotionPredicate counted;
-    if (checks_.motion_valid) {
-      counted = [this](const Configuration& a, const Configuration& b) {
-        ++result_.detour_checks;
-        return checks_.motion_valid(a, b);
-      };
-    }
-    ShortcutOptions so;
-    so.time = timeMetricOf(arm_, planner_);
-    so.length_limit_m = arm_.lengthLimit();
-    so.alternative_ends = detour_goals_;  // goal configurations: any may end the path
-    so.should_stop = improvingStop();
-    std::vector<Configuration> current;
-    const bool anytime = this->anytime();
-    const int rounds =
-        last_round >= 0 ? last_round : (anytime ? options_.max_detour_rounds : kRounds);
-    for (int round = first_round; round < rounds; ++round) {
-      if (so.should_stop && so.should_stop()) break;
-      const auto detour_started = std::chrono::steady_clock::now();
-      const DetourResult better = detourRound(current.empty() ? initial : current, round, anytime);
-      result_.detour_time_s += secondsSince(detour_started);
-      if (!better.found) break;
-      const auto shortcut_started = std::chrono::steady_clock::now();
-      std::vector<Configuration> finished;
-      // Anytime rounds shortcut with fresh random draws; the first two as always.
-      so.seed = round < kRounds ? planner_.seed
-                                : childSeed(planner_.seed, 0x5C00 + static_cast<unsigned>(round));
-      const double finished_cost = finish(better.path, counted, so, finished);
-      result_.shortcut_time_s += secondsSince(shortcut_started);
-      const bool shorter = finished_cost < better.cost_s;
-      const double c = shorter ? finished_cost : better.cost_s;
-      if (!(c < cost - 1e-9)) {  // no progress
-        if (anytime) continue;
-        break;
-      }
-      current = shorter ? std::move(finished) : better.path;
-      cost = c;
-      report(current, cost);
-      if (!checks_.motion_valid) break;  // free space: the straight motion is final
-    }
-    return current;
-  }
-
-  // One round's detour search from @p from. Anytime rounds run one search per planner thread
-  // (each with its own seed; the fastest path wins, the first on a tie); else one search.
-  DetourResult detourRound(const std::vector<Configuration>& from, int round, bool anytime) {
-    const int checks = options_.detour_checks / kRounds;
-    const int searches = anytime ? detail::resolveThreads(options_.detour_threads) : 1;
-    std::vector<DetourResult> found(static_cast<std::size_t>(searches));
-    PlannerOptions planner = planner_;
-    planner.should_stop = improvingStop();
-    detail::parallelFor(found.size(), searches, [&](std::size_t i) {
-      const unsigned tag = 0xD2 + static_cast<unsigned>(round) + 0x100 * static_cast<unsigned>(i);
-      found[i] = detours(arm_, request_, planner, checks_, detour_goals_, from, false, checks,
-                         childSeed(planner_.seed, tag));
-    });
-    std::size_t best = 0;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      result_.detour_checks += found[i].checks;
-      if (found[i].found && (!found[best].found || found[i].cost_s < found[best].cost_s)) best = i;
-    }
-    return std::move(found[best]);
-  }
-
-  // Shortcuts a detour path into @p out and returns its cost. With a free end (no given goal
-  // configurations) and goal_jumps > 0 through shortcutToGoal: also the jumps from its vertices
-  // to their own time-optimal goal configurations (goal configuration searches stop-aware).
-  double finish(const std::vector<Configuration>& path, const MotionPredicate& counted,
-                const ShortcutOptions& so, std::vector<Configuration>& out) {
-    if (!request_.goal_configurations.empty() || options_.goal_jumps <= 0) {
-      ShortcutResult r = shortcutPath(path, counted, so);
-      out = std::move(r.path);
-      return r.cost_after_s;
-    }
-    GoalShortcutOptions go;
-    go.shortcut = so;
-    go.goal.tolerance_m = 0.5 * request_.goal_tolerance_m;
-    go.goal.v_th_mps = so.time.v_th_mps;
-    go.goal.seed = planner_.seed;
-    go.max_goal_jumps = options_.goal_jumps;
-    go.goal.should_stop = planner_.should_stop;
-    ConfigurationPredicate valid = checks_.valid;
-    if (planner_.should_stop) {
-      valid = [this](const Configuration& q) {
-        return !planner_.should_stop() && (!checks_.valid || checks_.valid(q));
-      };
-    }
-    GoalShortcutResult r =
-        shortcutToGoal(arm_, path, request_.waypoints_m.back(), valid, counted, go);
-    if (!r.reaches_goal) {  // cannot happen for a detour path (it ends within the tolerance)
-      out = path;
-      const std::vector<double> t = pathStepTimes(path, so.time);
-      return std::accumulate(t.begin(), t.end(), 0.0);
-    }
-    out = std::move(r.path);
-    return r.cost_after_s;
+                                          int first_round = 0, int last_round = -1) {
+    const detail::DetourContext context = detourContext();
+    detail::DetourTally tally;
+    std::vector<Configuration> path =
+        detail::DetourRounds(context, detour_goals_, improvingStop(), anytime(), reporter_, tally)
+            .run(initial, cost, first_round, last_round);
+    result_.detour_checks += tally.checks;
+    result_.detour_time_s += tally.detour_time_s;
+    result_.shortcut_time_s += tally.shortcut_time_s;
+    return path;
   }
 
   const ArmModel& arm_;
@@ -775,13 +478,9 @@ class TraceRun {
   const TraceOptions& options_;
   const std::chrono::steady_clock::time_point started_;
   const bool bf_;
-  const WorkspaceGrid grid_;
-  const CubeObstacles cube_obstacles_;
+  detail::LayeredStage layered_;  // the cube graph and the layered stage over it
   PlannerOptions planner_;
   const bool refine_, use_detours_;
-  std::set<CubeIndex> banned_;
-  CubePathOptions path_options_;
-  CubeClassifier classify_;
   Checks checks_;
   std::optional<Configuration> fast_goal_;
   std::vector<Configuration> detour_goals_;  // the detour searches' goal configurations
@@ -789,8 +488,7 @@ class TraceRun {
   std::optional<TracingTube> tube_;  // tracing with the tube on
   std::atomic<std::uint64_t> tube_checks_{0}, tube_rejections_{0};
   TraceResult result_;
-  double reported_cost_s_ = std::numeric_limits<double>::infinity();  // of the last on_path call
-  std::vector<Configuration> reported_path_;  // the last on_path call's
+  detail::PathReporter reporter_;
   std::vector<Configuration> early_;  // anytime: the insurance improved before the layered stage
   double early_cost_s_ = 0.0;
 };

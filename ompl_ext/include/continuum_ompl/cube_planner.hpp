@@ -74,7 +74,7 @@ ompl::base::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome);
 ///     isValid / checkMotion;
 ///  4. planTrace: cube path, layers, lazily motion-checked layered search, cube repair, the
 ///     final step; ptc is its stop hook (polled between IK solves and searches);
-///  5. every path the road reports (TraceOptions::on_path: the first one as soon as it is
+///  5. every path the road reports (PlanSettings::anytime.on_path: the first one as soon as it is
 ///     found, then each faster one) that satisfies the goal with every motion accepted by the
 ///     space's motion validator is added to the problem definition at once, as a
 ///     PlannerSolution with its cost under the problem's objective (marked optimized, and
@@ -82,8 +82,8 @@ ompl::base::PlannerStatus plannerStatusOf(continuum::PlanOutcome outcome);
 ///     definition's intermediate-solution callback;
 ///  6. with a TimeMetricObjective on the problem, the road keeps improving its path until ptc
 ///     fires or a solution meets the objective's cost threshold
-///     (TraceOptions::improve_until_stopped), and is run again with further seeds while time
-///     remains (anytime). Without an objective (or with one whose threshold every path meets)
+///     (PlanSettings::anytime.improve_until_stopped), and is run again with further seeds while
+///     time remains (anytime). Without an objective (or with one whose threshold every path meets)
 ///     one road run, its solutions added as above. Any other objective is refused (ABORT,
 ///     with the reason): the road minimises the time rule only;
 ///  7. when no solution satisfies the goal exactly, the road's path is added as approximate
@@ -276,9 +276,11 @@ class CubePlannerBase : public ompl::base::Planner {
   continuum::TraceOptions roadOptions(const continuum::Configuration& start,
                                       const continuum::StopCondition& stop,
                                       continuum::TraceRequest& request) const;
-  /// The road's validity from the space's checker; true when it is a ContinuumValidityChecker
-  /// (thread-safe checks, ours), false for another (through the SpaceInformation).
-  bool roadValidity(continuum::TraceRequest& request, continuum::TraceOptions& options) const;
+  /// The road's validity: for a ContinuumValidityChecker an ObstacleValidity of its collision
+  /// checker (thread-safe; its obstacles, margin and samples also set in @p request and
+  /// @p options), else a SpaceValidity through the SpaceInformation (not thread-safe).
+  std::shared_ptr<const continuum::ValidityChecker> roadValidity(
+      continuum::TraceRequest& request, continuum::TraceOptions& options) const;
   /// Copies what the road did into last_run_.
   void recordRun(const continuum::TraceResult& result);
   /// Adds the road's path as an approximate solution (it misses the goal, or a motion is
