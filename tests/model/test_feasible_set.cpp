@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "continuum/model/feasible_set.hpp"
 
@@ -76,6 +77,27 @@ TEST(FeasibleSet, SamplesAreFeasibleAndCoverTheHexagonUniformly) {
   for (int s = 0; s < 6; ++s) EXPECT_NEAR(counts[s] / double(n), 1.0 / 6, 0.01) << s;
   const Configuration q = sampleFeasible(kLmax, rng);
   EXPECT_TRUE(isFeasible(q, kLmax));
+}
+
+// The draw order is part of the result: y, then x, per candidate (rejection sampling redone
+// here by hand). The other order would give another sample for the same seed, so a compiler that
+// evaluated the two draws in another order would fail here.
+TEST(FeasibleSet, SectionSamplesDrawYThenXWhateverTheCompiler) {
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    Rng rng(seed), by_hand(seed), swapped(seed);
+    const Eigen::Vector2d sample = sampleSection(kLmax, rng);
+    auto redo = [](Rng& r, bool y_first) {
+      for (;;) {
+        const double first = r.uniform(-kLmax, kLmax);
+        const double second = r.uniform(-kLmax, kLmax);
+        const Eigen::Vector2d c = y_first ? Eigen::Vector2d(second, first)
+                                          : Eigen::Vector2d(first, second);
+        if (std::abs(c.x() + c.y()) <= kLmax) return c;
+      }
+    };
+    EXPECT_EQ(sample, redo(by_hand, true)) << seed;
+    EXPECT_NE(sample, redo(swapped, false)) << seed;
+  }
 }
 
 TEST(FeasibleSet, SamplingIsDeterministicForASeed) {

@@ -26,6 +26,8 @@ Eigen::Vector2d projectSection(const Eigen::Vector2d& l23, double l_max);
 Configuration projectToFeasible(const Configuration& q, double l_max);
 
 /// Uniform sample of one section's hexagon (rejection from the bounding square, 3/4 accepted).
+/// Each candidate draws its y (second) coordinate first, then x, so that a seed gives the same
+/// sample under every compiler.
 Eigen::Vector2d sampleSection(double l_max, Rng& rng);
 
 /// Uniform sample of the feasible set.
