@@ -1,9 +1,8 @@
 #!/bin/sh
 # AddressSanitizer + UndefinedBehaviorSanitizer build of the test suite in build-asan/ (-O1 -g1:
 # line tables for the reports' stack traces, no variable info; assertions on, ccache), then runs
-# ctest in it. The compiler is g++ (SANITIZE_CXX=clang++ for clang's: it compiles in about half
-# GCC's CPU time, docs/performance.md "CI", but three tests fail under it: the scenario
-# generator's and two results depend on the argument evaluation order). UBSan halts on the first report
+# ctest in it. The compiler is clang++ (it compiles the instrumented files in 0.5-0.9x GCC's CPU
+# time, docs/performance.md "CI"); SANITIZE_CXX=g++ for GCC's sanitizers. UBSan halts on the first report
 # (-fno-sanitize-recover=all); ASan's leak checker is on. The quick reproduce test runs one
 # scenario here (CONTINUUM_REPRODUCE_TEST_ONLY; the whole quick run takes ~13 min under ASan);
 # the install-consumer test builds its consumer with the same flags; CONTINUUM_SANITIZED_BUILD
@@ -26,7 +25,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 dir=${ASAN_BUILD_DIR:-build-asan}
-cxx=${SANITIZE_CXX:-g++}
+cxx=${SANITIZE_CXX:-clang++}
 jobs=${JOBS:-2}
 soak_problems=${SOAK_PROBLEMS:-200}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"

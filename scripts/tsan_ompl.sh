@@ -2,13 +2,13 @@
 # ThreadSanitizer build of the OMPL adapter's concurrency tests (concurrent isValid/clearance,
 # concurrent goal sampling) and of the anytime detour rounds' parallel searches in build-tsan/,
 # then runs them. OMPL and FCL themselves are not
-# instrumented (Debian binaries): races inside them are not seen. The compiler is g++
-# (TSAN_CXX=clang++ for clang's ThreadSanitizer: it compiles these files in about two thirds of
-# GCC's CPU time, docs/performance.md "CI").
+# instrumented (Debian binaries): races inside them are not seen. The compiler is clang++ (it
+# compiles these files in about two thirds of GCC's CPU time, docs/performance.md "CI");
+# TSAN_CXX=g++ for GCC's ThreadSanitizer.
 set -eu
 cd "$(dirname "$0")/.."
 dir=${TSAN_BUILD_DIR:-build-tsan}
-cxx=${TSAN_CXX:-g++}
+cxx=${TSAN_CXX:-clang++}
 # The runtime must work here (some kernels' address-space layouts refuse TSan's mappings): a
 # tiny program first; exit 77 (skipped) when it cannot run.
 probe=$(mktemp -d)
