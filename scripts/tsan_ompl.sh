@@ -22,7 +22,7 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cx
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS=-fsanitize=thread -DCONTINUUM_SANITIZED_BUILD=ON \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCONTINUUM_BUILD_BENCHMARKS=OFF \
-  -DCONTINUUM_BUILD_EXAMPLES=OFF > /dev/null
+  -DCONTINUUM_BUILD_EXAMPLES=OFF -DCONTINUUM_TESTS_WAIT_FOR_CLI=OFF > /dev/null
 cmake --build "$dir" -j2 --target test_ompl_validity test_ompl_goal test_trace_guarantee
 TSAN_OPTIONS="halt_on_error=1 ${TSAN_OPTIONS:-}" "$dir/tests/test_ompl_validity"
 TSAN_OPTIONS="halt_on_error=1 ${TSAN_OPTIONS:-}" "$dir/tests/test_ompl_goal"

@@ -14,6 +14,7 @@ set(CONTINUUM_TEST_EXCLUDE "" CACHE STRING "Regex of test executables not to bui
 # The sanitizer build (scripts/sanitize.sh) sets this: tests then skip their wall-clock bounds
 # (instrumented code at -O1 is several times slower), and nothing else changes.
 option(CONTINUUM_SANITIZED_BUILD "The tests run in a sanitizer build (no wall-clock bounds)" OFF)
+option(CONTINUUM_TESTS_WAIT_FOR_CLI "Tests that run the CLI depend on building it" ON)
 if(CONTINUUM_SANITIZED_BUILD)
   set(CONTINUUM_SANITIZED_VALUE 1)
 else()
@@ -53,9 +54,10 @@ foreach(source ${CONTINUUM_TEST_SOURCES})
     CONTINUUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONTINUUM_REPRODUCE_TEST_ONLY="${CONTINUUM_REPRODUCE_TEST_ONLY}"
     CONTINUUM_SANITIZED_BUILD=${CONTINUUM_SANITIZED_VALUE})
-  # Only the tests that run the CLI wait for it (the ThreadSanitizer build then skips it).
+  # Only the tests that run the CLI wait for it; a build that runs none of its CLI tests (the
+  # ThreadSanitizer step) sets CONTINUUM_TESTS_WAIT_FOR_CLI=OFF and skips building it.
   file(STRINGS ${source} runs_cli REGEX "CONTINUUM_CLI_PATH|cli_runner.hpp")
-  if(runs_cli)
+  if(runs_cli AND CONTINUUM_TESTS_WAIT_FOR_CLI)
     add_dependencies(${name} continuum-plan)
   endif()
   # (The solve() time-limit checks of test_ompl_planners have a generous slack, so that they
