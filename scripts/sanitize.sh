@@ -30,10 +30,14 @@ jobs=${JOBS:-2}
 soak_problems=${SOAK_PROBLEMS:-200}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ "${SANITIZE_ALL:-0}" = 1 ]; then
-  with_ompl=ON examples=ON exclude=""
+  with_ompl=ON examples=ON exclude="" ctest_exclude=""
 else
   with_ompl=OFF examples=OFF
   exclude='^test_(reproduce|validation|cli_validate|trace_guarantee)$'
+  # Three long tests of other programs, for the same reason: the random-shape tube sweep (many
+  # plans, about a minute under ASan), reproduce's pages (a reproduce run) and the viewer page in
+  # Chromium (the browser is not instrumented; the page's writer is tested by the other view tests).
+  ctest_exclude='^(TracingTube\.EveryPlannerTracesRandomShapesWithinTheTube|ViewCli\.ReproduceWritesOnePagePerScenario|ViewPage\.InChromium)$'
 fi
 # The runtime must work here (LeakSanitizer needs ptrace, some kernels refuse ASan's mappings):
 # a tiny program first; exit 77 (skipped) when it cannot run, so that CI can tell "found
@@ -58,6 +62,6 @@ cmake --build "$dir" -j"$jobs"
 cmake --build "$dir" -j"$jobs" --target continuum-soak
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" "$@"
+ctest --test-dir "$dir" --output-on-failure -j"$jobs" ${ctest_exclude:+-E "$ctest_exclude"} "$@"
 # The soak program under the sanitizers: random problems, no report, no leak, no collision.
 "$dir/continuum-soak" --problems "$soak_problems" --threads "$jobs" --report-every 100
